@@ -1,0 +1,183 @@
+"""Command line: ``garsa-ompl assess | network``.
+
+Every failure on bad input prints one line ``garsa-ompl: error: ...`` on stderr and exits 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import NoReturn
+
+import numpy as np
+
+from .errors import GarsaError, MapError, ParameterError
+from .export import (
+    assessment_json,
+    feature_collection,
+    network_features,
+    route_features,
+    write_json,
+)
+from .maps import bundled_map
+from .network import DEFAULT_PRUNE_MIN_M, DEFAULT_PRUNE_RATIO, RouteNetwork, build_network
+from .routes import DEFAULT_MAX_ROUTES, Assessment, assess
+from .spi import DEFAULT_XI_M
+from .waterway import DEFAULT_TOLERANCE_M, Waterway
+
+PROG = "garsa-ompl"
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> NoReturn:
+        self.exit(2, f"{PROG}: error: {message}\n")
+
+
+def _point(text: str) -> tuple[float, float]:
+    parts = text.split(",")
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        x, y = float(parts[0]), float(parts[1])
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected X,Y (two numbers), got {text!r}") from None
+    if not (math.isfinite(x) and math.isfinite(y)):
+        raise argparse.ArgumentTypeError(f"expected finite coordinates, got {text!r}")
+    return x, y
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = _Parser(prog=PROG, description="Safety-first route assessment in restricted waters "
+                "(GARSA: dynamic width characteristic and SPI).")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    def common(sp: argparse.ArgumentParser) -> None:
+        sp.add_argument("map", nargs="?", help="water polygons (GeoJSON); default: the bundled "
+                        "harbour")
+        sp.add_argument("--ds", type=float, default=1.0, help="sample spacing along the ridge "
+                        "(m, default 1)")
+        sp.add_argument("--tolerance", type=float, default=DEFAULT_TOLERANCE_M,
+                        help="boundary simplification (m, default %(default)s)")
+        sp.add_argument("--prune-ratio", type=float, default=DEFAULT_PRUNE_RATIO,
+                        help="pruning rule: relative reach beyond the junction disc "
+                        "(default %(default)s)")
+        sp.add_argument("--prune-min", type=float, default=DEFAULT_PRUNE_MIN_M,
+                        help="pruning rule: absolute reach (m, default %(default)s)")
+        sp.add_argument("--repair", action="store_true", help="repair invalid polygons "
+                        "instead of rejecting them")
+        sp.add_argument("--geojson", type=Path, help="write features (GeoJSON, map CRS)")
+
+    a = sub.add_parser("assess", help="rank every candidate route between start and goal")
+    common(a)
+    a.add_argument("--start", type=_point, help="X,Y in the map's CRS (lon,lat for RFC 7946)")
+    a.add_argument("--goal", type=_point, help="X,Y in the map's CRS (lon,lat for RFC 7946)")
+    a.add_argument("--xi", type=float, default=DEFAULT_XI_M, help="DWC threshold of the SPI "
+                   "(m, default %(default)s)")
+    a.add_argument("--max-routes", type=int, default=DEFAULT_MAX_ROUTES,
+                   help="cap on enumerated routes, shortest first (default %(default)s)")
+    a.add_argument("--json", type=Path, help="write the ranking as JSON")
+    a.add_argument("--plot", type=Path, help="write a PNG: network heat map, routes, W(s)")
+
+    n = sub.add_parser("network", help="build the route network of a map")
+    common(n)
+    n.add_argument("--plot", type=Path, help="write a PNG of the network heat map")
+    return p
+
+
+def _load(args: argparse.Namespace) -> tuple[Waterway, RouteNetwork]:
+    path = Path(args.map) if args.map else bundled_map()
+    if path.is_dir():
+        raise MapError(f"{path}: is a folder, not a map file")
+    waterway = Waterway.from_geojson(path, repair=args.repair)
+    for name in ("ds", "tolerance", "prune_ratio", "prune_min"):
+        val = getattr(args, name)
+        if not math.isfinite(val) or val < 0 or (val == 0 and name in ("ds", "prune_ratio")):
+            raise ParameterError(f"--{name.replace('_', '-')} must be a positive number, "
+                                 f"got {val}")
+    net = build_network(waterway, ds=args.ds, tolerance=args.tolerance,
+                        prune_ratio=args.prune_ratio, prune_min_m=args.prune_min)
+    return waterway, net
+
+
+def _check_outputs(paths: Sequence[Path | None]) -> None:
+    for out in paths:
+        if out is not None and not (out.parent if str(out.parent) else Path(".")).is_dir():
+            raise MapError(f"{out}: the output folder does not exist")
+
+
+def _cmd_assess(args: argparse.Namespace) -> int:
+    if not (math.isfinite(args.xi) and args.xi > 0):
+        raise ParameterError(f"--xi must be a positive number of metres, got {args.xi}")
+    if args.max_routes < 1:
+        raise ParameterError(f"--max-routes must be at least 1, got {args.max_routes}")
+    _check_outputs([args.json, args.geojson, args.plot])
+    waterway, net = _load(args)
+    start = args.start or waterway.default_start
+    goal = args.goal or waterway.default_goal
+    if start is None or goal is None:
+        raise ParameterError("give --start and --goal (this map has no default start/goal)")
+    s_local, g_local = waterway.to_local(np.array([start, goal]))
+    result = assess(net, tuple(s_local), tuple(g_local), xi=args.xi, max_routes=args.max_routes)
+    _print_table(waterway, net, result, args.xi)
+    if args.json:
+        write_json(args.json, assessment_json(net, result, args.xi))
+    if args.geojson:
+        write_json(args.geojson, feature_collection(
+            waterway, network_features(net) + route_features(net, result)))
+    if args.plot:
+        from .plot import plot_assessment
+
+        plot_assessment(net, result, args.plot)
+    return 0
+
+
+def _cmd_network(args: argparse.Namespace) -> int:
+    _check_outputs([args.geojson, args.plot])
+    waterway, net = _load(args)
+    s = net.summary()
+    print(f"{waterway.name} ({waterway.epsg}): {s['junctions']} junctions, {s['dead_ends']} "
+          f"dead ends, {s['edges']} pathways, {s['length_m']:.0f} m of ridge")
+    if args.geojson:
+        write_json(args.geojson, feature_collection(waterway, network_features(net)))
+    if args.plot:
+        from .plot import plot_assessment
+
+        plot_assessment(net, None, args.plot)
+    return 0
+
+
+def _print_table(waterway: Waterway, net: RouteNetwork, result: Assessment, xi: float) -> None:
+    s = net.summary()
+    print(f"{waterway.name} ({waterway.epsg}), xi = {xi:g} m, ds = {net.ds:g} m")
+    print(f"network: {s['junctions']} junctions, {s['dead_ends']} dead ends, "
+          f"{s['edges']} pathways, {s['length_m']:.0f} m of ridge")
+    more = f" (capped at {result.max_routes}: more exist)" if result.truncated else ""
+    print(f"{len(result.routes)} candidate routes{more}, best first:")
+    print(f"{'route':>5}  {'mean DWC (m)':>12}  {'min DWC (m)':>11}  {'length (m)':>10}  "
+          f"{'SPI':>9}")
+    for i, r in enumerate(result.routes):
+        spi = "inf" if math.isinf(r.spi) else f"{r.spi:.2f}"
+        print(f"{i + 1:>5}  {r.mean_dwc:>12.0f}  {r.min_dwc:>11.0f}  {r.length:>10.0f}  "
+              f"{spi:>9}")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point; returns the exit status (0 ok, 2 bad input)."""
+    args = _parser().parse_args(argv)
+    try:
+        if args.command == "assess":
+            return _cmd_assess(args)
+        return _cmd_network(args)
+    except GarsaError as exc:
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"{PROG}: error: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

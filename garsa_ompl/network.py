@@ -1,0 +1,446 @@
+"""The route network: junctions and dead ends joined by pathways that carry their W(s) profile.
+
+Built from the exact medial axis (:mod:`garsa_ompl.dwc`) in three vectorised steps:
+
+1. **Chains.** Axis edges meeting at vertices of degree 2 are joined into chains; chain ends are
+   the vertices of degree 1 (dead ends) and of degree >= 3 (junctions: three or more nearest
+   boundary elements, the paper's intersections).
+2. **Pruning** (one rule, scale-aware). A dead-end chain from leaf ``l`` to junction ``j`` is
+   spurious when the inscribed disc at its leaf reaches less than
+   ``max(prune_ratio * r_j, prune_min_m)`` beyond the disc at its junction, i.e. when
+   ``length + r_l - r_j < max(prune_ratio * r_j, prune_min_m)``. Convex corners (a 90 degree
+   corner gives ``0.41 r_j``) and boundary noise (a bump of height ``h`` gives about ``h``) are
+   removed; a real side basin reaches far beyond the junction's disc and stays. The rule is
+   applied repeatedly until nothing changes; a junction never loses all of its branches.
+3. **Pathways.** Every remaining chain becomes a graph edge holding its polyline and exact DWC
+   samples; a closed chain without a junction (a basin round an island) gets one ``loop`` node.
+
+Start and goal attach as the paper's virtual ship moves (section II-C): straight away from the
+nearest boundary element until equidistant to two (the ridge of the full, unpruned axis), then
+along the ridge onto the network.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import networkx as nx
+import numpy as np
+import shapely
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import connected_components, dijkstra
+
+from .dwc import MedialAxis, medial_axis
+from .errors import ParameterError, PointError
+from .waterway import DEFAULT_TOLERANCE_M, Waterway
+
+DEFAULT_PRUNE_RATIO = 0.5
+DEFAULT_PRUNE_MIN_M = 5.0
+
+
+@dataclass(frozen=True)
+class Pathway:
+    """A polyline on the ridge (local m) with its DWC samples ``width`` (m), from ``u`` to ``v``."""
+
+    xy: np.ndarray
+    width: np.ndarray
+
+    @property
+    def s(self) -> np.ndarray:
+        """Cumulative arc length (m) at every sample."""
+        step = np.linalg.norm(np.diff(self.xy, axis=0), axis=1)
+        return np.r_[0.0, np.cumsum(step)]
+
+    @property
+    def length(self) -> float:
+        """Length (m)."""
+        return float(np.linalg.norm(np.diff(self.xy, axis=0), axis=1).sum())
+
+    def reversed(self) -> Pathway:
+        return Pathway(self.xy[::-1], self.width[::-1])
+
+    def cut(self, s_cuts: list[float]) -> list[Pathway]:
+        """Split at increasing arc lengths ``s_cuts`` (m) into ``len(s_cuts) + 1`` pathways."""
+        s = self.s
+        pieces: list[Pathway] = []
+        lo_s, lo_xy, lo_w = 0.0, self.xy[0], self.width[0]
+        for sc in [*s_cuts, s[-1]]:
+            inner = (s > lo_s) & (s < sc)
+            xy_c = np.array([np.interp(sc, s, self.xy[:, 0]), np.interp(sc, s, self.xy[:, 1])])
+            w_c = float(np.interp(sc, s, self.width))
+            xy = np.vstack([lo_xy, self.xy[inner], xy_c])
+            w = np.r_[lo_w, self.width[inner], w_c]
+            pieces.append(Pathway(xy, w))
+            lo_s, lo_xy, lo_w = sc, xy_c, w_c
+        return pieces
+
+
+@dataclass(frozen=True)
+class Anchor:
+    """Where a point joins the network: on ``edge`` at arc length ``s`` (m) from ``edge[0]``."""
+
+    point: tuple[float, float]
+    edge: tuple[Any, Any, int]
+    s: float
+    connector: Pathway
+
+
+@dataclass
+class RouteNetwork:
+    """The waterway's route network (networkx MultiGraph) in local metres.
+
+    Nodes carry ``kind`` ('junction', 'dead_end' or 'loop'), ``xy`` and ``dwc`` (m); edges carry
+    ``pathway`` (a :class:`Pathway` oriented from the edge's ``tail`` node).
+    """
+
+    waterway: Waterway
+    axis: MedialAxis
+    kept: np.ndarray
+    graph: nx.MultiGraph
+    ds: float
+    tolerance: float
+    _tree: Any = field(default=None, repr=False)
+    _pieces: Any = field(default=None, repr=False)
+
+    # -- summary ---------------------------------------------------------------------------
+    def count(self, kind: str) -> int:
+        return sum(1 for _, k in self.graph.nodes(data="kind") if k == kind)
+
+    @property
+    def length_m(self) -> float:
+        """Total pathway length (m)."""
+        return float(sum(p.length for _, _, p in self.graph.edges(data="pathway")))
+
+    def summary(self) -> dict[str, Any]:
+        """Counts of the waterway's own network (no start/goal attachments)."""
+        return {
+            "junctions": self.count("junction"),
+            "dead_ends": self.count("dead_end"),
+            "edges": self.graph.number_of_edges(),
+            "length_m": round(self.length_m, 3),
+        }
+
+    def pathway(self, u: Any, v: Any, key: int) -> Pathway:
+        """The pathway of edge (u, v, key) oriented from ``u`` to ``v``."""
+        data = self.graph.edges[u, v, key]
+        p: Pathway = data["pathway"]
+        return p if data["tail"] == u else p.reversed()
+
+    # -- attachment --------------------------------------------------------------------------
+    def anchor(self, point: tuple[float, float]) -> Anchor:
+        """Attach a local point (m) the way the paper's virtual ship moves; see module doc."""
+        x, y = float(point[0]), float(point[1])
+        if not (math.isfinite(x) and math.isfinite(y)):
+            raise PointError(f"point {x},{y} is not a finite coordinate")
+        ww = self.waterway
+        if not bool(ww.contains(x, y)):
+            xmin, ymin, xmax, ymax = ww.water.bounds
+            where = "outside the map" if not (xmin <= x <= xmax and ymin <= y <= ymax) else (
+                "on land")
+            raise PointError(f"point {_fmt(ww, (x, y))} is {where}")
+        p = np.array([x, y])
+        boundary = ww.water.boundary
+        q = np.asarray(shapely.shortest_line(shapely.Point(x, y), boundary).coords[1])
+        away = p - q
+        dist = float(np.hypot(*away))
+        hit, piece = self._first_ridge_hit(p, away / dist if dist > 0 else None)
+        r_hit = float(self._pieces_r[piece][0] + (self._pieces_r[piece][1] -
+                      self._pieces_r[piece][0]) * _frac_on(self._pieces[piece], hit))
+        # The straight move away from the boundary is one cross-section whose DWC is r_hit.
+        legs_xy = [p, hit]
+        legs_w = [r_hit, r_hit]
+        edge = int(self._piece_edge[piece])
+        if not self.kept[edge]:
+            path_xy, path_w = self._ridge_to_network(edge, hit)
+            legs_xy.extend(path_xy)
+            legs_w.extend(path_w)
+        junction_xy = np.asarray(legs_xy[-1])
+        e, s = self._locate_on_network(junction_xy)
+        connector = Pathway(np.asarray(legs_xy, float), np.asarray(legs_w, float))
+        return Anchor((x, y), e, s, connector)
+
+    # -- internals ---------------------------------------------------------------------------
+    def _ensure_index(self) -> None:
+        if self._tree is not None:
+            return
+        ax = self.axis
+        edge_of = np.repeat(np.arange(ax.n_edges), np.diff(ax.sample_offset))
+        is_last = np.zeros(len(edge_of), bool)
+        is_last[ax.sample_offset[1:] - 1] = True
+        i = np.flatnonzero(~is_last)
+        self._pieces = np.stack([ax.sample_xy[i], ax.sample_xy[i + 1]], axis=1)
+        self._pieces_r = np.stack([ax.sample_r[i], ax.sample_r[i + 1]], axis=1)
+        self._piece_edge = edge_of[i]
+        self._tree = shapely.STRtree(shapely.linestrings(self._pieces))
+        # Network pieces, for locating a ridge point on a pathway.
+        net = []
+        for u, v, k, p in self.graph.edges(keys=True, data="pathway"):
+            seg = np.stack([p.xy[:-1], p.xy[1:]], axis=1)
+            net.append((u, v, k, seg, p.s))
+        self._net = net
+
+    def _first_ridge_hit(self, p: np.ndarray, direction: np.ndarray | None) -> tuple[
+            np.ndarray, int]:
+        self._ensure_index()
+        if direction is None:  # degenerate: already equidistant; take the nearest ridge point
+            return self._nearest_ridge(p)
+        reach = float(self.axis.sample_r.max()) * 2.0 + 10.0 * self.ds
+        ray = shapely.LineString([p, p + direction * reach])
+        cand = self._tree.query(ray, predicate="intersects")
+        if cand.size == 0:
+            return self._nearest_ridge(p)
+        a, b = self._pieces[cand, 0], self._pieces[cand, 1]
+        d = direction
+        e = b - a
+        denom = d[0] * e[:, 1] - d[1] * e[:, 0]
+        w = a - p
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (w[:, 0] * e[:, 1] - w[:, 1] * e[:, 0]) / denom
+        t = np.where(np.isfinite(t), t, np.hypot(w[:, 0], w[:, 1]))
+        j = int(np.argmin(t))
+        return p + d * max(float(t[j]), 0.0), int(cand[j])
+
+    def _nearest_ridge(self, p: np.ndarray) -> tuple[np.ndarray, int]:
+        j = int(self._tree.nearest(shapely.Point(p)))
+        seg = self._pieces[j]
+        f = _frac_on(seg, p)
+        return seg[0] + f * (seg[1] - seg[0]), j
+
+    def _ridge_to_network(self, edge: int, hit: np.ndarray) -> tuple[list[np.ndarray],
+                                                                       list[float]]:
+        """Follow the (pruned) ridge from ``hit`` on ``edge`` to the nearest network vertex."""
+        ax = self.axis
+        nv = len(ax.vertex_xy)
+        uv = ax.edge_uv
+        graph = coo_matrix((np.r_[ax.edge_length, ax.edge_length] + 1e-12,
+                            (np.r_[uv[:, 0], uv[:, 1]], np.r_[uv[:, 1], uv[:, 0]])),
+                           shape=(nv, nv)).tocsr()
+        on_net = np.zeros(nv, bool)
+        on_net[uv[self.kept].ravel()] = True
+        xy, r = ax.edge_samples(edge)
+        s = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(xy, axis=0), axis=1))]
+        s_hit = _arc_position(xy, s, hit)
+        dist, pred = dijkstra(graph, indices=[uv[edge, 0], uv[edge, 1]], return_predecessors=True)
+        dist[0] += s_hit
+        dist[1] += s[-1] - s_hit
+        target = np.where(on_net, dist, np.inf)
+        end_idx = np.unravel_index(np.argmin(target), target.shape)
+        side, goal = int(end_idx[0]), int(end_idx[1])
+        # From hit to the end vertex of this edge on the chosen side.
+        if side == 0:
+            inner = s < s_hit
+            out_xy = list(xy[inner][::-1])
+            out_w = list(r[inner][::-1])
+        else:
+            inner = s > s_hit
+            out_xy = list(xy[inner])
+            out_w = list(r[inner])
+        chain = []
+        v = goal
+        while v != uv[edge, side] and v >= 0:
+            chain.append(v)
+            v = pred[side, v]
+        chain.append(uv[edge, side])
+        chain.reverse()
+        for k in range(len(chain) - 1):
+            a, b = chain[k], chain[k + 1]
+            cand = np.flatnonzero(((uv[:, 0] == a) & (uv[:, 1] == b)) |
+                                  ((uv[:, 0] == b) & (uv[:, 1] == a)))
+            e2 = int(cand[np.argmin(ax.edge_length[cand])])
+            exy, er = ax.edge_samples(e2)
+            if uv[e2, 0] != a:
+                exy, er = exy[::-1], er[::-1]
+            out_xy.extend(exy[1:])
+            out_w.extend(er[1:])
+        return out_xy, out_w
+
+    def _locate_on_network(self, pt: np.ndarray) -> tuple[tuple[Any, Any, int], float]:
+        self._ensure_index()
+        best: tuple[float, tuple[Any, Any, int] | None, float] = (math.inf, None, 0.0)
+        for u, v, k, seg, s in self._net:
+            a, b = seg[:, 0], seg[:, 1]
+            e = b - a
+            ll = np.einsum("ij,ij->i", e, e)
+            f = np.clip(np.einsum("ij,ij->i", pt - a, e) / np.where(ll > 0, ll, 1.0), 0, 1)
+            d = np.linalg.norm(a + f[:, None] * e - pt, axis=1)
+            j = int(np.argmin(d))
+            if d[j] < best[0]:
+                best = (float(d[j]), (u, v, k), float(s[j] + f[j] * math.sqrt(ll[j])))
+        assert best[1] is not None
+        return best[1], best[2]
+
+
+def build_network(
+    waterway: Waterway,
+    ds: float = 1.0,
+    tolerance: float = DEFAULT_TOLERANCE_M,
+    prune_ratio: float = DEFAULT_PRUNE_RATIO,
+    prune_min_m: float = DEFAULT_PRUNE_MIN_M,
+) -> RouteNetwork:
+    """Build the route network of a waterway; ``ds`` sample spacing (m), ``tolerance`` the
+    boundary simplification (m), ``prune_ratio`` and ``prune_min_m`` the pruning rule."""
+    for name, val in (("ds", ds), ("tolerance", tolerance + 1.0), ("prune_ratio", prune_ratio),
+                      ("prune_min_m", prune_min_m + 1.0)):
+        if not (val > 0 and math.isfinite(val)):
+            raise ParameterError(f"{name} must be positive, got {val}")
+    axis = medial_axis(waterway.simplified(tolerance), ds=ds)
+    kept = prune(axis, prune_ratio, prune_min_m)
+    graph = _pathway_graph(axis, kept)
+    return RouteNetwork(waterway, axis, kept, graph, float(ds), float(tolerance))
+
+
+def _chains(uv: np.ndarray, nv: int) -> tuple[np.ndarray, np.ndarray]:
+    """Chain id of every edge (edges joined through degree-2 vertices) and vertex degrees."""
+    m = len(uv)
+    deg = np.bincount(uv.ravel(), minlength=nv)
+    inc_v = uv.ravel()
+    inc_e = np.repeat(np.arange(m), 2)
+    order = np.argsort(inc_v, kind="stable")
+    inc_v, inc_e = inc_v[order], inc_e[order]
+    two = deg[inc_v] == 2
+    first = two & np.r_[True, inc_v[1:] != inc_v[:-1]]
+    i = np.flatnonzero(first)
+    links = coo_matrix((np.ones(len(i)), (inc_e[i], inc_e[i + 1])), shape=(m, m))
+    _, chain = connected_components(links, directed=False)
+    return chain, deg
+
+
+def prune(axis: MedialAxis, prune_ratio: float = DEFAULT_PRUNE_RATIO,
+          prune_min_m: float = DEFAULT_PRUNE_MIN_M) -> np.ndarray:
+    """Mask of the axis edges that survive the pruning rule of the module docstring."""
+    nv = len(axis.vertex_xy)
+    r = axis.vertex_r
+    alive = np.ones(axis.n_edges, bool)
+    for _ in range(10_000):
+        ids = np.flatnonzero(alive)
+        uv = axis.edge_uv[ids]
+        chain, deg = _chains(uv, nv)
+        nc = int(chain.max()) + 1 if len(chain) else 0
+        length = np.bincount(chain, weights=axis.edge_length[ids], minlength=nc)
+        # Chain ends: incidences at vertices of degree != 2.
+        inc_v = uv.ravel()
+        inc_c = np.repeat(chain, 2)
+        end = deg[inc_v] != 2
+        end_v, end_c = inc_v[end], inc_c[end]
+        leaf_v = np.full(nc, -1)
+        root_v = np.full(nc, -1)
+        n_leaf = np.bincount(end_c[deg[end_v] == 1], minlength=nc)
+        n_root = np.bincount(end_c[deg[end_v] >= 3], minlength=nc)
+        leaf_v[end_c[deg[end_v] == 1]] = end_v[deg[end_v] == 1]
+        root_v[end_c[deg[end_v] >= 3]] = end_v[deg[end_v] >= 3]
+        cand = np.flatnonzero((n_leaf == 1) & (n_root == 1))
+        if cand.size == 0:
+            break
+        rr, rl = r[root_v[cand]], r[leaf_v[cand]]
+        ext = length[cand] + rl - rr
+        spurious = ext < np.maximum(prune_ratio * rr, prune_min_m)
+        cand, ext = cand[spurious], ext[spurious]
+        if cand.size == 0:
+            break
+        # Never strip a junction of every branch: keep its most significant leaf chain.
+        roots = root_v[cand]
+        n_cut = np.bincount(roots, minlength=nv)
+        over = np.flatnonzero(n_cut[roots] >= deg[roots])
+        if over.size:
+            spare = set()
+            order = over[np.lexsort((-ext[over], roots[over]))]
+            seen: set[int] = set()
+            for j in order.tolist():
+                if int(roots[j]) not in seen:
+                    seen.add(int(roots[j]))
+                    spare.add(j)
+            cand = np.array([c for j, c in enumerate(cand.tolist()) if j not in spare], int)
+            if cand.size == 0:
+                break
+        dead = np.isin(chain, cand)
+        alive[ids[dead]] = False
+    return alive
+
+
+def _pathway_graph(axis: MedialAxis, kept: np.ndarray) -> nx.MultiGraph:
+    """The networkx graph of the kept chains (see module docstring)."""
+    ids = np.flatnonzero(kept)
+    uv = axis.edge_uv[ids]
+    nv = len(axis.vertex_xy)
+    chain, deg = _chains(uv, nv)
+    # CSR incidence of kept edges.
+    inc_v = uv.ravel()
+    inc_e = np.repeat(np.arange(len(ids)), 2)
+    order = np.argsort(inc_v, kind="stable")
+    start_of = np.searchsorted(inc_v[order], np.arange(nv + 1))
+    inc_sorted = inc_e[order].tolist()
+    start_list = start_of.tolist()
+    uvl = uv.tolist()
+    degl = deg.tolist()
+    g = nx.MultiGraph()
+    used = np.zeros(len(ids), bool)
+    # Walk from every chain end (degree != 2), then close the remaining cycles.
+    ends = np.flatnonzero((deg != 2) & (deg > 0)).tolist()
+    for v0 in ends:
+        for j in inc_sorted[start_list[v0]:start_list[v0 + 1]]:
+            if used[j]:
+                continue
+            _walk(axis, ids, uvl, degl, inc_sorted, start_list, used, v0, j, g)
+    while not used.all():
+        j = int(np.flatnonzero(~used)[0])
+        v0 = uvl[j][0]
+        _walk(axis, ids, uvl, degl, inc_sorted, start_list, used, v0, j, g, loop=True)
+    for n, data in g.nodes(data=True):
+        d = degl[n]
+        data["kind"] = "loop" if data.get("kind") == "loop" else (
+            "junction" if d >= 3 else "dead_end")
+        data["xy"] = tuple(axis.vertex_xy[n])
+        data["dwc"] = float(axis.vertex_r[n])
+    return g
+
+
+def _walk(axis: MedialAxis, ids: np.ndarray, uvl: list[list[int]], degl: list[int],
+          inc: list[int], start: list[int], used: np.ndarray, v0: int, j0: int,
+          g: nx.MultiGraph, loop: bool = False) -> None:
+    parts_xy: list[np.ndarray] = []
+    parts_w: list[np.ndarray] = []
+    v, j = v0, j0
+    while True:
+        used[j] = True
+        a, b = uvl[j]
+        xy, w = axis.edge_samples(int(ids[j]))
+        if a != v:
+            xy, w = xy[::-1], w[::-1]
+            a, b = b, a
+        parts_xy.append(xy if not parts_xy else xy[1:])
+        parts_w.append(w if not parts_w else w[1:])
+        v = b
+        if degl[v] != 2 or v == v0:
+            break
+        nxt = [k for k in inc[start[v]:start[v + 1]] if k != j]
+        if not nxt or used[nxt[0]]:
+            break
+        j = nxt[0]
+    pw = Pathway(np.concatenate(parts_xy), np.concatenate(parts_w))
+    if loop:
+        g.add_node(v0, kind="loop")
+    g.add_edge(v0, v, pathway=pw, tail=v0)
+
+
+def _frac_on(seg: np.ndarray, p: np.ndarray) -> float:
+    e = seg[1] - seg[0]
+    ll = float(e @ e)
+    return 0.0 if ll == 0 else float(np.clip((p - seg[0]) @ e / ll, 0.0, 1.0))
+
+
+def _arc_position(xy: np.ndarray, s: np.ndarray, p: np.ndarray) -> float:
+    a, b = xy[:-1], xy[1:]
+    e = b - a
+    ll = np.einsum("ij,ij->i", e, e)
+    f = np.clip(np.einsum("ij,ij->i", p - a, e) / np.where(ll > 0, ll, 1.0), 0, 1)
+    d = np.linalg.norm(a + f[:, None] * e - p, axis=1)
+    j = int(np.argmin(d))
+    return float(s[j] + f[j] * math.sqrt(ll[j]))
+
+
+def _fmt(ww: Waterway, xy: tuple[float, float]) -> str:
+    m = ww.to_map(np.array([xy]))[0]
+    digits = 6 if ww.map_crs.is_geographic else 2
+    return f"{m[0]:.{digits}f},{m[1]:.{digits}f}"

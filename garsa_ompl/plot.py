@@ -1,0 +1,107 @@
+"""Matplotlib figures: the network as a width heat map, routes over the map, W(s) profiles.
+
+Needs the ``plot`` extra (matplotlib); figures are drawn with the Agg backend, no display.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from .network import RouteNetwork
+    from .routes import Assessment
+
+
+def _pyplot() -> Any:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _draw_water(ax: Any, network: RouteNetwork) -> None:
+    from matplotlib.patches import PathPatch
+    from matplotlib.path import Path as MPath
+
+    for part in network.waterway.parts():
+        rings = [part.exterior, *part.interiors]
+        verts, codes = [], []
+        for ring in rings:
+            xy = np.asarray(ring.coords)
+            verts.append(xy)
+            codes.append([MPath.MOVETO] + [MPath.LINETO] * (len(xy) - 2) + [MPath.CLOSEPOLY])
+        path = MPath(np.concatenate(verts), np.concatenate(codes))
+        ax.add_patch(PathPatch(path, facecolor="#dcebf7", edgecolor="#4a6378", lw=0.6))
+
+
+def plot_assessment(network: RouteNetwork, assessment: Assessment | None, out: str | Path,
+                    top: int = 3) -> Path:
+    """Network heat map (blue wide, red narrow; junctions numbered) with the top routes
+    and their W(s) profiles against xi; written as PNG to ``out``."""
+    from matplotlib.collections import LineCollection
+    from matplotlib.colors import LinearSegmentedColormap, Normalize
+
+    plt = _pyplot()
+    with_profiles = assessment is not None and assessment.routes
+    fig = plt.figure(figsize=(12, 8.5 if with_profiles else 6.5), dpi=110)
+    ax = fig.add_axes((0.05, 0.36, 0.82, 0.6) if with_profiles else (0.05, 0.06, 0.82, 0.9))
+    _draw_water(ax, network)
+    segs, widths = [], []
+    for _, _, pw in network.graph.edges(data="pathway"):
+        segs.append(np.stack([pw.xy[:-1], pw.xy[1:]], axis=1))
+        widths.append(0.5 * (pw.width[:-1] + pw.width[1:]))
+    seg = np.concatenate(segs)
+    wid = np.concatenate(widths)
+    cmap = LinearSegmentedColormap.from_list("dwc", ["#b2182b", "#f4a582", "#92c5de", "#2166ac"])
+    norm = Normalize(vmin=0.0, vmax=float(np.percentile(wid, 95)))
+    lc = LineCollection(list(seg), cmap=cmap, norm=norm, linewidths=2.2, zorder=3)
+    lc.set_array(wid)
+    ax.add_collection(lc)
+    cax = fig.add_axes((0.89, 0.36 if with_profiles else 0.06, 0.015, 0.6 if with_profiles
+                        else 0.9))
+    fig.colorbar(lc, cax=cax, label="DWC (m)")
+    junctions = [(n, d) for n, d in network.graph.nodes(data=True) if d["kind"] == "junction"]
+    for i, (_, d) in enumerate(sorted(junctions, key=lambda t: (t[1]["xy"][0], t[1]["xy"][1]))):
+        x, y = d["xy"]
+        ax.plot(x, y, "o", ms=9, mfc="white", mec="black", zorder=5)
+        ax.text(x, y, str(i + 1), ha="center", va="center", fontsize=6.5, zorder=6)
+    colors = ["#1b9e77", "#7570b3", "#e7298a", "#66a61e", "#e6ab02"]
+    if with_profiles:
+        assert assessment is not None
+        for i, r in enumerate(assessment.routes[:top]):
+            c = colors[i % len(colors)]
+            ax.plot(r.xy[:, 0], r.xy[:, 1], color=c, lw=5, alpha=0.35, zorder=2,
+                    label=f"route {i + 1}: {r.length:.0f} m, SPI {_spi_txt(r.spi)}")
+        sx, sy = assessment.start.point
+        gx, gy = assessment.goal.point
+        ax.plot(sx, sy, "k^", ms=9, zorder=7, label="start")
+        ax.plot(gx, gy, "k*", ms=12, zorder=7, label="goal")
+        ax.legend(loc="upper left", fontsize=8, framealpha=0.9)
+        pax = fig.add_axes((0.07, 0.06, 0.8, 0.24))
+        for i, r in enumerate(assessment.routes[:top]):
+            s, w = r.profile()
+            pax.plot(s, w, color=colors[i % len(colors)], lw=1.4, label=f"route {i + 1}")
+        pax.axhline(assessment.routes[0].xi, color="k", ls="--", lw=1,
+                    label=f"xi = {assessment.routes[0].xi:g} m")
+        pax.set_xlabel("s (m)")
+        pax.set_ylabel("W(s) (m)")
+        pax.set_ylim(bottom=0)
+        pax.legend(fontsize=8, ncol=4)
+        pax.grid(alpha=0.3)
+    ax.set_aspect("equal")
+    ax.autoscale_view()
+    ax.set_title(f"{network.waterway.name}: route network coloured by DWC")
+    ax.tick_params(labelsize=7)
+    out = Path(out)
+    fig.savefig(out)
+    plt.close(fig)
+    return out
+
+
+def _spi_txt(v: float) -> str:
+    return "inf" if np.isinf(v) else f"{v:.2f}"

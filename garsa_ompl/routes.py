@@ -1,0 +1,176 @@
+"""Candidate routes between a start and a goal, with their W(s) profile, statistics and SPI.
+
+Routes are the simple paths of the route network between the attached start and goal,
+enumerated shortest first (Yen's algorithm) up to ``max_routes``, then ranked by SPI: routes
+with no cross-section narrower than xi (SPI infinite) first, then by decreasing SPI, ties broken
+by the larger mean DWC. The W(s) profile is resampled at the midpoints of ``ceil(L / ds)``
+equal arc-length steps, so a route and its reverse give the same samples and the same SPI.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import networkx as nx
+import numpy as np
+
+from .errors import NoRouteError, ParameterError
+from .network import Anchor, Pathway, RouteNetwork
+from .spi import DEFAULT_XI_M, _check_xi, spi
+
+DEFAULT_MAX_ROUTES = 1000
+
+START, GOAL = "start", "goal"
+
+
+@dataclass(frozen=True)
+class Route:
+    """One candidate route: polyline ``xy`` (local m) with exact DWC samples ``width`` (m)."""
+
+    xy: np.ndarray
+    width: np.ndarray
+    nodes: tuple[Any, ...]
+    ds: float
+    xi: float
+
+    @property
+    def length(self) -> float:
+        """Route length (m)."""
+        return float(np.linalg.norm(np.diff(self.xy, axis=0), axis=1).sum())
+
+    @property
+    def s(self) -> np.ndarray:
+        """Cumulative arc length (m) of the polyline vertices."""
+        return np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(self.xy, axis=0), axis=1))]
+
+    def profile(self) -> tuple[np.ndarray, np.ndarray]:
+        """W(s) at the midpoints of ceil(L / ds) equal steps: (s in m, W in m)."""
+        s = self.s
+        n = max(1, math.ceil(s[-1] / self.ds - 1e-9))
+        si = (np.arange(n) + 0.5) * (s[-1] / n)
+        return si, np.interp(si, s, self.width)
+
+    @property
+    def mean_dwc(self) -> float:
+        """Mean DWC over the profile (m)."""
+        return float(self.profile()[1].mean())
+
+    @property
+    def min_dwc(self) -> float:
+        """Smallest DWC met on the route (m)."""
+        return float(self.width.min())
+
+    @property
+    def spi(self) -> float:
+        """Safety Performance Index (eq. 9) of the profile."""
+        return spi(self.profile()[1], self.xi)
+
+
+@dataclass(frozen=True)
+class Assessment:
+    """The ranked routes between two points, best first."""
+
+    routes: list[Route]
+    truncated: bool
+    start: Anchor
+    goal: Anchor
+    max_routes: int
+
+
+def rank_key(route: Route) -> tuple[int, float, float]:
+    """Sort key: infinite SPI first, then larger SPI, then larger mean DWC."""
+    value = route.spi
+    return (0 if math.isinf(value) else 1, -value if math.isfinite(value) else 0.0,
+            -route.mean_dwc)
+
+
+def assess(
+    network: RouteNetwork,
+    start: tuple[float, float],
+    goal: tuple[float, float],
+    xi: float = DEFAULT_XI_M,
+    max_routes: int = DEFAULT_MAX_ROUTES,
+) -> Assessment:
+    """Every candidate route from ``start`` to ``goal`` (local m), ranked by SPI."""
+    _check_xi(xi)
+    if not (isinstance(max_routes, int) and max_routes >= 1):
+        raise ParameterError(f"max_routes must be a positive integer, got {max_routes}")
+    ww = network.waterway
+    a_start, a_goal = network.anchor(start), network.anchor(goal)
+    if ww.part_index(a_start.point) != ww.part_index(a_goal.point):
+        raise NoRouteError("start and goal lie in waters that are not connected")
+    g = attach(network, [(START, a_start), (GOAL, a_goal)])
+    simple, edge_of = _subdivided(g)
+    try:
+        paths = nx.shortest_simple_paths(simple, START, GOAL, weight="length")
+        found = list(itertools.islice(paths, max_routes + 1))
+    except nx.NetworkXNoPath:
+        raise NoRouteError("start and goal lie in waters that are not connected") from None
+    truncated = len(found) > max_routes
+    routes = []
+    for path in found[:max_routes]:
+        pieces: list[Pathway] = []
+        nodes: list[Any] = [path[0]]
+        for a, mid, b in zip(path[0:-2:2], path[1:-1:2], path[2::2], strict=True):
+            u, v, k = edge_of[mid]
+            data = g.edges[u, v, k]
+            pw: Pathway = data["pathway"]
+            pieces.append(pw if data["tail"] == a else pw.reversed())
+            nodes.append(b)
+        xy = np.concatenate([pieces[0].xy] + [p.xy[1:] for p in pieces[1:]])
+        w = np.concatenate([pieces[0].width] + [p.width[1:] for p in pieces[1:]])
+        routes.append(Route(xy, w, tuple(nodes), network.ds, float(xi)))
+    routes.sort(key=rank_key)
+    return Assessment(routes, truncated, a_start, a_goal, max_routes)
+
+
+def attach(network: RouteNetwork, anchors: list[tuple[str, Anchor]]) -> nx.MultiGraph:
+    """A copy of the network graph with each anchor's node joined by its connector."""
+    g = network.graph.copy()
+    by_edge: dict[tuple[Any, Any, int], list[tuple[float, str, Anchor]]] = {}
+    for name, anc in anchors:
+        by_edge.setdefault(anc.edge, []).append((anc.s, name, anc))
+    for (u, v, k), items in by_edge.items():
+        data = g.edges[u, v, k]
+        pw: Pathway = data["pathway"]
+        tail = data["tail"]
+        head = v if tail == u else u
+        total = pw.length
+        items.sort(key=lambda t: t[0])
+        eps = 1e-6
+        cuts, cut_nodes = [], []
+        for s, name, anc in items:
+            if s <= eps:
+                join = tail
+            elif s >= total - eps:
+                join = head
+            else:
+                join = ("on", name)
+                cuts.append(s)
+                cut_nodes.append(join)
+                g.add_node(join, kind="split", xy=tuple(anc.connector.xy[-1]),
+                           dwc=float(anc.connector.width[-1]))
+            g.add_node(name, kind=name, xy=anc.point, dwc=float(anc.connector.width[0]))
+            g.add_edge(name, join, pathway=anc.connector, tail=name)
+        if cuts:
+            g.remove_edge(u, v, k)
+            chain = [tail, *cut_nodes, head]
+            for piece, a, b in zip(pw.cut(cuts), chain[:-1], chain[1:], strict=True):
+                g.add_edge(a, b, pathway=piece, tail=a)
+    return g
+
+
+def _subdivided(g: nx.MultiGraph) -> tuple[nx.Graph, dict[Any, tuple[Any, Any, int]]]:
+    """A simple graph with a middle node on every multigraph edge (for Yen's algorithm)."""
+    simple = nx.Graph()
+    edge_of: dict[Any, tuple[Any, Any, int]] = {}
+    for u, v, k, pw in g.edges(keys=True, data="pathway"):
+        mid = ("edge", u, v, k)
+        half = pw.length / 2.0
+        simple.add_edge(u, mid, length=half)
+        simple.add_edge(mid, v, length=half)
+        edge_of[mid] = (u, v, k)
+    return simple, edge_of

@@ -1,0 +1,44 @@
+"""The Safety Performance Index of a route (the paper's eq. 9)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .errors import ParameterError
+
+#: The paper's DWC threshold xi (m): cross-sections narrower than this are penalised.
+DEFAULT_XI_M = 70.0
+
+
+def narrowness_penalty(width: np.ndarray, xi: float = DEFAULT_XI_M) -> np.ndarray:
+    """Per-sample penalty ``-log10(W / xi)`` where ``W < xi``, else 0 (W and xi in m).
+
+    A sample with W = 0 (touching the shore) has an infinite penalty.
+    """
+    _check_xi(xi)
+    w = np.asarray(width, dtype=float)
+    with np.errstate(divide="ignore"):
+        pen = -np.log10(np.maximum(w, 0.0) / xi)
+    return np.where(w < xi, pen, 0.0)
+
+
+def spi(width: np.ndarray, xi: float = DEFAULT_XI_M) -> float:
+    """SPI of DWC samples ``width`` (m) taken at equal arc-length steps along a route.
+
+    ``mean(W) / sum(-log10(W_i / xi) for W_i < xi)``; ``inf`` when no sample is narrower than
+    ``xi``, 0 when the route touches the shore.
+    """
+    w = np.asarray(width, dtype=float)
+    if w.size == 0:
+        raise ParameterError("SPI of an empty width profile")
+    pen = float(narrowness_penalty(w, xi).sum())
+    if pen == 0.0:
+        return math.inf
+    return float(w.mean()) / pen
+
+
+def _check_xi(xi: float) -> None:
+    if not (xi > 0 and math.isfinite(xi)):
+        raise ParameterError(f"xi must be a positive number of metres, got {xi}")

@@ -1,0 +1,335 @@
+"""Navigable water as polygons in a local metric CRS, and its point/line boundary features.
+
+A :class:`Waterway` holds the water as one shapely (Multi)Polygon (islands are holes) in metres,
+plus the transform back to the coordinates of the map it was read from, so every output can be
+written in the map's own CRS. The boundary decomposes into line features (the segments of the
+simplified rings) and point features (their vertices), as in section II-A of the paper.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import shapely
+from pyproj import CRS, Transformer
+from pyproj.aoi import AreaOfInterest
+from pyproj.database import query_utm_crs_info
+from shapely.geometry import MultiPolygon, Polygon, shape
+
+from .errors import GeometryError, MapError, ParameterError, PointError
+
+WGS84 = CRS.from_epsg(4326)
+
+#: Default Douglas-Peucker tolerance of the boundary decomposition (m): keeps 5 m features.
+DEFAULT_TOLERANCE_M = 1.0
+
+
+@dataclass(frozen=True)
+class BoundaryFeatures:
+    """The waterway boundary as the paper's geometric elements, in local metres.
+
+    ``segments`` is an (n, 2, 2) array of line features (start, end); ``points`` an (m, 2) array
+    of point features (ring vertices); ``ring`` gives the ring index of every segment (0 is the
+    first exterior ring; holes and further parts follow).
+    """
+
+    segments: np.ndarray
+    points: np.ndarray
+    ring: np.ndarray
+
+    def __len__(self) -> int:
+        return int(self.segments.shape[0])
+
+
+@dataclass(frozen=True)
+class Waterway:
+    """Navigable water in a local metric CRS (metres), with the way back to the map's CRS."""
+
+    water: Polygon | MultiPolygon
+    crs: CRS
+    map_crs: CRS
+    name: str = "waterway"
+    default_start: tuple[float, float] | None = None
+    default_goal: tuple[float, float] | None = None
+
+    def __post_init__(self) -> None:
+        shapely.prepare(self.water)
+
+    # -- construction ------------------------------------------------------------------------
+    @classmethod
+    def from_geometry(
+        cls,
+        geometry: Any,
+        crs: CRS | str | None = None,
+        *,
+        repair: bool = False,
+        name: str = "waterway",
+        default_start: tuple[float, float] | None = None,
+        default_goal: tuple[float, float] | None = None,
+    ) -> Waterway:
+        """Build a waterway from shapely polygon(s) given in ``crs`` (None: local metres).
+
+        Geographic CRSs (lon/lat) are projected to the local UTM zone; projected CRSs in metres
+        are kept. Invalid polygons raise :class:`GeometryError` unless ``repair`` is set, in
+        which case they are repaired with ``shapely.make_valid``. Overlapping polygons are
+        unioned.
+        """
+        map_crs = _as_crs(crs)
+        polygons = _collect_polygons(geometry)
+        if not polygons:
+            raise MapError(f"{name}: no polygon in the map (water must be Polygon/MultiPolygon)")
+        fixed: list[Polygon] = []
+        for i, poly in enumerate(polygons):
+            if poly.is_empty:
+                continue
+            if not poly.is_valid:
+                reason = shapely.is_valid_reason(poly)
+                if not repair:
+                    raise GeometryError(
+                        f"{name}: polygon {i} is invalid ({reason}); "
+                        "fix the map or pass repair=True (CLI: --repair)"
+                    )
+                fixed.extend(_collect_polygons(shapely.make_valid(poly)))
+            else:
+                fixed.append(poly)
+        if not fixed:
+            raise GeometryError(f"{name}: the water polygons are empty")
+        merged = shapely.union_all(fixed)
+        local_crs, to_local = _local_frame(map_crs, merged)
+        if to_local is not None:
+            merged = shapely.transform(merged, lambda xy: np.column_stack(to_local.transform(
+                xy[:, 0], xy[:, 1])))
+            merged = shapely.make_valid(merged) if not merged.is_valid else merged
+        water = _as_polygonal(merged)
+        if water.is_empty or water.area <= 0.0:
+            raise GeometryError(f"{name}: the water has zero area")
+        return cls(water, local_crs, map_crs, name, default_start, default_goal)
+
+    @classmethod
+    def from_geojson(cls, path: str | Path, *, repair: bool = False) -> Waterway:
+        """Read a GeoJSON file: RFC 7946 lon/lat, or a legacy ``crs`` member naming a CRS.
+
+        Point features with ``"role": "start"`` or ``"goal"`` give the map's default start and
+        goal (map coordinates).
+        """
+        path = Path(path)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except FileNotFoundError:
+            raise MapError(f"{path}: no such file") from None
+        except (OSError, UnicodeDecodeError) as exc:
+            raise MapError(f"{path}: cannot read the file ({exc.__class__.__name__})") from None
+        try:
+            doc = json.loads(text)
+        except json.JSONDecodeError as exc:
+            raise MapError(f"{path}: not valid JSON (line {exc.lineno}: {exc.msg})") from None
+        if not isinstance(doc, dict) or "type" not in doc:
+            raise MapError(f"{path}: not a GeoJSON object")
+        crs = _geojson_crs(doc, path)
+        geoms: list[Any] = []
+        start = goal = None
+        for feat in _geojson_features(doc):
+            geom_doc = feat.get("geometry")
+            if not geom_doc:
+                continue
+            try:
+                geom = shape(geom_doc)
+            except Exception as exc:  # shapely raises several types for malformed input
+                raise MapError(f"{path}: malformed geometry ({exc})") from None
+            role = (feat.get("properties") or {}).get("role")
+            if geom.geom_type == "Point" and role in ("start", "goal"):
+                xy = (float(geom.x), float(geom.y))
+                start, goal = (xy, goal) if role == "start" else (start, xy)
+                continue
+            geoms.append(geom)
+        if crs.is_geographic:
+            _check_lonlat(geoms, path)
+        return cls.from_geometry(geoms, crs, repair=repair, name=path.name,
+                                 default_start=start, default_goal=goal)
+
+    # -- coordinates ---------------------------------------------------------------------------
+    @property
+    def epsg(self) -> str:
+        """The map CRS as 'EPSG:nnnn' where it has a code, else its name."""
+        code = self.map_crs.to_epsg()
+        return f"EPSG:{code}" if code else self.map_crs.name
+
+    def to_local(self, xy: np.ndarray) -> np.ndarray:
+        """Map coordinates (n, 2) -> local metres (n, 2)."""
+        xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+        if self.crs == self.map_crs:
+            return xy.copy()
+        t = Transformer.from_crs(self.map_crs, self.crs, always_xy=True)
+        return np.column_stack(t.transform(xy[:, 0], xy[:, 1]))
+
+    def to_map(self, xy: np.ndarray) -> np.ndarray:
+        """Local metres (n, 2) -> map coordinates (n, 2)."""
+        xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+        if self.crs == self.map_crs:
+            return xy.copy()
+        t = Transformer.from_crs(self.crs, self.map_crs, always_xy=True)
+        return np.column_stack(t.transform(xy[:, 0], xy[:, 1]))
+
+    # -- queries ---------------------------------------------------------------------------------
+    def contains(self, x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
+        """True where local point (x, y) in metres lies in water (boundary excluded)."""
+        return shapely.contains_xy(self.water, x, y)
+
+    def clearance(self, x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
+        """Exact distance (m) from local points to the water boundary (0 on or off the water)."""
+        pts = shapely.points(np.asarray(x, float), np.asarray(y, float))
+        d = shapely.distance(self.water.boundary, pts)
+        return np.where(self.contains(x, y), d, 0.0)
+
+    def parts(self) -> list[Polygon]:
+        """The connected water bodies."""
+        return list(getattr(self.water, "geoms", [self.water]))
+
+    def part_index(self, xy: tuple[float, float]) -> int:
+        """Index of the water body that holds local point ``xy``; raises PointError on land."""
+        p = shapely.Point(xy)
+        for i, part in enumerate(self.parts()):
+            if part.contains(p):
+                return i
+        raise PointError(f"point {xy[0]:.2f},{xy[1]:.2f} (local m) is not in water")
+
+    def simplified(self, tolerance: float = DEFAULT_TOLERANCE_M) -> Polygon | MultiPolygon:
+        """The water with its boundary simplified (Douglas-Peucker, topology kept), in m."""
+        if not (tolerance >= 0.0 and math.isfinite(tolerance)):
+            raise ParameterError(f"tolerance must be >= 0 m, got {tolerance}")
+        if tolerance == 0.0:
+            return self.water
+        simple = shapely.simplify(self.water, tolerance, preserve_topology=True)
+        return _as_polygonal(simple if simple.is_valid else shapely.make_valid(simple))
+
+    def features(self, tolerance: float = DEFAULT_TOLERANCE_M) -> BoundaryFeatures:
+        """Decompose the (simplified) boundary into line and point features (local m)."""
+        return boundary_features(self.simplified(tolerance))
+
+
+def boundary_features(water: Polygon | MultiPolygon) -> BoundaryFeatures:
+    """Segments, vertices and ring ids of every ring of ``water`` (closing duplicates removed)."""
+    rings = []
+    for part in getattr(water, "geoms", [water]):
+        rings.append(part.exterior)
+        rings.extend(part.interiors)
+    segs, pts, ring_id = [], [], []
+    for k, ring in enumerate(rings):
+        xy = np.asarray(ring.coords, dtype=float)[:-1]
+        if len(xy) < 3:
+            continue
+        nxt = np.roll(xy, -1, axis=0)
+        keep = np.any(xy != nxt, axis=1)
+        xy, nxt = xy[keep], nxt[keep]
+        segs.append(np.stack([xy, nxt], axis=1))
+        pts.append(xy)
+        ring_id.append(np.full(len(xy), k))
+    if not segs:
+        raise GeometryError("the water has no boundary ring")
+    return BoundaryFeatures(np.concatenate(segs), np.concatenate(pts), np.concatenate(ring_id))
+
+
+# -- helpers --------------------------------------------------------------------------------------
+def _as_crs(crs: CRS | str | None) -> CRS:
+    if crs is None:
+        return CRS.from_user_input(_LOCAL_ENGINEERING)
+    try:
+        return crs if isinstance(crs, CRS) else CRS.from_user_input(crs)
+    except Exception:
+        raise MapError(f"unknown CRS {crs!r}") from None
+
+
+# A local engineering CRS in metres, for maps given in plain local coordinates.
+_LOCAL_ENGINEERING = (
+    'ENGCRS["local metres",EDATUM["local"],CS[Cartesian,2],'
+    'AXIS["easting (X)",east,ORDER[1],LENGTHUNIT["metre",1]],'
+    'AXIS["northing (Y)",north,ORDER[2],LENGTHUNIT["metre",1]]]'
+)
+
+
+def _collect_polygons(geometry: Any) -> list[Polygon]:
+    if geometry is None:
+        return []
+    if isinstance(geometry, (list, tuple)):
+        out: list[Polygon] = []
+        for g in geometry:
+            out.extend(_collect_polygons(g))
+        return out
+    if isinstance(geometry, Polygon):
+        return [geometry]
+    if hasattr(geometry, "geoms"):
+        return _collect_polygons(list(geometry.geoms))
+    return []
+
+
+def _as_polygonal(geom: Any) -> Polygon | MultiPolygon:
+    polys = [p for p in _collect_polygons(geom) if not p.is_empty and p.area > 0]
+    if not polys:
+        return Polygon()
+    return polys[0] if len(polys) == 1 else MultiPolygon(polys)
+
+
+def _is_metric(crs: CRS) -> bool:
+    try:
+        return all(ax.unit_name in ("metre", "meter") for ax in crs.axis_info[:2])
+    except Exception:
+        return False
+
+
+def _local_frame(map_crs: CRS, geom: Any) -> tuple[CRS, Transformer | None]:
+    """The local metric CRS for a map and the transform into it (None when they coincide)."""
+    if not map_crs.is_geographic and _is_metric(map_crs):
+        return map_crs, None
+    lonlat = geom.centroid
+    if not map_crs.is_geographic:
+        t = Transformer.from_crs(map_crs, WGS84, always_xy=True)
+        lon, lat = t.transform(lonlat.x, lonlat.y)
+    else:
+        lon, lat = lonlat.x, lonlat.y
+    infos = query_utm_crs_info(
+        datum_name="WGS 84", area_of_interest=AreaOfInterest(lon, lat, lon, lat)
+    )
+    if not infos:
+        raise MapError(f"no UTM zone for lon {lon:.4f}, lat {lat:.4f}")
+    local = CRS.from_epsg(int(infos[0].code))
+    return local, Transformer.from_crs(map_crs, local, always_xy=True)
+
+
+def _geojson_crs(doc: dict[str, Any], path: Path) -> CRS:
+    member = doc.get("crs")
+    if not member:
+        return WGS84
+    try:
+        name = member["properties"]["name"]
+    except (KeyError, TypeError):
+        raise MapError(f"{path}: unreadable 'crs' member") from None
+    try:
+        crs = CRS.from_user_input(name)
+    except Exception:
+        raise MapError(f"{path}: unknown CRS {name!r}") from None
+    return WGS84 if crs.is_geographic else crs
+
+
+def _geojson_features(doc: dict[str, Any]) -> list[dict[str, Any]]:
+    kind = doc.get("type")
+    if kind == "FeatureCollection":
+        return [f for f in doc.get("features") or [] if isinstance(f, dict)]
+    if kind == "Feature":
+        return [doc]
+    return [{"geometry": doc, "properties": {}}]
+
+
+def _check_lonlat(geoms: list[Any], path: Path) -> None:
+    if not geoms:
+        return
+    xmin, ymin, xmax, ymax = shapely.total_bounds(geoms)
+    if xmin < -180 or xmax > 180 or ymin < -90 or ymax > 90:
+        raise MapError(
+            f"{path}: coordinates are not lon/lat (RFC 7946); add a 'crs' member naming the "
+            "projected CRS"
+        )

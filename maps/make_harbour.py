@@ -1,0 +1,71 @@
+"""Generate the bundled default map ``harbour.geojson`` (run from the repository root).
+
+A fictional river harbour, 5 km x 2.6 km, in UTM zone 32N (EPSG:32632): a curving river,
+a northern side arm round two islands split by a cross-cut, three dock basins off the south
+bank, a marina with a small island, and a 30 m wide canal linking the two eastern docks
+(the narrow shortcut).
+Coordinates are metres; ``--check`` prints the network summary of the written map.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import shapely
+from shapely.geometry import LineString, Point, box, mapping
+
+E0, N0 = 560_000.0, 5_930_000.0  # local origin in EPSG:32632
+
+START = (2200.0, 700.0)  # in dock 2, near its head
+GOAL = (4200.0, 950.0)  # in dock 3, near its head
+
+
+def harbour() -> shapely.Geometry:
+    river = LineString([(0, 1500), (900, 1580), (1800, 1560), (2700, 1450), (3600, 1480),
+                        (4400, 1600), (5000, 1650)]).buffer(150, quad_segs=16, cap_style="flat")
+    north_arm = LineString([(1500, 1600), (1650, 2150), (2600, 2350), (3500, 2250),
+                            (3800, 1560)]).buffer(60, quad_segs=16)
+    crosscut = LineString([(2650, 2300), (2700, 1900), (2650, 1500)]).buffer(40, quad_segs=16)
+    dock1 = box(650, 800, 850, 1500)
+    dock2 = box(2075, 600, 2325, 1500)
+    dock3 = box(4110, 850, 4290, 1480)
+    canal = LineString([(2300, 700), (3000, 600), (3700, 750), (4130, 930)]).buffer(
+        15, quad_segs=8, cap_style="flat", join_style="mitre")
+    marina = Point(3050, 1150).buffer(230, quad_segs=24)
+    marina_mouth = box(2990, 1250, 3110, 1450)
+    marina_island = Point(3050, 1120).buffer(70, quad_segs=16)
+    water = shapely.union_all([river, north_arm, crosscut, dock1, dock2, dock3, canal, marina,
+                               marina_mouth])
+    water = water.difference(marina_island)
+    water = water.intersection(box(0, 0, 5000, 2600))
+    return shapely.set_precision(shapely.transform(water, lambda xy: xy + (E0, N0)), 0.01)
+
+
+def main() -> None:
+    out = Path(__file__).with_name("harbour.geojson")
+    water = harbour()
+    doc = {
+        "type": "FeatureCollection",
+        "name": "garsa default harbour",
+        "crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32632"}},
+        "features": [
+            {"type": "Feature", "properties": {"kind": "water"}, "geometry": mapping(water)},
+            {"type": "Feature", "properties": {"role": "start"},
+             "geometry": {"type": "Point", "coordinates": [E0 + START[0], N0 + START[1]]}},
+            {"type": "Feature", "properties": {"role": "goal"},
+             "geometry": {"type": "Point", "coordinates": [E0 + GOAL[0], N0 + GOAL[1]]}},
+        ],
+    }
+    out.write_text(json.dumps(doc, separators=(",", ":")) + "\n")
+    if "--check" in sys.argv:
+        from garsa_ompl.network import build_network
+        from garsa_ompl.waterway import Waterway
+
+        net = build_network(Waterway.from_geojson(out))
+        print(out, net.summary())
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,43 @@
+"""Shared fixtures: closed-form waterways and the bundled harbour."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import shapely
+from shapely.geometry import LineString, Point, box
+
+from garsa_ompl import Waterway, build_network, bundled_map
+
+SHARED_DATA = Path(__file__).resolve().parents[2] / "shared" / "data"
+
+
+def y_junction(width: float = 100.0, arm: float = 1000.0) -> shapely.Geometry:
+    """Three straight arms of equal width meeting at the origin, flat ends."""
+    half = width / 2
+    arms = [LineString([(0, 0), (0, -arm)]), LineString([(0, 0), (arm * 0.7, arm * 0.7)]),
+            LineString([(0, 0), (-arm * 0.7, arm * 0.7)])]
+    return shapely.union_all([a.buffer(half, cap_style="flat") for a in arms]
+                             + [Point(0, 0).buffer(half, quad_segs=32)])
+
+
+def island_basin() -> shapely.Geometry:
+    return box(0, 0, 2000, 1000).difference(box(500, 300, 1500, 700))
+
+
+@pytest.fixture(scope="session")
+def harbour() -> Waterway:
+    return Waterway.from_geojson(bundled_map())
+
+
+@pytest.fixture(scope="session")
+def harbour_net(harbour):
+    return build_network(harbour)
+
+
+@pytest.fixture
+def shared_data() -> Path:
+    if not SHARED_DATA.is_dir():
+        pytest.skip(f"real chart data not present at {SHARED_DATA}")
+    return SHARED_DATA

@@ -1,0 +1,135 @@
+"""End-to-end CLI: the default run, JSON/GeoJSON outputs, and one-line errors with exit 2."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import shapely
+from shapely.geometry import box, mapping
+
+from garsa_ompl import bundled_map
+from garsa_ompl.cli import main
+
+
+def test_default_run_prints_a_ranking(capsys):
+    assert main(["assess"]) == 0
+    out = capsys.readouterr().out
+    assert "candidate routes" in out and "SPI" in out
+    lines = [ln.split() for ln in out.splitlines()]
+    lines = [t for t in lines if len(t) == 5 and t[0].isdigit() and t[1].isdigit()]
+    assert len(lines) >= 4 and lines[0][0] == "1"
+
+
+def test_assess_json_has_the_documented_shape(tmp_path, harbour):
+    out = tmp_path / "a.json"
+    assert main(["assess", str(bundled_map()), "--json", str(out), "--xi", "70"]) == 0
+    doc = json.loads(out.read_text())
+    assert set(doc) == {"crs", "xi_m", "ds_m", "network", "routes"}
+    assert doc["crs"] == "EPSG:32632" and doc["xi_m"] == 70 and doc["ds_m"] == 1
+    assert set(doc["network"]) == {"junctions", "dead_ends", "edges", "length_m"}
+    assert isinstance(doc["network"]["junctions"], int)
+    ranks = [r["rank"] for r in doc["routes"]]
+    assert ranks == list(range(1, len(ranks) + 1))
+    for r in doc["routes"]:
+        assert set(r) == {"rank", "length_m", "mean_dwc_m", "min_dwc_m", "spi", "geometry"}
+        assert r["spi"] == "inf" or isinstance(r["spi"], float)
+        xy = np.array(r["geometry"])
+        assert shapely.contains_xy(harbour.water, xy[:, 0], xy[:, 1]).all()  # map CRS
+    first = doc["routes"][0]["geometry"][0]
+    assert np.allclose(first, harbour.default_start)
+
+
+def test_assess_geojson_and_network_command(tmp_path):
+    gj = tmp_path / "a.geojson"
+    assert main(["assess", "--geojson", str(gj)]) == 0
+    doc = json.loads(gj.read_text())
+    kinds = {f["properties"]["feature"] for f in doc["features"]}
+    assert {"pathway", "junction", "dead_end", "route"} <= kinds
+    assert doc["crs"]["properties"]["name"].endswith("32632")
+    net_gj = tmp_path / "n.geojson"
+    assert main(["network", "--geojson", str(net_gj)]) == 0
+    feats = json.loads(net_gj.read_text())["features"]
+    assert not any(f["properties"]["feature"] == "route" for f in feats)
+    pw = [f for f in feats if f["properties"]["feature"] == "pathway"]
+    assert all(len(f["properties"]["dwc_m"]) == len(f["geometry"]["coordinates"]) for f in pw)
+
+
+def test_lonlat_map_takes_lonlat_points(tmp_path, capsys):
+    lon0, lat0 = 9.95, 53.54
+    p = tmp_path / "lonlat.geojson"
+    p.write_text(json.dumps({"type": "Feature", "properties": {},
+                             "geometry": mapping(box(lon0, lat0, lon0 + 0.03, lat0 + 0.002))}))
+    out = tmp_path / "r.json"
+    rc = main(["assess", str(p), "--start", f"{lon0 + 0.002},{lat0 + 0.001}",
+               "--goal", f"{lon0 + 0.028},{lat0 + 0.001}", "--json", str(out)])
+    assert rc == 0
+    doc = json.loads(out.read_text())
+    assert doc["crs"] == "EPSG:4326"
+    xy = np.array(doc["routes"][0]["geometry"])
+    assert np.allclose(xy[0], [lon0 + 0.002, lat0 + 0.001], atol=1e-7)
+    assert (xy[:, 1] > lat0).all() and (xy[:, 1] < lat0 + 0.002).all()
+
+
+def _two_lakes(tmp_path):
+    ww = shapely.union_all([box(0, 0, 500, 100), box(600, 0, 1100, 100)])
+    p = tmp_path / "lakes.geojson"
+    p.write_text(json.dumps({"type": "FeatureCollection",
+                             "crs": {"type": "name", "properties": {"name": "EPSG:32632"}},
+                             "features": [{"type": "Feature", "properties": {},
+                                           "geometry": mapping(ww)}]}))
+    return p
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["assess", "missing.geojson"], "no such file"),
+    (["assess", "--xi", "0"], "--xi must be"),
+    (["assess", "--xi", "nan"], "--xi must be"),
+    (["assess", "--ds", "-1"], "--ds must be"),
+    (["assess", "--max-routes", "0"], "--max-routes"),
+    (["assess", "--start", "abc"], "expected X,Y"),
+    (["assess", "--start", "561200,5931000"], "on land"),
+    (["assess", "--goal", "0,0"], "outside the map"),
+    (["assess", "--json", "/nonexistent/dir/a.json"], "output folder does not exist"),
+    (["frobnicate"], "invalid choice"),
+])
+def test_bad_input_gives_one_line_and_exit_2(capsys, argv, needle):
+    with pytest.raises(SystemExit) as exc:
+        sys.exit(main(argv))
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and err.startswith("garsa-ompl: error:")
+    assert needle in err
+
+
+def test_disconnected_waters_and_bad_map(tmp_path, capsys):
+    p = _two_lakes(tmp_path)
+    assert main(["assess", str(p), "--start", "100,50", "--goal", "900,50"]) == 2
+    assert "not connected" in capsys.readouterr().err
+    assert main(["assess", str(p)]) == 2
+    assert "--start and --goal" in capsys.readouterr().err
+    bad = tmp_path / "bad.geojson"
+    bad.write_text("{")
+    assert main(["network", str(bad)]) == 2
+    assert main(["network", str(tmp_path)]) == 2
+    assert "folder" in capsys.readouterr().err
+
+
+def test_console_script_runs_without_traceback(tmp_path):
+    out = tmp_path / "x.json"
+    ok = subprocess.run([sys.executable, "-m", "garsa_ompl.cli", "assess", "--json", str(out)],
+                        capture_output=True, text=True, timeout=120)
+    assert ok.returncode == 0 and out.exists() and ok.stderr == ""
+    bad = subprocess.run([sys.executable, "-m", "garsa_ompl.cli", "assess", "--start", "1,1"],
+                         capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2 and "Traceback" not in bad.stderr
+    assert len(bad.stderr.strip().splitlines()) == 1
+
+
+def test_nothing_half_written_on_failure(tmp_path):
+    out = tmp_path / "a.json"
+    assert main(["assess", "--start", "1,1", "--json", str(out)]) == 2
+    assert not out.exists() and list(tmp_path.iterdir()) == []

@@ -1,0 +1,131 @@
+"""Waterway loading: CRSs, validation and repair, boundary decomposition."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import shapely
+from shapely.geometry import LineString, Polygon, box, mapping
+
+from garsa_ompl import GeometryError, MapError, ParameterError, Waterway, bundled_map
+
+
+def _write(tmp_path, doc, name="map.geojson"):
+    p = tmp_path / name
+    p.write_text(json.dumps(doc))
+    return p
+
+
+def _fc(*geoms, crs=None):
+    doc = {"type": "FeatureCollection",
+           "features": [{"type": "Feature", "properties": {}, "geometry": mapping(g)}
+                        for g in geoms]}
+    if crs:
+        doc["crs"] = {"type": "name", "properties": {"name": crs}}
+    return doc
+
+
+def test_rfc7946_lonlat_goes_to_local_utm_and_back(tmp_path):
+    # A 0.01 deg x 0.005 deg basin in the port of Hamburg (UTM 32N).
+    lon0, lat0 = 9.95, 53.54
+    water = box(lon0, lat0, lon0 + 0.01, lat0 + 0.005)
+    ww = Waterway.from_geojson(_write(tmp_path, _fc(water)))
+    assert ww.crs.to_epsg() == 32632 and ww.map_crs.to_epsg() == 4326
+    assert ww.epsg == "EPSG:4326"
+    assert 600 < ww.water.bounds[2] - ww.water.bounds[0] < 700  # ~660 m of longitude
+    back = ww.to_map(ww.to_local(np.array([[lon0 + 0.005, lat0 + 0.002]])))
+    assert np.allclose(back, [[lon0 + 0.005, lat0 + 0.002]], atol=1e-9)
+
+
+def test_southern_hemisphere_utm(tmp_path):
+    ww = Waterway.from_geojson(_write(tmp_path, _fc(box(151.2, -33.86, 151.21, -33.85))))
+    assert ww.crs.to_epsg() == 32756  # Sydney
+
+
+def test_projected_crs_is_kept(harbour):
+    assert harbour.crs.to_epsg() == 32632 and harbour.map_crs == harbour.crs
+    assert harbour.default_start is not None and harbour.default_goal is not None
+    xy = np.array([harbour.default_start])
+    assert np.array_equal(harbour.to_local(xy), xy)
+
+
+def test_projected_crs_in_feet_is_reprojected_to_metres(tmp_path):
+    # EPSG:2249: Massachusetts Mainland, US survey feet.
+    water = box(780000, 2950000, 783000, 2951000)
+    ww = Waterway.from_geojson(_write(tmp_path, _fc(water, crs="EPSG:2249")))
+    assert ww.crs.to_epsg() == 32619
+    # 3000 ft x 1000 ft; the two projections' scale factors differ by well under 0.5 %
+    assert ww.water.area == pytest.approx(3000 * 1000 * 0.3048006**2, rel=5e-3)
+
+
+def test_overlapping_polygons_are_unioned(tmp_path):
+    ww = Waterway.from_geojson(_write(tmp_path, _fc(box(0, 0, 100, 10), box(50, 0, 150, 10),
+                                                    crs="EPSG:32632")))
+    assert ww.water.geom_type == "Polygon" and ww.water.area == pytest.approx(1500)
+
+
+def test_self_intersecting_polygon_is_rejected_or_repaired(tmp_path):
+    bowtie = Polygon([(0, 0), (100, 100), (100, 0), (0, 100)])
+    path = _write(tmp_path, _fc(bowtie, crs="EPSG:32632"))
+    with pytest.raises(GeometryError, match="Self-intersection.*--repair"):
+        Waterway.from_geojson(path)
+    ww = Waterway.from_geojson(path, repair=True)
+    assert ww.water.is_valid and ww.water.area == pytest.approx(5000)
+
+
+@pytest.mark.parametrize("content,match", [
+    ("not json at all", "not valid JSON"),
+    ('{"foo": 1}', "not a GeoJSON object"),
+    (json.dumps(_fc(LineString([(0, 0), (1, 1)]))), "no polygon"),
+    (json.dumps({"type": "FeatureCollection", "features": []}), "no polygon"),
+    (json.dumps(_fc(box(0, 0, 5e5, 5e5))), "not lon/lat"),
+    (json.dumps(_fc(box(0, 0, 1, 1), crs="EPSG:99999999")), "unknown CRS"),
+    (json.dumps(_fc(Polygon([(0, 0), (1, 1), (2, 2), (0, 0)]), crs="EPSG:32632")),
+     "invalid|zero area"),
+])
+def test_bad_files_raise_map_errors(tmp_path, content, match):
+    p = tmp_path / "bad.geojson"
+    p.write_text(content)
+    with pytest.raises((MapError, GeometryError), match=match):
+        Waterway.from_geojson(p)
+
+
+def test_missing_and_unreadable_files(tmp_path):
+    with pytest.raises(MapError, match="no such file"):
+        Waterway.from_geojson(tmp_path / "absent.geojson")
+    p = tmp_path / "binary.geojson"
+    p.write_bytes(b"\xff\xfe\x00garbage")
+    with pytest.raises(MapError):
+        Waterway.from_geojson(p)
+
+
+def test_boundary_features_are_points_and_lines():
+    water = box(0, 0, 1000, 500).difference(box(400, 200, 600, 300))
+    f = Waterway.from_geometry(water).features()
+    assert len(f) == 8 and f.points.shape == (8, 2) and set(f.ring.tolist()) == {0, 1}
+    assert np.allclose(f.segments[:, 0], f.points)
+    # every segment lies on the boundary
+    mids = shapely.points(f.segments.mean(axis=1))
+    assert np.allclose(shapely.distance(water.boundary, mids), 0.0)
+
+
+def test_simplification_keeps_five_metre_features():
+    # a straight bank with 0.3 m noise and one 5 m bump
+    x = np.linspace(0, 1000, 501)
+    y = 0.3 * np.sin(x)
+    y[(x > 500) & (x < 510)] = -5.0
+    water = Polygon(np.r_[np.c_[x, y], [[1000, 100], [0, 100]]])
+    ww = Waterway.from_geometry(water)
+    simple = ww.simplified()
+    assert len(simple.exterior.coords) < 20
+    assert simple.buffer(-0.01).intersects(LineString([(505, -1), (505, -4)]))
+    with pytest.raises(ParameterError):
+        ww.simplified(-1)
+
+
+def test_bundled_map_is_found():
+    assert bundled_map().name == "harbour.geojson"
+    with pytest.raises(MapError):
+        bundled_map("no-such-map.geojson")
