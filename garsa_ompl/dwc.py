@@ -36,12 +36,38 @@ _CAT_END_POINT = 2
 
 
 @dataclass(frozen=True)
-class MedialAxis:
-    """Interior primary Voronoi edges of the boundary, sampled with their exact clearance.
+class Samples:
+    """Samples of a set of axis edges: edge ``edges[i]`` has samples
+    ``xy[offset[i]:offset[i + 1]]`` (both end vertices included) with clearance ``r`` (m)."""
 
-    All lengths in metres, local CRS. Edge ``e`` runs from vertex ``edge_uv[e, 0]`` to
-    ``edge_uv[e, 1]``; its samples are ``sample_xy[sample_offset[e]:sample_offset[e + 1]]``
-    (both end vertices included) with clearance ``sample_r`` (the DWC on the ridge).
+    edges: np.ndarray
+    offset: np.ndarray
+    xy: np.ndarray
+    r: np.ndarray
+
+    def of(self, i: int) -> tuple[np.ndarray, np.ndarray]:
+        """Samples and clearances of the ``i``-th sampled edge."""
+        a, b = self.offset[i], self.offset[i + 1]
+        return self.xy[a:b], self.r[a:b]
+
+    def pieces(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Straight pieces between consecutive samples: (n, 2, 2) xy, (n, 2) r, (n,) edge id."""
+        edge_of = np.repeat(self.edges, np.diff(self.offset))
+        last = np.zeros(len(edge_of), bool)
+        last[self.offset[1:] - 1] = True
+        i = np.flatnonzero(~last)
+        return (np.stack([self.xy[i], self.xy[i + 1]], axis=1),
+                np.stack([self.r[i], self.r[i + 1]], axis=1), edge_of[i])
+
+
+@dataclass(frozen=True)
+class MedialAxis:
+    """Interior primary Voronoi edges of the boundary, with their closed-form geometry.
+
+    Lengths in metres, local CRS. Edge ``e`` runs from vertex ``edge_uv[e, 0]`` to
+    ``edge_uv[e, 1]``; ``vertex_r`` is the exact clearance (DWC) at each vertex and
+    ``edge_length`` the exact arc length. :meth:`sample` gives points at most ``ds`` apart
+    with their exact clearance, for any subset of edges.
     """
 
     vertex_xy: np.ndarray
@@ -49,38 +75,56 @@ class MedialAxis:
     edge_uv: np.ndarray
     edge_length: np.ndarray
     edge_curved: np.ndarray
-    sample_offset: np.ndarray
-    sample_xy: np.ndarray
-    sample_r: np.ndarray
     ds: float
     grid_m: float
     n_segments: int
+    _geom: dict[str, np.ndarray]
+    _origin: np.ndarray
 
     @property
     def n_edges(self) -> int:
         return int(self.edge_uv.shape[0])
 
+    def sample(self, edges: np.ndarray | None = None, ds: float | None = None) -> Samples:
+        """Sample ``edges`` (default all) every ``ds`` m at most (default the axis' ``ds``)."""
+        step = self.ds if ds is None else float(ds)
+        ids = np.arange(self.n_edges) if edges is None else np.asarray(edges, dtype=np.int64)
+        g = self._geom
+        pieces = np.maximum(1, np.ceil(g["span"][ids] / step - 1e-9)).astype(np.int64)
+        counts = pieces + 1
+        offset = np.zeros(len(ids) + 1, dtype=np.int64)
+        np.cumsum(counts, out=offset[1:])
+        local = np.repeat(np.arange(len(ids)), counts)
+        frac = (np.arange(offset[-1]) - offset[local]) / pieces[local]
+        which = ids[local]
+        xy = _points_on_edges(frac, which, g)
+        r = _clearance(xy, which, g) * self.grid_m
+        return Samples(ids, offset, xy * self.grid_m + self._origin, r)
+
+    def bounds(self) -> np.ndarray:
+        """(n, 4) boxes (xmin, ymin, xmax, ymax) in m that contain each edge.
+
+        A parabolic arc lies in the triangle of its end points and the meeting point of its
+        end tangents, ``u = (u0 + u1) / 2``, ``w = (u0 u1 + h**2) / (2 h)``.
+        """
+        g = self._geom
+        um = 0.5 * (g["u0"] + g["u1"])
+        wm = (g["u0"] * g["u1"] + g["hs"] ** 2) / (2.0 * g["hs"])
+        apex = g["foot"] + um[:, None] * g["t_dir"] + wm[:, None] * g["n_dir"]
+        apex = np.where(g["curved"][:, None], apex, g["p0"])
+        pts = np.stack([g["p0"], g["p1"], apex], axis=0)
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        return np.c_[lo, hi] * self.grid_m + np.r_[self._origin, self._origin]
+
     def edge_samples(self, e: int) -> tuple[np.ndarray, np.ndarray]:
         """Samples (k, 2) and clearances (k,) of edge ``e`` from its first to its last vertex."""
-        a, b = self.sample_offset[e], self.sample_offset[e + 1]
-        return self.sample_xy[a:b], self.sample_r[a:b]
-
-    def segments(self, mask: np.ndarray | None = None) -> np.ndarray:
-        """The sampled axis as (n, 2, 2) straight pieces, optionally only for edges in ``mask``."""
-        edge_of = np.repeat(np.arange(self.n_edges), np.diff(self.sample_offset))
-        last = np.r_[self.sample_offset[1:] - 1]
-        not_last = np.ones(len(edge_of), bool)
-        not_last[last] = False
-        if mask is not None:
-            not_last &= mask[edge_of]
-        i = np.flatnonzero(not_last)
-        return np.stack([self.sample_xy[i], self.sample_xy[i + 1]], axis=1)
+        return self.sample(np.array([e])).of(0)
 
 
 def medial_axis(
     water: Polygon | MultiPolygon, ds: float = 1.0, grid_m: float = 1e-4
 ) -> MedialAxis:
-    """Exact medial axis of ``water`` (local metres) sampled every ``ds`` m at most.
+    """Exact medial axis of ``water`` (local metres), to be sampled every ``ds`` m at most.
 
     ``grid_m`` is the integer grid of the Voronoi construction (m); it is coarsened
     automatically for maps too large for 32-bit coordinates at that grid.
@@ -156,79 +200,74 @@ def medial_axis(
     length = np.where(curved, np.abs(_arc(u1) - _arc(u0)), chord) * grid
     slope = np.sqrt(1.0 + (np.maximum(np.abs(u0), np.abs(u1)) / hs) ** 2)
     span = np.where(curved, np.abs(u1 - u0) * slope, chord) * grid
-    pieces = np.maximum(1, np.ceil(span / ds - 1e-9)).astype(np.int64)
+    geom = {"p0": p0, "p1": p1, "curved": curved, "foot": foot, "t_dir": t_dir,
+            "n_dir": n_dir, "hs": hs, "u0": u0, "u1": u1, "point": point, "sa": sa,
+            "has_pt": has_pt, "span": span}
 
     # Inside test at each edge's middle.
-    mid = _points_on_edges(np.full(len(u), 0.5), np.arange(len(u)), p0, p1, curved, foot,
-                           t_dir, n_dir, hs, u0, u1)
-    inside = shapely.contains_xy(shifted, mid[:, 0] * grid, mid[:, 1] * grid)
-    sel = np.flatnonzero(inside)
+    mid = _points_on_edges(np.full(len(u), 0.5), np.arange(len(u)), geom)
+    sel = np.flatnonzero(shapely.contains_xy(shifted, mid[:, 0] * grid, mid[:, 1] * grid))
     if sel.size == 0:
         raise GeometryError("the water has no medial axis (degenerate geometry)")
+    geom = {k: v[sel] for k, v in geom.items()}
 
-    # Sample every kept edge, vectorised.
-    counts = pieces[sel] + 1
-    offset = np.zeros(len(sel) + 1, dtype=np.int64)
-    np.cumsum(counts, out=offset[1:])
-    local = np.repeat(np.arange(len(sel)), counts)
-    k = np.arange(offset[-1]) - offset[local]
-    frac = k / pieces[sel][local]
-    which = sel[local]
-    sxy = _points_on_edges(frac, which, p0, p1, curved, foot, t_dir, n_dir, hs, u0, u1)
-    # Clearance: to the point site when there is one, else to segment site a's line.
-    dist_pt = np.linalg.norm(sxy - point[which], axis=1)
-    ta = t_dir[which]
-    rel = sxy - sa[which]
-    dist_line = np.abs(rel[:, 0] * ta[:, 1] - rel[:, 1] * ta[:, 0])
-    sr = np.where(has_pt[which], dist_pt, dist_line) * grid
-    sxy = sxy * grid + origin
-
-    # Renumber the vertices used by kept edges.
-    used_u, used_v = u[sel], v[sel]
-    verts, inv = np.unique(np.r_[used_u, used_v], return_inverse=True)
+    # Renumber the vertices used by kept edges; clearance at a vertex from its edge's site.
+    verts, inv = np.unique(np.r_[u[sel], v[sel]], return_inverse=True)
     uv = inv.reshape(2, -1).T
+    ends = np.r_[geom["p0"], geom["p1"]]
+    r_end = _clearance(ends, np.r_[np.arange(len(sel)), np.arange(len(sel))], geom) * grid
     vr = np.empty(len(verts))
-    vr[uv[:, 0]] = sr[offset[:-1]]
-    vr[uv[:, 1]] = sr[offset[1:] - 1]
+    vr[uv.T.ravel()] = r_end
     v_xy = np.empty((len(verts), 2))
-    v_xy[uv[:, 0]] = sxy[offset[:-1]]
-    v_xy[uv[:, 1]] = sxy[offset[1:] - 1]
+    v_xy[uv.T.ravel()] = ends * grid + origin
     return MedialAxis(
         vertex_xy=v_xy,
         vertex_r=vr,
         edge_uv=uv,
         edge_length=length[sel],
         edge_curved=curved[sel],
-        sample_offset=offset,
-        sample_xy=sxy,
-        sample_r=sr,
         ds=float(ds),
         grid_m=float(grid),
         n_segments=int(len(segs)),
+        _geom=geom,
+        _origin=origin,
     )
 
 
-def _points_on_edges(
-    frac: np.ndarray,
-    which: np.ndarray,
-    p0: np.ndarray,
-    p1: np.ndarray,
-    curved: np.ndarray,
-    foot: np.ndarray,
-    t_dir: np.ndarray,
-    n_dir: np.ndarray,
-    hs: np.ndarray,
-    u0: np.ndarray,
-    u1: np.ndarray,
-) -> np.ndarray:
+def _points_on_edges(frac: np.ndarray, which: np.ndarray, g: dict[str, np.ndarray]) -> np.ndarray:
     """Points at parameter ``frac`` in [0, 1] on edges ``which`` (grid units)."""
-    lin = p0[which] + frac[:, None] * (p1[which] - p0[which])
-    uu = u0[which] + frac * (u1[which] - u0[which])
-    hh = hs[which]
-    ww = (uu * uu + hh * hh) / (2.0 * hh)
-    par = foot[which] + uu[:, None] * t_dir[which] + ww[:, None] * n_dir[which]
-    out = np.where(curved[which][:, None], par, lin)
-    # Exact end vertices (avoid round-off of the parabola at its ends).
-    out[frac == 0.0] = p0[which][frac == 0.0]
-    out[frac == 1.0] = p1[which][frac == 1.0]
+    out = np.empty((len(which), 2))
+    bent = g["curved"][which]
+    i = np.flatnonzero(~bent)
+    e = which[i]
+    p0 = g["p0"][e]
+    out[i] = p0 + frac[i, None] * (g["p1"][e] - p0)
+    i = np.flatnonzero(bent)
+    if i.size:
+        e = which[i]
+        u0 = g["u0"][e]
+        uu = u0 + frac[i] * (g["u1"][e] - u0)
+        hh = g["hs"][e]
+        ww = (uu * uu + hh * hh) / (2.0 * hh)
+        out[i] = g["foot"][e] + uu[:, None] * g["t_dir"][e] + ww[:, None] * g["n_dir"][e]
+        # Exact end vertices (no round-off of the parabola at its ends).
+        for end, key in ((0.0, "p0"), (1.0, "p1")):
+            k = i[frac[i] == end]
+            out[k] = g[key][which[k]]
+    return out
+
+
+def _clearance(xy: np.ndarray, which: np.ndarray, g: dict[str, np.ndarray]) -> np.ndarray:
+    """Distance (grid units) from points on edges ``which`` to the edges' sites: to the point
+    site where there is one, else to the segment site's line (the point lies in its slab)."""
+    out = np.empty(len(which))
+    has_pt = g["has_pt"][which]
+    i = np.flatnonzero(has_pt)
+    d = xy[i] - g["point"][which[i]]
+    out[i] = np.hypot(d[:, 0], d[:, 1])
+    i = np.flatnonzero(~has_pt)
+    e = which[i]
+    rel = xy[i] - g["sa"][e]
+    ta = g["t_dir"][e]
+    out[i] = np.abs(rel[:, 0] * ta[:, 1] - rel[:, 1] * ta[:, 0])
     return out

@@ -32,7 +32,7 @@ import shapely
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components, dijkstra
 
-from .dwc import MedialAxis, medial_axis
+from .dwc import MedialAxis, Samples, medial_axis
 from .errors import ParameterError, PointError
 from .waterway import DEFAULT_TOLERANCE_M, Waterway
 
@@ -102,7 +102,7 @@ class RouteNetwork:
     ds: float
     tolerance: float
     _tree: Any = field(default=None, repr=False)
-    _pieces: Any = field(default=None, repr=False)
+    _net: Any = field(default=None, repr=False)
 
     # -- summary ---------------------------------------------------------------------------
     def count(self, kind: str) -> int:
@@ -145,13 +145,10 @@ class RouteNetwork:
         q = np.asarray(shapely.shortest_line(shapely.Point(x, y), boundary).coords[1])
         away = p - q
         dist = float(np.hypot(*away))
-        hit, piece = self._first_ridge_hit(p, away / dist if dist > 0 else None)
-        r_hit = float(self._pieces_r[piece][0] + (self._pieces_r[piece][1] -
-                      self._pieces_r[piece][0]) * _frac_on(self._pieces[piece], hit))
+        hit, r_hit, edge = self._first_ridge_hit(p, away / dist if dist > 0 else None)
         # The straight move away from the boundary is one cross-section whose DWC is r_hit.
         legs_xy = [p, hit]
         legs_w = [r_hit, r_hit]
-        edge = int(self._piece_edge[piece])
         if not self.kept[edge]:
             path_xy, path_w = self._ridge_to_network(edge, hit)
             legs_xy.extend(path_xy)
@@ -165,15 +162,7 @@ class RouteNetwork:
     def _ensure_index(self) -> None:
         if self._tree is not None:
             return
-        ax = self.axis
-        edge_of = np.repeat(np.arange(ax.n_edges), np.diff(ax.sample_offset))
-        is_last = np.zeros(len(edge_of), bool)
-        is_last[ax.sample_offset[1:] - 1] = True
-        i = np.flatnonzero(~is_last)
-        self._pieces = np.stack([ax.sample_xy[i], ax.sample_xy[i + 1]], axis=1)
-        self._pieces_r = np.stack([ax.sample_r[i], ax.sample_r[i + 1]], axis=1)
-        self._piece_edge = edge_of[i]
-        self._tree = shapely.STRtree(shapely.linestrings(self._pieces))
+        self._tree = shapely.STRtree(shapely.box(*self.axis.bounds().T))
         # Network pieces, for locating a ridge point on a pathway.
         net = []
         for u, v, k, p in self.graph.edges(keys=True, data="pathway"):
@@ -182,31 +171,43 @@ class RouteNetwork:
         self._net = net
 
     def _first_ridge_hit(self, p: np.ndarray, direction: np.ndarray | None) -> tuple[
-            np.ndarray, int]:
+            np.ndarray, float, int]:
+        """First point of the full ridge on the ray from ``p``: (xy, clearance, axis edge)."""
         self._ensure_index()
-        if direction is None:  # degenerate: already equidistant; take the nearest ridge point
-            return self._nearest_ridge(p)
-        reach = float(self.axis.sample_r.max()) * 2.0 + 10.0 * self.ds
-        ray = shapely.LineString([p, p + direction * reach])
-        cand = self._tree.query(ray, predicate="intersects")
-        if cand.size == 0:
-            return self._nearest_ridge(p)
-        a, b = self._pieces[cand, 0], self._pieces[cand, 1]
-        d = direction
-        e = b - a
-        denom = d[0] * e[:, 1] - d[1] * e[:, 0]
-        w = a - p
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = (w[:, 0] * e[:, 1] - w[:, 1] * e[:, 0]) / denom
-        t = np.where(np.isfinite(t), t, np.hypot(w[:, 0], w[:, 1]))
-        j = int(np.argmin(t))
-        return p + d * max(float(t[j]), 0.0), int(cand[j])
+        if direction is not None:
+            reach = float(self.axis.vertex_r.max()) * 2.0 + 10.0 * self.ds
+            ray = shapely.LineString([p, p + direction * reach])
+            cand = self._tree.query(ray)
+            if cand.size:
+                seg, rr, edge_of = self.axis.sample(cand).pieces()
+                a, e = seg[:, 0], seg[:, 1] - seg[:, 0]
+                d = direction
+                w = a - p
+                denom = d[0] * e[:, 1] - d[1] * e[:, 0]
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    t = (w[:, 0] * e[:, 1] - w[:, 1] * e[:, 0]) / denom
+                    f = (w[:, 0] * d[1] - w[:, 1] * d[0]) / denom
+                ok = np.isfinite(t) & (t >= -1e-9) & (f >= -1e-9) & (f <= 1 + 1e-9)
+                if ok.any():
+                    j = int(np.flatnonzero(ok)[np.argmin(t[ok])])
+                    fj = float(np.clip(f[j], 0.0, 1.0))
+                    hit = p + d * max(float(t[j]), 0.0)
+                    return hit, float(rr[j, 0] + fj * (rr[j, 1] - rr[j, 0])), int(edge_of[j])
+        return self._nearest_ridge(p)
 
-    def _nearest_ridge(self, p: np.ndarray) -> tuple[np.ndarray, int]:
-        j = int(self._tree.nearest(shapely.Point(p)))
-        seg = self._pieces[j]
-        f = _frac_on(seg, p)
-        return seg[0] + f * (seg[1] - seg[0]), j
+    def _nearest_ridge(self, p: np.ndarray) -> tuple[np.ndarray, float, int]:
+        pt = shapely.Point(p)
+        cand = self._tree.query(pt)
+        if cand.size == 0:
+            cand = np.atleast_1d(self._tree.nearest(pt))
+        seg, rr, edge_of = self.axis.sample(cand).pieces()
+        a, e = seg[:, 0], seg[:, 1] - seg[:, 0]
+        ll = np.einsum("ij,ij->i", e, e)
+        f = np.clip(np.einsum("ij,ij->i", p - a, e) / np.where(ll > 0, ll, 1.0), 0, 1)
+        d = np.linalg.norm(a + f[:, None] * e - p, axis=1)
+        j = int(np.argmin(d))
+        return (a[j] + f[j] * e[j], float(rr[j, 0] + f[j] * (rr[j, 1] - rr[j, 0])),
+                int(edge_of[j]))
 
     def _ridge_to_network(self, edge: int, hit: np.ndarray) -> tuple[list[np.ndarray],
                                                                        list[float]]:
@@ -374,6 +375,7 @@ def _pathway_graph(axis: MedialAxis, kept: np.ndarray) -> nx.MultiGraph:
     start_list = start_of.tolist()
     uvl = uv.tolist()
     degl = deg.tolist()
+    samples = axis.sample(ids)
     g = nx.MultiGraph()
     used = np.zeros(len(ids), bool)
     # Walk from every chain end (degree != 2), then close the remaining cycles.
@@ -382,11 +384,11 @@ def _pathway_graph(axis: MedialAxis, kept: np.ndarray) -> nx.MultiGraph:
         for j in inc_sorted[start_list[v0]:start_list[v0 + 1]]:
             if used[j]:
                 continue
-            _walk(axis, ids, uvl, degl, inc_sorted, start_list, used, v0, j, g)
+            _walk(samples, uvl, degl, inc_sorted, start_list, used, v0, j, g)
     while not used.all():
         j = int(np.flatnonzero(~used)[0])
         v0 = uvl[j][0]
-        _walk(axis, ids, uvl, degl, inc_sorted, start_list, used, v0, j, g, loop=True)
+        _walk(samples, uvl, degl, inc_sorted, start_list, used, v0, j, g, loop=True)
     for n, data in g.nodes(data=True):
         d = degl[n]
         data["kind"] = "loop" if data.get("kind") == "loop" else (
@@ -396,7 +398,7 @@ def _pathway_graph(axis: MedialAxis, kept: np.ndarray) -> nx.MultiGraph:
     return g
 
 
-def _walk(axis: MedialAxis, ids: np.ndarray, uvl: list[list[int]], degl: list[int],
+def _walk(samples: Samples, uvl: list[list[int]], degl: list[int],
           inc: list[int], start: list[int], used: np.ndarray, v0: int, j0: int,
           g: nx.MultiGraph, loop: bool = False) -> None:
     parts_xy: list[np.ndarray] = []
@@ -405,7 +407,7 @@ def _walk(axis: MedialAxis, ids: np.ndarray, uvl: list[list[int]], degl: list[in
     while True:
         used[j] = True
         a, b = uvl[j]
-        xy, w = axis.edge_samples(int(ids[j]))
+        xy, w = samples.of(j)
         if a != v:
             xy, w = xy[::-1], w[::-1]
             a, b = b, a
@@ -423,11 +425,6 @@ def _walk(axis: MedialAxis, ids: np.ndarray, uvl: list[list[int]], degl: list[in
         g.add_node(v0, kind="loop")
     g.add_edge(v0, v, pathway=pw, tail=v0)
 
-
-def _frac_on(seg: np.ndarray, p: np.ndarray) -> float:
-    e = seg[1] - seg[0]
-    ll = float(e @ e)
-    return 0.0 if ll == 0 else float(np.clip((p - seg[0]) @ e / ll, 0.0, 1.0))
 
 
 def _arc_position(xy: np.ndarray, s: np.ndarray, p: np.ndarray) -> float:

@@ -16,7 +16,8 @@ from garsa_ompl import GeometryError, ParameterError, Waterway, build_network, m
 
 def _ridge(water, ds=1.0):
     ax = medial_axis(water, ds=ds)
-    return ax, ax.sample_xy, ax.sample_r
+    samples = ax.sample()
+    return ax, samples.xy, samples.r
 
 
 def test_straight_channel_dwc_is_half_width():
@@ -106,8 +107,16 @@ def star_waters(draw):
 @given(star_waters())
 def test_property_ridge_in_water_and_dwc_is_boundary_distance(water):
     ax = medial_axis(water, ds=2.0)
-    pts = shapely.points(ax.sample_xy)
+    samples = ax.sample()
+    pts = shapely.points(samples.xy)
     d = shapely.distance(water.boundary, pts)
-    assert np.abs(d - ax.sample_r).max() < 1e-3
+    assert np.abs(d - samples.r).max() < 1e-3
+    assert np.allclose(ax.vertex_r, shapely.distance(water.boundary,
+                                                      shapely.points(ax.vertex_xy)), atol=1e-3)
+    # every edge lies inside its bounding box
+    b = ax.bounds()
+    edge_of = np.repeat(samples.edges, np.diff(samples.offset))
+    assert (samples.xy >= b[edge_of, :2] - 1e-6).all()
+    assert (samples.xy <= b[edge_of, 2:] + 1e-6).all()
     # Corner branches end on the boundary itself: in water up to the 0.1 mm Voronoi grid.
     assert shapely.distance(water, pts).max() < 1e-3

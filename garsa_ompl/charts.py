@@ -1,0 +1,272 @@
+"""Nautical charts (S-57 ENC) and other GIS files as waterways (extra: ``pyogrio``).
+
+An ENC gives draft-aware navigable water: the depth areas (DEPARE) and dredged areas (DRGARE)
+whose minimum depth DRVAL1 is at least ``draft + ukc``, minus land (LNDARE), shoreline
+constructions, pontoons and hulks (SLCONS, PONTON, HULKES; lines and points buffered by
+``structure_buffer``) and minus the hazards (OBSTRN, WRECKS, UWTROC) whose sounding VALSOU is
+shallower than ``draft + ukc`` or unknown, buffered by ``hazard_buffer``. GDAL's S-57 driver
+applies the update files (.001, .002, ...) beside each base cell; their sequence is checked
+first. Several cells merge into one waterway; where cells overlap, the cell of the larger
+intended usage (harbour over approach) is used within its coverage (M_COVR).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import shapely
+from pyproj import CRS, Transformer
+
+from .errors import GeometryError, MapError, ParameterError
+from .waterway import WGS84, Waterway, _as_polygonal, _collect_polygons, _local_frame
+
+DEFAULT_UKC_M = 1.0
+DEFAULT_HAZARD_BUFFER_M = 20.0
+DEFAULT_STRUCTURE_BUFFER_M = 3.0
+
+_DEPTH_LAYERS = ("DEPARE", "DRGARE")
+_LAND_LAYERS = ("LNDARE",)
+_STRUCTURE_LAYERS = ("SLCONS", "PONTON", "HULKES")
+_HAZARD_LAYERS = ("OBSTRN", "WRECKS", "UWTROC")
+
+
+def _pyogrio() -> Any:
+    try:
+        import pyogrio
+    except ImportError:  # pragma: no cover - depends on the installed extras
+        raise MapError("reading charts and GIS files needs the 'charts' extra (pyogrio)") from None
+    return pyogrio
+
+
+def is_s57(path: str | Path) -> bool:
+    """True when the file's content is an ISO 8211 S-57 exchange file (by content, not name)."""
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(4096)
+    except OSError:
+        return False
+    return len(head) >= 24 and head[5:7] == b"3L" and b"DSID" in head
+
+
+@dataclass(frozen=True)
+class EncCell:
+    """One base cell with the update files that GDAL will apply to it."""
+
+    path: Path
+    updates: tuple[Path, ...]
+
+
+def find_cells(paths: list[str | Path]) -> list[EncCell]:
+    """Base cells named by ``paths`` (cell files, update files or folders), updates checked."""
+    bases: set[Path] = set()
+    for raw in paths:
+        p = Path(raw)
+        if not p.exists():
+            raise MapError(f"{p}: no such file or folder")
+        if p.is_dir():
+            bases.update(f for f in p.rglob("*.000") if f.is_file() and is_s57(f))
+            continue
+        if not is_s57(p):
+            raise MapError(f"{p}: not an S-57 file")
+        base = p
+        if re.fullmatch(r"\.\d{3}", p.suffix) and p.suffix != ".000":
+            base = p.with_suffix(".000")
+            if not base.is_file():
+                raise MapError(f"{p}: update file without its base cell {base.name}")
+        bases.add(base)
+    if not bases:
+        raise MapError("no S-57 cell found in " + ", ".join(str(p) for p in paths))
+    cells = []
+    for base in sorted(bases):
+        ups = sorted(q for q in base.parent.glob(base.stem + ".*")
+                     if re.fullmatch(r"\.\d{3}", q.suffix) and q.suffix != ".000")
+        numbers = [int(q.suffix[1:]) for q in ups]
+        if numbers != list(range(1, len(numbers) + 1)):
+            missing = sorted(set(range(1, max(numbers) + 1)) - set(numbers))
+            raise MapError(f"{base.name}: update files out of sequence (missing "
+                           + ", ".join(f".{n:03d}" for n in missing) + ")")
+        for q in ups:
+            if not is_s57(q):
+                raise MapError(f"{q}: update file is not an S-57 file")
+        cells.append(EncCell(base, tuple(ups)))
+    return cells
+
+
+def _read_layer(path: Path, layer: str, columns: list[str]) -> tuple[np.ndarray, dict[str,
+                                                                                      Any]]:
+    """Geometries (shapely, lon/lat) and requested columns of one layer; empty if absent."""
+    pyogrio = _pyogrio()
+    try:
+        meta, _, wkb, fields = pyogrio.raw.read(path, layer=layer)
+    except Exception:  # layer absent from this cell
+        return np.empty(0, dtype=object), {c: np.empty(0) for c in columns}
+    names = list(meta["fields"])
+    geoms = shapely.from_wkb(wkb)
+    out = {}
+    for c in columns:
+        if c in names:
+            col = fields[names.index(c)]
+            out[c] = np.asarray([np.nan if v is None else v for v in col], dtype=float) if (
+                col.dtype == object) else np.asarray(col, dtype=float)
+        else:
+            out[c] = np.full(len(geoms), np.nan)
+    return geoms, out
+
+
+def _dsid(path: Path) -> dict[str, Any]:
+    pyogrio = _pyogrio()
+    try:
+        meta, _, _, fields = pyogrio.raw.read(path, layer="DSID")
+    except Exception as exc:
+        raise MapError(f"{path}: cannot read the S-57 cell ({exc})") from None
+    return {k: (v[0] if len(v) else None) for k, v in zip(meta["fields"], fields, strict=True)}
+
+
+def _is_polygonal(geoms: np.ndarray) -> np.ndarray:
+    return np.array([g is not None and g.geom_type in ("Polygon", "MultiPolygon")
+                     for g in geoms], dtype=bool)
+
+
+def read_enc(
+    paths: str | Path | list[str | Path],
+    draft: float,
+    ukc: float = DEFAULT_UKC_M,
+    hazard_buffer: float = DEFAULT_HAZARD_BUFFER_M,
+    structure_buffer: float = DEFAULT_STRUCTURE_BUFFER_M,
+) -> Waterway:
+    """Navigable water for a ship of ``draft`` (m) with under-keel clearance ``ukc`` (m)."""
+    for name, val, positive in (("draft", draft, True), ("ukc", ukc, False),
+                                ("hazard_buffer", hazard_buffer, False),
+                                ("structure_buffer", structure_buffer, False)):
+        if not math.isfinite(val) or val < 0 or (positive and val == 0):
+            raise ParameterError(f"{name} must be {'> 0' if positive else '>= 0'} m, got {val}")
+    path_list = list(paths) if isinstance(paths, (list, tuple)) else [paths]
+    cells = find_cells(path_list)
+    need = draft + ukc
+    raw = []
+    for cell in cells:
+        dsid = _dsid(cell.path)
+        updn = int(dsid.get("DSID_UPDN") or 0)
+        if updn != len(cell.updates) and cell.updates:
+            raise MapError(f"{cell.path.name}: updates applied up to {updn} of "
+                           f"{len(cell.updates)}: update files out of sequence")
+        band = int(dsid.get("DSID_INTU") or 0)
+        depth_geoms, depth_ok = [], []
+        for layer in _DEPTH_LAYERS:
+            g, f = _read_layer(cell.path, layer, ["DRVAL1"])
+            polys = _is_polygonal(g)
+            depth_geoms.extend(g[polys])
+            depth_ok.extend((f["DRVAL1"][polys] >= need).tolist())
+        if not depth_geoms:
+            raise MapError(f"{cell.path.name}: the cell has no depth areas (DEPARE/DRGARE)")
+        areas: list[Any] = []  # land as charted
+        lines: list[Any] = []  # structures, land lines/points: buffered by structure_buffer
+        for layer in _LAND_LAYERS + _STRUCTURE_LAYERS:
+            g, _ = _read_layer(cell.path, layer, [])
+            g = g[np.array([x is not None and not x.is_empty for x in g], dtype=bool)]
+            area = _is_polygonal(g) & (layer in _LAND_LAYERS)
+            areas.extend(g[area])
+            lines.extend(g[~area])
+        hazards: list[Any] = []
+        for layer in _HAZARD_LAYERS:
+            g, f = _read_layer(cell.path, layer, ["VALSOU"])
+            shallow = ~(f["VALSOU"] >= need)  # unknown (NaN) counts as a hazard
+            hazards.extend(x for x in g[shallow] if x is not None and not x.is_empty)
+        cov_g, cov_f = _read_layer(cell.path, "M_COVR", ["CATCOV"])
+        coverage = [g for g, c in zip(cov_g, cov_f["CATCOV"], strict=True)
+                    if g is not None and c == 1]
+        raw.append((cell, band, depth_geoms, depth_ok, (areas, lines), hazards, coverage))
+
+    # One local UTM frame for all cells.
+    all_depth = shapely.union_all([g for r in raw for g in r[2]])
+    local_crs, to_local = _local_frame(WGS84, all_depth)
+    assert to_local is not None
+
+    def loc(geoms: list[Any]) -> list[Any]:
+        if not geoms:
+            return []
+        arr = np.asarray(geoms, dtype=object)
+        return list(shapely.transform(arr, lambda xy: np.column_stack(
+            to_local.transform(xy[:, 0], xy[:, 1]))))
+
+    waters = []
+    higher: list[Any] = []
+    for _cell, _band, depth_geoms, depth_ok, blocked, hazards, coverage in sorted(
+            raw, key=lambda r: -r[1]):
+        ok = [g for g, k in zip(loc(depth_geoms), depth_ok, strict=True) if k]
+        cov = shapely.union_all(loc(coverage)) if coverage else shapely.union_all(
+            loc(depth_geoms))
+        if not ok:
+            higher.append(cov)
+            continue
+        water = shapely.union_all(ok)
+        land, lines = blocked
+        stop = loc(land)
+        if structure_buffer > 0:
+            stop.extend(shapely.buffer(np.asarray(loc(lines), dtype=object), structure_buffer,
+                                       quad_segs=4))
+        stop.extend(shapely.buffer(np.asarray(loc(hazards), dtype=object), hazard_buffer,
+                                   quad_segs=4) if hazard_buffer > 0 else loc(hazards))
+        if stop:
+            water = water.difference(shapely.union_all(stop))
+        water = water.intersection(cov)
+        if higher:
+            water = water.difference(shapely.union_all(higher))
+        waters.append(water)
+        higher.append(cov)
+    merged = _as_polygonal(shapely.union_all(waters)) if waters else None
+    if merged is None or merged.is_empty:
+        raise GeometryError(f"no water is deep enough for draft {draft:g} m + UKC {ukc:g} m")
+    merged = merged if merged.is_valid else _as_polygonal(shapely.make_valid(merged))
+    name = "+".join(c.path.name for c in cells)
+    return Waterway(merged, local_crs, WGS84, name)
+
+
+def read_gis(path: str | Path, layer: str | int | None = None, where: str | None = None,
+             *, repair: bool = False) -> Waterway:
+    """Water polygons from any OGR vector file (GeoPackage, Shapefile, FlatGeobuf, GeoJSON).
+
+    ``layer`` picks a layer, ``where`` is an OGR SQL filter on its fields (e.g.
+    ``"natural = 'water'"``).
+    """
+    pyogrio = _pyogrio()
+    p = Path(path)
+    if not p.exists():
+        raise MapError(f"{p}: no such file")
+    try:
+        meta, _, wkb, _ = pyogrio.raw.read(p, layer=layer, where=where)
+    except Exception as exc:
+        raise MapError(f"{p}: cannot read ({str(exc).splitlines()[0]})") from None
+    geoms = [g for g in shapely.from_wkb(wkb) if g is not None]
+    crs_text = meta.get("crs")
+    crs = CRS.from_user_input(crs_text) if crs_text else WGS84
+    return Waterway.from_geometry(_collect_polygons(geoms), crs, repair=repair, name=p.name)
+
+
+def load_map(path: str | Path, *, draft: float | None = None, repair: bool = False,
+             **enc_options: float) -> Waterway:
+    """Any supported map: S-57 cells (by content; needs ``draft``), GeoJSON, other GIS files."""
+    p = Path(path)
+    if not p.exists():
+        raise MapError(f"{p}: no such file")
+    if p.is_dir() or is_s57(p):
+        if draft is None:
+            raise ParameterError(f"{p}: an ENC needs the ship's draft (--draft M)")
+        return read_enc([p], draft, **enc_options)
+    if draft is not None:
+        raise ParameterError(f"{p}: --draft applies to S-57 charts only")
+    if p.suffix.lower() in (".geojson", ".json"):
+        return Waterway.from_geojson(p, repair=repair)
+    return read_gis(p, repair=repair)
+
+
+def to_lonlat(waterway: Waterway, xy: np.ndarray) -> np.ndarray:
+    """Local metres -> lon/lat (WGS84), whatever the map's own CRS."""
+    t = Transformer.from_crs(waterway.crs, WGS84, always_xy=True)
+    xy = np.asarray(xy, float).reshape(-1, 2)
+    return np.column_stack(t.transform(xy[:, 0], xy[:, 1]))
