@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -61,7 +62,7 @@ class EncCell:
     updates: tuple[Path, ...]
 
 
-def find_cells(paths: list[str | Path]) -> list[EncCell]:
+def find_cells(paths: Sequence[str | Path]) -> list[EncCell]:
     """Base cells named by ``paths`` (cell files, update files or folders), updates checked."""
     bases: set[Path] = set()
     for raw in paths:
@@ -133,7 +134,7 @@ def _is_polygonal(geoms: np.ndarray) -> np.ndarray:
 
 
 def read_enc(
-    paths: str | Path | list[str | Path],
+    paths: str | Path | Sequence[str | Path],
     draft: float,
     ukc: float = DEFAULT_UKC_M,
     hazard_buffer: float = DEFAULT_HAZARD_BUFFER_M,
@@ -145,8 +146,7 @@ def read_enc(
                                 ("structure_buffer", structure_buffer, False)):
         if not math.isfinite(val) or val < 0 or (positive and val == 0):
             raise ParameterError(f"{name} must be {'> 0' if positive else '>= 0'} m, got {val}")
-    path_list = list(paths) if isinstance(paths, (list, tuple)) else [paths]
-    cells = find_cells(path_list)
+    cells = find_cells(_path_list(paths))
     need = draft + ukc
     raw = []
     for cell in cells:
@@ -156,12 +156,13 @@ def read_enc(
             raise MapError(f"{cell.path.name}: updates applied up to {updn} of "
                            f"{len(cell.updates)}: update files out of sequence")
         band = int(dsid.get("DSID_INTU") or 0)
-        depth_geoms, depth_ok = [], []
+        depth_geoms, depth_ok, depth_val = [], [], []
         for layer in _DEPTH_LAYERS:
             g, f = _read_layer(cell.path, layer, ["DRVAL1"])
             polys = _is_polygonal(g)
             depth_geoms.extend(g[polys])
             depth_ok.extend((f["DRVAL1"][polys] >= need).tolist())
+            depth_val.extend(f["DRVAL1"][polys].tolist())
         if not depth_geoms:
             raise MapError(f"{cell.path.name}: the cell has no depth areas (DEPARE/DRGARE)")
         areas: list[Any] = []  # land as charted
@@ -180,7 +181,8 @@ def read_enc(
         cov_g, cov_f = _read_layer(cell.path, "M_COVR", ["CATCOV"])
         coverage = [g for g, c in zip(cov_g, cov_f["CATCOV"], strict=True)
                     if g is not None and c == 1]
-        raw.append((cell, band, depth_geoms, depth_ok, (areas, lines), hazards, coverage))
+        raw.append((cell, band, depth_geoms, depth_ok, (areas, lines), hazards, coverage,
+                    depth_val))
 
     # One local UTM frame for all cells.
     all_depth = shapely.union_all([g for r in raw for g in r[2]])
@@ -196,7 +198,7 @@ def read_enc(
 
     waters = []
     higher: list[Any] = []
-    for _cell, _band, depth_geoms, depth_ok, blocked, hazards, coverage in sorted(
+    for _cell, _band, depth_geoms, depth_ok, blocked, hazards, coverage, _ in sorted(
             raw, key=lambda r: -r[1]):
         ok = [g for g, k in zip(loc(depth_geoms), depth_ok, strict=True) if k]
         cov = shapely.union_all(loc(coverage)) if coverage else shapely.union_all(
@@ -224,7 +226,31 @@ def read_enc(
         raise GeometryError(f"no water is deep enough for draft {draft:g} m + UKC {ukc:g} m")
     merged = merged if merged.is_valid else _as_polygonal(shapely.make_valid(merged))
     name = "+".join(c.path.name for c in cells)
-    return Waterway(merged, local_crs, WGS84, name)
+    depth_polys = loc([g for r in raw for g in r[2]])
+    depth_vals = np.array([d for r in raw for d in r[7]], dtype=float)
+    return Waterway(merged, local_crs, WGS84, name,
+                    explain=_Explainer(depth_polys, depth_vals, draft, ukc))
+
+
+class _Explainer:
+    """Why a local point is not navigable on the chart: depth, hazard/structure, or land."""
+
+    def __init__(self, polys: list[Any], depth: np.ndarray, draft: float, ukc: float) -> None:
+        self._tree = shapely.STRtree(polys)
+        self._depth = depth
+        self._draft, self._ukc = draft, ukc
+
+    def __call__(self, x: float, y: float) -> str | None:
+        hits = self._tree.query(shapely.Point(x, y), predicate="intersects")
+        if hits.size == 0:
+            return None  # land or off the chart: the caller says which
+        d = float(np.nanmax(self._depth[hits])) if np.isfinite(self._depth[hits]).any() else (
+            math.nan)
+        need = self._draft + self._ukc
+        if not d >= need:
+            return (f"in water charted {d:g} m deep, too shallow for draft {self._draft:g} m + "
+                    f"UKC {self._ukc:g} m")
+        return "too close to a charted hazard or structure (inside its safety buffer)"
 
 
 def read_gis(path: str | Path, layer: str | int | None = None, where: str | None = None,
@@ -248,21 +274,46 @@ def read_gis(path: str | Path, layer: str | int | None = None, where: str | None
     return Waterway.from_geometry(_collect_polygons(geoms), crs, repair=repair, name=p.name)
 
 
-def load_map(path: str | Path, *, draft: float | None = None, repair: bool = False,
-             **enc_options: float) -> Waterway:
-    """Any supported map: S-57 cells (by content; needs ``draft``), GeoJSON, other GIS files."""
-    p = Path(path)
-    if not p.exists():
-        raise MapError(f"{p}: no such file")
-    if p.is_dir() or is_s57(p):
+def load_map(
+    paths: str | Path | Sequence[str | Path],
+    *,
+    draft: float | None = None,
+    repair: bool = False,
+    layer: str | None = None,
+    where: str | None = None,
+    ukc: float = DEFAULT_UKC_M,
+    hazard_buffer: float = DEFAULT_HAZARD_BUFFER_M,
+    structure_buffer: float = DEFAULT_STRUCTURE_BUFFER_M,
+) -> Waterway:
+    """Any supported map: S-57 cells or ENC folders (by content; need ``draft``), GeoJSON,
+    or another OGR vector file (``layer``/``where`` select the water polygons)."""
+    plist = _path_list(paths)
+    for p in plist:
+        if not p.exists():
+            raise MapError(f"{p}: no such file")
+    enc = [p.is_dir() or is_s57(p) for p in plist]
+    if any(enc):
+        if not all(enc):
+            raise MapError("S-57 cells and other map files cannot be mixed")
         if draft is None:
-            raise ParameterError(f"{p}: an ENC needs the ship's draft (--draft M)")
-        return read_enc([p], draft, **enc_options)
+            what = "is a folder; an ENC folder" if plist[0].is_dir() else "is an ENC cell; it"
+            raise ParameterError(f"{plist[0]}: {what} needs the ship's draft (--draft M)")
+        return read_enc(plist, draft, ukc=ukc, hazard_buffer=hazard_buffer,
+                        structure_buffer=structure_buffer)
     if draft is not None:
-        raise ParameterError(f"{p}: --draft applies to S-57 charts only")
-    if p.suffix.lower() in (".geojson", ".json"):
+        raise ParameterError(f"{plist[0]}: --draft applies to S-57 charts only")
+    if len(plist) != 1:
+        raise MapError("give one map file (several files only for S-57 cells)")
+    p = plist[0]
+    if p.suffix.lower() in (".geojson", ".json") and layer is None and where is None:
         return Waterway.from_geojson(p, repair=repair)
-    return read_gis(p, repair=repair)
+    return read_gis(p, layer=layer, where=where, repair=repair)
+
+
+def _path_list(paths: str | Path | Sequence[str | Path]) -> list[Path]:
+    if isinstance(paths, (str, Path)):
+        return [Path(paths)]
+    return [Path(p) for p in paths]
 
 
 def to_lonlat(waterway: Waterway, xy: np.ndarray) -> np.ndarray:

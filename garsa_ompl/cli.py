@@ -14,13 +14,22 @@ from typing import NoReturn
 
 import numpy as np
 
+from .charts import (
+    DEFAULT_HAZARD_BUFFER_M,
+    DEFAULT_STRUCTURE_BUFFER_M,
+    DEFAULT_UKC_M,
+    load_map,
+)
 from .errors import GarsaError, MapError, ParameterError
 from .export import (
     assessment_json,
     feature_collection,
     network_features,
     route_features,
+    waypoints,
+    write_gpx,
     write_json,
+    write_rtz,
 )
 from .maps import bundled_map
 from .network import DEFAULT_PRUNE_MIN_M, DEFAULT_PRUNE_RATIO, RouteNetwork, build_network
@@ -55,8 +64,17 @@ def _parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     def common(sp: argparse.ArgumentParser) -> None:
-        sp.add_argument("map", nargs="?", help="water polygons (GeoJSON); default: the bundled "
-                        "harbour")
+        sp.add_argument("map", nargs="*", help="water polygons (GeoJSON or any OGR file), or "
+                        "S-57 ENC cells/folders (with --draft); default: the bundled harbour")
+        sp.add_argument("--draft", type=float, help="ENC: the ship's draft (m)")
+        sp.add_argument("--ukc", type=float, default=DEFAULT_UKC_M,
+                        help="ENC: under-keel clearance (m, default %(default)s)")
+        sp.add_argument("--hazard-buffer", type=float, default=DEFAULT_HAZARD_BUFFER_M,
+                        help="ENC: safety radius round shallow hazards (m, default %(default)s)")
+        sp.add_argument("--structure-buffer", type=float, default=DEFAULT_STRUCTURE_BUFFER_M,
+                        help="ENC: buffer round piers and pontoons (m, default %(default)s)")
+        sp.add_argument("--layer", help="GIS file: the layer holding the water polygons")
+        sp.add_argument("--where", help="GIS file: OGR SQL filter, e.g. \"natural = 'water'\"")
         sp.add_argument("--ds", type=float, default=1.0, help="sample spacing along the ridge "
                         "(m, default 1)")
         sp.add_argument("--tolerance", type=float, default=DEFAULT_TOLERANCE_M,
@@ -80,6 +98,10 @@ def _parser() -> argparse.ArgumentParser:
                    help="cap on enumerated routes, shortest first (default %(default)s)")
     a.add_argument("--json", type=Path, help="write the ranking as JSON")
     a.add_argument("--plot", type=Path, help="write a PNG: network heat map, routes, W(s)")
+    a.add_argument("--gpx", type=Path, help="write the best route as GPX (WGS84 waypoints)")
+    a.add_argument("--rtz", type=Path, help="write the best route as RTZ 1.0 (ECDIS import)")
+    a.add_argument("--speed", type=float, default=6.0,
+                   help="leg speed written to RTZ (kn, default %(default)s)")
 
     n = sub.add_parser("network", help="build the route network of a map")
     common(n)
@@ -88,10 +110,10 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _load(args: argparse.Namespace) -> tuple[Waterway, RouteNetwork]:
-    path = Path(args.map) if args.map else bundled_map()
-    if path.is_dir():
-        raise MapError(f"{path}: is a folder, not a map file")
-    waterway = Waterway.from_geojson(path, repair=args.repair)
+    paths = [Path(p) for p in args.map] or [bundled_map()]
+    waterway = load_map(paths, draft=args.draft, repair=args.repair, layer=args.layer,
+                        where=args.where, ukc=args.ukc, hazard_buffer=args.hazard_buffer,
+                        structure_buffer=args.structure_buffer)
     for name in ("ds", "tolerance", "prune_ratio", "prune_min"):
         val = getattr(args, name)
         if not math.isfinite(val) or val < 0 or (val == 0 and name in ("ds", "prune_ratio")):
@@ -113,7 +135,9 @@ def _cmd_assess(args: argparse.Namespace) -> int:
         raise ParameterError(f"--xi must be a positive number of metres, got {args.xi}")
     if args.max_routes < 1:
         raise ParameterError(f"--max-routes must be at least 1, got {args.max_routes}")
-    _check_outputs([args.json, args.geojson, args.plot])
+    if not (math.isfinite(args.speed) and args.speed > 0):
+        raise ParameterError(f"--speed must be a positive number of knots, got {args.speed}")
+    _check_outputs([args.json, args.geojson, args.plot, args.gpx, args.rtz])
     waterway, net = _load(args)
     start = args.start or waterway.default_start
     goal = args.goal or waterway.default_goal
@@ -131,6 +155,13 @@ def _cmd_assess(args: argparse.Namespace) -> int:
         from .plot import plot_assessment
 
         plot_assessment(net, result, args.plot)
+    if args.gpx or args.rtz:
+        best = result.routes[0]
+        wps, leg_w = waypoints(waterway, best.xy, best.width)
+        if args.gpx:
+            write_gpx(args.gpx, waterway, wps, name=f"{waterway.name} route 1")
+        if args.rtz:
+            write_rtz(args.rtz, waterway, wps, leg_w, args.speed, name=f"{waterway.name} route 1")
     return 0
 
 
@@ -164,9 +195,25 @@ def _print_table(waterway: Waterway, net: RouteNetwork, result: Assessment, xi: 
               f"{spi:>9}")
 
 
+def _join_negative_points(argv: Sequence[str]) -> list[str]:
+    """Let ``--start -122.4,47.2`` through: argparse would read the value as an option."""
+    out: list[str] = []
+    it = iter(argv)
+    for arg in it:
+        if arg in ("--start", "--goal"):
+            nxt = next(it, None)
+            if nxt is None:
+                out.append(arg)
+            else:
+                out.append(f"{arg}={nxt}")
+        else:
+            out.append(arg)
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit status (0 ok, 2 bad input)."""
-    args = _parser().parse_args(argv)
+    args = _parser().parse_args(_join_negative_points(sys.argv[1:] if argv is None else argv))
     try:
         if args.command == "assess":
             return _cmd_assess(args)

@@ -116,3 +116,155 @@ def write_json(path: str | Path, doc: dict[str, Any]) -> Path:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+# -- waypoints, GPX and RTZ ------------------------------------------------------------------
+RTZ_NS = "http://www.cirm.org/RTZ/1/0"
+GPX_NS = "http://www.topografix.com/GPX/1/1"
+_M_PER_NM = 1852.0
+
+
+def waypoints(waterway: Waterway, xy: np.ndarray, width: np.ndarray,
+              tolerance: float = 10.0) -> tuple[np.ndarray, np.ndarray]:
+    """Turning points of a dense path (local m) and the smallest DWC of each leg (m).
+
+    Douglas-Peucker at ``tolerance`` m, halved until every straight leg stays in water with
+    at least half the smallest DWC of the stretch of path it replaces.
+    """
+    import shapely
+
+    line = shapely.LineString(xy)
+    boundary = waterway.water.boundary
+    tol = float(tolerance)
+    while True:
+        simple = np.asarray(shapely.simplify(line, tol, preserve_topology=False).coords)
+        idx = _vertex_index(xy, simple)
+        leg_w = np.array([width[a:b + 1].min() for a, b in zip(idx[:-1], idx[1:],
+                                                                  strict=True)])
+        ok = True
+        for k in range(len(simple) - 1):
+            n = max(2, int(np.linalg.norm(simple[k + 1] - simple[k]) / 2.0) + 1)
+            pts = simple[k] + np.linspace(0, 1, n)[:, None] * (simple[k + 1] - simple[k])
+            inside = waterway.contains(pts[:, 0], pts[:, 1]).all()
+            clear = shapely.distance(boundary, shapely.points(pts)).min()
+            if not inside or clear < 0.5 * leg_w[k] - 1e-6:
+                ok = False
+                break
+        if ok or tol < 0.05:
+            return simple, leg_w
+        tol /= 2.0
+
+
+def _vertex_index(xy: np.ndarray, subset: np.ndarray) -> np.ndarray:
+    """Indices in ``xy`` of the vertices ``subset`` (kept in order by a simplification)."""
+    out, j = [], 0
+    for p in subset:
+        while j < len(xy) - 1 and not (xy[j] == p).all():
+            j += 1
+        out.append(j)
+    out[-1] = len(xy) - 1
+    return np.asarray(out)
+
+
+def _lonlat(waterway: Waterway, xy: np.ndarray) -> np.ndarray:
+    from .charts import to_lonlat
+
+    return to_lonlat(waterway, xy)
+
+
+def _write_text(path: str | Path, text: str) -> Path:
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent or Path("."))
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def write_gpx(path: str | Path, waterway: Waterway, wps: np.ndarray, name: str = "route",
+              track: tuple[np.ndarray, np.ndarray] | None = None) -> Path:
+    """A GPX 1.1 route (named waypoints WP001...) and optionally a timed track
+    ``(xy (n, 2) local m, t (n,) s from 2000-01-01T00:00:00Z)``; positions in WGS84."""
+    from xml.sax.saxutils import escape
+
+    ll = _lonlat(waterway, wps)
+    lines = ['<?xml version="1.0" encoding="UTF-8"?>',
+             f'<gpx version="1.1" creator="garsa-ompl" xmlns="{GPX_NS}">',
+             f"  <rte><name>{escape(name)}</name>"]
+    for i, (lon, lat) in enumerate(ll):
+        lines.append(f'    <rtept lat="{lat:.8f}" lon="{lon:.8f}"><name>WP{i + 1:03d}</name>'
+                     "</rtept>")
+    lines.append("  </rte>")
+    if track is not None:
+        import datetime as dt
+
+        txy, tt = track
+        t0 = dt.datetime(2000, 1, 1, tzinfo=dt.timezone.utc)
+        lines.append(f"  <trk><name>{escape(name)}</name><trkseg>")
+        for (lon, lat), t in zip(_lonlat(waterway, txy), tt, strict=True):
+            stamp = (t0 + dt.timedelta(seconds=float(t))).strftime("%Y-%m-%dT%H:%M:%S.%fZ")
+            lines.append(f'    <trkpt lat="{lat:.8f}" lon="{lon:.8f}"><time>{stamp}</time>'
+                         "</trkpt>")
+        lines.append("  </trkseg></trk>")
+    lines.append("</gpx>")
+    return _write_text(path, "\n".join(lines) + "\n")
+
+
+def write_rtz(path: str | Path, waterway: Waterway, wps: np.ndarray, leg_dwc: np.ndarray,
+              leg_speed_kn: np.ndarray | float, name: str = "garsa route",
+              half_beam: float = 0.0) -> Path:
+    """An RTZ 1.0 route (IEC 61174): ``routeInfo``, ``waypoints`` with positions (WGS84) and,
+    on every waypoint after the first, the ``leg`` that arrives there: ``speedMax`` (kn) and
+    port/starboard cross-track limits (NM) of the leg's smallest DWC less ``half_beam`` (m)."""
+    from xml.sax.saxutils import quoteattr
+
+    ll = _lonlat(waterway, wps)
+    speeds = np.broadcast_to(np.asarray(leg_speed_kn, float), (max(len(wps) - 1, 0),))
+    lines = ['<?xml version="1.0" encoding="UTF-8"?>',
+             f'<route xmlns="{RTZ_NS}" version="1.0">',
+             f"  <routeInfo routeName={quoteattr(name)} routeAuthor=\"garsa-ompl\" "
+             'routeStatus="Not for navigation"/>',
+             "  <waypoints>",
+             '    <defaultWaypoint radius="0.05"><leg geometryType="Loxodrome"/>'
+             "</defaultWaypoint>"]
+    for i, (lon, lat) in enumerate(ll):
+        body = f'<position lat="{lat:.8f}" lon="{lon:.8f}"/>'
+        if i > 0:
+            xtd = max(float(leg_dwc[i - 1]) - half_beam, 0.0) / _M_PER_NM
+            body += (f'<leg portsideXTD="{xtd:.4f}" starboardXTD="{xtd:.4f}" '
+                     f'geometryType="Loxodrome" speedMax="{speeds[i - 1]:.2f}"/>')
+        lines.append(f'    <waypoint id="{i + 1}" name="WP{i + 1:03d}">{body}</waypoint>')
+    lines += ["  </waypoints>", "</route>"]
+    return _write_text(path, "\n".join(lines) + "\n")
+
+
+def read_rtz(path: str | Path) -> dict[str, Any]:
+    """Read an RTZ 1.x route: ``{"name", "waypoints": [{"id", "name", "lat", "lon",
+    "leg": {...attributes} or None}]}``; raises MapError on a file that is not RTZ."""
+    import xml.etree.ElementTree as ET
+
+    from .errors import MapError
+
+    try:
+        root = ET.parse(path).getroot()
+    except (ET.ParseError, OSError) as exc:
+        raise MapError(f"{path}: not a readable RTZ file ({exc})") from None
+    ns_uri = root.tag[1:].split("}")[0] if root.tag.startswith("{") else ""
+    if not root.tag.endswith("route") or not ns_uri.startswith("http://www.cirm.org/RTZ/"):
+        raise MapError(f"{path}: not an RTZ route (root {root.tag!r})")
+    ns = {"r": ns_uri}
+    info = root.find("r:routeInfo", ns)
+    wps = []
+    for wp in root.findall("r:waypoints/r:waypoint", ns):
+        pos = wp.find("r:position", ns)
+        if pos is None:
+            raise MapError(f"{path}: waypoint {wp.get('id')} has no position")
+        leg = wp.find("r:leg", ns)
+        wps.append({"id": int(wp.get("id", "0")), "name": wp.get("name"),
+                    "lat": float(pos.get("lat", "nan")), "lon": float(pos.get("lon", "nan")),
+                    "leg": dict(leg.attrib) if leg is not None else None})
+    return {"name": info.get("routeName") if info is not None else None, "waypoints": wps}

@@ -139,6 +139,8 @@ class RouteNetwork:
             xmin, ymin, xmax, ymax = ww.water.bounds
             where = "outside the map" if not (xmin <= x <= xmax and ymin <= y <= ymax) else (
                 "on land")
+            if ww.explain is not None:
+                where = ww.explain(x, y) or where
             raise PointError(f"point {_fmt(ww, (x, y))} is {where}")
         p = np.array([x, y])
         boundary = ww.water.boundary

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -56,6 +57,8 @@ class Waterway:
     name: str = "waterway"
     default_start: tuple[float, float] | None = None
     default_goal: tuple[float, float] | None = None
+    #: Optional: why a local point (m) is not navigable, e.g. "too shallow" on a chart.
+    explain: Callable[[float, float], str | None] | None = None
 
     def __post_init__(self) -> None:
         shapely.prepare(self.water)

@@ -115,7 +115,7 @@ def test_disconnected_waters_and_bad_map(tmp_path, capsys):
     bad.write_text("{")
     assert main(["network", str(bad)]) == 2
     assert main(["network", str(tmp_path)]) == 2
-    assert "folder" in capsys.readouterr().err
+    assert "folder" in capsys.readouterr().err  # an ENC folder needs --draft
 
 
 def test_console_script_runs_without_traceback(tmp_path):
@@ -133,3 +133,10 @@ def test_nothing_half_written_on_failure(tmp_path):
     out = tmp_path / "a.json"
     assert main(["assess", "--start", "1,1", "--json", str(out)]) == 2
     assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+def test_negative_coordinates_need_no_equals_sign():
+    from garsa_ompl.cli import _join_negative_points
+
+    assert _join_negative_points(["assess", "--start", "-122.4,47.2", "--goal", "-1,-2"]) == [
+        "assess", "--start=-122.4,47.2", "--goal=-1,-2"]

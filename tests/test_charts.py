@@ -1,0 +1,215 @@
+"""Real charts (NOAA ENC in ../shared/data): draft-aware water, hazards, updates, RTZ/GPX."""
+
+from __future__ import annotations
+
+import shutil
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+import shapely
+from pyproj import Transformer
+
+from garsa_ompl import MapError, ParameterError, PointError, assess, build_network
+from garsa_ompl import charts
+from garsa_ompl.charts import find_cells, is_s57, load_map, read_enc, read_gis, to_lonlat
+from garsa_ompl.cli import main
+from garsa_ompl.export import read_rtz, waypoints, write_gpx, write_rtz
+
+pytest.importorskip("pyogrio")
+
+TACOMA = "noaa_us5wa22m_tacoma/ENC_ROOT/US5WA22M"
+CHESAPEAKE = "noaa_us4md81m_chesapeake"
+TACOMA_BAY = (-122.45066, 47.28790)  # Commencement Bay, charted 9.1 m and deeper
+TACOMA_CHANNEL = (-122.37887, 47.25658)  # dredged channel (DRGARE), 15 m
+CHES_DEEP_A = (-76.42998, 38.69888)  # main channel, 18.2 m
+CHES_DEEP_B = (-76.33821, 38.82381)  # Eastern Bay, 9.1 m
+CHES_CREEK = (-76.36057, 38.67105)  # charted 1.8 m
+
+
+@pytest.fixture(scope="module")
+def tacoma_dir(request):
+    from .conftest import SHARED_DATA
+
+    d = SHARED_DATA / TACOMA
+    if not d.is_dir():
+        pytest.skip(f"NOAA cell US5WA22M not present at {d}")
+    return d
+
+
+@pytest.fixture(scope="module")
+def chesapeake_cell():
+    from .conftest import SHARED_DATA
+
+    p = SHARED_DATA / CHESAPEAKE / "US4MD81M.000"
+    if not p.is_file():
+        pytest.skip(f"NOAA cell US4MD81M not present at {p}")
+    return p
+
+
+def _local(ww, lonlat):
+    t = Transformer.from_crs(4326, ww.crs, always_xy=True)
+    return t.transform(*lonlat)
+
+
+def _depth_layers(cell, crs):
+    t = Transformer.from_crs(4326, crs, always_xy=True)
+    geoms, depth = [], []
+    for layer in ("DEPARE", "DRGARE"):
+        g, f = charts._read_layer(cell, layer, ["DRVAL1"])
+        keep = charts._is_polygonal(g)
+        geoms.extend(shapely.transform(g[keep], lambda xy: np.column_stack(
+            t.transform(xy[:, 0], xy[:, 1]))))
+        depth.extend(f["DRVAL1"][keep])
+    return np.asarray(geoms, dtype=object), np.asarray(depth)
+
+
+def _hazards(cell, crs, need):
+    t = Transformer.from_crs(4326, crs, always_xy=True)
+    out = []
+    for layer in ("OBSTRN", "WRECKS", "UWTROC"):
+        g, f = charts._read_layer(cell, layer, ["VALSOU"])
+        bad = ~(f["VALSOU"] >= need)
+        out.extend(shapely.transform(g[bad], lambda xy: np.column_stack(
+            t.transform(xy[:, 0], xy[:, 1]))))
+    return out
+
+
+def test_cells_are_found_by_content(tacoma_dir, tmp_path):
+    (cell,) = find_cells([tacoma_dir.parent])
+    assert cell.path.name == "US5WA22M.000" and len(cell.updates) == 4
+    renamed = tmp_path / "chart.bin"
+    shutil.copy(tacoma_dir / "US5WA22M.000", renamed)
+    assert is_s57(renamed) and not is_s57(tacoma_dir / "US5WA22A.TXT")
+
+
+def test_tacoma_area_shrinks_with_draft(tacoma_dir):
+    areas = [read_enc(tacoma_dir, draft=d, ukc=1.0).water.area for d in (2.0, 5.0, 8.0, 11.0)]
+    assert all(a > b for a, b in zip(areas, areas[1:]))
+
+
+def test_tacoma_route_is_deep_enough_and_clear_of_hazards(tacoma_dir):
+    draft, ukc, buf = 8.0, 1.0, 20.0
+    ww = read_enc(tacoma_dir, draft=draft, ukc=ukc, hazard_buffer=buf)
+    assert ww.map_crs.to_epsg() == 4326 and ww.crs.to_epsg() == 32610
+    net = build_network(ww, tolerance=0.0)
+    res = assess(net, _local(ww, TACOMA_BAY), _local(ww, TACOMA_CHANNEL))
+    assert res.routes
+    cell = tacoma_dir / "US5WA22M.000"
+    geoms, depth = _depth_layers(cell, ww.crs)
+    tree = shapely.STRtree(geoms)
+    hazards = shapely.union_all(_hazards(cell, ww.crs, draft + ukc))
+    for r in res.routes[:5]:
+        pts = shapely.points(r.xy)
+        pi, gi = tree.query(pts, predicate="within")
+        best = np.full(len(r.xy), -np.inf)
+        np.maximum.at(best, pi, depth[gi])
+        assert (best >= draft + ukc).all()
+        assert shapely.distance(hazards, pts).min() >= buf - 1e-6
+
+
+def test_chesapeake_route_between_deep_points_and_none_into_a_creek(chesapeake_cell):
+    ww = read_enc(chesapeake_cell, draft=3.0)
+    net = build_network(ww)
+    res = assess(net, _local(ww, CHES_DEEP_A), _local(ww, CHES_DEEP_B))
+    assert res.routes and res.routes[0].length > 10_000
+    with pytest.raises(PointError, match=r"charted 1\.8 m deep, too shallow for draft 3 m"):
+        assess(net, _local(ww, CHES_DEEP_A), _local(ww, CHES_CREEK))
+
+
+def test_updates_out_of_sequence_and_bad_cells(tacoma_dir, tmp_path):
+    cell_dir = tmp_path / "US5WA22M"
+    shutil.copytree(tacoma_dir, cell_dir)
+    (cell_dir / "US5WA22M.002").unlink()
+    with pytest.raises(MapError, match=r"out of sequence \(missing \.002\)"):
+        read_enc(cell_dir, draft=5.0)
+    not_enc = tmp_path / "fake.000"
+    not_enc.write_text("hello")
+    with pytest.raises(MapError, match="not an S-57 file"):
+        read_enc(not_enc, draft=5.0)
+    with pytest.raises(ParameterError, match="draft"):
+        read_enc(tacoma_dir, draft=0.0)
+    with pytest.raises(ParameterError, match="draft"):
+        read_enc(tacoma_dir, draft=-2.0)
+    with pytest.raises(ParameterError, match="needs the ship's draft"):
+        load_map(tacoma_dir)
+
+
+def test_cell_without_depth_areas_is_refused(tacoma_dir, monkeypatch):
+    real = charts._read_layer
+
+    def no_depth(path, layer, columns):
+        if layer in ("DEPARE", "DRGARE"):
+            return np.empty(0, dtype=object), {c: np.empty(0) for c in columns}
+        return real(path, layer, columns)
+
+    monkeypatch.setattr(charts, "_read_layer", no_depth)
+    with pytest.raises(MapError, match="no depth areas"):
+        read_enc(tacoma_dir, draft=5.0)
+
+
+def test_cli_on_a_cell_exits_2_and_writes_nothing_on_bad_input(tacoma_dir, tmp_path, capsys):
+    out = tmp_path / "r.json"
+    cell = str(tacoma_dir / "US5WA22M.000")
+    assert main(["assess", cell, "--draft", "0", "--start", "1,1", "--goal", "2,2",
+                 "--json", str(out)]) == 2
+    assert "draft" in capsys.readouterr().err and not out.exists()
+    start = f"{TACOMA_BAY[0]},{TACOMA_BAY[1]}"
+    goal = f"{TACOMA_CHANNEL[0]},{TACOMA_CHANNEL[1]}"
+    rtz = tmp_path / "r.rtz"
+    assert main(["assess", cell, "--draft", "8", "--start", start, "--goal", goal,
+                 "--json", str(out), "--rtz", str(rtz), "--max-routes", "20"]) == 0
+    assert out.exists() and rtz.exists()
+    assert read_rtz(rtz)["waypoints"][0]["lon"] == pytest.approx(TACOMA_BAY[0], abs=1e-6)
+
+
+def test_rtz_has_the_rtz10_structure_and_round_trips(harbour, harbour_net, tmp_path):
+    s, g = harbour.to_local(np.array([harbour.default_start, harbour.default_goal]))
+    best = assess(harbour_net, tuple(s), tuple(g)).routes[0]
+    wps, leg_w = waypoints(harbour, best.xy, best.width)
+    assert 2 <= len(wps) < len(best.xy) / 10
+    # every straight leg stays in water with half the route's local DWC
+    for k in range(len(wps) - 1):
+        pts = np.linspace(wps[k], wps[k + 1], 50)
+        assert harbour.contains(pts[:, 0], pts[:, 1]).all()
+        assert shapely.distance(harbour.water.boundary, shapely.points(pts)).min() >= (
+            0.5 * leg_w[k] - 1e-6)
+    path = write_rtz(tmp_path / "r.rtz", harbour, wps, leg_w, 7.5, name="test route")
+    root = ET.parse(path).getroot()
+    ns = {"r": "http://www.cirm.org/RTZ/1/0"}
+    assert root.tag == "{http://www.cirm.org/RTZ/1/0}route" and root.get("version") == "1.0"
+    assert [c.tag.split("}")[1] for c in root] == ["routeInfo", "waypoints"]
+    assert root.find("r:routeInfo", ns).get("routeName") == "test route"
+    wp_el = root.findall("r:waypoints/r:waypoint", ns)
+    assert len(wp_el) == len(wps)
+    ids = [int(w.get("id")) for w in wp_el]
+    assert ids == list(range(1, len(wps) + 1))
+    for w in wp_el:
+        assert w.find("r:position", ns) is not None
+    back = read_rtz(path)
+    ll = to_lonlat(harbour, wps)
+    assert np.allclose([[w["lon"], w["lat"]] for w in back["waypoints"]], ll, atol=1e-8)
+    assert back["waypoints"][0]["leg"] is None
+    assert all(float(w["leg"]["speedMax"]) == 7.5 for w in back["waypoints"][1:])
+    gpx = write_gpx(tmp_path / "r.gpx", harbour, wps)
+    assert ET.parse(gpx).getroot().tag.endswith("gpx")
+    bad = tmp_path / "bad.rtz"
+    bad.write_text("<gpx/>")
+    with pytest.raises(MapError):
+        read_rtz(bad)
+
+
+def test_gis_files_through_pyogrio(harbour, tmp_path):
+    pyogrio = pytest.importorskip("pyogrio")
+    path = tmp_path / "water.gpkg"
+    polys = list(getattr(harbour.water, "geoms", [harbour.water]))
+    extra = shapely.box(0, 0, 10, 10)  # a far-away 'land' feature filtered out by --where
+    geoms = np.array(shapely.to_wkb(polys + [extra]), dtype=object)
+    kinds = np.array(["water"] * len(polys) + ["land"], dtype=object)
+    pyogrio.raw.write(path, geoms, [kinds], ["kind"], layer="areas", driver="GPKG",
+                      geometry_type="Polygon", crs="EPSG:32632")
+    ww = read_gis(path, layer="areas", where="kind = 'water'")
+    assert ww.water.area == pytest.approx(harbour.water.area, rel=1e-9)
+    assert load_map(path, layer="areas", where="kind = 'water'").crs.to_epsg() == 32632
+    with pytest.raises(MapError):
+        read_gis(path, layer="nope")
