@@ -10,8 +10,7 @@ import pytest
 import shapely
 from pyproj import Transformer
 
-from garsa_ompl import MapError, ParameterError, PointError, assess, build_network
-from garsa_ompl import charts
+from garsa_ompl import MapError, ParameterError, PointError, assess, build_network, charts
 from garsa_ompl.charts import find_cells, is_s57, load_map, read_enc, read_gis, to_lonlat
 from garsa_ompl.cli import main
 from garsa_ompl.export import read_rtz, waypoints, write_gpx, write_rtz
@@ -85,7 +84,7 @@ def test_cells_are_found_by_content(tacoma_dir, tmp_path):
 
 def test_tacoma_area_shrinks_with_draft(tacoma_dir):
     areas = [read_enc(tacoma_dir, draft=d, ukc=1.0).water.area for d in (2.0, 5.0, 8.0, 11.0)]
-    assert all(a > b for a, b in zip(areas, areas[1:]))
+    assert all(a > b for a, b in zip(areas[:-1], areas[1:], strict=True))
 
 
 def test_tacoma_route_is_deep_enough_and_clear_of_hazards(tacoma_dir):
