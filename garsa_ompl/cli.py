@@ -84,6 +84,9 @@ def _parser() -> argparse.ArgumentParser:
                         "(default %(default)s)")
         sp.add_argument("--prune-min", type=float, default=DEFAULT_PRUNE_MIN_M,
                         help="pruning rule: absolute reach (m, default %(default)s)")
+        sp.add_argument("--method", choices=("exact", "march"), default="exact",
+                        help="DWC engine: exact segment Voronoi (default) or the paper's "
+                        "virtual-ship march (reference, slow)")
         sp.add_argument("--repair", action="store_true", help="repair invalid polygons "
                         "instead of rejecting them")
         sp.add_argument("--geojson", type=Path, help="write features (GeoJSON, map CRS)")
@@ -120,7 +123,8 @@ def _load(args: argparse.Namespace) -> tuple[Waterway, RouteNetwork]:
             raise ParameterError(f"--{name.replace('_', '-')} must be a positive number, "
                                  f"got {val}")
     net = build_network(waterway, ds=args.ds, tolerance=args.tolerance,
-                        prune_ratio=args.prune_ratio, prune_min_m=args.prune_min)
+                        prune_ratio=args.prune_ratio, prune_min_m=args.prune_min,
+                        method=args.method)
     return waterway, net
 
 

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Protocol
 
 import networkx as nx
 import numpy as np
@@ -32,11 +32,38 @@ import shapely
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components, dijkstra
 
-from .dwc import MedialAxis, Samples, medial_axis
+from .dwc import Samples, medial_axis
 from .errors import ParameterError, PointError
 from .waterway import DEFAULT_TOLERANCE_M, Waterway
 
 DEFAULT_PRUNE_RATIO = 0.5
+
+
+class AxisLike(Protocol):
+    """What the network needs of a ridge: the exact axis or the march's."""
+
+    @property
+    def vertex_xy(self) -> np.ndarray: ...
+
+    @property
+    def vertex_r(self) -> np.ndarray: ...
+
+    @property
+    def edge_uv(self) -> np.ndarray: ...
+
+    @property
+    def edge_length(self) -> np.ndarray: ...
+
+    @property
+    def n_edges(self) -> int: ...
+
+    def sample(self, edges: np.ndarray | None = None, ds: float | None = None) -> Samples: ...
+
+    def edge_samples(self, e: int) -> tuple[np.ndarray, np.ndarray]: ...
+
+    def bounds(self) -> np.ndarray: ...
+
+
 DEFAULT_PRUNE_MIN_M = 5.0
 
 
@@ -96,7 +123,7 @@ class RouteNetwork:
     """
 
     waterway: Waterway
-    axis: MedialAxis
+    axis: AxisLike
     kept: np.ndarray
     graph: nx.MultiGraph
     ds: float
@@ -281,14 +308,28 @@ def build_network(
     tolerance: float = DEFAULT_TOLERANCE_M,
     prune_ratio: float = DEFAULT_PRUNE_RATIO,
     prune_min_m: float = DEFAULT_PRUNE_MIN_M,
+    method: str = "exact",
 ) -> RouteNetwork:
     """Build the route network of a waterway; ``ds`` sample spacing (m), ``tolerance`` the
-    boundary simplification (m), ``prune_ratio`` and ``prune_min_m`` the pruning rule."""
+    boundary simplification (m), ``prune_ratio`` and ``prune_min_m`` the pruning rule.
+
+    ``method="exact"`` uses the segment Voronoi (:mod:`garsa_ompl.dwc`); ``"march"`` the
+    paper's virtual ship (:mod:`garsa_ompl.march`) with v = 1 m/s and dt = ``ds`` s.
+    """
     for name, val in (("ds", ds), ("tolerance", tolerance + 1.0), ("prune_ratio", prune_ratio),
                       ("prune_min_m", prune_min_m + 1.0)):
         if not (val > 0 and math.isfinite(val)):
             raise ParameterError(f"{name} must be positive, got {val}")
-    axis = medial_axis(waterway.simplified(tolerance), ds=ds)
+    water = waterway.simplified(tolerance)
+    axis: AxisLike
+    if method == "exact":
+        axis = medial_axis(water, ds=ds)
+    elif method == "march":
+        from .march import march_axis
+
+        axis = march_axis(water, v=1.0, dt=ds)
+    else:
+        raise ParameterError(f"unknown method {method!r} (use 'exact' or 'march')")
     kept = prune(axis, prune_ratio, prune_min_m)
     graph = _pathway_graph(axis, kept)
     return RouteNetwork(waterway, axis, kept, graph, float(ds), float(tolerance))
@@ -310,7 +351,7 @@ def _chains(uv: np.ndarray, nv: int) -> tuple[np.ndarray, np.ndarray]:
     return chain, deg
 
 
-def prune(axis: MedialAxis, prune_ratio: float = DEFAULT_PRUNE_RATIO,
+def prune(axis: AxisLike, prune_ratio: float = DEFAULT_PRUNE_RATIO,
           prune_min_m: float = DEFAULT_PRUNE_MIN_M) -> np.ndarray:
     """Mask of the axis edges that survive the pruning rule of the module docstring."""
     nv = len(axis.vertex_xy)
@@ -362,7 +403,7 @@ def prune(axis: MedialAxis, prune_ratio: float = DEFAULT_PRUNE_RATIO,
     return alive
 
 
-def _pathway_graph(axis: MedialAxis, kept: np.ndarray) -> nx.MultiGraph:
+def _pathway_graph(axis: AxisLike, kept: np.ndarray) -> nx.MultiGraph:
     """The networkx graph of the kept chains (see module docstring)."""
     ids = np.flatnonzero(kept)
     uv = axis.edge_uv[ids]
