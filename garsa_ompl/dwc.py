@@ -17,6 +17,7 @@ apart along the curve.
 
 from __future__ import annotations
 
+import gc
 import math
 from dataclasses import dataclass
 
@@ -149,18 +150,35 @@ def medial_axis(
         pv.AddSegment(seg)
     pv.Construct()
 
-    vxy = np.array([(v.X, v.Y) for v in pv.GetVertices()], dtype=float).reshape(-1, 2)
-    edges = np.array(
-        [(e.start, e.end, e.cell, e.twin, e.is_linear, e.is_primary) for e in pv.GetEdges()],
-        dtype=np.int64,
-    ).reshape(-1, 6)
-    cells = np.array([(c.site, c.source_category) for c in pv.GetCells()], dtype=np.int64)
-    cells = cells.reshape(-1, 2)
+    gc_was_on = gc.isenabled()
+    gc.disable()  # millions of short-lived wrapper objects: the collector only slows them down
+    try:
+        vxy = np.fromiter(((v.X, v.Y) for _, v in pv.EnumerateVertices()),
+                          dtype=np.dtype((float, 2)), count=pv.CountVertices()).reshape(-1, 2)
+        edges = np.fromiter(
+            ((e.start, e.end, e.cell, e.twin, e.is_linear, e.is_primary)
+             for _, e in pv.EnumerateEdges()),
+            dtype=np.dtype((np.int64, 6)), count=pv.CountEdges()).reshape(-1, 6)
+        start, end, cell, twin, linear, primary = edges.T
+        # Candidate interior edges: an end vertex in water (Voronoi edges never cross a site).
+        # (in grid units, where boundary vertices are exact integers and test as not inside)
+        grid_water = shapely.transform(shifted, lambda xy: np.rint(xy / grid))
+        shapely.prepare(grid_water)
+        v_in = shapely.contains_xy(grid_water, vxy[:, 0], vxy[:, 1])
+        idx = np.arange(len(edges))
+        finite = (start >= 0) & (end >= 0)
+        keep = (primary == 1) & finite & (idx < twin)
+        keep[keep] &= v_in[start[keep]] | v_in[end[keep]]
+        # Site of each needed cell, fetched one cell at a time (cheaper than all of them).
+        need = np.unique(np.r_[cell[keep], cell[twin[keep]]])
+        cells = np.zeros((len(cell) and int(cell.max()) + 1, 2), dtype=np.int64)
+        cells[need] = np.fromiter(((c.site, c.source_category) for c in map(pv.GetCell,
+                                                                             need.tolist())),
+                                  dtype=np.dtype((np.int64, 2)), count=len(need)).reshape(-1, 2)
+    finally:
+        if gc_was_on:
+            gc.enable()
     del pv
-
-    start, end, cell, twin, linear, primary = edges.T
-    idx = np.arange(len(edges))
-    keep = (primary == 1) & (start >= 0) & (end >= 0) & (idx < twin)
 
     u, v = start[keep], end[keep]
     site_a, cat_a = cells[cell[keep]].T
@@ -204,9 +222,10 @@ def medial_axis(
             "n_dir": n_dir, "hs": hs, "u0": u0, "u1": u1, "point": point, "sa": sa,
             "has_pt": has_pt, "span": span}
 
-    # Inside test at each edge's middle.
+    # Exact test at each edge's middle (the cheap vertex test above lets through edges that
+    # meet the shore at a vertex computed a hair inside it).
     mid = _points_on_edges(np.full(len(u), 0.5), np.arange(len(u)), geom)
-    sel = np.flatnonzero(shapely.contains_xy(shifted, mid[:, 0] * grid, mid[:, 1] * grid))
+    sel = np.flatnonzero(shapely.contains_xy(grid_water, mid[:, 0], mid[:, 1]))
     if sel.size == 0:
         raise GeometryError("the water has no medial axis (degenerate geometry)")
     geom = {k: v[sel] for k, v in geom.items()}
