@@ -26,14 +26,18 @@ from .export import (
     feature_collection,
     network_features,
     route_features,
+    route_record,
+    spi_value,
     waypoints,
     write_gpx,
     write_json,
     write_rtz,
 )
+from .geometric.plan import PLANNERS
 from .maps import bundled_map
 from .network import DEFAULT_PRUNE_MIN_M, DEFAULT_PRUNE_RATIO, RouteNetwork, build_network
 from .routes import DEFAULT_MAX_ROUTES, Assessment, assess
+from .ship import ShipProfile
 from .spi import DEFAULT_XI_M
 from .waterway import DEFAULT_TOLERANCE_M, Waterway
 
@@ -56,6 +60,22 @@ def _point(text: str) -> tuple[float, float]:
     if not (math.isfinite(x) and math.isfinite(y)):
         raise argparse.ArgumentTypeError(f"expected finite coordinates, got {text!r}")
     return x, y
+
+
+def _pose(text: str) -> tuple[float, ...]:
+    parts = text.split(",")
+    if len(parts) == 3:
+        try:
+            x, y, h = (float(v) for v in parts)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected X,Y[,HEADING], got {text!r}") from None
+        if not all(math.isfinite(v) for v in (x, y, h)):
+            raise argparse.ArgumentTypeError(f"expected finite numbers, got {text!r}")
+        return x, y, h
+    try:
+        return _point(text)
+    except argparse.ArgumentTypeError:
+        raise argparse.ArgumentTypeError(f"expected X,Y[,HEADING], got {text!r}") from None
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -105,6 +125,25 @@ def _parser() -> argparse.ArgumentParser:
     a.add_argument("--rtz", type=Path, help="write the best route as RTZ 1.0 (ECDIS import)")
     a.add_argument("--speed", type=float, default=6.0,
                    help="leg speed written to RTZ (kn, default %(default)s)")
+
+    pl = sub.add_parser("plan", help="plan a path along the SPI-best route with OMPL")
+    common(pl)
+    pl.add_argument("--start", type=_pose, help="X,Y[,HEADING] in the map's CRS; heading in "
+                    "degrees clockwise from north (plans with Dubins curves)")
+    pl.add_argument("--goal", type=_pose, help="X,Y[,HEADING] in the map's CRS")
+    pl.add_argument("--planner", default="RRTstar", help="OMPL planner: " + ", ".join(PLANNERS))
+    pl.add_argument("--time", type=float, default=1.0, help="planning time (s, default 1)")
+    pl.add_argument("--iterations", type=int, help="planner iterations instead of a time "
+                    "limit (reproducible with --seed)")
+    pl.add_argument("--seed", type=int, help="OMPL random seed")
+    pl.add_argument("--beam", type=float, default=ShipProfile.beam, help="ship beam (m)")
+    pl.add_argument("--margin", type=float, default=ShipProfile.margin,
+                    help="clearance beyond half the beam (m)")
+    pl.add_argument("--xi", type=float, default=DEFAULT_XI_M, help="DWC threshold (m)")
+    pl.add_argument("--no-corridor", action="store_true", help="plan in the whole waterway")
+    pl.add_argument("--json", type=Path, help="write route and path as JSON")
+    pl.add_argument("--gpx", type=Path, help="write the path as GPX")
+    pl.add_argument("--rtz", type=Path, help="write the path as RTZ 1.0")
 
     n = sub.add_parser("network", help="build the route network of a map")
     common(n)
@@ -169,6 +208,72 @@ def _cmd_assess(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_plan(args: argparse.Namespace) -> int:
+    from .geometric import plan
+
+    for name in ("xi", "time", "beam"):
+        val = getattr(args, name)
+        if not (math.isfinite(val) and val > 0):
+            raise ParameterError(f"--{name} must be a positive number, got {val}")
+    if args.iterations is not None and args.iterations < 1:
+        raise ParameterError(f"--iterations must be at least 1, got {args.iterations}")
+    ship = ShipProfile(beam=args.beam, margin=args.margin)
+    _check_outputs([args.json, args.geojson, args.gpx, args.rtz])
+    waterway, net = _load(args)
+    start: tuple[float, ...] | None = args.start or waterway.default_start
+    goal: tuple[float, ...] | None = args.goal or waterway.default_goal
+    if start is None or goal is None:
+        raise ParameterError("give --start and --goal (this map has no default start/goal)")
+    if (len(start) == 3) != (len(goal) == 3):
+        raise ParameterError("give a heading for both --start and --goal, or for neither")
+    s_local, g_local = waterway.to_local(np.array([start[:2], goal[:2]]))
+    start_heading = goal_heading = None
+    if len(start) == 3 and len(goal) == 3:
+        start_heading = math.radians(90.0 - float(start[2]))  # compass -> counter-clockwise
+        goal_heading = math.radians(90.0 - float(goal[2]))
+    res = plan(net, tuple(s_local), tuple(g_local), ship=ship, planner=args.planner,
+               time_limit=args.time, iterations=args.iterations, seed=args.seed, xi=args.xi,
+               corridor=not args.no_corridor, start_heading=start_heading,
+               goal_heading=goal_heading)
+    m = res.metrics
+    spi_txt = "inf" if math.isinf(m.spi) else f"{m.spi:.2f}"
+    print(f"{waterway.name} ({waterway.epsg}): {res.planner} in the corridor of the SPI-best "
+          f"route ({res.route.length:.0f} m, SPI "
+          f"{'inf' if math.isinf(res.route.spi) else f'{res.route.spi:.2f}'})")
+    print(f"path: {m.length_m:.0f} m, min clearance {m.min_clearance_m:.1f} m, min DWC "
+          f"{m.min_dwc_m:.1f} m, SPI {spi_txt}, solved in {res.solve_time_s:.2f} s "
+          f"({res.vertices} vertices)")
+    geo = waterway.map_crs.is_geographic
+    path_rec = {"planner": res.planner,
+                "geometry": np.round(waterway.to_map(res.xy), 7 if geo else 3).tolist(),
+                "length_m": round(m.length_m, 3), "min_clearance_m": round(m.min_clearance_m, 3),
+                "min_dwc_m": round(m.min_dwc_m, 3), "spi": spi_value(m.spi),
+                "solve_time_s": round(res.solve_time_s, 4)}
+    if args.json:
+        write_json(args.json, {"route": route_record(waterway, res.route, 1), "path": path_rec})
+    if args.geojson:
+        feats = [{"type": "Feature", "properties": {"feature": "route",
+                                                    **{k: v for k, v in route_record(
+                                                        waterway, res.route, 1).items()
+                                                       if k != "geometry"}},
+                  "geometry": {"type": "LineString",
+                               "coordinates": route_record(waterway, res.route, 1)["geometry"]}},
+                 {"type": "Feature", "properties": {"feature": "path", **{
+                     k: v for k, v in path_rec.items() if k != "geometry"}},
+                  "geometry": {"type": "LineString", "coordinates": path_rec["geometry"]}}]
+        write_json(args.geojson, feature_collection(waterway, feats))
+    if args.gpx or args.rtz:
+        from .geometric.plan import path_widths
+
+        leg_w = path_widths(net, res.xy)
+        if args.gpx:
+            write_gpx(args.gpx, waterway, res.xy, name=f"{waterway.name} path")
+        if args.rtz:
+            write_rtz(args.rtz, waterway, res.xy, leg_w, ship.v_max * 3600 / 1852,
+                      name=f"{waterway.name} path", half_beam=0.5 * ship.beam)
+    return 0
+
+
 def _cmd_network(args: argparse.Namespace) -> int:
     _check_outputs([args.geojson, args.plot])
     waterway, net = _load(args)
@@ -221,6 +326,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if args.command == "assess":
             return _cmd_assess(args)
+        if args.command == "plan":
+            return _cmd_plan(args)
         return _cmd_network(args)
     except GarsaError as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)

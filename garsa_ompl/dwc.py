@@ -159,7 +159,7 @@ def medial_axis(
             ((e.start, e.end, e.cell, e.twin, e.is_linear, e.is_primary)
              for _, e in pv.EnumerateEdges()),
             dtype=np.dtype((np.int64, 6)), count=pv.CountEdges()).reshape(-1, 6)
-        start, end, cell, twin, linear, primary = edges.T
+        start, end, cell, twin, linear, primary = np.asarray(edges, dtype=np.int64).T
         # Candidate interior edges: an end vertex in water (Voronoi edges never cross a site).
         # (in grid units, where boundary vertices are exact integers and test as not inside)
         grid_water = shapely.transform(shifted, lambda xy: np.rint(xy / grid))

@@ -41,3 +41,27 @@ def shared_data() -> Path:
     if not SHARED_DATA.is_dir():
         pytest.skip(f"real chart data not present at {SHARED_DATA}")
     return SHARED_DATA
+
+
+def shortcut_map() -> shapely.Geometry:
+    """Two basins joined by a wide U-shaped detour (W = 80 m) and a 30 m, 500 m long
+    shortcut straight between them: the closed-form case for 'safe versus short'."""
+    basin_a = box(0, 0, 600, 400)
+    basin_b = box(1100, 0, 1700, 400)
+    shortcut = box(600, 185, 1100, 215)
+    detour = shapely.union_all([box(220, 400, 380, 900), box(220, 740, 1480, 900),
+                                box(1320, 400, 1480, 900)])
+    return shapely.union_all([basin_a, basin_b, shortcut, detour])
+
+
+SHORTCUT_START = (300.0, 200.0)
+SHORTCUT_GOAL = (1400.0, 200.0)
+
+
+# OMPL's seed takes effect only before its first random number: seed once, for the session.
+try:
+    from ompl import util as _ou
+
+    _ou.RNG.setSeed(20261213)
+except ImportError:  # pragma: no cover
+    pass

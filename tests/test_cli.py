@@ -140,3 +140,39 @@ def test_negative_coordinates_need_no_equals_sign():
 
     assert _join_negative_points(["assess", "--start", "-122.4,47.2", "--goal", "-1,-2"]) == [
         "assess", "--start=-122.4,47.2", "--goal=-1,-2"]
+
+
+def _plan_json(tmp_path, name):
+    out = tmp_path / name
+    proc = subprocess.run([sys.executable, "-m", "garsa_ompl.cli", "plan", "--iterations", "300",
+                           "--seed", "7", "--json", str(out)], capture_output=True, text=True,
+                          timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert "leaked" not in proc.stderr  # OMPL objects are released before exit
+    return json.loads(out.read_text())
+
+
+def test_plan_json_and_seeded_runs_are_reproducible(tmp_path, harbour):
+    a = _plan_json(tmp_path, "a.json")
+    b = _plan_json(tmp_path, "b.json")
+    assert set(a) == {"route", "path"}
+    assert set(a["path"]) == {"planner", "geometry", "length_m", "min_clearance_m", "min_dwc_m",
+                              "spi", "solve_time_s"}
+    assert a["path"]["geometry"] == b["path"]["geometry"]
+    xy = np.array(a["path"]["geometry"])
+    assert shapely.contains_xy(harbour.water, xy[:, 0], xy[:, 1]).all()
+    assert np.allclose(xy[0], harbour.default_start)
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["plan", "--planner", "PRM"], "deadlocks"),
+    (["plan", "--planner", "Nope"], "unknown planner"),
+    (["plan", "--beam", "500"], "wide enough"),
+    (["plan", "--start", "562200,5930604"], "too close to the shore"),
+    (["plan", "--iterations", "2"], "no valid path"),
+    (["plan", "--start", "562200,5930700,90"], "heading for both"),
+])
+def test_plan_bad_input_exit_2(capsys, argv, needle):
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert needle in err and len(err.splitlines()) == 1

@@ -1,0 +1,142 @@
+"""``DynamicWidthObjective``: path cost tied to the DWC through the SPI's narrowness penalty.
+
+The cost of a motion is ``integral (length_weight + p(W(s))) ds`` with
+``p(W) = -log10(W / xi)`` where ``W < xi`` and 0 elsewhere: the summand of the SPI's
+denominator (eq. 9), per metre. W is the field's DWC. ``motionCost`` integrates with the
+midpoint rule at ``step`` metres (default the field's resolution) along the motion, straight in
+RealVector spaces and along the space's own curves (Dubins, Reeds-Shepp) otherwise;
+``motionCostHeuristic`` is ``length_weight`` times the straight distance, a lower bound, so
+informed planners (InformedRRT*, SORRT*, BIT*) work. The integrand is precomputed on the
+field's grid; across water with no penalty (W >= xi everywhere within reach, known from a
+distance transform of the penalised cells) the integral is exactly ``length_weight`` times the
+distance, so a motion there costs a few lookups however long it is.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from ompl import base as ob
+from scipy.ndimage import distance_transform_edt
+
+from ..field import WidthField
+from ..spi import DEFAULT_XI_M, narrowness_penalty
+from .validity import xy_reader
+
+#: Default weight of length against narrowness (per metre): 10 m of extra length cost as much
+#: as one metre where W = xi * 10**-0.1 = 0.79 xi.
+DEFAULT_LENGTH_WEIGHT = 0.1
+
+
+class DynamicWidthObjective(ob.OptimizationObjective):
+    """Integrated narrowness penalty plus a length term; see the module docstring."""
+
+    def __init__(self, si: Any, field: WidthField, xi: float = DEFAULT_XI_M,
+                 length_weight: float = DEFAULT_LENGTH_WEIGHT, step: float | None = None) -> None:
+        super().__init__(si)
+        if not (xi > 0 and math.isfinite(xi)):
+            raise ValueError(f"xi must be positive, got {xi}")
+        if not (length_weight > 0 and math.isfinite(length_weight)):
+            raise ValueError(f"length_weight must be positive, got {length_weight}")
+        self.field = field
+        self.xi = float(xi)
+        self.length_weight = float(length_weight)
+        self.step = float(step if step is not None else field.res)
+        integrand = self.length_weight + narrowness_penalty(
+            np.maximum(field.dwc_grid, 1e-3), self.xi)
+        self._grid = integrand
+        self._f = integrand.ravel().tolist()
+        self._lookup = field._bilinear
+        space = si.getStateSpace()
+        self._space = space
+        self._straight = isinstance(space, ob.RealVectorStateSpace)
+        self._scratch = None if self._straight else space.allocState()
+        self._xy = xy_reader(space)
+        self._inv_step = 1.0 / self.step
+        # Distance (m) to the nearest penalised grid cell: motions jump across penalty-free
+        # water, where the integrand is exactly length_weight.
+        penalised = (integrand > self.length_weight) & (field.clearance_grid > 0)
+        if penalised.any():
+            zone = distance_transform_edt(~penalised) * field.res
+        else:
+            zone = np.full(integrand.shape, 1e12)
+        self._zone = zone.ravel().tolist()
+        self._zone_slack = 2.0 * field.res  # bilinear and raster error of that distance
+        self.calls = 0
+
+    def release(self) -> None:
+        """Drop the scratch state (Python owns it) before the space goes."""
+        self._scratch = None
+
+    def integrand(self, x: float, y: float) -> float:
+        """Cost per metre at a point: length_weight + the narrowness penalty there."""
+        v = self._lookup(self._f, x, y)
+        return v if v != -math.inf else self.length_weight + 10.0
+
+    def stateCost(self, state: Any) -> Any:  # noqa: N802
+        return ob.Cost(0.0)
+
+    def motionCost(self, s1: Any, s2: Any) -> Any:  # noqa: N802
+        self.calls += 1
+        x1, y1 = self._xy(s1)
+        x2, y2 = self._xy(s2)
+        straight = self._straight
+        if straight:
+            dx, dy = x2 - x1, y2 - y1
+            length = math.hypot(dx, dy)
+        else:
+            length = self._space.distance(s1, s2)
+        if length == 0.0:
+            return ob.Cost(0.0)
+        f, lookup, zone = self._f, self._lookup, self._zone
+        lw, step, inv_len = self.length_weight, self.step, 1.0 / length
+        total = 0.0
+        s = 0.0
+        x, y = x1, y1
+        while s < length:
+            free = lookup(zone, x, y) - self._zone_slack  # metres with no narrowness penalty
+            if free > step:
+                run = min(free, length - s)  # the integrand is exactly length_weight here
+                total += lw * run
+                s += run
+            else:
+                run = min(step, length - s)
+                t = (s + 0.5 * run) * inv_len
+                if straight:
+                    xm, ym = x1 + dx * t, y1 + dy * t
+                else:
+                    self._space.interpolate(s1, s2, t, self._scratch)
+                    xm, ym = self._xy(self._scratch)
+                v = lookup(f, xm, ym)
+                total += (v if v != -math.inf else lw + 10.0) * run
+                s += run
+            if s >= length:
+                break
+            t = s * inv_len
+            if straight:
+                x, y = x1 + dx * t, y1 + dy * t
+            else:
+                self._space.interpolate(s1, s2, t, self._scratch)
+                x, y = self._xy(self._scratch)
+        return ob.Cost(total)
+
+    def motionCostHeuristic(self, s1: Any, s2: Any) -> Any:  # noqa: N802
+        x1, y1 = self._xy(s1)
+        x2, y2 = self._xy(s2)
+        return ob.Cost(self.length_weight * math.hypot(x2 - x1, y2 - y1))
+
+    def path_cost(self, xy: np.ndarray) -> float:
+        """The cost of a polyline (n, 2) in local metres, vectorised (same integral)."""
+        xy = np.asarray(xy, float)
+        total = 0.0
+        for a, b in zip(xy[:-1], xy[1:], strict=True):
+            length = float(np.hypot(*(b - a)))
+            n = int(length * self._inv_step) + 1
+            t = (np.arange(n) + 0.5) / n
+            pts = a + t[:, None] * (b - a)
+            vals = self.field._bilinear_many(self._grid, pts, -math.inf)
+            vals = np.where(np.isfinite(vals), vals, self.length_weight + 10.0)
+            total += float(vals.sum()) * length / n
+        return total

@@ -1,0 +1,118 @@
+"""``WidthValidityChecker`` and an exact-to-the-field ``ClearanceMotionValidator``.
+
+A state is valid where the ship's reference point is in water with clearance at least
+``min_clearance`` (m). The field's interpolated clearance is within ``field.error_m`` of the
+exact one, so the checker requires ``min_clearance + field.error_m`` of the field: a valid state
+is valid against the polygon itself.
+
+Motions are checked by sphere tracing on the field: where the field exceeds the threshold by
+``m``, the next ``m / K`` metres cannot cross it (``K`` bounds the slope of the interpolated
+field), so the validator steps by that much, never less than ``min_step``. No returned path can
+cut a corner between two checked states, unlike OMPL's fixed-resolution discrete checks.
+Works on RealVector(2) (straight motions) and SE2, Dubins and Reeds-Shepp spaces (the space's
+own interpolation, its curves).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import Any
+
+from ompl import base as ob
+
+from ..field import WidthField
+
+#: Upper bound on the slope of the bilinearly interpolated clearance (1-Lipschitz data,
+#: node error <= res / 4): sqrt(2) * 1.5.
+FIELD_SLOPE = 2.2
+
+
+def xy_reader(space: Any) -> Callable[[Any], tuple[float, float]]:
+    """How to read (x, y) in metres from a state of ``space``."""
+    if isinstance(space, ob.RealVectorStateSpace):
+        if space.getDimension() < 2:
+            raise ValueError("a RealVector space needs at least 2 dimensions (x, y)")
+        return lambda s: (s[0], s[1])
+    if isinstance(space, ob.SE2StateSpace):
+        return lambda s: (s.getX(), s.getY())
+    raise ValueError(f"unsupported state space {type(space).__name__}: use RealVector(2), "
+                     "SE2, Dubins or Reeds-Shepp")
+
+
+class WidthValidityChecker(ob.StateValidityChecker):
+    """Valid where the field's clearance is at least ``min_clearance`` (m), conservatively."""
+
+    def __init__(self, si: Any, field: WidthField, min_clearance: float) -> None:
+        super().__init__(si)
+        if not (min_clearance >= 0 and math.isfinite(min_clearance)):
+            raise ValueError(f"min_clearance must be >= 0 m, got {min_clearance}")
+        self.field = field
+        self.min_clearance = float(min_clearance)
+        self.threshold = self.min_clearance + field.error_m
+        self._xy = xy_reader(si.getStateSpace())
+        self._clear = field.clearance
+
+    def isValid(self, state: Any) -> bool:  # noqa: N802 (OMPL's name)
+        x, y = self._xy(state)
+        return bool(self._clear(x, y) >= self.threshold)
+
+    def clearance(self, state: Any) -> float:
+        """Distance (m, conservative) from the state to the nearest invalid state."""
+        x, y = self._xy(state)
+        return float(self._clear(x, y) - self.threshold)
+
+    def margin_at(self, x: float, y: float) -> float:
+        """Field clearance above the validity threshold at a point (m); < 0 is invalid."""
+        return self._clear(x, y) - self.threshold
+
+
+class ClearanceMotionValidator(ob.MotionValidator):
+    """Checks a motion by stepping along it by the clearance margin (sphere tracing)."""
+
+    def __init__(self, si: Any, checker: WidthValidityChecker,
+                 min_step: float | None = None, max_step: float = math.inf) -> None:
+        super().__init__(si)
+        self.checker = checker
+        self.min_step = float(min_step if min_step is not None else checker.field.res / 8)
+        self.max_step = float(max_step)
+        space = si.getStateSpace()
+        self._space = space
+        self._straight = isinstance(space, ob.RealVectorStateSpace)
+        # reused for curved motions (no allocation per call); freed by release()
+        self._scratch = None if self._straight else space.allocState()
+        self._xy = xy_reader(space)
+
+    def release(self) -> None:
+        """Drop the scratch state (Python owns it) before the space goes."""
+        self._scratch = None
+
+    def checkMotion(self, s1: Any, s2: Any, *last_valid: Any) -> bool:  # noqa: N802
+        margin_at = self.checker.margin_at
+        x1, y1 = self._xy(s1)
+        if margin_at(x1, y1) < 0.0:
+            return False
+        x2, y2 = self._xy(s2)
+        if margin_at(x2, y2) < 0.0:
+            return False
+        if self._straight:
+            dx, dy = x2 - x1, y2 - y1
+            length = math.hypot(dx, dy)
+        else:
+            length = self._space.distance(s1, s2)
+        if length == 0.0:
+            return True
+        t = 0.0
+        x, y = x1, y1
+        while True:
+            m = margin_at(x, y)
+            if m < 0.0:
+                return False
+            t += min(max(m / FIELD_SLOPE, self.min_step), self.max_step) / length
+            if t >= 1.0:
+                return True
+            if self._straight:
+                x, y = x1 + dx * t, y1 + dy * t
+            else:
+                self._space.interpolate(s1, s2, t, self._scratch)
+                x, y = self._xy(self._scratch)

@@ -1,0 +1,81 @@
+"""One scorer for any path in water, whatever produced it: length, clearance, DWC, SPI, turns.
+
+Clearances are exact (shapely, against the water polygon); the DWC of the cross-sections the
+path passes is the largest ridge disc containing each point (:func:`~garsa_ompl.field.ridge_dwc`);
+the SPI uses the same resampling as routes: the midpoints of ``ceil(L / ds)`` equal steps.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+import shapely
+
+from .field import ridge_dwc
+from .network import RouteNetwork
+from .spi import DEFAULT_XI_M, spi
+
+
+@dataclass(frozen=True)
+class PathMetrics:
+    """Scores of one path (m, rad/m)."""
+
+    length_m: float
+    min_clearance_m: float
+    mean_clearance_m: float
+    min_dwc_m: float
+    mean_dwc_m: float
+    spi: float
+    max_curvature_per_m: float
+    heading_changes: int
+    in_water: bool
+
+    def as_dict(self) -> dict[str, float | int | bool | str]:
+        d: dict[str, float | int | bool | str] = asdict(self)
+        d["spi"] = "inf" if math.isinf(self.spi) else self.spi
+        return d
+
+
+def resample(xy: np.ndarray, ds: float) -> tuple[np.ndarray, np.ndarray]:
+    """Points at the midpoints of ceil(L / ds) equal steps along a polyline: (s, xy)."""
+    xy = np.asarray(xy, float)
+    seg = np.linalg.norm(np.diff(xy, axis=0), axis=1)
+    s = np.r_[0.0, np.cumsum(seg)]
+    n = max(1, math.ceil(s[-1] / ds - 1e-9))
+    si = (np.arange(n) + 0.5) * (s[-1] / n)
+    return si, np.column_stack([np.interp(si, s, xy[:, 0]), np.interp(si, s, xy[:, 1])])
+
+
+def evaluate_path(network: RouteNetwork, xy: np.ndarray, xi: float = DEFAULT_XI_M,
+                  ds: float = 1.0, turn_threshold: float = math.radians(1.0)) -> PathMetrics:
+    """Score a polyline (n, 2) in local metres."""
+    xy = np.asarray(xy, float)
+    water = network.waterway.water
+    _, pts = resample(xy, ds)
+    dense = np.vstack([xy, pts])
+    inside = bool(shapely.contains_xy(water, dense[:, 0], dense[:, 1]).all())
+    clear = shapely.distance(water.boundary, shapely.points(dense))
+    clear = np.where(shapely.contains_xy(water, dense[:, 0], dense[:, 1]), clear, -clear)
+    c_pts = clear[len(xy):]
+    w = ridge_dwc(network, pts, np.maximum(c_pts, 0.0))
+    seg = np.diff(xy, axis=0)
+    seg_len = np.linalg.norm(seg, axis=1)
+    keep = seg_len > 1e-9
+    seg, seg_len = seg[keep], seg_len[keep]
+    heading = np.arctan2(seg[:, 1], seg[:, 0])
+    turn = np.abs((np.diff(heading) + math.pi) % (2 * math.pi) - math.pi)
+    curv = turn / np.maximum(0.5 * (seg_len[:-1] + seg_len[1:]), 1e-9) if len(turn) else (
+        np.zeros(1))
+    return PathMetrics(
+        length_m=float(seg_len.sum()),
+        min_clearance_m=float(clear.min()),
+        mean_clearance_m=float(c_pts.mean()),
+        min_dwc_m=float(w.min()),
+        mean_dwc_m=float(w.mean()),
+        spi=spi(w, xi),
+        max_curvature_per_m=float(curv.max()) if len(curv) else 0.0,
+        heading_changes=int((turn > turn_threshold).sum()),
+        in_water=inside,
+    )

@@ -1,0 +1,219 @@
+"""OMPL plugin: width field, validity, objective, corridor, GARSA planner and plan()."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from ompl import base as ob
+from ompl import geometric as og
+
+from garsa_ompl import NoRouteError, ParameterError, PointError, Waterway, build_network
+from garsa_ompl.base import (
+    ClearanceMotionValidator,
+    DynamicWidthObjective,
+    WidthValidityChecker,
+)
+from garsa_ompl.field import WidthField
+from garsa_ompl.geometric import PlanningError, plan
+from garsa_ompl.geometric.plan import exact_clearance
+from garsa_ompl.ship import ShipProfile
+from garsa_ompl.spi import narrowness_penalty
+
+from .conftest import SHORTCUT_GOAL, SHORTCUT_START, shortcut_map
+
+SMALL = ShipProfile(beam=6.0, margin=2.0)
+
+
+@pytest.fixture(scope="module")
+def shortcut_net():
+    return build_network(Waterway.from_geometry(shortcut_map()))
+
+
+@pytest.fixture(scope="module")
+def harbour_points(harbour):
+    s, g = harbour.to_local(np.array([harbour.default_start, harbour.default_goal]))
+    return tuple(s), tuple(g)
+
+
+def _space(field):
+    space = ob.RealVectorStateSpace(2)
+    b = ob.RealVectorBounds(2)
+    x0, y0, x1, y1 = field.bounds
+    b.setLow(0, x0)
+    b.setHigh(0, x1)
+    b.setLow(1, y0)
+    b.setHigh(1, y1)
+    space.setBounds(b)
+    return space
+
+
+def test_field_clearance_is_within_its_error_bound(shortcut_net):
+    water = shortcut_net.waterway.water
+    field = WidthField.from_network(shortcut_net, res=2.0)
+    rng = np.random.default_rng(0)
+    x0, y0, x1, y1 = water.bounds
+    pts = rng.uniform([x0, y0], [x1, y1], (4000, 2))
+    exact = shapely.distance(water.boundary, shapely.points(pts))
+    exact = np.where(shapely.contains_xy(water, pts[:, 0], pts[:, 1]), exact, -exact)
+    approx = field.clearance_many(pts)
+    band = exact > -field.res  # in water or next to it: within the bound; far on land: < 0
+    assert np.abs(approx - exact)[band].max() <= field.error_m
+    assert (approx[~band] < 0).all()
+    scalar = np.array([field.clearance(x, y) for x, y in pts[:200]])
+    assert np.allclose(scalar, approx[:200])
+    # DWC: 15 m all across the 30 m shortcut; in the 400 m deep basin at least its ridge's
+    # 200 m, also near the shore (inside the basin's discs), more where the detour opens it
+    for y in (190.0, 200.0, 212.0):
+        assert field.dwc(850.0, y) == pytest.approx(15.0, abs=0.5)
+    assert field.dwc(300.0, 200.0) >= 199.5
+    assert field.dwc(300.0, 30.0) >= 199.5
+    assert field.dwc(-50.0, 200.0) == 0.0  # on land
+
+
+def test_validity_and_motion_checks_are_conservative(shortcut_net):
+    field = WidthField.from_network(shortcut_net, res=2.0)
+    space = _space(field)
+    si = ob.SpaceInformation(space)
+    checker = WidthValidityChecker(si, field, 10.0)
+    si.setStateValidityChecker(checker)
+    si.setMotionValidator(ClearanceMotionValidator(si, checker))
+    si.setup()
+    water = shortcut_net.waterway.water
+    a, b = space.allocState(), space.allocState()
+    rng = np.random.default_rng(1)
+    for _ in range(300):
+        (ax, ay), (bx, by) = rng.uniform([0, 0], [1700, 900], (2, 2))
+        a[0], a[1], b[0], b[1] = ax, ay, bx, by
+        if checker.isValid(a):
+            assert shapely.distance(water.boundary, shapely.Point(ax, ay)) >= 10.0
+            assert water.contains(shapely.Point(ax, ay))
+        if si.checkMotion(a, b):
+            seg = shapely.LineString([(ax, ay), (bx, by)])
+            assert water.contains(seg)
+            assert exact_clearance(shortcut_net, np.array([(ax, ay), (bx, by)]), 0.5) >= 10.0
+    assert isinstance(checker.isValid(a), bool) and isinstance(checker.clearance(a), float)
+
+
+def test_plain_rrtstar_takes_the_shortcut_garsa_does_not(shortcut_net):
+    kw = dict(ship=SMALL, iterations=1500, field_res=2.0)
+    plain = plan(shortcut_net, SHORTCUT_START, SHORTCUT_GOAL, objective="length",
+                 corridor=False, **kw)
+    width = plan(shortcut_net, SHORTCUT_START, SHORTCUT_GOAL, objective="dwc", corridor=False,
+                 **kw)
+    corr = plan(shortcut_net, SHORTCUT_START, SHORTCUT_GOAL, **kw)
+    assert plain.metrics.min_dwc_m < 20.0 and plain.metrics.length_m < 1300
+    for res in (width, corr):
+        assert res.metrics.min_dwc_m >= 2 * plain.metrics.min_dwc_m
+        assert res.metrics.length_m > 1800  # round by the detour
+    for res in (plain, width, corr):
+        assert res.metrics.in_water
+        assert exact_clearance(shortcut_net, res.xy, 0.25) >= SMALL.min_clearance
+
+
+@pytest.mark.parametrize("planner,iterations", [
+    ("RRTstar", 400), ("InformedRRTstar", 400), ("SORRTstar", 400), ("BITstar", 5000),
+    ("AORRTC", 400), ("FMT", 1000), ("GARSA", 1)])
+def test_every_planner_solves_the_default_harbour(harbour_net, harbour_points, planner,
+                                                  iterations):
+    s, g = harbour_points
+    res = plan(harbour_net, s, g, planner=planner, iterations=iterations)
+    assert res.planner == planner
+    assert np.allclose(res.xy[0], s) and np.allclose(res.xy[-1], g)
+    assert res.metrics.in_water
+    assert exact_clearance(harbour_net, res.xy, 0.5) >= ShipProfile().min_clearance
+    assert res.metrics.min_dwc_m >= 45.0  # never through the 30 m canal
+
+
+def test_objective_cost_equals_an_independent_integral(harbour_net, harbour_points):
+    s, g = harbour_points
+    res = plan(harbour_net, s, g, iterations=300)
+    field = WidthField.from_network(harbour_net, res=3.0)
+    space = _space(field)
+    si = ob.SpaceInformation(space)
+    si.setup()
+    obj = DynamicWidthObjective(si, field, xi=70.0)
+    a, b = space.allocState(), space.allocState()
+    total = 0.0
+    for (x1, y1), (x2, y2) in zip(res.xy[:-1], res.xy[1:], strict=True):
+        a[0], a[1], b[0], b[1] = x1, y1, x2, y2
+        total += obj.motionCost(a, b).value()
+    # independent: 0.2 m trapezoids of length_weight + penalty(W) with W from the field
+    line = shapely.LineString(res.xy)
+    t = np.linspace(0, line.length, int(line.length / 0.2) + 1)
+    pts = shapely.get_coordinates(shapely.line_interpolate_point(line, t))
+    f = obj.length_weight + narrowness_penalty(field.dwc_many(pts), 70.0)
+    reference = float(np.trapezoid(f, t))
+    assert total == pytest.approx(reference, rel=0.01)
+    assert obj.motionCostHeuristic(a, b).value() <= obj.motionCost(a, b).value() + 1e-9
+
+
+def test_objective_combines_with_ompl_objectives(shortcut_net):
+    field = WidthField.from_network(shortcut_net, res=2.0)
+    space = _space(field)
+    si = ob.SpaceInformation(space)
+    checker = WidthValidityChecker(si, field, SMALL.min_clearance)
+    si.setStateValidityChecker(checker)
+    si.setMotionValidator(ClearanceMotionValidator(si, checker))
+    si.setup()
+    multi = ob.MultiOptimizationObjective(si)
+    width = DynamicWidthObjective(si, field)
+    multi.addObjective(width, 1.0)
+    multi.addObjective(ob.PathLengthOptimizationObjective(si), 0.01)
+    pdef = ob.ProblemDefinition(si)
+    st, gl = space.allocState(), space.allocState()
+    st[0], st[1], gl[0], gl[1] = *SHORTCUT_START, *SHORTCUT_GOAL
+    pdef.setStartAndGoalStates(st, gl, 1e-6)
+    pdef.setOptimizationObjective(multi)
+    planner = og.RRTstar(si)
+    planner.setProblemDefinition(pdef)
+    planner.setup()
+    count = [0]
+
+    def stop():
+        count[0] += 1
+        return count[0] > 800
+
+    planner.solve(ob.PlannerTerminationCondition(stop))
+    assert pdef.hasExactSolution()
+    path = pdef.getSolutionPath()
+    assert width.calls > 0 and path.cost(multi).value() > 0
+
+
+def test_bad_planner_requests_fail_clearly(harbour_net, harbour_points):
+    s, g = harbour_points
+    for name in ("PRM", "PRMstar"):
+        with pytest.raises(ParameterError, match="deadlock"):
+            plan(harbour_net, s, g, planner=name, iterations=10)
+    with pytest.raises(ParameterError, match="unknown planner"):
+        plan(harbour_net, s, g, planner="Frobnicate", iterations=10)
+    with pytest.raises(PlanningError, match="no valid path within 3 iterations"):
+        plan(harbour_net, s, g, planner="RRTstar", iterations=3)
+    with pytest.raises(NoRouteError, match="wide enough"):
+        plan(harbour_net, s, g, ship=ShipProfile(beam=300.0), iterations=10)
+    near_quay = (s[0], 605.0 + 5_930_000.0)  # 5 m from the dock head
+    with pytest.raises(PointError, match="too close to the shore"):
+        plan(harbour_net, near_quay, g, iterations=10)
+    with pytest.raises(ParameterError):
+        plan(harbour_net, s, g, iterations=0)
+    with pytest.raises(ParameterError):
+        ShipProfile(beam=-1.0)
+
+
+def test_pianc_xi():
+    ship = ShipProfile(beam=20.0, manoeuvrability="poor")
+    assert ship.pianc_xi() == pytest.approx(0.5 * (1.8 + 0.4 + 1.0) * 20.0)
+    assert ShipProfile(beam=20.0, manoeuvrability="good").pianc_xi() < ship.pianc_xi()
+    assert ShipProfile().min_clearance == pytest.approx(6.0 + 5.0)
+
+
+def test_dubins_plan_with_headings(harbour_net, harbour_points):
+    s, g = harbour_points
+    res = plan(harbour_net, s, g, planner="RRT", iterations=3000, start_heading=math.pi / 2,
+               goal_heading=-math.pi / 2, simplify=False)
+    assert res.metrics.in_water
+    assert exact_clearance(harbour_net, res.xy, 0.5) >= ShipProfile().min_clearance
+    first = res.xy[1] - res.xy[0]
+    assert abs(math.atan2(first[1], first[0]) - math.pi / 2) < 0.2
