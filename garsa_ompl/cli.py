@@ -144,6 +144,11 @@ def _parser() -> argparse.ArgumentParser:
     pl.add_argument("--json", type=Path, help="write route and path as JSON")
     pl.add_argument("--gpx", type=Path, help="write the path as GPX")
     pl.add_argument("--rtz", type=Path, help="write the path as RTZ 1.0")
+    pl.add_argument("--trajectory", type=Path, help="time-parameterise the path and write the "
+                    "samples: .csv, .json, or .geojson (with times)")
+    pl.add_argument("--follower", choices=("ruckig", "dwa"), default="ruckig",
+                    help="ruckig jerk-limited profile (default) or the paper's DWA baseline")
+    pl.add_argument("--dt", type=float, default=1.0, help="trajectory sample step (s)")
 
     n = sub.add_parser("network", help="build the route network of a map")
     common(n)
@@ -218,7 +223,12 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     if args.iterations is not None and args.iterations < 1:
         raise ParameterError(f"--iterations must be at least 1, got {args.iterations}")
     ship = ShipProfile(beam=args.beam, margin=args.margin)
-    _check_outputs([args.json, args.geojson, args.gpx, args.rtz])
+    _check_outputs([args.json, args.geojson, args.gpx, args.rtz, args.trajectory])
+    if not (math.isfinite(args.dt) and args.dt > 0):
+        raise ParameterError(f"--dt must be a positive number of seconds, got {args.dt}")
+    if args.trajectory is not None and args.trajectory.suffix.lower() not in (
+            ".csv", ".json", ".geojson"):
+        raise ParameterError("--trajectory must end in .csv, .json or .geojson")
     waterway, net = _load(args)
     start: tuple[float, ...] | None = args.start or waterway.default_start
     goal: tuple[float, ...] | None = args.goal or waterway.default_goal
@@ -262,6 +272,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
                      k: v for k, v in path_rec.items() if k != "geometry"}},
                   "geometry": {"type": "LineString", "coordinates": path_rec["geometry"]}}]
         write_json(args.geojson, feature_collection(waterway, feats))
+    if args.trajectory is not None:
+        _write_trajectory(args, waterway, net, res, ship)
     if args.gpx or args.rtz:
         from .geometric.plan import path_widths
 
@@ -272,6 +284,56 @@ def _cmd_plan(args: argparse.Namespace) -> int:
             write_rtz(args.rtz, waterway, res.xy, leg_w, ship.v_max * 3600 / 1852,
                       name=f"{waterway.name} path", half_beam=0.5 * ship.beam)
     return 0
+
+
+def _write_trajectory(args: argparse.Namespace, waterway: Waterway, net: RouteNetwork,
+                      res: object, ship: ShipProfile) -> None:
+    import csv
+    import io
+
+    import shapely
+
+    from .field import WidthField, ridge_dwc
+    from .trajectory import dwa_follow, smooth_path, time_parameterise, verify
+
+    xy = res.xy  # type: ignore[attr-defined]
+    if args.follower == "ruckig":
+        smooth = smooth_path(waterway, xy, ship.min_clearance)
+        own = shapely.distance(waterway.water.boundary, shapely.points(smooth.xy))
+        traj = time_parameterise(smooth, ridge_dwc(net, smooth.xy, own), ship, xi=args.xi,
+                                 dt=args.dt)
+        status = "profiled"
+    else:
+        lo, hi = xy.min(axis=0) - 300, xy.max(axis=0) + 300
+        field = WidthField.from_network(net, window=(lo[0], lo[1], hi[0], hi[1]))
+        result = dwa_follow(res.route.xy, field, ship, dt=args.dt)  # type: ignore[attr-defined]
+        traj, status = result.trajectory, result.status
+    problems = verify(traj, ship, waterway)
+    print(f"trajectory ({args.follower}, {status}): {traj.duration:.0f} s, max speed "
+          f"{traj.speed.max():.2f} m/s, {len(problems)} limit violations"
+          + (f": {problems[0]}" if problems else ""))
+    rows = traj.as_rows()
+    lonlat = waterway.to_map(traj.xy)
+    for row, (mx, my) in zip(rows, lonlat, strict=True):
+        row["map_x"], row["map_y"] = float(mx), float(my)
+    suffix = args.trajectory.suffix.lower()
+    if suffix == ".csv":
+        buf = io.StringIO()
+        writer = csv.DictWriter(buf, fieldnames=list(rows[0]))
+        writer.writeheader()
+        writer.writerows(rows)
+        from .export import _write_text
+
+        _write_text(args.trajectory, buf.getvalue())
+    elif suffix == ".json":
+        write_json(args.trajectory, {"follower": args.follower, "status": status,
+                                     "violations": problems, "samples": rows})
+    else:
+        feats = [{"type": "Feature", "properties": {k: v for k, v in r.items()
+                                                    if k not in ("map_x", "map_y")},
+                  "geometry": {"type": "Point", "coordinates": [r["map_x"], r["map_y"]]}}
+                 for r in rows]
+        write_json(args.trajectory, feature_collection(waterway, feats))
 
 
 def _cmd_network(args: argparse.Namespace) -> int:

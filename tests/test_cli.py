@@ -176,3 +176,24 @@ def test_plan_bad_input_exit_2(capsys, argv, needle):
     assert main(argv) == 2
     err = capsys.readouterr().err.strip()
     assert needle in err and len(err.splitlines()) == 1
+
+
+@pytest.mark.parametrize("suffix,follower", [(".csv", "ruckig"), (".json", "dwa"),
+                                             (".geojson", "ruckig")])
+def test_plan_trajectory_outputs(tmp_path, capsys, suffix, follower):
+    out = tmp_path / f"traj{suffix}"
+    assert main(["plan", "--iterations", "200", "--trajectory", str(out), "--follower",
+                 follower]) == 0
+    text = capsys.readouterr().out
+    assert f"trajectory ({follower}" in text and out.exists()
+    if suffix == ".csv":
+        header = out.read_text().splitlines()[0].split(",")
+        assert header[:9] == ["t", "s", "x", "y", "heading", "speed", "acceleration", "jerk",
+                              "turn_rate"]
+        assert "0 limit violations" in text
+    elif suffix == ".json":
+        doc = json.loads(out.read_text())
+        assert doc["follower"] == "dwa" and doc["samples"]
+    else:
+        doc = json.loads(out.read_text())
+        assert all("t" in f["properties"] for f in doc["features"])

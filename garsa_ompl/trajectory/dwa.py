@@ -1,0 +1,111 @@
+"""The paper's path modification (section III-B): the Dynamic Window Approach, as a baseline.
+
+Waypoints are taken along the route every ``spacing`` metres; the ship (x, y, heading, speed,
+turn rate) is steered to them one by one. Every ``dt`` the dynamic window of speeds and turn
+rates reachable with the ship's acceleration and turn-rate limits is sampled; each candidate is
+simulated over ``horizon`` seconds and scored by heading to the waypoint, distance to shore
+(from the width field, candidates closer than ``min_clearance`` rejected) and speed. The result
+says honestly whether the ship reached the goal, stalled or ran out of steps.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+
+from ..field import WidthField
+from ..ship import ShipProfile
+from .ruckig_profile import TimedTrajectory
+
+
+@dataclass(frozen=True)
+class DwaResult:
+    """The followed trajectory and how it ended: 'reached', 'stalled' or 'step limit'."""
+
+    trajectory: TimedTrajectory
+    status: str
+    waypoints: np.ndarray
+
+    @property
+    def reached(self) -> bool:
+        return self.status == "reached"
+
+
+def dwa_follow(route_xy: np.ndarray, field: WidthField, ship: ShipProfile,
+               spacing: float = 60.0, dt: float = 1.0, horizon: float = 20.0,
+               weights: tuple[float, float, float] = (1.0, 0.4, 0.6),
+               goal_tolerance: float | None = None, max_steps: int | None = None,
+               n_v: int = 7, n_w: int = 11) -> DwaResult:
+    """Follow a route (local m) with DWA; see the module docstring."""
+    line = shapely.LineString(np.asarray(route_xy, float))
+    n_wp = max(2, int(line.length / spacing) + 1)
+    wps = shapely.get_coordinates(shapely.line_interpolate_point(
+        line, np.linspace(0, line.length, n_wp)))[1:]
+    tol = goal_tolerance if goal_tolerance is not None else max(10.0, 0.5 * spacing)
+    x, y = float(route_xy[0][0]), float(route_xy[0][1])
+    d0 = np.asarray(route_xy[1]) - np.asarray(route_xy[0])
+    hd, v, w = math.atan2(d0[1], d0[0]), 0.0, 0.0
+    ang_acc = ship.r_max / 10.0  # reach full turn rate in 10 s
+    steps = max_steps or int(8 * line.length / (ship.v_max * dt)) + 200
+    rows = [(0.0, x, y, hd, v, 0.0, w)]
+    need = ship.min_clearance + field.error_m
+    k, stall = 0, 0
+    status = "step limit"
+    h_steps = max(1, int(horizon / dt))
+    a1, a2, a3 = weights
+    for step in range(1, steps + 1):
+        target = wps[k]
+        last = k == len(wps) - 1
+        best, best_score = None, -math.inf
+        for vc in np.linspace(max(0.0, v - ship.a_max * dt), min(ship.v_max, v + ship.a_max * dt),
+                              n_v):
+            for wc in np.linspace(max(-ship.r_max, w - ang_acc * dt),
+                                  min(ship.r_max, w + ang_acc * dt), n_w):
+                px, py, ph = x, y, hd
+                clear = math.inf
+                for _ in range(h_steps):
+                    ph += wc * dt
+                    px += vc * math.cos(ph) * dt
+                    py += vc * math.sin(ph) * dt
+                    clear = min(clear, field.clearance(px, py))
+                if clear < need:
+                    continue
+                err = abs((math.atan2(target[1] - py, target[0] - px) - ph + math.pi)
+                          % (2 * math.pi) - math.pi)
+                score = (a1 * (1 - err / math.pi) + a2 * min(clear / (4 * need), 1.0)
+                         + a3 * vc / ship.v_max)
+                if score > best_score:
+                    best, best_score = (vc, wc), score
+        if best is None:  # nothing in the window is safe: brake hard, keep heading
+            vc, wc = max(0.0, v - ship.a_max * dt), 0.0
+        else:
+            vc, wc = best
+        a = (vc - v) / dt
+        hd += wc * dt
+        x += vc * math.cos(hd) * dt
+        y += vc * math.sin(hd) * dt
+        v, w = vc, wc
+        rows.append((step * dt, x, y, hd, v, a, w))
+        if field.clearance(x, y) < ship.min_clearance:
+            status = "collision"
+            break
+        if math.hypot(target[0] - x, target[1] - y) < (tol if last else spacing * 0.5):
+            if last:
+                status = "reached"
+                break
+            k += 1
+        stall = stall + 1 if v < 0.05 * ship.v_max else 0
+        if stall > 60 / dt:
+            status = "stalled"
+            break
+    arr = np.array(rows)
+    t = arr[:, 0]
+    acc = arr[:, 5]
+    jerk = np.r_[np.diff(acc) / np.diff(t), 0.0] if len(t) > 1 else np.zeros(1)
+    s = np.r_[0.0, np.cumsum(np.hypot(np.diff(arr[:, 1]), np.diff(arr[:, 2])))]
+    traj = TimedTrajectory(t, s, arr[:, 1], arr[:, 2], arr[:, 3], arr[:, 4], acc, jerk,
+                           arr[:, 6], np.full(len(t), ship.v_max))
+    return DwaResult(traj, status, wps)

@@ -1,0 +1,176 @@
+"""A jerk-limited arc-length profile s(t) with ruckig, under the path's speed limits.
+
+The speed limit along the smoothed path is
+
+``v_lim(s) = min(v_max, r_max / |k(s)|, sqrt(a_lat_max / |k(s)|), v_width(W(s)))``
+
+with ``k`` the curvature, ``W`` the DWC and the width-dependent limit
+``v_width = v_max * clip(W / xi, width_floor, 1)`` (default floor 0.3): full speed where the
+waterway is at least xi wide, proportionally slower in narrower sections, never below 30 %.
+
+The limit is made piecewise constant (steps of 5 % of v_max, runs shorter than ``min_run`` m
+merged into their neighbour with the lower limit). Boundary speeds between runs are chosen by a
+backward then a forward pass with the exact rest-to-rest distance of a jerk-limited speed change
+(so the ship brakes before tight or narrow sections), and each run is one ruckig state-to-state
+calculation (Community version, offline, no intermediate waypoints) from (s_i, v_i, 0) to
+(s_{i+1}, v_{i+1}, 0) under the run's limit, a_max and j_max. The chained trajectories are
+sampled at a fixed dt.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from ruckig import InputParameter, Result, Ruckig, Trajectory
+
+from ..errors import ParameterError
+from ..ship import ShipProfile
+from ..spi import DEFAULT_XI_M
+from .smoothing import SmoothPath
+
+WIDTH_FLOOR = 0.3
+
+
+@dataclass(frozen=True)
+class TimedTrajectory:
+    """Samples at fixed ``dt``: t (s), s (m), x, y (m), heading (rad), speed (m/s),
+    acceleration (m/s^2), jerk (m/s^3), turn rate (rad/s); ``v_lim`` at each sample (m/s)."""
+
+    t: np.ndarray
+    s: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    heading: np.ndarray
+    speed: np.ndarray
+    acceleration: np.ndarray
+    jerk: np.ndarray
+    turn_rate: np.ndarray
+    v_lim: np.ndarray
+
+    @property
+    def duration(self) -> float:
+        return float(self.t[-1])
+
+    @property
+    def xy(self) -> np.ndarray:
+        return np.column_stack([self.x, self.y])
+
+    def as_rows(self) -> list[dict[str, float]]:
+        cols = ("t", "s", "x", "y", "heading", "speed", "acceleration", "jerk", "turn_rate")
+        arrays = [getattr(self, c) for c in cols]
+        return [dict(zip(cols, (float(a[i]) for a in arrays), strict=True))
+                for i in range(len(self.t))]
+
+
+def speed_limit(path: SmoothPath, width: np.ndarray, ship: ShipProfile,
+                xi: float = DEFAULT_XI_M, width_floor: float = WIDTH_FLOOR) -> np.ndarray:
+    """v_lim (m/s) at every sample of ``path`` given the DWC ``width`` (m) there."""
+    k = np.abs(path.curvature)
+    with np.errstate(divide="ignore"):
+        lim = np.minimum(ship.v_max, ship.r_max / k)
+        if ship.a_lat_max is not None:
+            lim = np.minimum(lim, np.sqrt(ship.a_lat_max / k))
+    v_width = ship.v_max * np.clip(np.asarray(width, float) / xi, width_floor, 1.0)
+    return np.minimum(lim, v_width)
+
+
+def _change_distance(v1: float, v2: float, a: float, j: float) -> float:
+    """Distance (m) of a time-optimal jerk-limited speed change v1 -> v2 (zero acceleration at
+    both ends): the mean speed times the duration of the acceleration profile."""
+    dv = abs(v2 - v1)
+    if dv == 0.0:
+        return 0.0
+    dur = dv / a + a / j if dv >= a * a / j else 2.0 * math.sqrt(dv / j)
+    return 0.5 * (v1 + v2) * dur
+
+
+def _reachable(v_from: float, length: float, cap: float, a: float, j: float) -> float:
+    """Largest speed <= cap reachable from (or braking to) ``v_from`` within ``length`` m."""
+    if _change_distance(v_from, cap, a, j) <= length:
+        return cap
+    lo, hi = min(v_from, cap), cap
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if _change_distance(v_from, mid, a, j) <= length:
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
+def _runs(s: np.ndarray, lim: np.ndarray, v_max: float, min_run: float) -> list[list[float]]:
+    """[start s, end s, limit] runs of the quantised (rounded down) limit."""
+    q = 0.05 * v_max
+    ql = np.maximum(np.floor(lim / q + 1e-9) * q, q)
+    runs: list[list[float]] = []
+    start = 0
+    for i in range(1, len(s) + 1):
+        if i == len(s) or ql[i] != ql[start]:
+            runs.append([float(s[start]), float(s[min(i, len(s) - 1)]), float(ql[start])])
+            start = i
+    runs[-1][1] = float(s[-1])
+    changed = True
+    while changed and len(runs) > 1:
+        changed = False
+        for k, r in enumerate(runs):
+            if r[1] - r[0] < min_run:
+                nb = k - 1 if k == len(runs) - 1 or (k > 0 and runs[k - 1][2] <= runs[k + 1][2]
+                                                     ) else k + 1
+                lo, hi = min(k, nb), max(k, nb)
+                runs[lo] = [runs[lo][0], runs[hi][1], min(runs[lo][2], runs[hi][2])]
+                del runs[hi]
+                changed = True
+                break
+    return runs
+
+
+def time_parameterise(path: SmoothPath, width: np.ndarray, ship: ShipProfile,
+                      xi: float = DEFAULT_XI_M, dt: float = 0.5, v_start: float = 0.0,
+                      v_end: float = 0.0, min_run: float = 20.0) -> TimedTrajectory:
+    """Jerk-limited trajectory along ``path`` (see module docstring), sampled every ``dt`` s."""
+    if not (dt > 0 and math.isfinite(dt)):
+        raise ParameterError(f"dt must be positive, got {dt}")
+    lim = speed_limit(path, width, ship, xi)
+    if v_start > lim[0] + 1e-9 or v_end > lim[-1] + 1e-9 or v_start < 0 or v_end < 0:
+        raise ParameterError("start/end speed outside [0, v_lim] at the path's ends")
+    runs = _runs(path.s, lim, ship.v_max, min_run)
+    n = len(runs)
+    a, j = ship.a_max, ship.j_max
+    v = [v_start] + [min(runs[k][2], runs[k + 1][2]) for k in range(n - 1)] + [v_end]
+    for k in range(n - 1, -1, -1):  # backward: brake in time
+        v[k] = min(v[k], _reachable(v[k + 1], runs[k][1] - runs[k][0], runs[k][2], a, j))
+    for k in range(n):  # forward: accelerate only as far as possible
+        v[k + 1] = min(v[k + 1], _reachable(v[k], runs[k][1] - runs[k][0], runs[k][2], a, j))
+    otg = Ruckig(1)
+    pieces: list[tuple[float, Trajectory]] = []
+    t0 = 0.0
+    for k, (s0, s1, cap) in enumerate(runs):
+        inp = InputParameter(1)
+        inp.current_position, inp.current_velocity, inp.current_acceleration = [s0], [v[k]], [0.0]
+        inp.target_position, inp.target_velocity, inp.target_acceleration = [s1], [v[k + 1]], [0.0]
+        inp.max_velocity, inp.max_acceleration, inp.max_jerk = [cap], [a], [j]
+        traj = Trajectory(1)
+        res = otg.calculate(inp, traj)
+        if res not in (Result.Working, Result.Finished):
+            raise ParameterError(f"ruckig could not profile section {k} ({res})")
+        pieces.append((t0, traj))
+        t0 += traj.duration
+    t = np.arange(0.0, t0 + 1e-9, dt)
+    if t[-1] < t0:
+        t = np.r_[t, t0]
+    s_out, v_out, a_out = (np.empty(len(t)) for _ in range(3))
+    starts = np.array([p[0] for p in pieces])
+    which = np.clip(np.searchsorted(starts, t, side="right") - 1, 0, len(pieces) - 1)
+    for i, (ti, w) in enumerate(zip(t, which, strict=True)):
+        start, traj = pieces[w]
+        pos, vel, acc = traj.at_time(min(ti - start, traj.duration))
+        s_out[i], v_out[i], a_out[i] = pos[0], vel[0], acc[0]
+    jerk = np.r_[np.diff(a_out) / np.diff(t), 0.0]
+    x = np.interp(s_out, path.s, path.xy[:, 0])
+    y = np.interp(s_out, path.s, path.xy[:, 1])
+    heading = np.interp(s_out, path.s, path.heading)
+    kappa = np.interp(s_out, path.s, path.curvature)
+    return TimedTrajectory(t, s_out, x, y, heading, v_out, a_out, jerk, kappa * v_out,
+                           np.interp(s_out, path.s, lim))

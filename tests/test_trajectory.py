@@ -1,0 +1,100 @@
+"""Trajectories: smoothing, ruckig profile under limits, verify(), the DWA baseline."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import shapely
+from shapely.geometry import box
+
+from garsa_ompl import Waterway, build_network
+from garsa_ompl.field import WidthField, ridge_dwc
+from garsa_ompl.geometric import plan
+from garsa_ompl.ship import ShipProfile
+from garsa_ompl.trajectory import (
+    dwa_follow,
+    smooth_path,
+    speed_limit,
+    time_parameterise,
+    verify,
+)
+
+SHIP = ShipProfile()
+
+
+@pytest.fixture(scope="module")
+def harbour_plan(harbour, harbour_net):
+    s, g = harbour.to_local(np.array([harbour.default_start, harbour.default_goal]))
+    return plan(harbour_net, tuple(s), tuple(g), iterations=400)
+
+
+def _profile(waterway, net, xy, ship=SHIP):
+    smooth = smooth_path(waterway, xy, ship.min_clearance)
+    own = shapely.distance(waterway.water.boundary, shapely.points(smooth.xy))
+    return smooth, time_parameterise(smooth, ridge_dwc(net, smooth.xy, own), ship, dt=0.5)
+
+
+def test_ruckig_on_the_harbour_respects_every_limit(harbour, harbour_net, harbour_plan):
+    smooth, traj = _profile(harbour, harbour_net, harbour_plan.xy)
+    assert verify(traj, SHIP, harbour) == []
+    assert np.allclose(smooth.xy[0], harbour_plan.xy[0], atol=0.05)
+    assert np.allclose(smooth.xy[-1], harbour_plan.xy[-1], atol=0.05)
+    assert traj.speed[0] == 0.0 and abs(traj.speed[-1]) < 1e-6
+    # continuity: no jumps in position, speed or acceleration between samples
+    dt = np.diff(traj.t)
+    assert (np.hypot(np.diff(traj.x), np.diff(traj.y)) <= SHIP.v_max * dt * 1.01 + 1e-6).all()
+    assert (np.abs(np.diff(traj.speed)) <= SHIP.a_max * dt * 1.01 + 1e-9).all()
+    assert (np.abs(np.diff(traj.acceleration)) <= SHIP.j_max * dt * 1.01 + 1e-9).all()
+    assert smooth.max_curvature * SHIP.v_max > 0  # curvature is reported
+
+
+def test_straight_channel_duration_matches_the_closed_form():
+    ww = Waterway.from_geometry(box(0, 0, 3000, 200))
+    net = build_network(ww)
+    smooth, traj = _profile(ww, net, np.array([[100.0, 100.0], [2900.0, 100.0]]))
+    distance = 2800.0
+    closed = distance / SHIP.v_max + SHIP.v_max / SHIP.a_max + SHIP.a_max / SHIP.j_max
+    assert traj.duration == pytest.approx(closed, rel=0.01)
+    assert verify(traj, SHIP, ww) == []
+
+
+def test_it_slows_down_through_a_narrow_section():
+    # 400 m wide, then 60 m wide for 600 m, then wide again
+    water = shapely.union_all([box(0, 0, 1500, 400), box(1500, 170, 2100, 230),
+                               box(2100, 0, 3600, 400)])
+    ww = Waterway.from_geometry(water)
+    net = build_network(ww)
+    smooth, traj = _profile(ww, net, np.array([[200.0, 200.0], [3400.0, 200.0]]))
+    assert verify(traj, SHIP, ww) == []
+    narrow = (traj.x > 1600) & (traj.x < 2000)
+    wide = (traj.x > 600) & (traj.x < 1000)
+    assert traj.speed[narrow].max() <= SHIP.v_max * 30.0 / 70.0 * 1.0001
+    assert traj.speed[wide].max() == pytest.approx(SHIP.v_max)
+    # and it brakes before the narrow part, not in it
+    entry = int(np.argmax(traj.x > 1520))  # a few metres in: the basin's disc reaches in
+    assert traj.speed[entry] <= SHIP.v_max * 30.0 / 70.0 * 1.0001
+    lim = speed_limit(smooth, np.full(len(smooth.s), 30.0), SHIP)
+    assert (lim <= SHIP.v_max * 30 / 70 + 1e-9).all()
+
+
+def test_verify_reports_violations(harbour, harbour_net, harbour_plan):
+    _, traj = _profile(harbour, harbour_net, harbour_plan.xy)
+    slow = ShipProfile(v_max=1.0, a_max=0.01, j_max=0.001, r_max=0.001)
+    found = " ".join(verify(traj, slow, harbour))
+    for word in ("speed", "acceleration", "jerk", "turn rate"):
+        assert word in found
+
+
+def test_dwa_reaches_the_goal_in_water(harbour, harbour_net, harbour_plan):
+    xy = harbour_plan.route.xy
+    lo, hi = xy.min(axis=0) - 300, xy.max(axis=0) + 300
+    field = WidthField.from_network(harbour_net, window=(*lo, *hi))
+    res = dwa_follow(xy, field, SHIP)
+    assert res.reached, res.status
+    traj = res.trajectory
+    assert harbour.contains(traj.x, traj.y).all()
+    clear = shapely.distance(harbour.water.boundary, shapely.points(traj.xy))
+    assert clear.min() >= SHIP.min_clearance
+    assert np.hypot(*(traj.xy[-1] - xy[-1])) < 40.0
+    problems = verify(traj, SHIP, harbour)
+    assert all("jerk" in p for p in problems)  # DWA is not jerk-limited; nothing else breaks
