@@ -182,7 +182,7 @@ def test_plan_bad_input_exit_2(capsys, argv, needle):
                                              (".geojson", "ruckig")])
 def test_plan_trajectory_outputs(tmp_path, capsys, suffix, follower):
     out = tmp_path / f"traj{suffix}"
-    assert main(["plan", "--iterations", "600", "--trajectory", str(out), "--follower",
+    assert main(["plan", "--iterations", "3000", "--trajectory", str(out), "--follower",
                  follower]) == 0
     text = capsys.readouterr().out
     assert f"trajectory ({follower}" in text and out.exists()
