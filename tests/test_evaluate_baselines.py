@@ -1,0 +1,77 @@
+"""The evaluator against closed-form paths; grid A* against a brute-force Dijkstra."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.sparse import coo_matrix
+from scipy.sparse.csgraph import dijkstra
+from shapely.geometry import box
+
+from garsa_ompl import Waterway, build_network
+from garsa_ompl.baselines import Grid, astar, rasterise
+from garsa_ompl.evaluate import evaluate_path
+
+
+def test_evaluator_on_a_straight_channel():
+    ww = Waterway.from_geometry(box(0, 0, 2000, 60))
+    net = build_network(ww)
+    centre = evaluate_path(net, np.array([[100.0, 30.0], [1900.0, 30.0]]), xi=70.0)
+    assert centre.length_m == pytest.approx(1800.0)
+    assert centre.min_clearance_m == pytest.approx(30.0) and centre.mean_dwc_m == pytest.approx(30)
+    assert centre.spi == pytest.approx(30.0 / (1800 * -math.log10(30 / 70)), rel=1e-6)
+    assert centre.max_curvature_per_m == 0.0 and centre.heading_changes == 0
+    hug = evaluate_path(net, np.array([[100.0, 2.0], [1000.0, 2.0], [1900.0, 3.0]]), xi=70.0)
+    assert hug.min_clearance_m == pytest.approx(2.0) and hug.mean_clearance_m < 3.0
+    assert hug.min_dwc_m == pytest.approx(30.0)  # the cross-sections are the same
+    assert hug.heading_changes == 0 and hug.in_water
+    zig = evaluate_path(net, np.array([[100.0, 20.0], [200.0, 40.0], [300.0, 20.0]]))
+    assert zig.heading_changes == 1 and zig.max_curvature_per_m > 0
+
+
+def _dijkstra_length(free: np.ndarray, s: tuple[int, int], g: tuple[int, int]) -> float:
+    ny, nx = free.shape
+    idx = np.arange(nx * ny).reshape(ny, nx)
+    rows, cols, w = [], [], []
+    for j in range(ny):
+        for i in range(nx):
+            if not free[j, i]:
+                continue
+            for di, dj in ((1, 0), (0, 1), (1, 1), (1, -1), (-1, 0), (0, -1), (-1, -1), (-1, 1)):
+                ni, nj = i + di, j + dj
+                if 0 <= ni < nx and 0 <= nj < ny and free[nj, ni]:
+                    if di and dj and not (free[j, ni] and free[nj, i]):
+                        continue
+                    rows.append(idx[j, i])
+                    cols.append(idx[nj, ni])
+                    w.append(math.hypot(di, dj))
+    graph = coo_matrix((w, (rows, cols)), shape=(nx * ny, nx * ny)).tocsr()
+    return float(dijkstra(graph, indices=idx[s[1], s[0]])[idx[g[1], g[0]]])
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_astar_is_a_shortest_grid_path(seed):
+    rng = np.random.default_rng(seed)
+    free = rng.random((30, 40)) > 0.25
+    free[0, 0] = free[-1, -1] = True
+    grid = Grid(free, 0.0, 0.0, 1.0)
+    ref = _dijkstra_length(free, (0, 0), (39, 29))
+    if not np.isfinite(ref):
+        with pytest.raises(Exception, match="not connected"):
+            astar(grid, (0.0, 0.0), (39.0, 29.0))
+        return
+    path = astar(grid, (0.0, 0.0), (39.0, 29.0))
+    assert np.linalg.norm(np.diff(path, axis=0), axis=1).sum() == pytest.approx(ref)
+    cells = np.rint(path).astype(int)
+    assert free[cells[:, 1], cells[:, 0]].all()
+
+
+def test_astar_on_the_harbour_takes_the_canal(harbour):
+    grid = rasterise(harbour, 10.0, min_clearance=5.0)
+    s, g = harbour.to_local(np.array([harbour.default_start, harbour.default_goal]))
+    path = astar(grid, tuple(s), tuple(g))
+    net = build_network(harbour)
+    m = evaluate_path(net, path)
+    assert m.in_water and m.min_dwc_m < 20.0  # the shortest way is the 30 m canal
