@@ -150,6 +150,15 @@ def _parser() -> argparse.ArgumentParser:
                     help="ruckig jerk-limited profile (default) or the paper's DWA baseline")
     pl.add_argument("--dt", type=float, default=1.0, help="trajectory sample step (s)")
 
+    rp = sub.add_parser("report", help="write a self-contained HTML report")
+    common(rp)
+    rp.add_argument("--start", type=_point, help="X,Y in the map's CRS")
+    rp.add_argument("--goal", type=_point, help="X,Y in the map's CRS")
+    rp.add_argument("--xi", type=float, default=DEFAULT_XI_M, help="DWC threshold (m)")
+    rp.add_argument("--beam", type=float, default=ShipProfile.beam, help="ship beam (m)")
+    rp.add_argument("--iterations", type=int, default=1500, help="OMPL iterations")
+    rp.add_argument("--out", type=Path, required=True, help="output folder")
+
     n = sub.add_parser("network", help="build the route network of a map")
     common(n)
     n.add_argument("--plot", type=Path, help="write a PNG of the network heat map")
@@ -336,6 +345,28 @@ def _write_trajectory(args: argparse.Namespace, waterway: Waterway, net: RouteNe
         write_json(args.trajectory, feature_collection(waterway, feats))
 
 
+def _cmd_report(args: argparse.Namespace) -> int:
+    from .report import write_report
+
+    if not (math.isfinite(args.xi) and args.xi > 0):
+        raise ParameterError(f"--xi must be a positive number of metres, got {args.xi}")
+    if args.iterations < 1:
+        raise ParameterError(f"--iterations must be at least 1, got {args.iterations}")
+    if args.out.exists() and not args.out.is_dir():
+        raise MapError(f"{args.out}: exists and is not a folder")
+    waterway, net = _load(args)
+    start = args.start or waterway.default_start
+    goal = args.goal or waterway.default_goal
+    if start is None or goal is None:
+        raise ParameterError("give --start and --goal (this map has no default start/goal)")
+    s_local, g_local = waterway.to_local(np.array([start, goal]))
+    index = write_report(net, tuple(s_local), tuple(g_local), args.out,
+                         ship=ShipProfile(beam=args.beam), xi=args.xi,
+                         iterations=args.iterations)
+    print(f"report: {index}")
+    return 0
+
+
 def _cmd_network(args: argparse.Namespace) -> int:
     _check_outputs([args.geojson, args.plot])
     waterway, net = _load(args)
@@ -390,6 +421,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _cmd_assess(args)
         if args.command == "plan":
             return _cmd_plan(args)
+        if args.command == "report":
+            return _cmd_report(args)
         return _cmd_network(args)
     except GarsaError as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)

@@ -105,3 +105,54 @@ def plot_assessment(network: RouteNetwork, assessment: Assessment | None, out: s
 
 def _spi_txt(v: float) -> str:
     return "inf" if np.isinf(v) else f"{v:.2f}"
+
+
+def plot_comparison(network: RouteNetwork, paths: dict[str, np.ndarray], out: str | Path,
+                    xi: float = 70.0) -> Path:
+    """Paths of several methods over the map, each with its narrowest cross-section marked
+    (the paper's Fig. 10); PNG to ``out``."""
+    from .evaluate import resample
+    from .field import ridge_dwc
+
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(11, 6.5), dpi=110)
+    _draw_water(ax, network)
+    colors = ["#d95f02", "#7570b3", "#1b9e77", "#e7298a", "#66a61e"]
+    import shapely
+
+    for (name, xy), c in zip(paths.items(), colors, strict=False):
+        _, pts = resample(xy, 2.0)
+        own = shapely.distance(network.waterway.water.boundary, shapely.points(pts))
+        w = ridge_dwc(network, pts, own)
+        i = int(np.argmin(w))
+        ax.plot(xy[:, 0], xy[:, 1], color=c, lw=2, label=f"{name}: narrowest {w[i]:.0f} m")
+        ax.plot(*pts[i], "o", ms=14, mfc="none", mec=c, mew=2)
+    ax.set_aspect("equal")
+    ax.autoscale_view()
+    ax.legend(loc="upper left", fontsize=8, framealpha=0.9)
+    ax.set_title(f"{network.waterway.name}: paths compared (circles: narrowest cross-section)")
+    ax.tick_params(labelsize=7)
+    out = Path(out)
+    fig.savefig(out, bbox_inches="tight")
+    plt.close(fig)
+    return out
+
+
+def plot_trajectory(traj: Any, out: str | Path, v_lim: bool = True) -> Path:
+    """Speed (with v_lim) and turn-rate profiles of a trajectory; PNG to ``out``."""
+    plt = _pyplot()
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(10, 5), dpi=110, sharex=True)
+    a1.plot(traj.t, traj.speed, lw=1.4, label="speed")
+    if v_lim:
+        a1.plot(traj.t, traj.v_lim, lw=1, ls="--", color="k", label="v_lim(s)")
+    a1.set_ylabel("speed (m/s)")
+    a1.legend(fontsize=8)
+    a1.grid(alpha=0.3)
+    a2.plot(traj.t, np.degrees(traj.turn_rate), lw=1.2, color="#d95f02")
+    a2.set_ylabel("turn rate (deg/s)")
+    a2.set_xlabel("t (s)")
+    a2.grid(alpha=0.3)
+    out = Path(out)
+    fig.savefig(out, bbox_inches="tight")
+    plt.close(fig)
+    return out

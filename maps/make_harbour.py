@@ -43,8 +43,36 @@ def harbour() -> shapely.Geometry:
     return shapely.set_precision(shapely.transform(water, lambda xy: xy + (E0, N0)), 0.01)
 
 
+def shortcut() -> shapely.Geometry:
+    """Two basins joined by a wide U-shaped detour (80 m) and a 30 m, 500 m long shortcut."""
+    water = shapely.union_all([box(0, 0, 600, 400), box(1100, 0, 1700, 400),
+                               box(600, 185, 1100, 215), box(220, 400, 380, 900),
+                               box(220, 740, 1480, 900), box(1320, 400, 1480, 900)])
+    return shapely.transform(water, lambda xy: xy + (E0, N0))
+
+
+def _write(out: Path, water: shapely.Geometry, start: tuple[float, float],
+           goal: tuple[float, float], name: str) -> None:
+    doc = {
+        "type": "FeatureCollection",
+        "name": name,
+        "crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32632"}},
+        "features": [
+            {"type": "Feature", "properties": {"kind": "water"}, "geometry": mapping(water)},
+            {"type": "Feature", "properties": {"role": "start"},
+             "geometry": {"type": "Point", "coordinates": [E0 + start[0], N0 + start[1]]}},
+            {"type": "Feature", "properties": {"role": "goal"},
+             "geometry": {"type": "Point", "coordinates": [E0 + goal[0], N0 + goal[1]]}},
+        ],
+    }
+    out.write_text(json.dumps(doc, separators=(",", ":")) + "\n")
+
+
 def main() -> None:
-    out = Path(__file__).with_name("harbour.geojson")
+    here = Path(__file__).parent
+    _write(here / "shortcut.geojson", shortcut(), (300.0, 200.0), (1400.0, 200.0),
+           "garsa shortcut basins")
+    out = here / "harbour.geojson"
     water = harbour()
     doc = {
         "type": "FeatureCollection",

@@ -1,0 +1,188 @@
+"""Compare GARSA with grid A* and plain OMPL RRT* on the bundled maps, scored by one evaluator.
+
+    python benchmarks/compare.py                     # 3 seeds, 1500 iterations per OMPL run
+    python benchmarks/compare.py --seeds 5 --iterations 3000
+
+Methods, per map (its default start and goal) and seed:
+  A* (grid)            8-connected A* on a 5 m raster of the cells with clearance >= the ship's
+  RRT* (length)        OMPL RRT*, path-length objective, whole map, same validity checks
+  RRT* (DWC)           OMPL RRT*, DynamicWidthObjective, whole map
+  GARSA route          the SPI-best route the ship fits, as a valid polyline
+  GARSA + RRT*         RRT* with the DWC objective in that route's corridor
+  GARSA + RRT* + ruckig   ...then smoothed and time-parameterised (travel time reported)
+  GARSA + DWA          the route followed by the paper's DWA baseline
+Every path is scored by garsa_ompl.evaluate.evaluate_path. Writes benchmarks/results/compare.csv
+and compare.md, and the network/comparison figures under benchmarks/results/.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import platform
+import statistics
+import time
+from pathlib import Path
+
+import numpy as np
+import shapely
+
+from garsa_ompl import Waterway, build_network
+from garsa_ompl.baselines import astar, rasterise
+from garsa_ompl.evaluate import evaluate_path
+from garsa_ompl.field import WidthField, ridge_dwc
+from garsa_ompl.geometric import plan
+from garsa_ompl.ship import ShipProfile
+from garsa_ompl.trajectory import dwa_follow, smooth_path, time_parameterise, verify
+
+ROOT = Path(__file__).resolve().parents[1]
+OUT = ROOT / "benchmarks" / "results"
+MAPS = ["harbour.geojson", "shortcut.geojson"]
+
+
+def run(seeds: int, iterations: int) -> list[dict]:
+    from ompl import util as ou
+
+    ou.RNG.setSeed(1)
+    ship = ShipProfile(beam=6.0, margin=2.0)  # fits the 30 m shortcut: the honest dilemma
+    rows: list[dict] = []
+    for name in MAPS:
+        ww = Waterway.from_geojson(ROOT / "maps" / name)
+        t0 = time.perf_counter()
+        net = build_network(ww)
+        build_s = time.perf_counter() - t0
+        s, g = (tuple(p) for p in ww.to_local(np.array([ww.default_start, ww.default_goal])))
+
+        paths: dict[str, np.ndarray] = {}
+        record = _Recorder(rows, paths, net, name)
+
+        t0 = time.perf_counter()
+        grid = rasterise(ww, 5.0, min_clearance=ship.min_clearance)
+        path = astar(grid, s, g)
+        record("A* (grid)", 0, path, time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        garsa = plan(net, s, g, ship=ship, planner="GARSA")
+        record("GARSA route", 0, garsa.xy, time.perf_counter() - t0 + build_s,
+               {"assess_s": build_s})
+        for seed in range(seeds):
+            for method, kw in (("RRT* (length)", {"objective": "length", "corridor": False}),
+                               ("RRT* (DWC)", {"objective": "dwc", "corridor": False}),
+                               ("GARSA + RRT*", {})):
+                t0 = time.perf_counter()
+                try:
+                    res = plan(net, s, g, ship=ship, iterations=iterations, **kw)
+                    xy = res.xy
+                except Exception as exc:  # noqa: BLE001 - a failed run is a result
+                    print("   failed:", exc)
+                    res, xy = None, None
+                record(method, seed, xy, time.perf_counter() - t0)
+                if method == "GARSA + RRT*" and res is not None:
+                    t0 = time.perf_counter()
+                    smooth = smooth_path(ww, res.xy, ship.min_clearance)
+                    own = shapely.distance(ww.water.boundary, shapely.points(smooth.xy))
+                    traj = time_parameterise(smooth, ridge_dwc(net, smooth.xy, own), ship)
+                    bad = verify(traj, ship, ww)
+                    record("GARSA + RRT* + ruckig", seed, traj.xy, time.perf_counter() - t0,
+                           _traj_stats(traj, res.route.xy, len(bad)))
+        lo, hi = garsa.route.xy.min(axis=0) - 300, garsa.route.xy.max(axis=0) + 300
+        field = WidthField.from_network(net, window=(lo[0], lo[1], hi[0], hi[1]))
+        t0 = time.perf_counter()
+        d = dwa_follow(garsa.route.xy, field, ship)
+        record("GARSA + DWA", 0, d.trajectory.xy, time.perf_counter() - t0,
+               {**_traj_stats(d.trajectory, garsa.route.xy,
+                              len(verify(d.trajectory, ship, ww))), "status": d.status})
+        _figures(net, name, paths)
+    return rows
+
+
+class _Recorder:
+    """Scores one result with the evaluator and appends it as a row."""
+
+    def __init__(self, rows: list[dict], paths: dict[str, np.ndarray], net, name: str) -> None:
+        self.rows, self.paths, self.net, self.name = rows, paths, net, name
+
+    def __call__(self, method: str, seed: int, xy: np.ndarray | None, secs: float,
+                 extra: dict | None = None) -> None:
+        if xy is not None and seed == 0:
+            self.paths[method] = xy
+        row = {"map": self.name, "method": method, "seed": seed, "ok": xy is not None,
+               "time_s": secs}
+        if xy is not None:
+            row.update(evaluate_path(self.net, xy).as_dict())
+        row.update(extra or {})
+        self.rows.append(row)
+        print(f"{self.name:18s} {method:24s} seed {seed} ok={row['ok']} "
+              f"len={row.get('length_m', float('nan')):.0f} "
+              f"minDWC={row.get('min_dwc_m', float('nan')):.1f} t={secs:.2f}s", flush=True)
+
+
+def _traj_stats(traj, route_xy: np.ndarray, violations: int) -> dict:
+    route = shapely.LineString(route_xy)
+    xte = shapely.distance(route, shapely.points(traj.xy))
+    return {"travel_s": traj.duration, "max_jerk": float(np.abs(traj.jerk).max()),
+            "max_turn_rate": float(np.abs(traj.turn_rate).max()),
+            "max_xte_m": float(xte.max()), "violations": violations}
+
+
+def _figures(net, name: str, paths: dict[str, np.ndarray]) -> None:
+    try:
+        from garsa_ompl.plot import plot_comparison
+    except ImportError:  # the plot extra is not installed
+        return
+    keep = ("A* (grid)", "RRT* (length)", "GARSA + RRT* + ruckig")
+    plot_comparison(net, {k: v for k, v in paths.items() if k in keep},
+                    OUT / f"compare_{Path(name).stem}.png")
+
+
+def summarise(rows: list[dict], seeds: int, iterations: int) -> str:
+    lines = [f"machine: {platform.machine()}, {platform.python_version()}; {seeds} seeds, "
+             f"{iterations} iterations per OMPL run; medians over seeds (time: median [min-max])",
+             "",
+             "| map | method | success | length (m) | min clearance (m) | min DWC (m) | "
+             "mean DWC (m) | SPI | time (s) | travel (s) | violations |",
+             "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    keys = []
+    for r in rows:
+        k = (r["map"], r["method"])
+        if k not in keys:
+            keys.append(k)
+    for k in keys:
+        rs = [r for r in rows if (r["map"], r["method"]) == k]
+        ok = [r for r in rs if r["ok"]]
+
+        def med(f: str, rs: list[dict] = ok) -> str:
+            vals = [r[f] for r in rs if f in r and r[f] != "inf"]
+            infs = sum(1 for r in rs if r.get(f) == "inf")
+            if infs > len(vals):
+                return "inf"
+            return f"{statistics.median(vals):.2f}" if vals else "-"
+
+        times = [r["time_s"] for r in rs]
+        tt = (f"{statistics.median(times):.2f} [{min(times):.2f}-{max(times):.2f}]"
+              if times else "-")
+        lines.append(f"| {k[0]} | {k[1]} | {len(ok)}/{len(rs)} | {med('length_m')} | "
+                     f"{med('min_clearance_m')} | {med('min_dwc_m')} | {med('mean_dwc_m')} | "
+                     f"{med('spi')} | {tt} | {med('travel_s')} | {med('violations')} |")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seeds", type=int, default=3)
+    ap.add_argument("--iterations", type=int, default=1500)
+    args = ap.parse_args()
+    OUT.mkdir(parents=True, exist_ok=True)
+    rows = run(args.seeds, args.iterations)
+    fields = sorted({k for r in rows for k in r})
+    with open(OUT / "compare.csv", "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=fields)
+        w.writeheader()
+        w.writerows(rows)
+    table = summarise(rows, args.seeds, args.iterations)
+    (OUT / "compare.md").write_text(table + "\n")
+    print()
+    print(table)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,32 @@
+"""Pictures and the HTML report are produced without a display and reference no URL."""
+
+from __future__ import annotations
+
+import re
+
+import matplotlib
+import numpy as np
+
+from garsa_ompl import assess
+from garsa_ompl.cli import main
+from garsa_ompl.plot import plot_assessment, plot_comparison
+
+
+def test_plots_render_headless(tmp_path, harbour, harbour_net):
+    s, g = harbour.to_local(np.array([harbour.default_start, harbour.default_goal]))
+    res = assess(harbour_net, tuple(s), tuple(g))
+    a = plot_assessment(harbour_net, res, tmp_path / "a.png")
+    b = plot_comparison(harbour_net, {"route": res.routes[0].xy}, tmp_path / "b.png")
+    assert matplotlib.get_backend().lower() == "agg"
+    for p in (a, b):
+        assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and p.stat().st_size > 20_000
+
+
+def test_report_is_self_contained(tmp_path, capsys):
+    assert main(["report", "--out", str(tmp_path / "rep"), "--iterations", "2000"]) == 0
+    page = (tmp_path / "rep" / "index.html").read_text()
+    assert page.count("data:image/png;base64,") == 3
+    text = re.sub(r"data:image/png;base64,[A-Za-z0-9+/=]+", "", page)
+    assert not re.search(r"https?:|//[a-z0-9]|url\(", text, flags=re.I)
+    assert "<script" not in page.lower()
+    assert "Ranking" in page and "Paths compared" in page and "limit violations" in page
