@@ -1,0 +1,125 @@
+"""OMPL plugin throughput: callbacks per second through OMPL, RRT* tree size in a fixed time
+with DynamicWidthObjective against OMPL's C++ path-length objective, and plan() wall time.
+
+    python benchmarks/bench_ompl.py --seconds 2 --repeat 3
+"""
+
+from __future__ import annotations
+
+import argparse
+import platform
+import statistics
+import time
+
+import numpy as np
+from ompl import base as ob
+from ompl import geometric as og
+from ompl import util as ou
+
+from garsa_ompl import Waterway, assess, build_network, bundled_map
+from garsa_ompl.base import ClearanceMotionValidator, DynamicWidthObjective, WidthValidityChecker
+from garsa_ompl.field import WidthField
+from garsa_ompl.geometric import plan
+from garsa_ompl.ship import ShipProfile
+
+
+class CountingChecker(WidthValidityChecker):
+    n = 0
+
+    def isValid(self, state):  # noqa: N802
+        CountingChecker.n += 1
+        return super().isValid(state)
+
+
+class CountingValidator(ClearanceMotionValidator):
+    n = 0
+
+    def checkMotion(self, s1, s2, *a):  # noqa: N802
+        CountingValidator.n += 1
+        return super().checkMotion(s1, s2, *a)
+
+
+def rrt_star(net, field, start, goal, seconds: float, objective: str) -> dict:
+    ship = ShipProfile()
+    space = ob.RealVectorStateSpace(2)
+    b = ob.RealVectorBounds(2)
+    x0, y0, x1, y1 = field.bounds
+    b.setLow(0, x0)
+    b.setHigh(0, x1)
+    b.setLow(1, y0)
+    b.setHigh(1, y1)
+    space.setBounds(b)
+    si = ob.SpaceInformation(space)
+    checker = CountingChecker(si, field, ship.min_clearance)
+    si.setStateValidityChecker(checker)
+    validator = CountingValidator(si, checker)
+    si.setMotionValidator(validator)
+    si.setup()
+    pdef = ob.ProblemDefinition(si)
+    s, g = space.allocState(), space.allocState()
+    s[0], s[1], g[0], g[1] = *start, *goal
+    pdef.setStartAndGoalStates(s, g, 1e-6)
+    obj = (DynamicWidthObjective(si, field) if objective == "dwc"
+           else ob.PathLengthOptimizationObjective(si))
+    pdef.setOptimizationObjective(obj)
+    planner = og.RRTstar(si)
+    planner.setProblemDefinition(pdef)
+    planner.setup()
+    CountingChecker.n = CountingValidator.n = 0
+    t0 = time.perf_counter()
+    planner.solve(ob.timedPlannerTerminationCondition(seconds))
+    dt = time.perf_counter() - t0
+    data = ob.PlannerData(si)
+    planner.getPlannerData(data)
+    out = {"vertices": data.numVertices(), "validity_per_s": CountingChecker.n / dt,
+           "motions_per_s": CountingValidator.n / dt,
+           "objective_per_s": (obj.calls / dt) if objective == "dwc" else float("nan")}
+    del planner, pdef, obj, validator, checker, si, space, data, s, g
+    return out
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--seconds", type=float, default=2.0)
+    ap.add_argument("--repeat", type=int, default=3)
+    args = ap.parse_args()
+    ou.setLogLevel(ou.LogLevel.LOG_ERROR)
+    ww = Waterway.from_geojson(bundled_map())
+    net = build_network(ww)
+    s, g = (tuple(p) for p in ww.to_local(np.array([ww.default_start, ww.default_goal])))
+    field = WidthField.from_network(net)
+    rows = {"dwc": [], "length": []}
+    for _ in range(args.repeat):  # alternate so both see the same machine load
+        for kind in ("length", "dwc"):
+            rows[kind].append(rrt_star(net, field, s, g, args.seconds, kind))
+    print(f"machine: {platform.machine()}, python {platform.python_version()}; RRT* for "
+          f"{args.seconds:g} s on the harbour (whole map, field res {field.res:.1f} m), "
+          f"medians of {args.repeat} alternating runs")
+    print("| objective | RRT* vertices | validity checks/s | motion checks/s | objective calls/s |")
+    print("|---|---:|---:|---:|---:|")
+    for kind, label in (("length", "PathLength (C++)"), ("dwc", "DynamicWidthObjective")):
+        r = rows[kind]
+        med = {k: statistics.median(x[k] for x in r) for k in r[0]}
+        print(f"| {label} | {med['vertices']:.0f} | {med['validity_per_s']:.0f} | "
+              f"{med['motions_per_s']:.0f} | {med['objective_per_s']:.0f} |")
+    ratio = statistics.median(x["vertices"] for x in rows["length"]) / statistics.median(
+        x["vertices"] for x in rows["dwc"])
+    print(f"\nvertex ratio length / DWC: {ratio:.2f}x")
+    times = []
+    for _ in range(args.repeat):
+        t0 = time.perf_counter()
+        b = build_network(ww)
+        assess(b, s, g)
+        plan(b, s, g, time_limit=1.0)
+        times.append(time.perf_counter() - t0)
+    t_assess = []
+    for _ in range(args.repeat):
+        t0 = time.perf_counter()
+        assess(build_network(ww), s, g)
+        t_assess.append(time.perf_counter() - t0)
+    print(f"build + assess on the harbour: median {statistics.median(t_assess):.3f} s; "
+          f"build + assess + plan (RRT*, 1 s budget): median {statistics.median(times):.2f} s")
+
+
+if __name__ == "__main__":
+    main()
