@@ -102,7 +102,8 @@ def main() -> None:
     print("| planner | runs | solved | mean time (s) | mean best cost |")
     print("|---|---:|---:|---:|---:|")
     for name, n, solved, t, cost in rows:
-        print(f"| {name} | {n} | {solved:.2f} | {t:.2f} | {cost if cost is None else round(cost, 1)} |")
+        best = "-" if cost is None else f"{cost:.1f}"
+        print(f"| {name} | {n} | {solved:.2f} | {t:.2f} | {best} |")
     print(f"database: {db}")
 
 
