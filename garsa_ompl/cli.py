@@ -10,7 +10,7 @@ import math
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import NoReturn
+from typing import Any, NoReturn
 
 import numpy as np
 
@@ -281,14 +281,14 @@ def _cmd_plan(args: argparse.Namespace) -> int:
                      k: v for k, v in path_rec.items() if k != "geometry"}},
                   "geometry": {"type": "LineString", "coordinates": path_rec["geometry"]}}]
         write_json(args.geojson, feature_collection(waterway, feats))
-    if args.trajectory is not None:
-        _write_trajectory(args, waterway, net, res, ship)
+    traj = _write_trajectory(args, waterway, net, res, ship) if args.trajectory else None
     if args.gpx or args.rtz:
         from .geometric.plan import path_widths
 
         leg_w = path_widths(net, res.xy)
-        if args.gpx:
-            write_gpx(args.gpx, waterway, res.xy, name=f"{waterway.name} path")
+        if args.gpx:  # with --trajectory, the timed track goes in too
+            track = (traj.xy, traj.t) if traj is not None else None
+            write_gpx(args.gpx, waterway, res.xy, name=f"{waterway.name} path", track=track)
         if args.rtz:
             write_rtz(args.rtz, waterway, res.xy, leg_w, ship.v_max * 3600 / 1852,
                       name=f"{waterway.name} path", half_beam=0.5 * ship.beam)
@@ -296,7 +296,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
 
 def _write_trajectory(args: argparse.Namespace, waterway: Waterway, net: RouteNetwork,
-                      res: object, ship: ShipProfile) -> None:
+                      res: object, ship: ShipProfile) -> Any:
     import csv
     import io
 

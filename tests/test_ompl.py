@@ -217,3 +217,33 @@ def test_dubins_plan_with_headings(harbour_net, harbour_points):
     assert exact_clearance(harbour_net, res.xy, 0.5) >= ShipProfile().min_clearance
     first = res.xy[1] - res.xy[0]
     assert abs(math.atan2(first[1], first[0]) - math.pi / 2) < 0.2
+
+
+@pytest.mark.parametrize("make", [lambda: ob.SE2StateSpace(), lambda: ob.DubinsStateSpace(80.0),
+                                  lambda: ob.ReedsSheppStateSpace(80.0)])
+def test_checker_and_validator_on_se2_dubins_reeds_shepp(shortcut_net, make):
+    field = WidthField.from_network(shortcut_net, res=2.0)
+    space = make()
+    b = ob.RealVectorBounds(2)
+    x0, y0, x1, y1 = field.bounds
+    b.setLow(0, x0)
+    b.setHigh(0, x1)
+    b.setLow(1, y0)
+    b.setHigh(1, y1)
+    space.setBounds(b)
+    si = ob.SpaceInformation(space)
+    checker = WidthValidityChecker(si, field, 10.0)
+    si.setStateValidityChecker(checker)
+    si.setMotionValidator(ClearanceMotionValidator(si, checker))
+    si.setup()
+    a, c, land = space.allocState(), space.allocState(), space.allocState()
+    a.setXY(300.0, 200.0)
+    a.setYaw(0.0)
+    c.setXY(500.0, 200.0)
+    c.setYaw(0.0)
+    land.setXY(850.0, 300.0)  # between the shortcut and the detour: land
+    land.setYaw(0.0)
+    assert checker.isValid(a) and checker.isValid(c) and not checker.isValid(land)
+    assert si.checkMotion(a, c) and not si.checkMotion(a, land)
+    c.setXY(1400.0, 200.0)  # across the 30 m shortcut: clearance 15 m >= 10 m + field error
+    assert si.checkMotion(a, c) == (15.0 >= 10.0 + field.error_m)
