@@ -72,11 +72,6 @@ class CorridorValidityChecker(WidthValidityChecker):
                  corridor: Corridor) -> None:
         super().__init__(si, field, min_clearance)
         self.corridor = corridor
-        self._depth = corridor.depth
-
-    def isValid(self, state: Any) -> bool:  # noqa: N802
-        x, y = self._xy(state)
-        return bool(self._clear(x, y) >= self.threshold and self._depth(x, y) >= 0.0)
-
-    def margin_at(self, x: float, y: float) -> float:
-        return min(self._clear(x, y) - self.threshold, self._depth(x, y))
+        # valid where both the shore margin and the depth into the corridor are >= 0
+        self._set_margin(np.minimum(field.clearance_grid - self.threshold,
+                                    corridor.signed_distance))

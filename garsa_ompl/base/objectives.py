@@ -43,7 +43,7 @@ class DynamicWidthObjective(ob.OptimizationObjective):
         self.field = field
         self.xi = float(xi)
         self.length_weight = float(length_weight)
-        self.step = float(step if step is not None else field.res)
+        self.step = float(step if step is not None else 2.0 * field.res)
         integrand = self.length_weight + narrowness_penalty(
             np.maximum(field.dwc_grid, 1e-3), self.xi)
         self._grid = integrand
@@ -90,36 +90,45 @@ class DynamicWidthObjective(ob.OptimizationObjective):
             length = self._space.distance(s1, s2)
         if length == 0.0:
             return ob.Cost(0.0)
-        f, lookup, zone = self._f, self._lookup, self._zone
-        lw, step, inv_len = self.length_weight, self.step, 1.0 / length
+        f, zone = self._f, self._zone
+        fld = self.field
+        x0, y0, inv, nx, ny = fld.x0, fld.y0, fld._inv, fld.nx, fld.ny
+        lw, step, inv_len, slack = self.length_weight, self.step, 1.0 / length, self._zone_slack
+        outside = lw + 10.0
         total = 0.0
         s = 0.0
-        x, y = x1, y1
         while s < length:
-            free = lookup(zone, x, y) - self._zone_slack  # metres with no narrowness penalty
-            if free > step:
-                run = min(free, length - s)  # the integrand is exactly length_weight here
-                total += lw * run
-                s += run
-            else:
-                run = min(step, length - s)
-                t = (s + 0.5 * run) * inv_len
-                if straight:
-                    xm, ym = x1 + dx * t, y1 + dy * t
-                else:
-                    self._space.interpolate(s1, s2, t, self._scratch)
-                    xm, ym = self._xy(self._scratch)
-                v = lookup(f, xm, ym)
-                total += (v if v != -math.inf else lw + 10.0) * run
-                s += run
-            if s >= length:
-                break
-            t = s * inv_len
+            run = step if step < length - s else length - s
+            t = (s + 0.5 * run) * inv_len
             if straight:
-                x, y = x1 + dx * t, y1 + dy * t
+                xm, ym = x1 + dx * t, y1 + dy * t
             else:
                 self._space.interpolate(s1, s2, t, self._scratch)
-                x, y = self._xy(self._scratch)
+                xm, ym = self._xy(self._scratch)
+            # one bilinear cell for both grids (same geometry)
+            gx = (xm - x0) * inv
+            gy = (ym - y0) * inv
+            i = int(gx)
+            j = int(gy)
+            if gx < 0.0 or gy < 0.0 or i >= nx - 1 or j >= ny - 1:
+                total += outside * run
+                s += run
+                continue
+            tx = gx - i
+            ty = gy - j
+            k = j * nx + i
+            za, zb, zc, zd = zone[k], zone[k + 1], zone[k + nx], zone[k + nx + 1]
+            free = (za + (zb - za) * tx) * (1.0 - ty) + (zc + (zd - zc) * tx) * ty - slack
+            if free > run:
+                # every point within `free` of the midpoint has no penalty: jump past it
+                run = 0.5 * run + free
+                if run > length - s:
+                    run = length - s
+                total += lw * run
+            else:
+                fa, fb, fc, fd = f[k], f[k + 1], f[k + nx], f[k + nx + 1]
+                total += ((fa + (fb - fa) * tx) * (1.0 - ty) + (fc + (fd - fc) * tx) * ty) * run
+            s += run
         return ob.Cost(total)
 
     def motionCostHeuristic(self, s1: Any, s2: Any) -> Any:  # noqa: N802

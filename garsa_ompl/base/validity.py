@@ -19,6 +19,7 @@ import math
 from collections.abc import Callable
 from typing import Any
 
+import numpy as np
 from ompl import base as ob
 
 from ..field import WidthField
@@ -51,20 +52,26 @@ class WidthValidityChecker(ob.StateValidityChecker):
         self.min_clearance = float(min_clearance)
         self.threshold = self.min_clearance + field.error_m
         self._xy = xy_reader(si.getStateSpace())
-        self._clear = field.clearance
+        self._set_margin(field.clearance_grid - self.threshold)
+
+    def _set_margin(self, grid: np.ndarray) -> None:
+        """The precomputed margin grid (m above the threshold; < 0 invalid) all checks use."""
+        self.margin_grid = grid
+        self._margin = grid.ravel().tolist()
+        self._lookup = self.field._bilinear
 
     def isValid(self, state: Any) -> bool:  # noqa: N802 (OMPL's name)
         x, y = self._xy(state)
-        return bool(self._clear(x, y) >= self.threshold)
+        return bool(self._lookup(self._margin, x, y) >= 0.0)
 
     def clearance(self, state: Any) -> float:
         """Distance (m, conservative) from the state to the nearest invalid state."""
         x, y = self._xy(state)
-        return float(self._clear(x, y) - self.threshold)
+        return float(self._lookup(self._margin, x, y))
 
     def margin_at(self, x: float, y: float) -> float:
-        """Field clearance above the validity threshold at a point (m); < 0 is invalid."""
-        return self._clear(x, y) - self.threshold
+        """Margin (m) above the validity threshold at a point; < 0 is invalid."""
+        return self._lookup(self._margin, x, y)
 
 
 class ClearanceMotionValidator(ob.MotionValidator):
@@ -90,8 +97,6 @@ class ClearanceMotionValidator(ob.MotionValidator):
     def checkMotion(self, s1: Any, s2: Any, *last_valid: Any) -> bool:  # noqa: N802
         margin_at = self.checker.margin_at
         x1, y1 = self._xy(s1)
-        if margin_at(x1, y1) < 0.0:
-            return False
         x2, y2 = self._xy(s2)
         if margin_at(x2, y2) < 0.0:
             return False
@@ -100,15 +105,31 @@ class ClearanceMotionValidator(ob.MotionValidator):
             length = math.hypot(dx, dy)
         else:
             length = self._space.distance(s1, s2)
-        if length == 0.0:
-            return True
+        grid = self.checker._margin
+        fld = self.checker.field
+        x0, y0, inv, nx, ny = fld.x0, fld.y0, fld._inv, fld.nx, fld.ny
+        min_step, max_step = self.min_step, self.max_step
         t = 0.0
         x, y = x1, y1
         while True:
-            m = margin_at(x, y)
+            gx = (x - x0) * inv
+            gy = (y - y0) * inv
+            i = int(gx)
+            j = int(gy)
+            if gx < 0.0 or gy < 0.0 or i >= nx - 1 or j >= ny - 1:
+                return False
+            tx = gx - i
+            ty = gy - j
+            k = j * nx + i
+            a, b, c, d = grid[k], grid[k + 1], grid[k + nx], grid[k + nx + 1]
+            m = (a + (b - a) * tx) * (1.0 - ty) + (c + (d - c) * tx) * ty
             if m < 0.0:
                 return False
-            t += min(max(m / FIELD_SLOPE, self.min_step), self.max_step) / length
+            if length == 0.0:
+                return True
+            step = m / FIELD_SLOPE
+            t += (min_step if step < min_step else (max_step if step > max_step else step)
+                  ) / length
             if t >= 1.0:
                 return True
             if self._straight:
