@@ -17,7 +17,12 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from garsa_ompl import Waterway, assess, build_network, bundled_map
-from garsa_ompl.base import ClearanceMotionValidator, DynamicWidthObjective, WidthValidityChecker
+from garsa_ompl.base import (
+    ClearanceMotionValidator,
+    DynamicWidthObjective,
+    WidthValidityChecker,
+    bounded,
+)
 from garsa_ompl.field import WidthField
 from garsa_ompl.geometric import plan
 from garsa_ompl.ship import ShipProfile
@@ -41,14 +46,7 @@ class CountingValidator(ClearanceMotionValidator):
 
 def rrt_star(net, field, start, goal, seconds: float, objective: str) -> dict:
     ship = ShipProfile()
-    space = ob.RealVectorStateSpace(2)
-    b = ob.RealVectorBounds(2)
-    x0, y0, x1, y1 = field.bounds
-    b.setLow(0, x0)
-    b.setHigh(0, x1)
-    b.setLow(1, y0)
-    b.setHigh(1, y1)
-    space.setBounds(b)
+    space = bounded(ob.RealVectorStateSpace(2), field)
     si = ob.SpaceInformation(space)
     checker = CountingChecker(si, field, ship.min_clearance)
     si.setStateValidityChecker(checker)

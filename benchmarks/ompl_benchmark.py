@@ -29,6 +29,7 @@ from garsa_ompl.base import (
     Corridor,
     CorridorValidityChecker,
     DynamicWidthObjective,
+    bounded,
 )
 from garsa_ompl.field import WidthField
 from garsa_ompl.ship import ShipProfile
@@ -46,14 +47,7 @@ def run(runs: int, seconds: float) -> Path:
     lo, hi = route.xy.min(axis=0) - 300, route.xy.max(axis=0) + 300
     field = WidthField.from_network(net, window=(lo[0], lo[1], hi[0], hi[1]))
     corridor = Corridor.of_route(route.xy, field, ship.beam / 2)
-    space = ob.RealVectorStateSpace(2)
-    b = ob.RealVectorBounds(2)
-    x0, y0, x1, y1 = field.bounds
-    b.setLow(0, x0)
-    b.setHigh(0, x1)
-    b.setLow(1, y0)
-    b.setHigh(1, y1)
-    space.setBounds(b)
+    space = bounded(ob.RealVectorStateSpace(2), field)
     ss = og.SimpleSetup(space)
     si = ss.getSpaceInformation()
     checker = CorridorValidityChecker(si, field, ship.min_clearance, corridor)

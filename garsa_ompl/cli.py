@@ -181,6 +181,17 @@ def _load(args: argparse.Namespace) -> tuple[Waterway, RouteNetwork]:
     return waterway, net
 
 
+def _endpoints(args: argparse.Namespace, waterway: Waterway) -> tuple[tuple[float, float],
+                                                                      tuple[float, float]]:
+    """--start/--goal (or the map's defaults) in local metres."""
+    start = args.start or waterway.default_start
+    goal = args.goal or waterway.default_goal
+    if start is None or goal is None:
+        raise ParameterError("give --start and --goal (this map has no default start/goal)")
+    s_local, g_local = waterway.to_local(np.array([start[:2], goal[:2]]))
+    return (float(s_local[0]), float(s_local[1])), (float(g_local[0]), float(g_local[1]))
+
+
 def _check_outputs(paths: Sequence[Path | None]) -> None:
     for out in paths:
         if out is not None and not (out.parent if str(out.parent) else Path(".")).is_dir():
@@ -196,12 +207,8 @@ def _cmd_assess(args: argparse.Namespace) -> int:
         raise ParameterError(f"--speed must be a positive number of knots, got {args.speed}")
     _check_outputs([args.json, args.geojson, args.plot, args.gpx, args.rtz])
     waterway, net = _load(args)
-    start = args.start or waterway.default_start
-    goal = args.goal or waterway.default_goal
-    if start is None or goal is None:
-        raise ParameterError("give --start and --goal (this map has no default start/goal)")
-    s_local, g_local = waterway.to_local(np.array([start, goal]))
-    result = assess(net, tuple(s_local), tuple(g_local), xi=args.xi, max_routes=args.max_routes)
+    s_local, g_local = _endpoints(args, waterway)
+    result = assess(net, s_local, g_local, xi=args.xi, max_routes=args.max_routes)
     _print_table(waterway, net, result, args.xi)
     if args.json:
         write_json(args.json, assessment_json(net, result, args.xi))
@@ -355,12 +362,8 @@ def _cmd_report(args: argparse.Namespace) -> int:
     if args.out.exists() and not args.out.is_dir():
         raise MapError(f"{args.out}: exists and is not a folder")
     waterway, net = _load(args)
-    start = args.start or waterway.default_start
-    goal = args.goal or waterway.default_goal
-    if start is None or goal is None:
-        raise ParameterError("give --start and --goal (this map has no default start/goal)")
-    s_local, g_local = waterway.to_local(np.array([start, goal]))
-    index = write_report(net, tuple(s_local), tuple(g_local), args.out,
+    s_local, g_local = _endpoints(args, waterway)
+    index = write_report(net, s_local, g_local, args.out,
                          ship=ShipProfile(beam=args.beam), xi=args.xi,
                          iterations=args.iterations)
     print(f"report: {index}")

@@ -15,6 +15,7 @@ from garsa_ompl.base import (
     ClearanceMotionValidator,
     DynamicWidthObjective,
     WidthValidityChecker,
+    bounded,
 )
 from garsa_ompl.field import WidthField
 from garsa_ompl.geometric import PlanningError, plan
@@ -39,15 +40,7 @@ def harbour_points(harbour):
 
 
 def _space(field):
-    space = ob.RealVectorStateSpace(2)
-    b = ob.RealVectorBounds(2)
-    x0, y0, x1, y1 = field.bounds
-    b.setLow(0, x0)
-    b.setHigh(0, x1)
-    b.setLow(1, y0)
-    b.setHigh(1, y1)
-    space.setBounds(b)
-    return space
+    return bounded(ob.RealVectorStateSpace(2), field)
 
 
 def test_field_clearance_is_within_its_error_bound(shortcut_net):
@@ -223,14 +216,7 @@ def test_dubins_plan_with_headings(harbour_net, harbour_points):
                                   lambda: ob.ReedsSheppStateSpace(80.0)])
 def test_checker_and_validator_on_se2_dubins_reeds_shepp(shortcut_net, make):
     field = WidthField.from_network(shortcut_net, res=2.0)
-    space = make()
-    b = ob.RealVectorBounds(2)
-    x0, y0, x1, y1 = field.bounds
-    b.setLow(0, x0)
-    b.setHigh(0, x1)
-    b.setLow(1, y0)
-    b.setHigh(1, y1)
-    space.setBounds(b)
+    space = bounded(make(), field)
     si = ob.SpaceInformation(space)
     checker = WidthValidityChecker(si, field, 10.0)
     si.setStateValidityChecker(checker)

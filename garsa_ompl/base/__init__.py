@@ -2,7 +2,7 @@
 
 from .corridor import Corridor, CorridorValidityChecker
 from .objectives import DynamicWidthObjective
-from .validity import ClearanceMotionValidator, WidthValidityChecker, xy_reader
+from .validity import ClearanceMotionValidator, WidthValidityChecker, bounded, xy_reader
 
 __all__ = [
     "ClearanceMotionValidator",
@@ -10,5 +10,6 @@ __all__ = [
     "CorridorValidityChecker",
     "DynamicWidthObjective",
     "WidthValidityChecker",
+    "bounded",
     "xy_reader",
 ]

@@ -41,6 +41,18 @@ def xy_reader(space: Any) -> Callable[[Any], tuple[float, float]]:
                      "SE2, Dubins or Reeds-Shepp")
 
 
+def bounded(space: Any, field: WidthField) -> Any:
+    """Give a state space (RealVector(2), SE2, Dubins, Reeds-Shepp) the field's x/y bounds."""
+    bounds = ob.RealVectorBounds(2)
+    x0, y0, x1, y1 = field.bounds
+    bounds.setLow(0, x0)
+    bounds.setHigh(0, x1)
+    bounds.setLow(1, y0)
+    bounds.setHigh(1, y1)
+    space.setBounds(bounds)
+    return space
+
+
 class WidthValidityChecker(ob.StateValidityChecker):
     """Valid where the field's clearance is at least ``min_clearance`` (m), conservatively."""
 

@@ -28,7 +28,7 @@ from ompl import util as ou
 
 from ..base.corridor import Corridor, CorridorValidityChecker
 from ..base.objectives import DEFAULT_LENGTH_WEIGHT, DynamicWidthObjective
-from ..base.validity import ClearanceMotionValidator, WidthValidityChecker
+from ..base.validity import ClearanceMotionValidator, WidthValidityChecker, bounded
 from ..errors import GarsaError, NoRouteError, ParameterError, PointError
 from ..evaluate import PathMetrics, evaluate_path
 from ..field import WidthField
@@ -208,13 +208,7 @@ def _solve(network: RouteNetwork, route: Route, start: tuple[float, float],
         if planner_name == "GARSA":
             raise ParameterError("the GARSA planner returns polylines: plan without headings")
         space = ob.DubinsStateSpace(ship.v_max / ship.r_max)
-    bounds = ob.RealVectorBounds(2)
-    fx0, fy0, fx1, fy1 = field.bounds
-    bounds.setLow(0, fx0)
-    bounds.setHigh(0, fx1)
-    bounds.setLow(1, fy0)
-    bounds.setHigh(1, fy1)
-    space.setBounds(bounds)
+    bounded(space, field)
     si = ob.SpaceInformation(space)
     corridor = None
     if use_corridor:
