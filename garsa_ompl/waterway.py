@@ -207,12 +207,22 @@ class Waterway:
             raise ParameterError(f"tolerance must be >= 0 m, got {tolerance}")
         if tolerance == 0.0:
             return self.water
+        # Plain Douglas-Peucker is fast; keep it when it leaves a valid polygon with the same
+        # parts and islands, else use the (slower) topology-preserving variant.
+        fast = shapely.simplify(self.water, tolerance, preserve_topology=False)
+        if fast.is_valid and _ring_count(fast) == _ring_count(self.water) and not fast.is_empty:
+            return _as_polygonal(fast)
         simple = shapely.simplify(self.water, tolerance, preserve_topology=True)
         return _as_polygonal(simple if simple.is_valid else shapely.make_valid(simple))
 
     def features(self, tolerance: float = DEFAULT_TOLERANCE_M) -> BoundaryFeatures:
         """Decompose the (simplified) boundary into line and point features (local m)."""
         return boundary_features(self.simplified(tolerance))
+
+
+def _ring_count(geom: Polygon | MultiPolygon) -> tuple[int, int]:
+    parts = getattr(geom, "geoms", [geom])
+    return len(parts), sum(len(p.interiors) for p in parts)
 
 
 def boundary_features(water: Polygon | MultiPolygon) -> BoundaryFeatures:
