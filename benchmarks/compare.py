@@ -6,6 +6,7 @@
 Methods, per map (its default start and goal) and seed:
   A* (grid)            8-connected A* on a 5 m raster of the cells with clearance >= the ship's
   RRT* (length)        OMPL RRT*, path-length objective, whole map, same validity checks
+  BIT* (length)        OMPL BIT*, the same
   RRT* (DWC)           OMPL RRT*, DynamicWidthObjective, whole map
   GARSA route          the SPI-best route the ship fits, as a valid polyline
   GARSA + RRT*         RRT* with the DWC objective in that route's corridor
@@ -66,11 +67,14 @@ def run(seeds: int, iterations: int) -> list[dict]:
                {"assess_s": build_s})
         for seed in range(seeds):
             for method, kw in (("RRT* (length)", {"objective": "length", "corridor": False}),
+                               ("BIT* (length)", {"objective": "length", "corridor": False,
+                                                  "planner": "BITstar"}),
                                ("RRT* (DWC)", {"objective": "dwc", "corridor": False}),
                                ("GARSA + RRT*", {})):
                 t0 = time.perf_counter()
                 try:
-                    res = plan(net, s, g, ship=ship, iterations=iterations, **kw)
+                    its = iterations * (4 if kw.get("planner") == "BITstar" else 1)
+                    res = plan(net, s, g, ship=ship, iterations=its, **kw)
                     xy = res.xy
                 except Exception as exc:  # noqa: BLE001 - a failed run is a result
                     print("   failed:", exc)

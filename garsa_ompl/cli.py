@@ -296,8 +296,17 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         if args.gpx:  # with --trajectory, the timed track goes in too
             track = (traj.xy, traj.t) if traj is not None else None
             write_gpx(args.gpx, waterway, res.xy, name=f"{waterway.name} path", track=track)
-        if args.rtz:
-            write_rtz(args.rtz, waterway, res.xy, leg_w, ship.v_max * 3600 / 1852,
+        if args.rtz:  # leg speeds from the trajectory where there is one, else v_max
+            speed = np.full(len(leg_w), ship.v_max)
+            if traj is not None:
+                legs = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(res.xy, axis=0), axis=1))]
+                which = np.clip(np.searchsorted(legs, traj.s, side="right") - 1, 0,
+                                len(leg_w) - 1)
+                for k in range(len(leg_w)):
+                    on_leg = traj.speed[which == k]
+                    if on_leg.size:
+                        speed[k] = max(float(on_leg.max()), 0.1)
+            write_rtz(args.rtz, waterway, res.xy, leg_w, speed * 3600 / 1852,
                       name=f"{waterway.name} path", half_beam=0.5 * ship.beam)
     return 0
 
@@ -350,6 +359,7 @@ def _write_trajectory(args: argparse.Namespace, waterway: Waterway, net: RouteNe
                   "geometry": {"type": "Point", "coordinates": [r["map_x"], r["map_y"]]}}
                  for r in rows]
         write_json(args.trajectory, feature_collection(waterway, feats))
+    return traj
 
 
 def _cmd_report(args: argparse.Namespace) -> int:

@@ -197,3 +197,15 @@ def test_plan_trajectory_outputs(tmp_path, capsys, suffix, follower):
     else:
         doc = json.loads(out.read_text())
         assert all("t" in f["properties"] for f in doc["features"])
+
+
+def test_plan_exports_gpx_track_and_rtz_leg_speeds(tmp_path):
+    from garsa_ompl.export import read_rtz
+
+    gpx, rtz = tmp_path / "p.gpx", tmp_path / "p.rtz"
+    assert main(["plan", "--iterations", "3000", "--trajectory", str(tmp_path / "t.csv"),
+                 "--gpx", str(gpx), "--rtz", str(rtz)]) == 0
+    text = gpx.read_text()
+    assert "<trkpt" in text and "<time>" in text and "<rtept" in text
+    legs = [w["leg"] for w in read_rtz(rtz)["waypoints"][1:]]
+    assert legs and all(0 < float(leg["speedMax"]) <= 4.0 * 3600 / 1852 + 1e-6 for leg in legs)
