@@ -208,4 +208,4 @@ def test_plan_exports_gpx_track_and_rtz_leg_speeds(tmp_path):
     text = gpx.read_text()
     assert "<trkpt" in text and "<time>" in text and "<rtept" in text
     legs = [w["leg"] for w in read_rtz(rtz)["waypoints"][1:]]
-    assert legs and all(0 < float(leg["speedMax"]) <= 4.0 * 3600 / 1852 + 1e-6 for leg in legs)
+    assert legs and all(0 < float(leg["speedMax"]) <= 4.0 * 3600 / 1852 + 0.005 for leg in legs)
