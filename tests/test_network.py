@@ -25,6 +25,9 @@ def test_straight_channel_is_one_pathway_between_two_dead_ends():
     assert net.summary() == {"junctions": 0, "dead_ends": 2, "edges": 1, "length_m": 900.0}
     (pw,) = [p for _, _, p in net.graph.edges(data="pathway")]
     assert np.allclose(pw.width, 50.0)
+    (u, v, k), = net.graph.edges(keys=True)
+    assert np.allclose(net.pathway(u, v, k).xy[0], net.graph.nodes[u]["xy"])
+    assert np.allclose(net.pathway(v, u, k).xy[0], net.graph.nodes[v]["xy"])
 
 
 @pytest.mark.parametrize("width", [40.0, 100.0, 250.0])

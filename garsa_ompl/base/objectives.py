@@ -70,11 +70,6 @@ class DynamicWidthObjective(ob.OptimizationObjective):
         """Drop the scratch state (Python owns it) before the space goes."""
         self._scratch = None
 
-    def integrand(self, x: float, y: float) -> float:
-        """Cost per metre at a point: length_weight + the narrowness penalty there."""
-        v = self._lookup(self._f, x, y)
-        return v if v != -math.inf else self.length_weight + 10.0
-
     def stateCost(self, state: Any) -> Any:  # noqa: N802
         return ob.Cost(0.0)
 

@@ -109,10 +109,6 @@ class PlanResult:
     corridor: Any
 
 
-def planner_names() -> tuple[str, ...]:
-    return PLANNERS
-
-
 def _make_planner(name: str, si: Any) -> Any:
     if name in REFUSED:
         raise ParameterError(f"planner {name} is refused: it {REFUSED[name]}")
