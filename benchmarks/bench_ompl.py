@@ -93,13 +93,13 @@ def main() -> None:
     print(f"machine: {platform.machine()}, python {platform.python_version()}; RRT* for "
           f"{args.seconds:g} s on the harbour (whole map, field res {field.res:.1f} m), "
           f"medians of {args.repeat} alternating runs")
-    print("| objective | RRT* vertices | validity checks/s | motion checks/s | objective calls/s |")
-    print("|---|---:|---:|---:|---:|")
+    print("| objective | RRT* vertices | motion checks/s | objective calls/s |")
+    print("|---|---:|---:|---:|")
     for kind, label in (("length", "PathLength (C++)"), ("dwc", "DynamicWidthObjective")):
         r = rows[kind]
         med = {k: statistics.median(x[k] for x in r) for k in r[0]}
-        print(f"| {label} | {med['vertices']:.0f} | {med['validity_per_s']:.0f} | "
-              f"{med['motions_per_s']:.0f} | {med['objective_per_s']:.0f} |")
+        print(f"| {label} | {med['vertices']:.0f} | {med['motions_per_s']:.0f} | "
+              f"{med['objective_per_s']:.0f} |")
     ratio = statistics.median(x["vertices"] for x in rows["length"]) / statistics.median(
         x["vertices"] for x in rows["dwc"])
     print(f"\nvertex ratio length / DWC: {ratio:.2f}x")
