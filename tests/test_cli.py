@@ -209,3 +209,11 @@ def test_plan_exports_gpx_track_and_rtz_leg_speeds(tmp_path):
     assert "<trkpt" in text and "<time>" in text and "<rtept" in text
     legs = [w["leg"] for w in read_rtz(rtz)["waypoints"][1:]]
     assert legs and all(0 < float(leg["speedMax"]) <= 4.0 * 3600 / 1852 + 0.005 for leg in legs)
+
+
+def test_plan_with_bitstar_leaves_the_output_clean():
+    proc = subprocess.run([sys.executable, "-m", "garsa_ompl.cli", "plan", "--planner",
+                           "BITstar", "--iterations", "5000"], capture_output=True, text=True,
+                          timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stderr == "" and "path:" in proc.stdout

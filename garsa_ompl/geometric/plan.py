@@ -98,7 +98,8 @@ class PlanningError(GarsaError):
 
 @dataclass(frozen=True)
 class PlanResult:
-    """A planned path (local m) with the route it refines and the evaluator's scores."""
+    """A planned path (local m) with the route it refines and the evaluator's scores;
+    ``vertices`` is the planner's tree size (for BIT*, the samples it drew)."""
 
     route: Route
     xy: np.ndarray
@@ -311,10 +312,16 @@ def _ompl_solve(si: Any, pdef: Any, objective: Any, planner_name: str, iteration
         path.interpolate(max(2, int(path.length() / 2.0) + 1))
         xy = np.array([(path.getState(i).getX(), path.getState(i).getY())
                        for i in range(path.getStateCount())])
-    data = ob.PlannerData(si)
-    planner.getPlannerData(data)
-    vertices = int(data.numVertices())
-    del planner, data, path, raw
+    if planner_name == "BITstar":
+        # BIT*'s getPlannerData keeps the space information alive to the end of the process
+        # (nanobind's leak report at exit): count the samples it drew instead.
+        vertices = int(planner.numBatches() * planner.getSamplesPerBatch())
+    else:
+        data = ob.PlannerData(si)
+        planner.getPlannerData(data)
+        vertices = int(data.numVertices())
+        del data
+    del planner, path, raw
     return xy, solve_time, vertices
 
 
