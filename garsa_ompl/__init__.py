@@ -2,16 +2,30 @@
 
 Pipeline, in the order data flows: :class:`Waterway` (water polygons, local metres) ->
 :func:`medial_axis` (exact DWC) -> :func:`build_network` (junctions, pathways with W(s)) ->
-:func:`assess` (candidate routes ranked by :func:`spi`).
+:func:`assess` (candidate routes ranked by :func:`spi`) -> :class:`WidthField` and
+:func:`plan` (OMPL in the corridor of the best route) -> :mod:`garsa_ompl.trajectory`.
 """
+
+from typing import Any
 
 from .dwc import MedialAxis, medial_axis
 from .errors import GarsaError, GeometryError, MapError, NoRouteError, ParameterError, PointError
+from .field import WidthField
 from .maps import bundled_map
 from .network import Pathway, RouteNetwork, build_network
 from .routes import Assessment, Route, assess
+from .ship import ShipProfile
 from .spi import spi
 from .waterway import BoundaryFeatures, Waterway
+
+
+def __getattr__(name: str) -> Any:
+    """``plan`` needs the 'plan' extra (ompl, ruckig): imported on first use."""
+    if name == "plan":
+        from .geometric import plan
+
+        return plan
+    raise AttributeError(f"module 'garsa_ompl' has no attribute {name!r}")
 
 __all__ = [
     "Assessment",
@@ -26,11 +40,14 @@ __all__ = [
     "PointError",
     "Route",
     "RouteNetwork",
+    "ShipProfile",
     "Waterway",
+    "WidthField",
     "assess",
     "build_network",
     "bundled_map",
     "medial_axis",
+    "plan",
     "spi",
 ]
 __version__ = "0.1.0"

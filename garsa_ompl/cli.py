@@ -33,7 +33,6 @@ from .export import (
     write_json,
     write_rtz,
 )
-from .geometric.plan import PLANNERS
 from .maps import bundled_map
 from .network import DEFAULT_PRUNE_MIN_M, DEFAULT_PRUNE_RATIO, RouteNetwork, build_network
 from .routes import DEFAULT_MAX_ROUTES, Assessment, assess
@@ -131,7 +130,8 @@ def _parser() -> argparse.ArgumentParser:
     pl.add_argument("--start", type=_pose, help="X,Y[,HEADING] in the map's CRS; heading in "
                     "degrees clockwise from north (plans with Dubins curves)")
     pl.add_argument("--goal", type=_pose, help="X,Y[,HEADING] in the map's CRS")
-    pl.add_argument("--planner", default="RRTstar", help="OMPL planner: " + ", ".join(PLANNERS))
+    pl.add_argument("--planner", default="RRTstar", help="OMPL planner: RRTstar (default), "
+                    "InformedRRTstar, SORRTstar, BITstar, AORRTC, FMT, RRT, RRTConnect, GARSA")
     pl.add_argument("--time", type=float, default=1.0, help="planning time (s, default 1)")
     pl.add_argument("--iterations", type=int, help="planner iterations instead of a time "
                     "limit (reproducible with --seed)")
@@ -442,6 +442,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
     except OSError as exc:
         print(f"{PROG}: error: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
+    except ImportError as exc:  # an optional extra is missing
+        print(f"{PROG}: error: {exc.name or exc} is not installed (pip install "
+              "'garsa-ompl[all]')", file=sys.stderr)
         return 2
 
 
