@@ -212,3 +212,23 @@ def test_gis_files_through_pyogrio(harbour, tmp_path):
     assert load_map(path, layer="areas", where="kind = 'water'").crs.to_epsg() == 32632
     with pytest.raises(MapError):
         read_gis(path, layer="nope")
+
+
+def test_several_cells_merge_with_the_larger_scale_cell_winning():
+    from .conftest import SHARED_DATA
+
+    root = SHARED_DATA / "noaa_alaska_kachemak_bay"
+    if not root.is_dir():
+        pytest.skip(f"NOAA Kachemak Bay cells not present at {root}")
+    merged = read_enc(root, draft=3.0)
+    cells = find_cells([root])
+    assert len(cells) == 4 and merged.name.count("+") == 3
+    singles = {c.path.name: read_enc(c.path, draft=3.0) for c in cells}
+    approach = singles["US4AK4PH.000"]  # band 4; the three others are band 5 harbour cells
+    union = shapely.union_all([w.water for w in singles.values()])
+    assert merged.water.area >= approach.water.area * 0.95
+    assert merged.water.difference(union.buffer(1.0)).area < 1.0
+    # inside a harbour cell's own water, the merged chart says what that cell says
+    harbour = singles["US5AK5QG.000"].water
+    core = harbour.buffer(-50.0)
+    assert core.area > 0 and core.difference(merged.water).area / core.area < 1e-3
