@@ -327,7 +327,7 @@ def _write_trajectory(args: argparse.Namespace, waterway: Waterway, net: RouteNe
         own = shapely.distance(waterway.water.boundary, shapely.points(smooth.xy))
         traj = time_parameterise(smooth, ridge_dwc(net, smooth.xy, own), ship, xi=args.xi,
                                  dt=args.dt)
-        status = "profiled"
+        status = f"smoothed, max curvature {smooth.max_curvature:.4f} 1/m"
     else:
         lo, hi = xy.min(axis=0) - 300, xy.max(axis=0) + 300
         field = WidthField.from_network(net, window=(lo[0], lo[1], hi[0], hi[1]))
