@@ -10,7 +10,14 @@ import shapely
 from ompl import base as ob
 from ompl import geometric as og
 
-from garsa_ompl import NoRouteError, ParameterError, PointError, Waterway, build_network
+from garsa_ompl import (
+    NoRouteError,
+    ParameterError,
+    PointError,
+    Waterway,
+    assess,
+    build_network,
+)
 from garsa_ompl.base import (
     ClearanceMotionValidator,
     DynamicWidthObjective,
@@ -122,25 +129,31 @@ def test_every_planner_solves_the_default_harbour(harbour_net, harbour_points, p
 
 def test_objective_cost_equals_an_independent_integral(harbour_net, harbour_points):
     s, g = harbour_points
-    res = plan(harbour_net, s, g, iterations=300)
+    routes = assess(harbour_net, s, g).routes  # through the river, the north arm, the canal
+    planned = plan(harbour_net, s, g, iterations=300).xy
     field = WidthField.from_network(harbour_net, res=3.0)
     space = _space(field)
     si = ob.SpaceInformation(space)
     si.setup()
     obj = DynamicWidthObjective(si, field, xi=70.0)
     a, b = space.allocState(), space.allocState()
-    total = 0.0
-    for (x1, y1), (x2, y2) in zip(res.xy[:-1], res.xy[1:], strict=True):
-        a[0], a[1], b[0], b[1] = x1, y1, x2, y2
-        total += obj.motionCost(a, b).value()
-    # independent: 0.2 m trapezoids of length_weight + penalty(W) with W from the field
-    line = shapely.LineString(res.xy)
-    t = np.linspace(0, line.length, int(line.length / 0.2) + 1)
-    pts = shapely.get_coordinates(shapely.line_interpolate_point(line, t))
-    f = obj.length_weight + narrowness_penalty(field.dwc_many(pts), 70.0)
-    reference = float(np.trapezoid(f, t))
-    assert total == pytest.approx(reference, rel=0.01)
-    assert obj.motionCostHeuristic(a, b).value() <= obj.motionCost(a, b).value() + 1e-9
+    penalised = 0
+    for xy in [planned] + [shapely.get_coordinates(shapely.simplify(
+            shapely.LineString(r.xy), 5.0)) for r in routes]:
+        total = 0.0
+        for (x1, y1), (x2, y2) in zip(xy[:-1], xy[1:], strict=True):
+            a[0], a[1], b[0], b[1] = x1, y1, x2, y2
+            total += obj.motionCost(a, b).value()
+            assert obj.motionCostHeuristic(a, b).value() <= obj.motionCost(a, b).value() + 1e-9
+        # independent: 0.2 m trapezoids of length_weight + penalty(W), W from the field
+        line = shapely.LineString(xy)
+        t = np.linspace(0, line.length, int(line.length / 0.2) + 1)
+        pts = shapely.get_coordinates(shapely.line_interpolate_point(line, t))
+        f = obj.length_weight + narrowness_penalty(field.dwc_many(pts), 70.0)
+        reference = float(np.trapezoid(f, t))
+        penalised += reference > 1.05 * obj.length_weight * line.length
+        assert total == pytest.approx(reference, rel=0.01)
+    assert penalised >= 3  # the narrow routes really carry a penalty
 
 
 def test_objective_combines_with_ompl_objectives(shortcut_net):
