@@ -13,7 +13,7 @@ from garsa_ompl import ParameterError, Waterway, assess, build_network
 from garsa_ompl.cli import main
 from garsa_ompl.march import MarchStallError, march_axis
 
-from .conftest import island_basin, y_junction
+from .conftest import SHORTCUT_GOAL, SHORTCUT_START, island_basin, shortcut_map, y_junction
 
 CASES = {
     "straight": (box(0, 0, 1500, 80), (100.0, 20.0), (1400.0, 60.0)),
@@ -21,6 +21,7 @@ CASES = {
               (1800.0, 10.0)),
     "y": (y_junction(100.0, 1200.0), (0.0, -1000.0), (700.0, 700.0)),
     "island": (island_basin(), (250.0, 500.0), (1750.0, 520.0)),
+    "shortcut map": (shortcut_map(), SHORTCUT_START, SHORTCUT_GOAL),
     "annulus": (Point(0, 0).buffer(300, quad_segs=32).difference(Point(0, 0).buffer(120,
                 quad_segs=16)), (-210.0, 0.0), (210.0, 5.0)),
 }
