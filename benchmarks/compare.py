@@ -3,7 +3,7 @@
     python benchmarks/compare.py                     # 3 seeds, 1500 iterations per OMPL run
     python benchmarks/compare.py --seeds 5 --iterations 3000
 
-Methods, per map (its default start and goal) and seed:
+Methods, per map and start/goal pair (PAIRS below) and seed:
   A* (grid)            8-connected A* on a 5 m raster of the cells with clearance >= the ship's
   RRT* (length)        OMPL RRT*, path-length objective, whole map, same validity checks
   BIT* (length)        OMPL BIT*, the same
@@ -38,7 +38,15 @@ from garsa_ompl.trajectory import dwa_follow, smooth_path, time_parameterise, ve
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "results"
-MAPS = ["harbour.geojson", "shortcut.geojson"]
+#: Start/goal pairs per map (map CRS); None: the map's own default pair.
+PAIRS = {
+    "harbour.geojson": [("default", None),
+                        ("dock 2 -> dock 3, mid-dock", ((562200.0, 5931000.0),
+                                                         (564200.0, 5931150.0))),
+                        ("river west -> east", ((560300.0, 5931505.0),
+                                                (564800.0, 5931625.0)))],
+    "shortcut.geojson": [("default", None)],
+}
 
 
 def run(seeds: int, iterations: int) -> list[dict]:
@@ -47,12 +55,14 @@ def run(seeds: int, iterations: int) -> list[dict]:
     ou.RNG.setSeed(1)
     ship = ShipProfile(beam=6.0, margin=2.0)  # fits the 30 m shortcut: the honest dilemma
     rows: list[dict] = []
-    for name in MAPS:
-        ww = Waterway.from_geojson(ROOT / "maps" / name)
+    for (map_name, pair_name, pair) in [(m, n, p) for m, ps in PAIRS.items() for n, p in ps]:
+        ww = Waterway.from_geojson(ROOT / "maps" / map_name)
         t0 = time.perf_counter()
         net = build_network(ww)
         build_s = time.perf_counter() - t0
-        s, g = (tuple(p) for p in ww.to_local(np.array([ww.default_start, ww.default_goal])))
+        ends = pair if pair is not None else (ww.default_start, ww.default_goal)
+        s, g = (tuple(p) for p in ww.to_local(np.array(ends)))
+        name = f"{Path(map_name).stem}: {pair_name}"
 
         paths: dict[str, np.ndarray] = {}
         record = _Recorder(rows, paths, net, name)
@@ -115,7 +125,7 @@ class _Recorder:
             row.update(evaluate_path(self.net, xy).as_dict())
         row.update(extra or {})
         self.rows.append(row)
-        print(f"{self.name:18s} {method:24s} seed {seed} ok={row['ok']} "
+        print(f"{self.name:34s} {method:24s} seed {seed} ok={row['ok']} "
               f"len={row.get('length_m', float('nan')):.0f} "
               f"minDWC={row.get('min_dwc_m', float('nan')):.1f} t={secs:.2f}s", flush=True)
 
@@ -134,8 +144,9 @@ def _figures(net, name: str, paths: dict[str, np.ndarray]) -> None:
     except ImportError:  # the plot extra is not installed
         return
     keep = ("A* (grid)", "RRT* (length)", "GARSA + RRT* + ruckig")
+    slug = "".join(c if c.isalnum() else "_" for c in name).strip("_").lower()
     plot_comparison(net, {k: v for k, v in paths.items() if k in keep},
-                    OUT / f"compare_{Path(name).stem}.png")
+                    OUT / f"compare_{slug}.png")
 
 
 def summarise(rows: list[dict], seeds: int, iterations: int) -> str:

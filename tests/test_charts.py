@@ -232,3 +232,17 @@ def test_several_cells_merge_with_the_larger_scale_cell_winning():
     harbour = singles["US5AK5QG.000"].water
     core = harbour.buffer(-50.0)
     assert core.area > 0 and core.difference(merged.water).area / core.area < 1e-3
+
+
+def test_plan_on_a_cell_in_lonlat(tacoma_dir, tmp_path):
+    import json
+
+    out = tmp_path / "p.json"
+    cell = str(tacoma_dir / "US5WA22M.000")
+    assert main(["plan", cell, "--draft", "8", "--start", f"{TACOMA_BAY[0]},{TACOMA_BAY[1]}",
+                 "--goal", f"{TACOMA_CHANNEL[0]},{TACOMA_CHANNEL[1]}", "--iterations", "3000",
+                 "--json", str(out)]) == 0
+    path = np.array(json.loads(out.read_text())["path"]["geometry"])
+    assert np.allclose(path[0], TACOMA_BAY, atol=1e-6) and np.allclose(path[-1], TACOMA_CHANNEL,
+                                                                       atol=1e-6)
+    assert (path[:, 0] < -122.3).all() and (path[:, 1] > 47.2).all()  # lon/lat, not metres
