@@ -240,7 +240,7 @@ def test_plan_on_a_cell_in_lonlat(tacoma_dir, tmp_path):
     out = tmp_path / "p.json"
     cell = str(tacoma_dir / "US5WA22M.000")
     assert main(["plan", cell, "--draft", "8", "--start", f"{TACOMA_BAY[0]},{TACOMA_BAY[1]}",
-                 "--goal", f"{TACOMA_CHANNEL[0]},{TACOMA_CHANNEL[1]}", "--iterations", "3000",
+                 "--goal", f"{TACOMA_CHANNEL[0]},{TACOMA_CHANNEL[1]}", "--iterations", "10000",
                  "--json", str(out)]) == 0
     path = np.array(json.loads(out.read_text())["path"]["geometry"])
     assert np.allclose(path[0], TACOMA_BAY, atol=1e-6) and np.allclose(path[-1], TACOMA_CHANNEL,

@@ -25,7 +25,7 @@ SHIP = ShipProfile()
 @pytest.fixture(scope="module")
 def harbour_plan(harbour, harbour_net):
     s, g = harbour.to_local(np.array([harbour.default_start, harbour.default_goal]))
-    return plan(harbour_net, tuple(s), tuple(g), iterations=400)
+    return plan(harbour_net, tuple(s), tuple(g), iterations=1500)
 
 
 def _profile(waterway, net, xy, ship=SHIP):

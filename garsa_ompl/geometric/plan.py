@@ -48,8 +48,8 @@ REFUSED = {"PRM": "deadlocks with a Python objective", "PRMstar":
            "EITstar": "not in the OMPL wheel"}
 
 
-#: Planners that crash the process now and then in OMPL 2.0.1 (AORRTC: an upstream bug when
-#: its neighbour search comes back empty); they run in a forked child and are retried with the
+#: Planners that crash the process in OMPL 2.0.1 (AORRTC segfaults after its initial search in
+#: most runs here, an upstream bug); they run in a forked child and are retried with the
 #: next random streams.
 CRASHY = {"AORRTC"}
 CRASH_RETRIES = 4
