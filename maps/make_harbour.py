@@ -73,20 +73,7 @@ def main() -> None:
     _write(here / "shortcut.geojson", shortcut(), (300.0, 200.0), (1400.0, 200.0),
            "garsa shortcut basins")
     out = here / "harbour.geojson"
-    water = harbour()
-    doc = {
-        "type": "FeatureCollection",
-        "name": "garsa default harbour",
-        "crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32632"}},
-        "features": [
-            {"type": "Feature", "properties": {"kind": "water"}, "geometry": mapping(water)},
-            {"type": "Feature", "properties": {"role": "start"},
-             "geometry": {"type": "Point", "coordinates": [E0 + START[0], N0 + START[1]]}},
-            {"type": "Feature", "properties": {"role": "goal"},
-             "geometry": {"type": "Point", "coordinates": [E0 + GOAL[0], N0 + GOAL[1]]}},
-        ],
-    }
-    out.write_text(json.dumps(doc, separators=(",", ":")) + "\n")
+    _write(out, harbour(), START, GOAL, "garsa default harbour")
     if "--check" in sys.argv:
         from garsa_ompl.network import build_network
         from garsa_ompl.waterway import Waterway
