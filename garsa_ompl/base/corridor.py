@@ -34,8 +34,6 @@ class Corridor:
         res = self.field.res
         sd = (distance_transform_edt(self.mask) - distance_transform_edt(~self.mask)) * res
         self.signed_distance = sd
-        self._sd = sd.ravel().tolist()
-        self._lookup = self.field._bilinear
 
     @classmethod
     def of_route(cls, route_xy: np.ndarray, field: WidthField, half_beam: float,
@@ -55,14 +53,6 @@ class Corridor:
                              field.y0 + field.res * np.arange(field.ny))
         mask = shapely.contains_xy(polygon, gx, gy)
         return cls(polygon, field, mask)
-
-    def depth(self, x: float, y: float) -> float:
-        """Signed distance (m) into the corridor at local point (x, y); < 0 outside."""
-        return self._lookup(self._sd, x, y)
-
-    def contains(self, x: float, y: float) -> bool:
-        """True where local point (x, y) (m) is inside the corridor."""
-        return self.depth(x, y) >= 0.0
 
 
 class CorridorValidityChecker(WidthValidityChecker):

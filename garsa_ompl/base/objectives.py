@@ -48,7 +48,6 @@ class DynamicWidthObjective(ob.OptimizationObjective):
             np.maximum(field.dwc_grid, 1e-3), self.xi)
         self._grid = integrand
         self._f = integrand.ravel().tolist()
-        self._lookup = field._bilinear
         space = si.getStateSpace()
         self._space = space
         self._straight = isinstance(space, ob.RealVectorStateSpace)
