@@ -194,7 +194,10 @@ def test_objective_combines_with_ompl_objectives(shortcut_net):
     planner.solve(ob.PlannerTerminationCondition(stop))
     assert pdef.hasExactSolution()
     path = pdef.getSolutionPath()
-    assert width.calls > 0 and path.cost(multi).value() > 0
+    own = path.cost(width).value()
+    # the weighted sum of both parts, ours being at least its length term
+    assert path.cost(multi).value() == pytest.approx(own + 0.01 * path.length(), rel=1e-9)
+    assert own >= width.length_weight * path.length() * (1 - 1e-9)
 
 
 def test_bad_planner_requests_fail_clearly(harbour_net, harbour_points):

@@ -9,7 +9,8 @@ RealVector spaces and along the space's own curves (Dubins, Reeds-Shepp) otherwi
 informed planners (InformedRRT*, SORRT*, BIT*) work. The integrand is precomputed on the
 field's grid; across water with no penalty (W >= xi everywhere within reach, known from a
 distance transform of the penalised cells) the integral is exactly ``length_weight`` times the
-distance, so a motion there costs a few lookups however long it is.
+distance, so a motion there costs a few lookups however long it is. Straight motions run
+through ``kernels.integrate_straight`` (compiled with numba when the ``fast`` extra is installed).
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from scipy.ndimage import distance_transform_edt
 
 from ..field import WidthField
 from ..spi import DEFAULT_XI_M, narrowness_penalty
+from . import kernels
 from .validity import xy_reader
 
 #: Default weight of length against narrowness (per metre): 10 m of extra length cost as much
@@ -62,8 +64,20 @@ class DynamicWidthObjective(ob.OptimizationObjective):
         else:
             zone = np.full(integrand.shape, 1e12)
         self._zone = zone.ravel().tolist()
-        self._zone_slack = 2.0 * field.res  # bilinear and raster error of that distance
-        self.calls = 0
+        # A point whose interpolated distance is z is at least z - res/sqrt(2) from every
+        # penalised node (bilinear weights of a 1-Lipschitz distance), and its integrand is
+        # exactly length_weight when no penalised node is within a cell diagonal (sqrt(2) res).
+        self._zone_slack = 1.5 * math.sqrt(2.0) * field.res
+        self._outside = self.length_weight + 10.0  # integrand off the grid
+        self._table = kernels.integrand_table(
+            integrand, zone, field.x0, field.y0, field.res, self.length_weight,
+            self._outside, self.step, self._zone_slack)
+        if self._straight and type(self).motionCost is DynamicWidthObjective.motionCost:
+            # OMPL finds the instance's attribute before the class's: this closure is the
+            # same computation as motionCost below, without its attribute look-ups (OMPL
+            # calls it ~275 times per RRT* vertex). Subclasses that override motionCost keep
+            # theirs.
+            self.motionCost = _straight_motion_cost(self._table)
 
     def release(self) -> None:
         """Drop the scratch state (Python owns it) before the space goes."""
@@ -73,32 +87,29 @@ class DynamicWidthObjective(ob.OptimizationObjective):
         return ob.Cost(0.0)
 
     def motionCost(self, s1: Any, s2: Any) -> Any:  # noqa: N802
-        self.calls += 1
-        x1, y1 = self._xy(s1)
-        x2, y2 = self._xy(s2)
-        straight = self._straight
-        if straight:
-            dx, dy = x2 - x1, y2 - y1
-            length = math.hypot(dx, dy)
-        else:
-            length = self._space.distance(s1, s2)
+        if self._straight:
+            x1, y1 = self._xy(s1)
+            x2, y2 = self._xy(s2)
+            return ob.Cost(kernels.integrate_straight(self._table, x1, y1, x2, y2))
+        return ob.Cost(self._curve_cost(s1, s2))
+
+    def _curve_cost(self, s1: Any, s2: Any) -> float:
+        """The same integral along the space's own curve (Dubins, Reeds-Shepp, SE2)."""
+        length = self._space.distance(s1, s2)
         if length == 0.0:
-            return ob.Cost(0.0)
+            return 0.0
         f, zone = self._f, self._zone
         fld = self.field
         x0, y0, inv, nx, ny = fld.x0, fld.y0, fld._inv, fld.nx, fld.ny
         lw, step, inv_len, slack = self.length_weight, self.step, 1.0 / length, self._zone_slack
-        outside = lw + 10.0
+        outside = self._outside
         total = 0.0
         s = 0.0
         while s < length:
             run = step if step < length - s else length - s
             t = (s + 0.5 * run) * inv_len
-            if straight:
-                xm, ym = x1 + dx * t, y1 + dy * t
-            else:
-                self._space.interpolate(s1, s2, t, self._scratch)
-                xm, ym = self._xy(self._scratch)
+            self._space.interpolate(s1, s2, t, self._scratch)
+            xm, ym = self._xy(self._scratch)
             # one bilinear cell for both grids (same geometry)
             gx = (xm - x0) * inv
             gy = (ym - y0) * inv
@@ -123,7 +134,7 @@ class DynamicWidthObjective(ob.OptimizationObjective):
                 fa, fb, fc, fd = f[k], f[k + 1], f[k + nx], f[k + nx + 1]
                 total += ((fa + (fb - fa) * tx) * (1.0 - ty) + (fc + (fd - fc) * tx) * ty) * run
             s += run
-        return ob.Cost(total)
+        return total
 
     def motionCostHeuristic(self, s1: Any, s2: Any) -> Any:  # noqa: N802
         x1, y1 = self._xy(s1)
@@ -143,3 +154,14 @@ class DynamicWidthObjective(ob.OptimizationObjective):
             vals = np.where(np.isfinite(vals), vals, self.length_weight + 10.0)
             total += float(vals.sum()) * length / n
         return total
+
+
+def _straight_motion_cost(table: Any) -> Any:
+    """``motionCost`` for RealVector states over ``table``, closed over its data."""
+    integrate = kernels.integrate_straight
+    cost = ob.Cost
+
+    def motion_cost(s1: Any, s2: Any) -> Any:
+        return cost(integrate(table, s1[0], s1[1], s2[0], s2[1]))
+
+    return motion_cost

@@ -23,6 +23,7 @@ import numpy as np
 from ompl import base as ob
 
 from ..field import WidthField
+from . import kernels
 
 #: Upper bound on the slope of the bilinearly interpolated clearance (1-Lipschitz data,
 #: node error <= res / 4): sqrt(2) * 1.5.
@@ -101,24 +102,29 @@ class ClearanceMotionValidator(ob.MotionValidator):
         # reused for curved motions (no allocation per call); freed by release()
         self._scratch = None if self._straight else space.allocState()
         self._xy = xy_reader(space)
+        fld = checker.field
+        # the checker's margin grid as it is now, with this validator's steps
+        self._table = kernels.margin_table(checker.margin_grid, fld.x0, fld.y0, fld.res,
+                                           self.min_step, self.max_step, FIELD_SLOPE)
+        if self._straight and type(self).checkMotion is ClearanceMotionValidator.checkMotion:
+            # OMPL finds the instance's attribute before the class's: the same check as
+            # checkMotion below without its attribute look-ups. Subclasses keep theirs.
+            self.checkMotion = _straight_check(self._table)
 
     def release(self) -> None:
         """Drop the scratch state (Python owns it) before the space goes."""
         self._scratch = None
 
     def checkMotion(self, s1: Any, s2: Any, *last_valid: Any) -> bool:  # noqa: N802
-        margin_at = self.checker.margin_at
         x1, y1 = self._xy(s1)
         x2, y2 = self._xy(s2)
-        if margin_at(x2, y2) < 0.0:
-            return False
         if self._straight:
-            dx, dy = x2 - x1, y2 - y1
-            length = math.hypot(dx, dy)
-        else:
-            length = self._space.distance(s1, s2)
-        grid = self.checker._margin
+            return kernels.trace_straight(self._table, x1, y1, x2, y2)
+        if self.checker.margin_at(x2, y2) < 0.0:
+            return False
         fld = self.checker.field
+        length = self._space.distance(s1, s2)
+        grid = self.checker._margin
         x0, y0, inv, nx, ny = fld.x0, fld.y0, fld._inv, fld.nx, fld.ny
         min_step, max_step = self.min_step, self.max_step
         t = 0.0
@@ -144,8 +150,15 @@ class ClearanceMotionValidator(ob.MotionValidator):
                   ) / length
             if t >= 1.0:
                 return True
-            if self._straight:
-                x, y = x1 + dx * t, y1 + dy * t
-            else:
-                self._space.interpolate(s1, s2, t, self._scratch)
-                x, y = self._xy(self._scratch)
+            self._space.interpolate(s1, s2, t, self._scratch)
+            x, y = self._xy(self._scratch)
+
+
+def _straight_check(table: Any) -> Any:
+    """``checkMotion`` for RealVector states over ``table``, closed over its data."""
+    trace = kernels.trace_straight
+
+    def check_motion(s1: Any, s2: Any, *last_valid: Any) -> bool:
+        return trace(table, s1[0], s1[1], s2[0], s2[1])
+
+    return check_motion

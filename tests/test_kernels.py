@@ -1,0 +1,132 @@
+"""The per-motion loops: compiled and plain versions agree, OMPL calls the fast path (or a
+subclass's override), and the objective's jumps skip only water where the integrand is flat."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from ompl import base as ob
+from ompl import geometric as og
+
+from garsa_ompl.base import (
+    ClearanceMotionValidator,
+    DynamicWidthObjective,
+    WidthValidityChecker,
+    bounded,
+    kernels,
+)
+from garsa_ompl.field import WidthField
+
+from .test_ompl import SMALL
+
+
+@pytest.fixture(scope="module")
+def harbour_field(harbour_net):
+    return WidthField.from_network(harbour_net)
+
+
+@pytest.fixture()
+def harbour_si(harbour_field):
+    space = bounded(ob.RealVectorStateSpace(2), harbour_field)
+    si = ob.SpaceInformation(space)
+    checker = WidthValidityChecker(si, harbour_field, SMALL.min_clearance)
+    si.setStateValidityChecker(checker)
+    si.setup()
+    yield si, space, checker
+    del checker, si, space
+
+
+def _segments(field, n, seed):
+    rng = np.random.default_rng(seed)
+    x0, y0, x1, y1 = field.bounds
+    a = rng.uniform([x0, y0], [x1, y1], (n, 2))
+    # lengths from a few metres to the whole map, as RRT* asks
+    d = rng.normal(size=(n, 2)) * rng.choice([5.0, 50.0, 500.0, 2000.0], (n, 1))
+    return np.hstack([a, a + d])
+
+
+def _state(space, x, y):
+    s = space.allocState()
+    s[0], s[1] = x, y
+    return s
+
+
+@pytest.mark.skipif(not kernels.COMPILED, reason="numba (the `fast` extra) is not installed")
+def test_compiled_kernels_compute_what_the_python_ones_do(harbour_si, harbour_field):
+    si, space, checker = harbour_si
+    obj = DynamicWidthObjective(si, harbour_field)
+    validator = ClearanceMotionValidator(si, checker)
+    f_table, m_table = obj._table, validator._table
+    f_list, m_list = f_table.tolist(), m_table.tolist()
+    segs = _segments(harbour_field, 3000, 1)
+    for seg in segs:
+        assert kernels.integrate_straight(f_table, *seg) == pytest.approx(
+            kernels.integrate_straight_py(f_list, *seg), rel=1e-12, abs=1e-9)
+        assert kernels.trace_straight(m_table, *seg) is kernels.trace_straight_py(m_list, *seg)
+    # both answers occur, so the comparison means something
+    valid = [kernels.trace_straight(m_table, *seg) for seg in segs]
+    assert any(valid) and not all(valid)
+
+
+def test_fast_path_and_class_methods_agree(harbour_si, harbour_field):
+    si, space, checker = harbour_si
+    obj = DynamicWidthObjective(si, harbour_field)
+    validator = ClearanceMotionValidator(si, checker)
+    for seg in _segments(harbour_field, 500, 2):
+        s1, s2 = _state(space, *seg[:2]), _state(space, *seg[2:])
+        fast = obj.motionCost(s1, s2).value()  # the instance's closure
+        slow = DynamicWidthObjective.motionCost(obj, s1, s2).value()
+        assert fast == slow
+        assert validator.checkMotion(s1, s2) is ClearanceMotionValidator.checkMotion(
+            validator, s1, s2)
+
+
+def test_ompl_calls_a_subclass_override(harbour_si, harbour_field):
+    """The fast path must not shadow a user's own motionCost / checkMotion."""
+    si, space, checker = harbour_si
+
+    class Doubled(DynamicWidthObjective):
+        def motionCost(self, s1, s2):  # noqa: N802
+            return ob.Cost(2.0 * super().motionCost(s1, s2).value())
+
+    class Refusing(ClearanceMotionValidator):
+        def checkMotion(self, s1, s2, *rest):  # noqa: N802
+            return False
+
+    plain, doubled = DynamicWidthObjective(si, harbour_field), Doubled(si, harbour_field)
+    seg = _segments(harbour_field, 1, 3)[0]
+    path = og.PathGeometric(si, _state(space, *seg[:2]), _state(space, *seg[2:]))
+    assert path.cost(doubled).value() == pytest.approx(2.0 * path.cost(plain).value())
+    si.setMotionValidator(Refusing(si, checker))
+    si.setup()
+    assert not path.check()
+
+
+def test_jumps_skip_only_water_with_a_flat_integrand(harbour_si, harbour_field):
+    """Everywhere within a jump's reach the integrand is exactly the length weight."""
+    si, _, _ = harbour_si
+    obj = DynamicWidthObjective(si, harbour_field)
+    field = harbour_field
+    zone, f = obj._zone, obj._f
+    rng = np.random.default_rng(4)
+    x0, y0, x1, y1 = field.bounds
+    checked = 0
+    for m in rng.uniform([x0, y0], [x1, y1], (4000, 2)):
+        if field.clearance(*m) < 2.0 * field.res:
+            continue
+        free = field._bilinear(zone, *m) - obj._zone_slack
+        if free <= 0:
+            continue
+        # points on circles up to the reach, including its rim
+        r = free * np.sqrt(rng.uniform(0, 1, 64))
+        r[:8] = free
+        ang = rng.uniform(0, 2 * math.pi, 64)
+        q = m + np.column_stack([r * np.cos(ang), r * np.sin(ang)])
+        for x, y in q:
+            if field.clearance(x, y) <= 2.0 * field.res:
+                continue  # next to the shore land nodes are not counted as penalised
+            assert field._bilinear(f, x, y) == pytest.approx(obj.length_weight, abs=1e-12)
+            checked += 1
+    assert checked > 10000
