@@ -17,19 +17,24 @@ apart along the curve.
 
 from __future__ import annotations
 
+import contextlib
 import gc
+import itertools
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
 import pyvoronoi
 import shapely
 from shapely.geometry import MultiPolygon, Polygon
+from shapely.geometry.polygon import orient
 
 from .errors import GeometryError, ParameterError
-from .waterway import boundary_features
+from .waterway import _ring_count, boundary_features
 
-# Boost.Polygon's input coordinates are 32-bit integers: keep |coordinate| below 2**30.
+# Boost.Polygon's input coordinates are 32-bit integers: keep |coordinate| below 2**30
+# (they are >= 0 here, so (x << 31) + y is a unique int64 key of a point).
 _MAX_INT_EXTENT = float(2**30)
 
 _CAT_START_POINT = 1
@@ -86,21 +91,72 @@ class MedialAxis:
     def n_edges(self) -> int:
         return int(self.edge_uv.shape[0])
 
-    def sample(self, edges: np.ndarray | None = None, ds: float | None = None) -> Samples:
-        """Sample ``edges`` (default all) every ``ds`` m at most (default the axis' ``ds``)."""
+    def sample(self, edges: np.ndarray | None = None, ds: float | None = None,
+               reverse: np.ndarray | None = None,
+               skip_first: np.ndarray | None = None) -> Samples:
+        """Sample ``edges`` (default all) every ``ds`` m at most (default the axis' ``ds``),
+        each from its first vertex to its last, or backwards where ``reverse``; where
+        ``skip_first``, without the sample at the vertex it starts from."""
         step = self.ds if ds is None else float(ds)
         ids = np.arange(self.n_edges) if edges is None else np.asarray(edges, dtype=np.int64)
         g = self._geom
         pieces = np.maximum(1, np.ceil(g["span"][ids] / step - 1e-9)).astype(np.int64)
-        counts = pieces + 1
+        skip = np.zeros(len(ids), np.int64) if skip_first is None else skip_first.astype(np.int64)
+        counts = pieces + 1 - skip
         offset = np.zeros(len(ids) + 1, dtype=np.int64)
         np.cumsum(counts, out=offset[1:])
-        local = np.repeat(np.arange(len(ids)), counts)
-        frac = (np.arange(offset[-1]) - offset[local]) / pieces[local]
-        which = ids[local]
-        xy = _points_on_edges(frac, which, g)
-        r = _clearance(xy, which, g) * self.grid_m
-        return Samples(ids, offset, xy * self.grid_m + self._origin, r)
+        n = int(offset[-1])
+        frac = (np.arange(n) - np.repeat(offset[:-1] - skip, counts)) / np.repeat(pieces, counts)
+        if reverse is not None:
+            back = np.repeat(reverse, counts)
+            frac[back] = 1.0 - frac[back]
+        x = np.empty(n)
+        y = np.empty(n)
+        r = np.empty(n)
+        curved, has_pt = g["curved"][ids], g["has_pt"][ids]
+        # Per kind of edge, per-edge values repeated over its samples (cheaper than gathers).
+        groups = (("lines", ~curved & ~has_pt), ("points", ~curved & has_pt),
+                  ("parabola", curved))
+        for name, kind in groups:
+            k = np.flatnonzero(kind)
+            if k.size == 0:
+                continue
+            e, c = ids[k], counts[k]
+            rows = np.flatnonzero(np.repeat(kind, counts))
+            f = frac[rows]
+
+            def rep(col: np.ndarray, e: np.ndarray = e, c: np.ndarray = c) -> np.ndarray:
+                return np.repeat(col[e], c)
+
+            if name == "parabola":
+                u0 = g["u0"]
+                uu = rep(u0) + f * rep(g["u1"] - u0)
+                hh = rep(g["hs"])
+                ww = (uu * uu + hh * hh) / (2.0 * hh)  # = distance to focus and directrix
+                x[rows] = rep(g["foot"][:, 0]) + uu * rep(g["t_dir"][:, 0]) + ww * rep(
+                    g["n_dir"][:, 0])
+                y[rows] = rep(g["foot"][:, 1]) + uu * rep(g["t_dir"][:, 1]) + ww * rep(
+                    g["n_dir"][:, 1])
+                r[rows] = ww
+                # exact end vertices, clearance from them
+                for end, key in ((0.0, "p0"), (1.0, "p1")):
+                    at = rows[f == end]
+                    ee = np.repeat(e, c)[f == end]
+                    x[at], y[at] = g[key][ee, 0], g[key][ee, 1]
+                    r[at] = np.hypot(x[at] - g["point"][ee, 0], y[at] - g["point"][ee, 1])
+                continue
+            p0, p1 = g["p0"], g["p1"]
+            x[rows] = rep(p0[:, 0]) + f * rep(p1[:, 0] - p0[:, 0])
+            y[rows] = rep(p0[:, 1]) + f * rep(p1[:, 1] - p0[:, 1])
+            if name == "points":  # between two points: the distance to either
+                r[rows] = np.hypot(x[rows] - rep(g["point"][:, 0]),
+                                   y[rows] - rep(g["point"][:, 1]))
+            else:  # between two lines: the distance to either is affine along the edge
+                ends = np.r_[e, e]
+                r_end = _clearance(np.r_[p0[e], p1[e]], ends, g).reshape(2, -1)
+                r[rows] = np.repeat(r_end[0], c) + f * np.repeat(r_end[1] - r_end[0], c)
+        xy = np.column_stack([x, y])
+        return Samples(ids, offset, xy * self.grid_m + self._origin, r * self.grid_m)
 
     def bounds(self) -> np.ndarray:
         """(n, 4) boxes (xmin, ymin, xmax, ymax) in m that contain each edge.
@@ -122,6 +178,19 @@ class MedialAxis:
         return self.sample(np.array([e])).of(0)
 
 
+@contextlib.contextmanager
+def paused_gc() -> Iterator[None]:
+    """Pause the cyclic garbage collector: building an axis makes millions of short-lived,
+    acyclic objects (pyvoronoi's wrappers, lists), and collections only slow them down."""
+    was_on = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_on:
+            gc.enable()
+
+
 def medial_axis(
     water: Polygon | MultiPolygon, ds: float = 1.0, grid_m: float = 1e-4
 ) -> MedialAxis:
@@ -138,65 +207,93 @@ def medial_axis(
     extent = max(xmax - xmin, ymax - ymin, 1.0)
     grid = max(grid_m, extent / _MAX_INT_EXTENT)
     origin = np.array([math.floor(xmin), math.floor(ymin)], dtype=float)
-    shifted = shapely.set_precision(
-        shapely.transform(water, lambda xy: xy - origin), grid, mode="valid_output"
-    )
+    shifted = shapely.transform(water, lambda xy: xy - origin)
+    # Boost needs segments that meet only at end points: snap to the grid, and where plain
+    # rounding breaks validity, let GEOS snap-round and node (slower) instead.
+    # Rings that touch (valid, but a corner may lie inside another ring's segment) are
+    # noded by the latter too.
+    snapped = shapely.set_precision(shifted, grid, mode="pointwise")
+    if (not shapely.is_valid(snapped) or _ring_count(snapped) != _ring_count(shifted)
+            or _rings_touch(snapped)):
+        snapped = shapely.set_precision(shifted, grid, mode="valid_output")
+    shifted = snapped
+    shifted = _water_on_the_left(shifted)
     feats = boundary_features(shifted)
-    segs = np.rint(feats.segments / grid).astype(np.int64)
-    segs = segs[np.any(segs[:, 0] != segs[:, 1], axis=1)]
+    seg_ok = np.any(np.rint(feats.segments[:, 0] / grid) != np.rint(feats.segments[:, 1] / grid),
+                    axis=1)
+    segs = np.rint(feats.segments[seg_ok] / grid).astype(np.int64)
+    nxt, prv = _ring_neighbours(feats.ring[seg_ok])
 
     pv = pyvoronoi.Pyvoronoi(1)
     for seg in segs.tolist():
         pv.AddSegment(seg)
     pv.Construct()
 
-    gc_was_on = gc.isenabled()
-    gc.disable()  # millions of short-lived wrapper objects: the collector only slows them down
-    try:
-        vxy = np.fromiter(((v.X, v.Y) for _, v in pv.EnumerateVertices()),
+    # Everything comes from the cells: pyvoronoi hands out one Python object per vertex, edge
+    # and cell, and the cells (a sixth of the edges in number) list their edges and vertices.
+    # Half-edges 2k and 2k + 1 are twins (Boost stores them in pairs).
+    with paused_gc():
+        vxy = np.fromiter(((v.X, v.Y) for v in pv.GetVertices()),
                           dtype=np.dtype((float, 2)), count=pv.CountVertices()).reshape(-1, 2)
-        edges = np.fromiter(
-            ((e.start, e.end, e.cell, e.twin, e.is_linear, e.is_primary)
-             for _, e in pv.EnumerateEdges()),
-            dtype=np.dtype((np.int64, 6)), count=pv.CountEdges()).reshape(-1, 6)
-        start, end, cell, twin, linear, primary = np.asarray(edges, dtype=np.int64).T
-        # Candidate interior edges: an end vertex in water (Voronoi edges never cross a site).
-        # (in grid units, where boundary vertices are exact integers and test as not inside)
-        grid_water = shapely.transform(shifted, lambda xy: np.rint(xy / grid))
-        shapely.prepare(grid_water)
-        v_in = shapely.contains_xy(grid_water, vxy[:, 0], vxy[:, 1])
-        idx = np.arange(len(edges))
-        finite = (start >= 0) & (end >= 0)
-        keep = (primary == 1) & finite & (idx < twin)
-        keep[keep] &= v_in[start[keep]] | v_in[end[keep]]
-        # Site of each needed cell, fetched one cell at a time (cheaper than all of them).
-        need = np.unique(np.r_[cell[keep], cell[twin[keep]]])
-        cells = np.zeros((len(cell) and int(cell.max()) + 1, 2), dtype=np.int64)
-        cells[need] = np.fromiter(((c.site, c.source_category) for c in map(pv.GetCell,
-                                                                             need.tolist())),
-                                  dtype=np.dtype((np.int64, 2)), count=len(need)).reshape(-1, 2)
-    finally:
-        if gc_was_on:
-            gc.enable()
-    del pv
+        cells = pv.GetCells()
+        n_cells = len(cells)
+        site = np.fromiter((c.site for c in cells), np.int64, n_cells)
+        cat = np.fromiter((c.source_category for c in cells), np.int64, n_cells)
+        edge_lists = [c.edges for c in cells]
+        vertex_lists = [c.vertices for c in cells]
+        del cells
+        n_per_cell = np.fromiter(map(len, edge_lists), np.int64, n_cells)
+        n_edges = int(n_per_cell.sum())
+        edge_id = np.fromiter(itertools.chain.from_iterable(edge_lists), np.int64, n_edges)
+        n_v = np.fromiter(map(len, vertex_lists), np.int64, n_cells)
+        ring_v = np.fromiter(itertools.chain.from_iterable(vertex_lists), np.int64,
+                             int(n_v.sum()))
+        del edge_lists, vertex_lists, pv
+    # a cell's vertex list is its edges' start vertices, closed by the first again (empty for
+    # a cell without edges)
+    of_cell = np.repeat(np.arange(n_cells), n_per_cell)
+    pos = (np.cumsum(n_v) - n_v)[of_cell] + (np.arange(n_edges)
+                                             - (np.cumsum(n_per_cell) - n_per_cell)[of_cell])
+    start = np.empty(n_edges, np.int64)
+    end = np.empty(n_edges, np.int64)
+    cell = np.empty(n_edges, np.int64)
+    start[edge_id] = ring_v[pos]
+    end[edge_id] = ring_v[pos + 1]
+    cell[edge_id] = of_cell
+    del of_cell, pos, ring_v, edge_id
 
-    u, v = start[keep], end[keep]
-    site_a, cat_a = cells[cell[keep]].T
-    site_b, cat_b = cells[cell[twin[keep]]].T
-    curved = linear[keep] == 0
+    # Sites of both cells of every half-edge 2k (its twin is 2k + 1).
+    ea = np.arange(0, n_edges, 2)
+    ca, cb = cell[ea], cell[ea + 1]
+    site_a, cat_a, site_b, cat_b = site[ca], cat[ca], site[cb], cat[cb]
+    a_is_pt = (cat_a == _CAT_START_POINT) | (cat_a == _CAT_END_POINT)
+    b_is_pt = (cat_b == _CAT_START_POINT) | (cat_b == _CAT_END_POINT)
+    # Secondary edges join a segment to one of its own end points (Boost's definition);
+    # points compared by one integer key each.
+    key = segs[:, :, 0] * (1 << 31) + segs[:, :, 1]  # (n, 2): start and end of every segment
+    pt_a = key[site_a, np.where(cat_a == _CAT_END_POINT, 1, 0)]
+    pt_b = key[site_b, np.where(cat_b == _CAT_END_POINT, 1, 0)]
+    secondary = (a_is_pt & ~b_is_pt & ((pt_a == key[site_b, 0]) | (pt_a == key[site_b, 1]))) | (
+        b_is_pt & ~a_is_pt & ((pt_b == key[site_a, 0]) | (pt_b == key[site_a, 1])))
+    keep = ~secondary & (start[ea] >= 0) & (end[ea] >= 0)
+    e_keep = ea[keep]
+    u, v = start[e_keep], end[e_keep]
+    site_a, cat_a, site_b, cat_b = site_a[keep], cat_a[keep], site_b[keep], cat_b[keep]
+    a_is_pt, b_is_pt = a_is_pt[keep], b_is_pt[keep]
+    curved = a_is_pt ^ b_is_pt  # a point and a segment that does not end there: a parabola
+    del start, end, cell, ea, ca, cb, pt_a, pt_b, secondary
 
     segf = segs.astype(float)
     p0, p1 = vxy[u], vxy[v]
 
     # Per edge: a point site (if any) and a segment site, in grid units.
-    a_is_pt = (cat_a == _CAT_START_POINT) | (cat_a == _CAT_END_POINT)
-    b_is_pt = (cat_b == _CAT_START_POINT) | (cat_b == _CAT_END_POINT)
     pt_site = np.where(a_is_pt, site_a, site_b)
     pt_cat = np.where(a_is_pt, cat_a, cat_b)
     point = segf[pt_site, np.where(pt_cat == _CAT_START_POINT, 0, 1)]
     seg_site = np.where(a_is_pt, site_b, site_a)
     sa, sb = segf[seg_site, 0], segf[seg_site, 1]
     has_pt = a_is_pt | b_is_pt
+    both_pt = a_is_pt & b_is_pt
 
     # Parabola frame for curved edges (focus = point site, directrix = segment line).
     t_dir = sb - sa
@@ -222,10 +319,30 @@ def medial_axis(
             "n_dir": n_dir, "hs": hs, "u0": u0, "u1": u1, "point": point, "sa": sa,
             "has_pt": has_pt, "span": span}
 
-    # Exact test at each edge's middle (the cheap vertex test above lets through edges that
-    # meet the shore at a vertex computed a hair inside it).
+    # In water or on land: decided at each edge's middle by the side of its site it lies on.
+    # Every point of a Voronoi edge is nearer its two sites than any other boundary point, so
+    # the straight line to its nearest point on a segment site crosses no boundary: the edge
+    # is in water iff it lies on the segment's left (the water's side). For an edge between
+    # two point sites, iff it leaves the corner into the water's wedge there. Corners shared
+    # by more than two segments (rings touching at a point) are tested against the polygon.
     mid = _points_on_edges(np.full(len(u), 0.5), np.arange(len(u)), geom)
-    sel = np.flatnonzero(shapely.contains_xy(grid_water, mid[:, 0], mid[:, 1]))
+    inside = np.empty(len(u), bool)
+    one = ~both_pt
+    inside[one] = _cross(sb[one] - sa[one], mid[one] - sa[one]) > 0.0
+    i2 = np.flatnonzero(both_pt)
+    if i2.size:
+        s_out = np.where(pt_cat[i2] == _CAT_START_POINT, pt_site[i2], nxt[pt_site[i2]])
+        s_in = np.where(pt_cat[i2] == _CAT_START_POINT, prv[pt_site[i2]], pt_site[i2])
+        corner = point[i2]
+        inside[i2] = _in_wedge(segf[s_out, 1] - corner, segf[s_in, 0] - corner,
+                               mid[i2] - corner)
+        shared = _shared_corners(key, nxt)
+        pinch = shared[pt_site[i2], np.where(pt_cat[i2] == _CAT_START_POINT, 0, 1)]
+        if pinch.any():
+            grid_water = shapely.transform(shifted, lambda xy: np.rint(xy / grid))
+            k = i2[pinch]
+            inside[k] = shapely.contains_xy(grid_water, mid[k, 0], mid[k, 1])
+    sel = np.flatnonzero(inside)
     if sel.size == 0:
         raise GeometryError("the water has no medial axis (degenerate geometry)")
     geom = {k: v[sel] for k, v in geom.items()}
@@ -290,3 +407,53 @@ def _clearance(xy: np.ndarray, which: np.ndarray, g: dict[str, np.ndarray]) -> n
     ta = g["t_dir"][e]
     out[i] = np.abs(rel[:, 0] * ta[:, 1] - rel[:, 1] * ta[:, 0])
     return out
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+
+
+def _water_on_the_left(water: Polygon | MultiPolygon) -> Polygon | MultiPolygon:
+    """The same water with exterior rings counter-clockwise and holes clockwise."""
+    if isinstance(water, Polygon):
+        return orient(water, 1.0)
+    return MultiPolygon([orient(p, 1.0) for p in water.geoms])
+
+
+def _ring_neighbours(ring: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Next and previous segment of every segment along its ring (rings are contiguous)."""
+    n = len(ring)
+    idx = np.arange(n)
+    first = np.r_[True, ring[1:] != ring[:-1]]
+    last = np.r_[ring[1:] != ring[:-1], True]
+    start_of = np.maximum.accumulate(np.where(first, idx, 0))
+    end_of = np.minimum.accumulate(np.where(last, idx, n)[::-1])[::-1]
+    nxt = np.where(last, start_of, idx + 1)
+    prv = np.where(first, end_of, idx - 1)
+    return nxt, prv
+
+
+def _in_wedge(out_dir: np.ndarray, in_dir: np.ndarray, d: np.ndarray) -> np.ndarray:
+    """Whether direction ``d`` lies strictly inside the counter-clockwise sweep from
+    ``out_dir`` to ``in_dir`` (the water's side of a corner with water on the left)."""
+    a = _cross(out_dir, d) > 0.0
+    b = _cross(d, in_dir) > 0.0
+    convex = _cross(out_dir, in_dir) >= 0.0
+    return np.where(convex, a & b, a | b)
+
+
+def _shared_corners(key: np.ndarray, nxt: np.ndarray) -> np.ndarray:
+    """(n, 2) flags: whether each segment's start / end point (integer keys ``key``) starts
+    more than one segment (rings touching there); a segment's end is the next one's start."""
+    _, inv, counts = np.unique(key[:, 0], return_inverse=True, return_counts=True)
+    shared_start = counts[inv] > 1
+    return np.column_stack([shared_start, shared_start[nxt]])
+
+
+def _rings_touch(water: Polygon | MultiPolygon) -> bool:
+    """Whether any two rings of ``water`` (of any parts) share a point."""
+    rings = shapely.get_rings(shapely.get_parts(water))
+    if len(rings) < 2:
+        return False
+    a, b = shapely.STRtree(rings).query(rings, predicate="intersects")
+    return bool(np.any(a != b))

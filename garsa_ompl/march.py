@@ -108,11 +108,22 @@ class MarchAxis:
     def n_edges(self) -> int:
         return int(self.edge_uv.shape[0])
 
-    def sample(self, edges: np.ndarray | None = None, ds: float | None = None) -> Samples:
-        """The marched samples (spacing v dt) of ``edges`` (default all)."""
+    def sample(self, edges: np.ndarray | None = None, ds: float | None = None,
+               reverse: np.ndarray | None = None,
+               skip_first: np.ndarray | None = None) -> Samples:
+        """The marched samples (spacing v dt) of ``edges`` (default all); backwards where
+        ``reverse``, without the first sample where ``skip_first``."""
         ids = np.arange(self.n_edges) if edges is None else np.asarray(edges, dtype=np.int64)
-        xy = [self.polylines[i] for i in ids]
-        r = [self.widths[i] for i in ids]
+        n = len(ids)
+        back = np.zeros(n, bool) if reverse is None else np.asarray(reverse, bool)
+        skip = np.zeros(n, bool) if skip_first is None else np.asarray(skip_first, bool)
+        xy, r = [], []
+        for i, b, k in zip(ids.tolist(), back.tolist(), skip.tolist(), strict=True):
+            p, w = self.polylines[i], self.widths[i]
+            if b:
+                p, w = p[::-1], w[::-1]
+            xy.append(p[1:] if k else p)
+            r.append(w[1:] if k else w)
         offset = np.zeros(len(ids) + 1, dtype=np.int64)
         np.cumsum([len(x) for x in xy], out=offset[1:])
         return Samples(ids, offset, np.concatenate(xy) if xy else np.empty((0, 2)),

@@ -22,6 +22,7 @@ along the ridge onto the network.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field
 from typing import Any, Protocol
@@ -32,7 +33,7 @@ import shapely
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import connected_components, dijkstra
 
-from .dwc import Samples, medial_axis
+from .dwc import Samples, medial_axis, paused_gc
 from .errors import ParameterError, PointError
 from .waterway import DEFAULT_TOLERANCE_M, Waterway
 
@@ -57,7 +58,9 @@ class AxisLike(Protocol):
     @property
     def n_edges(self) -> int: ...
 
-    def sample(self, edges: np.ndarray | None = None, ds: float | None = None) -> Samples: ...
+    def sample(self, edges: np.ndarray | None = None, ds: float | None = None,
+               reverse: np.ndarray | None = None,
+               skip_first: np.ndarray | None = None) -> Samples: ...
 
     def edge_samples(self, e: int) -> tuple[np.ndarray, np.ndarray]: ...
 
@@ -320,18 +323,19 @@ def build_network(
                       ("prune_min_m", prune_min_m + 1.0)):
         if not (val > 0 and math.isfinite(val)):
             raise ParameterError(f"{name} must be positive, got {val}")
+    if method not in ("exact", "march"):
+        raise ParameterError(f"unknown method {method!r} (use 'exact' or 'march')")
     water = waterway.simplified(tolerance)
     axis: AxisLike
-    if method == "exact":
-        axis = medial_axis(water, ds=ds)
-    elif method == "march":
-        from .march import march_axis
+    with paused_gc():
+        if method == "exact":
+            axis = medial_axis(water, ds=ds)
+        else:
+            from .march import march_axis
 
-        axis = march_axis(water, v=1.0, dt=ds)
-    else:
-        raise ParameterError(f"unknown method {method!r} (use 'exact' or 'march')")
-    kept = prune(axis, prune_ratio, prune_min_m)
-    graph = _pathway_graph(axis, kept)
+            axis = march_axis(water, v=1.0, dt=ds)
+        kept = prune(axis, prune_ratio, prune_min_m)
+        graph = _pathway_graph(axis, kept)
     return RouteNetwork(waterway, axis, kept, graph, float(ds), float(tolerance))
 
 
@@ -408,30 +412,30 @@ def _pathway_graph(axis: AxisLike, kept: np.ndarray) -> nx.MultiGraph:
     ids = np.flatnonzero(kept)
     uv = axis.edge_uv[ids]
     nv = len(axis.vertex_xy)
-    chain, deg = _chains(uv, nv)
+    deg = np.bincount(uv.ravel(), minlength=nv)
     # CSR incidence of kept edges.
     inc_v = uv.ravel()
     inc_e = np.repeat(np.arange(len(ids)), 2)
     order = np.argsort(inc_v, kind="stable")
     start_of = np.searchsorted(inc_v[order], np.arange(nv + 1))
-    inc_sorted = inc_e[order].tolist()
-    start_list = start_of.tolist()
-    uvl = uv.tolist()
-    degl = deg.tolist()
-    samples = axis.sample(ids)
+    walks = _walk_chains(uv.tolist(), deg.tolist(), inc_e[order].tolist(), start_of.tolist(),
+                         np.flatnonzero((deg != 2) & (deg > 0)).tolist())
+    # every walk's samples in walking order, the vertex two edges share once
+    edges = np.fromiter(itertools.chain.from_iterable(w[3] for w in walks), np.int64)
+    flips = np.fromiter(itertools.chain.from_iterable(w[4] for w in walks), bool, len(edges))
+    per_walk = np.fromiter((len(w[3]) for w in walks), np.int64, len(walks))
+    first = np.zeros(len(edges), bool)
+    first[np.cumsum(per_walk) - per_walk] = True
+    samples = axis.sample(ids[edges], reverse=flips, skip_first=~first)
+    xy, w = samples.xy, samples.r
+    bounds = samples.offset[np.r_[0, np.cumsum(per_walk)]]
     g = nx.MultiGraph()
-    used = np.zeros(len(ids), bool)
-    # Walk from every chain end (degree != 2), then close the remaining cycles.
-    ends = np.flatnonzero((deg != 2) & (deg > 0)).tolist()
-    for v0 in ends:
-        for j in inc_sorted[start_list[v0]:start_list[v0 + 1]]:
-            if used[j]:
-                continue
-            _walk(samples, uvl, degl, inc_sorted, start_list, used, v0, j, g)
-    while not used.all():
-        j = int(np.flatnonzero(~used)[0])
-        v0 = uvl[j][0]
-        _walk(samples, uvl, degl, inc_sorted, start_list, used, v0, j, g, loop=True)
+    for (v0, v1, loop, _, _), lo, hi in zip(walks, bounds[:-1].tolist(), bounds[1:].tolist(),
+                                            strict=True):
+        if loop:
+            g.add_node(v0, kind="loop")
+        g.add_edge(v0, v1, pathway=Pathway(xy[lo:hi], w[lo:hi]), tail=v0)
+    degl = deg.tolist()
     for n, data in g.nodes(data=True):
         d = degl[n]
         data["kind"] = "loop" if data.get("kind") == "loop" else (
@@ -441,33 +445,45 @@ def _pathway_graph(axis: AxisLike, kept: np.ndarray) -> nx.MultiGraph:
     return g
 
 
-def _walk(samples: Samples, uvl: list[list[int]], degl: list[int],
-          inc: list[int], start: list[int], used: np.ndarray, v0: int, j0: int,
-          g: nx.MultiGraph, loop: bool = False) -> None:
-    parts_xy: list[np.ndarray] = []
-    parts_w: list[np.ndarray] = []
-    v, j = v0, j0
-    while True:
-        used[j] = True
-        a, b = uvl[j]
-        xy, w = samples.of(j)
-        if a != v:
-            xy, w = xy[::-1], w[::-1]
-            a, b = b, a
-        parts_xy.append(xy if not parts_xy else xy[1:])
-        parts_w.append(w if not parts_w else w[1:])
-        v = b
-        if degl[v] != 2 or v == v0:
-            break
-        nxt = [k for k in inc[start[v]:start[v + 1]] if k != j]
-        if not nxt or used[nxt[0]]:
-            break
-        j = nxt[0]
-    pw = Pathway(np.concatenate(parts_xy), np.concatenate(parts_w))
-    if loop:
-        g.add_node(v0, kind="loop")
-    g.add_edge(v0, v, pathway=pw, tail=v0)
+_Walk = tuple[int, int, bool, list[int], list[bool]]
 
+
+def _walk_chains(uvl: list[list[int]], degl: list[int], inc: list[int], start: list[int],
+                 ends: list[int]) -> list[_Walk]:
+    """Every chain as (first vertex, last vertex, is a closed loop, its edges in walking order,
+    whether each is walked against its own direction): from every chain end (degree != 2),
+    then the remaining cycles."""
+    used = [False] * len(uvl)
+    walks: list[_Walk] = []
+
+    def walk(v0: int, j: int, loop: bool) -> None:
+        edges: list[int] = []
+        flips: list[bool] = []
+        v = v0
+        while True:
+            used[j] = True
+            a, b = uvl[j]
+            flip = a != v
+            edges.append(j)
+            flips.append(flip)
+            v = a if flip else b
+            if degl[v] != 2 or v == v0:
+                break
+            k0, k1 = inc[start[v]], inc[start[v] + 1]
+            nxt = k1 if k0 == j else k0
+            if used[nxt]:
+                break
+            j = nxt
+        walks.append((v0, v, loop, edges, flips))
+
+    for v0 in ends:
+        for j in inc[start[v0]:start[v0 + 1]]:
+            if not used[j]:
+                walk(v0, j, False)
+    for j in range(len(uvl)):
+        if not used[j]:
+            walk(uvl[j][0], j, True)
+    return walks
 
 
 def _arc_position(xy: np.ndarray, s: np.ndarray, p: np.ndarray) -> float:

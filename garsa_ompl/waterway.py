@@ -226,25 +226,22 @@ def _ring_count(geom: Polygon | MultiPolygon) -> tuple[int, int]:
 
 
 def boundary_features(water: Polygon | MultiPolygon) -> BoundaryFeatures:
-    """Segments, vertices and ring ids of every ring of ``water`` (closing duplicates removed)."""
-    rings = []
-    for part in getattr(water, "geoms", [water]):
-        rings.append(part.exterior)
-        rings.extend(part.interiors)
-    segs, pts, ring_id = [], [], []
-    for k, ring in enumerate(rings):
-        xy = np.asarray(ring.coords, dtype=float)[:-1]
-        if len(xy) < 3:
-            continue
-        nxt = np.roll(xy, -1, axis=0)
-        keep = np.any(xy != nxt, axis=1)
-        xy, nxt = xy[keep], nxt[keep]
-        segs.append(np.stack([xy, nxt], axis=1))
-        pts.append(xy)
-        ring_id.append(np.full(len(xy), k))
-    if not segs:
+    """Segments, vertices and ring ids of every ring of ``water`` (closing duplicates removed;
+    rings are numbered part by part, exterior first; rings of fewer than 3 vertices skipped)."""
+    rings = shapely.get_rings(shapely.get_parts(water))
+    xy, ring = shapely.get_coordinates(rings, return_index=True)
+    if len(xy) == 0:
         raise GeometryError("the water has no boundary ring")
-    return BoundaryFeatures(np.concatenate(segs), np.concatenate(pts), np.concatenate(ring_id))
+    # each ring's last coordinate closes it: segments run from every other one to the next
+    closing = np.r_[ring[1:] != ring[:-1], True]
+    n_open = np.bincount(ring[~closing], minlength=len(rings))
+    i = np.flatnonzero(~closing & (n_open[ring] >= 3))
+    a, b = xy[i], xy[i + 1]
+    keep = np.any(a != b, axis=1)
+    if not keep.any():
+        raise GeometryError("the water has no boundary ring")
+    a, b, ring_id = a[keep], b[keep], ring[i][keep]
+    return BoundaryFeatures(np.stack([a, b], axis=1), a.copy(), ring_id)
 
 
 # -- helpers --------------------------------------------------------------------------------------

@@ -120,3 +120,37 @@ def test_property_ridge_in_water_and_dwc_is_boundary_distance(water):
     assert (samples.xy <= b[edge_of, 2:] + 1e-6).all()
     # Corner branches end on the boundary itself: in water up to the 0.1 mm Voronoi grid.
     assert shapely.distance(water, pts).max() < 1e-3
+
+
+def _pinched():
+    """Valid water whose rings touch: an island touching the shore inside one of the shore's
+    segments, and two islands touching corner to corner."""
+    outer = [(0, 0), (1000, 0), (1000, 600), (0, 600)]
+    islands = [[(0, 300), (200, 200), (200, 400)],
+               [(400, 100), (600, 100), (500, 300)],
+               [(500, 300), (600, 500), (400, 500)]]
+    return outer, islands
+
+
+def test_touching_rings_give_the_axis_of_the_noded_polygon():
+    outer, islands = _pinched()
+    water = Polygon(outer, islands)
+    assert water.is_valid
+    # the same water with the shore's segment split where the island touches it
+    noded = Polygon([(0, 0), (1000, 0), (1000, 600), (0, 600), (0, 300)], islands)
+    a, b = medial_axis(water), medial_axis(noded)
+    assert a.n_edges == b.n_edges
+    assert a.edge_length.sum() == pytest.approx(b.edge_length.sum(), rel=1e-9)
+    samples = a.sample()
+    d = shapely.distance(water.boundary, shapely.points(samples.xy))
+    assert np.abs(d - samples.r).max() < 1e-3
+    assert shapely.distance(water, shapely.points(samples.xy)).max() < 1e-3
+
+
+def test_ring_orientation_does_not_matter():
+    outer, islands = _pinched()
+    ccw = Polygon(outer, islands[1:])
+    cw = Polygon(outer[::-1], [h[::-1] for h in islands[1:]])
+    a, b = medial_axis(ccw), medial_axis(cw)
+    assert a.n_edges == b.n_edges
+    assert a.edge_length.sum() == pytest.approx(b.edge_length.sum(), rel=1e-12)
