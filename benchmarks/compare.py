@@ -3,8 +3,14 @@
     python benchmarks/compare.py                     # 3 seeds, 1500 iterations per OMPL run
     python benchmarks/compare.py --seeds 5 --iterations 3000
 
+Maps: the bundled ones, and (when ../shared/data is there) the Port of Amsterdam from
+OpenStreetMap water areas (ODbL), clipped to a window round each pair: real basins, locks and
+side canals, where the narrow way is sometimes a short cut and sometimes a long one.
+
 Methods, per map and start/goal pair (PAIRS below) and seed:
   A* (grid)            8-connected A* on a 5 m raster of the cells with clearance >= the ship's
+  A* (DWC >= 2x A*)    the same on the cells whose DWC is at least twice the A* path's minimum:
+                       the shortest path with the safety target, the length any method must pay
   RRT* (length)        OMPL RRT*, path-length objective, whole map, same validity checks
   BIT* (length)        OMPL BIT*, the same
   RRT* (DWC)           OMPL RRT*, DynamicWidthObjective, whole map
@@ -28,7 +34,7 @@ from pathlib import Path
 import numpy as np
 import shapely
 
-from garsa_ompl import Waterway, build_network
+from garsa_ompl import NoRouteError, Waterway, build_network
 from garsa_ompl.baselines import astar, rasterise
 from garsa_ompl.evaluate import evaluate_path
 from garsa_ompl.field import WidthField, ridge_dwc
@@ -46,17 +52,29 @@ PAIRS = {
                         ("river west -> east", ((560300.0, 5931505.0),
                                                 (564800.0, 5931625.0)))],
     "shortcut.geojson": [("default", None)],
+    # local UTM 31N metres (EPSG:32631): the three pairs of a seeded sample of junction pairs
+    # where A*'s way is the narrow one and a route with twice its DWC exists
+    "amsterdam": [("Westpoort basins, north -> south", ((624164.0, 5811359.0),
+                                                        (623204.0, 5809453.0))),
+                  ("IJ by the centre, east -> west", ((628497.0, 5806390.0),
+                                                      (627886.0, 5806891.0))),
+                  ("IJmuiden lock complex, west -> east", ((607990.0, 5813852.0),
+                                                          (610081.0, 5814100.0)))],
 }
+AMSTERDAM = ROOT.parent / "shared" / "data" / "amsterdam_port_osm" / "water_areas_merged.geojson"
 
 
-def run(seeds: int, iterations: int) -> list[dict]:
+def run(seeds: int, iterations: int, maps: list[str] | None = None) -> list[dict]:
     from ompl import util as ou
 
     ou.RNG.setSeed(1)
     ship = ShipProfile(beam=6.0, margin=2.0)  # fits the 30 m shortcut: the honest dilemma
     rows: list[dict] = []
-    for (map_name, pair_name, pair) in [(m, n, p) for m, ps in PAIRS.items() for n, p in ps]:
-        ww = Waterway.from_geojson(ROOT / "maps" / map_name)
+    todo = [(m, n, p) for m, ps in PAIRS.items() for n, p in ps
+            if (m != "amsterdam" or AMSTERDAM.is_file()) and (not maps or m in maps)]
+    for (map_name, pair_name, pair) in todo:
+        ww = (_amsterdam_window(pair) if map_name == "amsterdam"
+              else Waterway.from_geojson(ROOT / "maps" / map_name))
         t0 = time.perf_counter()
         net = build_network(ww)
         build_s = time.perf_counter() - t0
@@ -71,6 +89,20 @@ def run(seeds: int, iterations: int) -> list[dict]:
         grid = rasterise(ww, 5.0, min_clearance=ship.min_clearance)
         path = astar(grid, s, g)
         record("A* (grid)", 0, path, time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        need = 2.0 * evaluate_path(net, path).min_dwc_m
+        wide_grid = rasterise(ww, 5.0, min_clearance=ship.min_clearance, min_dwc=need,
+                              network=net)
+        # the ends are where they are: near them, any water the ship fits will do
+        jj, ii = np.mgrid[0:grid.free.shape[0], 0:grid.free.shape[1]]
+        for p in (s, g):
+            near = np.hypot(grid.x0 + ii * grid.res - p[0], grid.y0 + jj * grid.res - p[1])
+            wide_grid.free[near <= need] |= grid.free[near <= need]
+        try:
+            wide = astar(wide_grid, s, g)
+        except NoRouteError:
+            wide = None
+        record("A* (DWC >= 2x A*)", 0, wide, time.perf_counter() - t0, {"min_dwc_asked_m": need})
         t0 = time.perf_counter()
         garsa = plan(net, s, g, ship=ship, planner="GARSA")
         record("GARSA route", 0, garsa.xy, time.perf_counter() - t0 + build_s,
@@ -102,11 +134,33 @@ def run(seeds: int, iterations: int) -> list[dict]:
         field = WidthField.from_network(net, window=(lo[0], lo[1], hi[0], hi[1]))
         t0 = time.perf_counter()
         d = dwa_follow(garsa.route.xy, field, ship)
-        record("GARSA + DWA", 0, d.trajectory.xy, time.perf_counter() - t0,
+        # a follower that stops short of the goal has not succeeded
+        record("GARSA + DWA", 0, d.trajectory.xy if d.reached else None,
+               time.perf_counter() - t0,
                {**_traj_stats(d.trajectory, garsa.route.xy,
                               len(verify(d.trajectory, ship, ww))), "status": d.status})
         _figures(net, name, paths)
     return rows
+
+
+_PORT: list = []
+
+
+def _amsterdam_window(pair) -> Waterway:
+    """The Port of Amsterdam water (OSM polygons, unioned, in UTM 31N) within 1.5 km of the
+    pair's box, the part that holds the start."""
+    from shapely.geometry import Point, box
+
+    from garsa_ompl.charts import read_gis
+
+    if not _PORT:
+        osm = read_gis(AMSTERDAM, repair=True)
+        _PORT.append((osm.water, osm.crs))
+    water, crs = _PORT[0]
+    (x0, y0), (x1, y1) = np.min(pair, axis=0), np.max(pair, axis=0)
+    clip = water.intersection(box(x0 - 1500, y0 - 1500, x1 + 1500, y1 + 1500))
+    part = next(p for p in getattr(clip, "geoms", [clip]) if p.covers(Point(pair[0])))
+    return Waterway.from_geometry(part, crs, name="amsterdam port")
 
 
 class _Recorder:
@@ -185,9 +239,10 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=3)
     ap.add_argument("--iterations", type=int, default=1500)
+    ap.add_argument("--maps", help="comma-separated keys of PAIRS to run (default: all)")
     args = ap.parse_args()
     OUT.mkdir(parents=True, exist_ok=True)
-    rows = run(args.seeds, args.iterations)
+    rows = run(args.seeds, args.iterations, args.maps.split(",") if args.maps else None)
     fields = sorted({k for r in rows for k in r})
     with open(OUT / "compare.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=fields)

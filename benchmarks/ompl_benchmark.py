@@ -68,6 +68,7 @@ def run(runs: int, seconds: float) -> Path:
     req.maxTime = seconds
     req.runCount = runs
     req.displayProgress = False
+    req.saveConsoleOutput = False  # else an ompl_vm_*.console file lands in the cwd
     bench.benchmark(req)
     OUT.mkdir(parents=True, exist_ok=True)
     log = OUT / "ompl_benchmark.log"

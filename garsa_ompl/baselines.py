@@ -1,10 +1,11 @@
 """Baselines for comparison: 8-connected grid A* on the rasterised water, as in the paper.
 
 The grid holds the cells (``res`` m) whose centre lies in water with clearance at least
-``min_clearance`` (0: any water, the paper's A*); moves go to the 8 neighbours (diagonals cost
-sqrt 2, and may not cut a blocked corner); the octile distance is the admissible heuristic,
-so the path is a shortest grid path. The plain OMPL RRT* baseline is
-``plan(..., objective="length", corridor=False)``.
+``min_clearance`` (0: any water, the paper's A*) and, optionally, DWC at least ``min_dwc``
+(the shortest path that keeps a given width: the length any method must pay for that
+safety, up to the grid); moves go to the 8 neighbours (diagonals cost sqrt 2, and may not cut
+a blocked corner); the octile distance is the admissible heuristic, so the path is a shortest
+grid path. The plain OMPL RRT* baseline is ``plan(..., objective="length", corridor=False)``.
 """
 
 from __future__ import annotations
@@ -16,7 +17,9 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
-from .errors import NoRouteError, PointError
+from .errors import NoRouteError, ParameterError, PointError
+from .field import _ridge_discs
+from .network import RouteNetwork
 from .waterway import Waterway
 
 _MOVES = [(1, 0, 1.0), (-1, 0, 1.0), (0, 1, 1.0), (0, -1, 1.0),
@@ -40,20 +43,52 @@ class Grid:
         return self.x0 + i * self.res, self.y0 + j * self.res
 
 
-def rasterise(waterway: Waterway, res: float, min_clearance: float = 0.0) -> Grid:
-    """The free-cell grid of a waterway at ``res`` m."""
+def rasterise(waterway: Waterway, res: float, min_clearance: float = 0.0, *,
+              min_dwc: float = 0.0, network: RouteNetwork | None = None) -> Grid:
+    """The free-cell grid of a waterway at ``res`` m: cells in water with clearance >=
+    ``min_clearance`` m and, where ``min_dwc`` > 0, DWC >= ``min_dwc`` m (the DWC of the
+    evaluator, from ``network``)."""
+    if not (res > 0 and math.isfinite(res)):
+        raise ParameterError(f"res must be a positive number of metres, got {res}")
+    if min_dwc > 0 and network is None:
+        raise ParameterError("min_dwc needs the route network (the DWC comes from its axis)")
     xmin, ymin, xmax, ymax = waterway.water.bounds
     nx, ny = int(math.ceil((xmax - xmin) / res)) + 1, int(math.ceil((ymax - ymin) / res)) + 1
     gx, gy = np.meshgrid(xmin + res * np.arange(nx), ymin + res * np.arange(ny))
     free = shapely.contains_xy(waterway.water, gx, gy)
-    if min_clearance > 0:
+    if min_clearance > 0 or min_dwc > 0:
         idx = np.flatnonzero(free)
-        d = shapely.distance(waterway.water.boundary, shapely.points(gx.ravel()[idx],
-                                                                      gy.ravel()[idx]))
+        pts = np.column_stack([gx.ravel()[idx], gy.ravel()[idx]])
+        d = shapely.distance(waterway.water.boundary, shapely.points(pts))
+        blocked = d < min_clearance
+        if min_dwc > 0:
+            assert network is not None
+            wide = _in_wide_discs(network, min_dwc, float(xmin), float(ymin), res, free.shape)
+            # DWC >= min_dwc: own clearance that large, or inside an axis disc that large
+            blocked |= (d < min_dwc) & ~wide.ravel()[idx]
         flat = free.ravel()
-        flat[idx[d < min_clearance]] = False
+        flat[idx[blocked]] = False
         free = flat.reshape(free.shape)
     return Grid(free, float(xmin), float(ymin), float(res))
+
+
+def _in_wide_discs(network: RouteNetwork, radius: float, x0: float, y0: float, res: float,
+                   shape: tuple[int, ...]) -> np.ndarray:
+    """Grid mask of the nodes inside a maximal disc of the medial axis of radius >= ``radius``
+    (the discs ``ridge_dwc`` uses, painted disc by disc over their bounding boxes)."""
+    cx, cy, cr = _ridge_discs(network, 2.0)
+    keep = cr >= radius
+    out = np.zeros(shape, bool)
+    ny, nx = shape
+    for x, y, r in zip(cx[keep].tolist(), cy[keep].tolist(), cr[keep].tolist(), strict=True):
+        i0, i1 = max(0, int(math.ceil((x - r - x0) / res))), min(nx, int((x + r - x0) / res) + 1)
+        j0, j1 = max(0, int(math.ceil((y - r - y0) / res))), min(ny, int((y + r - y0) / res) + 1)
+        if i0 >= i1 or j0 >= j1:
+            continue
+        dx = x0 + res * np.arange(i0, i1) - x
+        dy = y0 + res * np.arange(j0, j1) - y
+        out[j0:j1, i0:i1] |= dy[:, None] ** 2 + dx[None, :] ** 2 <= r * r
+    return out
 
 
 def astar(grid: Grid, start: tuple[float, float], goal: tuple[float, float]) -> np.ndarray:

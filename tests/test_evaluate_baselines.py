@@ -10,7 +10,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 from shapely.geometry import box
 
-from garsa_ompl import Waterway, build_network
+from garsa_ompl import ParameterError, Waterway, build_network
 from garsa_ompl.baselines import Grid, astar, rasterise
 from garsa_ompl.evaluate import evaluate_path
 
@@ -75,3 +75,18 @@ def test_astar_on_the_harbour_takes_the_canal(harbour):
     net = build_network(harbour)
     m = evaluate_path(net, path)
     assert m.in_water and m.min_dwc_m < 20.0  # the shortest way is the 30 m canal
+
+
+def test_astar_kept_to_wide_water_avoids_the_canal(harbour, harbour_net):
+    """The shortest path that keeps twice the canal's DWC goes round: the length reference."""
+    s, g = (tuple(p) for p in harbour.to_local(
+        np.array([harbour.default_start, harbour.default_goal])))
+    plain = evaluate_path(harbour_net, astar(rasterise(harbour, 10.0, min_clearance=5.0), s, g))
+    need = 2.0 * plain.min_dwc_m
+    grid = rasterise(harbour, 10.0, min_clearance=5.0, min_dwc=need, network=harbour_net)
+    wide = evaluate_path(harbour_net, astar(grid, s, g))
+    assert wide.in_water
+    assert wide.min_dwc_m >= need - 10.0  # cell centres keep it; the segments between, nearly
+    assert wide.length_m > plain.length_m
+    with pytest.raises(ParameterError):
+        rasterise(harbour, 10.0, min_dwc=need)  # the DWC needs the network

@@ -77,7 +77,7 @@ class DynamicWidthObjective(ob.OptimizationObjective):
             # same computation as motionCost below, without its attribute look-ups (OMPL
             # calls it ~275 times per RRT* vertex). Subclasses that override motionCost keep
             # theirs.
-            self.motionCost = _straight_motion_cost(self._table)
+            self.motionCost = _straight_motion_cost(self._table)  # type: ignore[method-assign]
 
     def release(self) -> None:
         """Drop the scratch state (Python owns it) before the space goes."""

@@ -109,7 +109,7 @@ class ClearanceMotionValidator(ob.MotionValidator):
         if self._straight and type(self).checkMotion is ClearanceMotionValidator.checkMotion:
             # OMPL finds the instance's attribute before the class's: the same check as
             # checkMotion below without its attribute look-ups. Subclasses keep theirs.
-            self.checkMotion = _straight_check(self._table)
+            self.checkMotion = _straight_check(self._table)  # type: ignore[method-assign]
 
     def release(self) -> None:
         """Drop the scratch state (Python owns it) before the space goes."""
