@@ -209,15 +209,13 @@ def medial_axis(
     origin = np.array([math.floor(xmin), math.floor(ymin)], dtype=float)
     shifted = shapely.transform(water, lambda xy: xy - origin)
     # Boost needs segments that meet only at end points: snap to the grid, and where plain
-    # rounding breaks validity, let GEOS snap-round and node (slower) instead.
-    # Rings that touch (valid, but a corner may lie inside another ring's segment) are
-    # noded by the latter too.
+    # rounding breaks validity, or rings touch (valid, but a corner may then lie inside
+    # another ring's segment), let GEOS snap-round and node (slower) instead.
     snapped = shapely.set_precision(shifted, grid, mode="pointwise")
     if (not shapely.is_valid(snapped) or _ring_count(snapped) != _ring_count(shifted)
             or _rings_touch(snapped)):
         snapped = shapely.set_precision(shifted, grid, mode="valid_output")
-    shifted = snapped
-    shifted = _water_on_the_left(shifted)
+    shifted = _water_on_the_left(snapped)
     feats = boundary_features(shifted)
     seg_ok = np.any(np.rint(feats.segments[:, 0] / grid) != np.rint(feats.segments[:, 1] / grid),
                     axis=1)
@@ -229,41 +227,11 @@ def medial_axis(
         pv.AddSegment(seg)
     pv.Construct()
 
-    # Everything comes from the cells: pyvoronoi hands out one Python object per vertex, edge
-    # and cell, and the cells (a sixth of the edges in number) list their edges and vertices.
-    # Half-edges 2k and 2k + 1 are twins (Boost stores them in pairs).
-    with paused_gc():
-        vxy = np.fromiter(((v.X, v.Y) for v in pv.GetVertices()),
-                          dtype=np.dtype((float, 2)), count=pv.CountVertices()).reshape(-1, 2)
-        cells = pv.GetCells()
-        n_cells = len(cells)
-        site = np.fromiter((c.site for c in cells), np.int64, n_cells)
-        cat = np.fromiter((c.source_category for c in cells), np.int64, n_cells)
-        edge_lists = [c.edges for c in cells]
-        vertex_lists = [c.vertices for c in cells]
-        del cells
-        n_per_cell = np.fromiter(map(len, edge_lists), np.int64, n_cells)
-        n_edges = int(n_per_cell.sum())
-        edge_id = np.fromiter(itertools.chain.from_iterable(edge_lists), np.int64, n_edges)
-        n_v = np.fromiter(map(len, vertex_lists), np.int64, n_cells)
-        ring_v = np.fromiter(itertools.chain.from_iterable(vertex_lists), np.int64,
-                             int(n_v.sum()))
-        del edge_lists, vertex_lists, pv
-    # a cell's vertex list is its edges' start vertices, closed by the first again (empty for
-    # a cell without edges)
-    of_cell = np.repeat(np.arange(n_cells), n_per_cell)
-    pos = (np.cumsum(n_v) - n_v)[of_cell] + (np.arange(n_edges)
-                                             - (np.cumsum(n_per_cell) - n_per_cell)[of_cell])
-    start = np.empty(n_edges, np.int64)
-    end = np.empty(n_edges, np.int64)
-    cell = np.empty(n_edges, np.int64)
-    start[edge_id] = ring_v[pos]
-    end[edge_id] = ring_v[pos + 1]
-    cell[edge_id] = of_cell
-    del of_cell, pos, ring_v, edge_id
+    vxy, site, cat, start, end, cell = _read_diagram(pv)
+    del pv
 
     # Sites of both cells of every half-edge 2k (its twin is 2k + 1).
-    ea = np.arange(0, n_edges, 2)
+    ea = np.arange(0, len(cell), 2)
     ca, cb = cell[ea], cell[ea + 1]
     site_a, cat_a, site_b, cat_b = site[ca], cat[ca], site[cb], cat[cb]
     a_is_pt = (cat_a == _CAT_START_POINT) | (cat_a == _CAT_END_POINT)
@@ -368,6 +336,45 @@ def medial_axis(
         _geom=geom,
         _origin=origin,
     )
+
+
+def _read_diagram(pv: pyvoronoi.Pyvoronoi) -> tuple[np.ndarray, ...]:
+    """Vertex coordinates (grid units), each cell's site and source category, and each
+    half-edge's start and end vertex (-1: at infinity) and cell, from a constructed diagram.
+
+    Everything comes from the cells: pyvoronoi hands out one Python object per vertex, edge
+    and cell, and the cells (a sixth of the edges in number) list their edges and those edges'
+    start vertices. Half-edges 2k and 2k + 1 are twins (Boost stores them in pairs).
+    """
+    with paused_gc():
+        vxy = np.fromiter(((v.X, v.Y) for v in pv.GetVertices()),
+                          dtype=np.dtype((float, 2)), count=pv.CountVertices()).reshape(-1, 2)
+        cells = pv.GetCells()
+        n_cells = len(cells)
+        site = np.fromiter((c.site for c in cells), np.int64, n_cells)
+        cat = np.fromiter((c.source_category for c in cells), np.int64, n_cells)
+        edge_lists = [c.edges for c in cells]
+        vertex_lists = [c.vertices for c in cells]
+        del cells
+        n_per_cell = np.fromiter(map(len, edge_lists), np.int64, n_cells)
+        n_edges = int(n_per_cell.sum())
+        edge_id = np.fromiter(itertools.chain.from_iterable(edge_lists), np.int64, n_edges)
+        n_v = np.fromiter(map(len, vertex_lists), np.int64, n_cells)
+        ring_v = np.fromiter(itertools.chain.from_iterable(vertex_lists), np.int64,
+                             int(n_v.sum()))
+        del edge_lists, vertex_lists
+    # a cell's vertex list is its edges' start vertices, closed by the first again (empty for
+    # a cell without edges)
+    of_cell = np.repeat(np.arange(n_cells), n_per_cell)
+    pos = (np.cumsum(n_v) - n_v)[of_cell] + (np.arange(n_edges)
+                                             - (np.cumsum(n_per_cell) - n_per_cell)[of_cell])
+    start = np.empty(n_edges, np.int64)
+    end = np.empty(n_edges, np.int64)
+    cell = np.empty(n_edges, np.int64)
+    start[edge_id] = ring_v[pos]
+    end[edge_id] = ring_v[pos + 1]
+    cell[edge_id] = of_cell
+    return vxy, site, cat, start, end, cell
 
 
 def _points_on_edges(frac: np.ndarray, which: np.ndarray, g: dict[str, np.ndarray]) -> np.ndarray:
