@@ -22,16 +22,15 @@ along the ridge onto the network.
 
 from __future__ import annotations
 
-import itertools
 import math
 from dataclasses import dataclass, field
-from typing import Any, Protocol
+from typing import Any, NamedTuple, Protocol
 
 import networkx as nx
 import numpy as np
 import shapely
 from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import connected_components, dijkstra
+from scipy.sparse.csgraph import breadth_first_order, connected_components, dijkstra
 
 from .dwc import Samples, medial_axis, paused_gc
 from .errors import ParameterError, PointError
@@ -413,27 +412,19 @@ def _pathway_graph(axis: AxisLike, kept: np.ndarray) -> nx.MultiGraph:
     uv = axis.edge_uv[ids]
     nv = len(axis.vertex_xy)
     deg = np.bincount(uv.ravel(), minlength=nv)
-    # CSR incidence of kept edges.
-    inc_v = uv.ravel()
-    inc_e = np.repeat(np.arange(len(ids)), 2)
-    order = np.argsort(inc_v, kind="stable")
-    start_of = np.searchsorted(inc_v[order], np.arange(nv + 1))
-    walks = _walk_chains(uv.tolist(), deg.tolist(), inc_e[order].tolist(), start_of.tolist(),
-                         np.flatnonzero((deg != 2) & (deg > 0)).tolist())
+    walks = _walks(uv, deg)
     # every walk's samples in walking order, the vertex two edges share once
-    edges = np.fromiter(itertools.chain.from_iterable(w[3] for w in walks), np.int64)
-    flips = np.fromiter(itertools.chain.from_iterable(w[4] for w in walks), bool, len(edges))
-    per_walk = np.fromiter((len(w[3]) for w in walks), np.int64, len(walks))
-    first = np.zeros(len(edges), bool)
-    first[np.cumsum(per_walk) - per_walk] = True
-    samples = axis.sample(ids[edges], reverse=flips, skip_first=~first)
+    first = np.zeros(len(walks.edges), bool)
+    first[np.cumsum(walks.edge_count) - walks.edge_count] = True
+    samples = axis.sample(ids[walks.edges], reverse=walks.flips, skip_first=~first)
     xy, w = samples.xy, samples.r
-    bounds = samples.offset[np.r_[0, np.cumsum(per_walk)]]
+    bounds = samples.offset[np.r_[0, np.cumsum(walks.edge_count)]].tolist()
     g = nx.MultiGraph()
-    for (v0, v1, loop, _, _), lo, hi in zip(walks, bounds[:-1].tolist(), bounds[1:].tolist(),
-                                            strict=True):
+    for k, (v0, v1, loop) in enumerate(zip(walks.v0.tolist(), walks.v1.tolist(),
+                                           walks.loop.tolist(), strict=True)):
         if loop:
             g.add_node(v0, kind="loop")
+        lo, hi = bounds[k], bounds[k + 1]
         g.add_edge(v0, v1, pathway=Pathway(xy[lo:hi], w[lo:hi]), tail=v0)
     degl = deg.tolist()
     for n, data in g.nodes(data=True):
@@ -445,45 +436,82 @@ def _pathway_graph(axis: AxisLike, kept: np.ndarray) -> nx.MultiGraph:
     return g
 
 
-_Walk = tuple[int, int, bool, list[int], list[bool]]
+class _Walks(NamedTuple):
+    """Walks along chains: walk k runs from vertex ``v0[k]`` to ``v1[k]`` (``loop[k]``: a
+    closed cycle) over the next ``edge_count[k]`` of ``edges``, each walked backwards where
+    ``flips``."""
+
+    v0: np.ndarray
+    v1: np.ndarray
+    loop: np.ndarray
+    edges: np.ndarray
+    flips: np.ndarray
+    edge_count: np.ndarray
 
 
-def _walk_chains(uvl: list[list[int]], degl: list[int], inc: list[int], start: list[int],
-                 ends: list[int]) -> list[_Walk]:
-    """Every chain as (first vertex, last vertex, is a closed loop, its edges in walking order,
-    whether each is walked against its own direction): from every chain end (degree != 2),
-    then the remaining cycles."""
-    used = [False] * len(uvl)
-    walks: list[_Walk] = []
+def _walks(uv: np.ndarray, deg: np.ndarray) -> _Walks:
+    """Every chain of edges ``uv`` (joined through degree-2 vertices, degrees ``deg``) as one
+    walk: from its first end (degree != 2) in (vertex, edge) order, then the closed cycles from
+    their lowest edge, forwards along it. Vectorised: the walk order inside every chain is a
+    breadth-first order from a virtual root joined to every walk's first edge."""
+    m = len(uv)
+    inc_v = uv.ravel()
+    inc_e = np.repeat(np.arange(m), 2)
+    order = np.argsort(inc_v, kind="stable")  # incidences by vertex, then edge
+    inc_v, inc_e = inc_v[order], inc_e[order]
+    two = deg[inc_v] == 2
+    i = np.flatnonzero(two & np.r_[True, inc_v[1:] != inc_v[:-1]])
+    la, lb, lv = inc_e[i], inc_e[i + 1], inc_v[i]  # edges la and lb meet at vertex lv
+    links = coo_matrix((np.ones(len(i)), (la, lb)), shape=(m, m))
+    n_chains, chain = connected_components(links, directed=False)
+    # A chain with ends starts at its first end incidence; a cycle at its lowest edge.
+    end = ~two
+    first_end = np.full(n_chains, -1)
+    c_end = chain[inc_e[end]]
+    _, at = np.unique(c_end, return_index=True)
+    first_end[c_end[at]] = np.flatnonzero(end)[at]
+    cyc = first_end < 0
+    start_e = np.empty(n_chains, np.int64)
+    start_v = np.empty(n_chains, np.int64)
+    start_e[~cyc] = inc_e[first_end[~cyc]]
+    start_v[~cyc] = inc_v[first_end[~cyc]]
+    low = np.full(n_chains, m)
+    np.minimum.at(low, chain, np.arange(m))
+    start_e[cyc] = low[cyc]
+    start_v[cyc] = uv[low[cyc], 0]
+    # walk order: chains with ends by their first end incidence, then cycles by lowest edge
+    rank = np.empty(n_chains, np.int64)
+    rank[np.lexsort((np.where(cyc, start_e, first_end), cyc))] = np.arange(n_chains)
+    # cut every cycle behind its first edge, so that it is walked forwards
+    cut = cyc[chain[la]] & (lv == start_v[chain[la]]) & (
+        (la == start_e[chain[la]]) | (lb == start_e[chain[la]]))
+    root = m
+    rows = np.r_[la[~cut], np.full(n_chains, root)]
+    cols = np.r_[lb[~cut], start_e]
+    graph = coo_matrix((np.ones(len(rows)), (rows, cols)), shape=(m + 1, m + 1)).tocsr()
+    bfs, pred = breadth_first_order(graph, root, directed=False, return_predecessors=True)
+    bfs = bfs[1:]
+    seq = bfs[np.argsort(rank[chain[bfs]], kind="stable")]  # edges in walking order
+    # the vertex each edge is entered by: the walk's start, else the one it shares with the
+    # edge before it (of two shared, the one that is not the walk's start)
+    c = chain[seq]
+    p = pred[seq]
+    is_first = seq == start_e[c]
+    a, b = uv[seq, 0], uv[seq, 1]
+    pa, pb = uv[np.where(is_first, seq, p), 0], uv[np.where(is_first, seq, p), 1]
+    a_shared = (a == pa) | (a == pb)
+    b_shared = (b == pa) | (b == pb)
+    entry = np.where(a_shared & ~(b_shared & (a == start_v[c])), a, b)
+    entry = np.where(is_first, start_v[c], entry)
+    flips = a != entry
+    per_chain = np.bincount(c, minlength=n_chains)[np.argsort(rank)]
+    last = seq[np.cumsum(per_chain) - 1]
+    last_flip = flips[np.cumsum(per_chain) - 1]
+    by_rank = np.argsort(rank)
+    v1 = np.where(last_flip, uv[last, 0], uv[last, 1])
+    return _Walks(start_v[by_rank], v1, cyc[by_rank], seq, flips, per_chain)
 
-    def walk(v0: int, j: int, loop: bool) -> None:
-        edges: list[int] = []
-        flips: list[bool] = []
-        v = v0
-        while True:
-            used[j] = True
-            a, b = uvl[j]
-            flip = a != v
-            edges.append(j)
-            flips.append(flip)
-            v = a if flip else b
-            if degl[v] != 2 or v == v0:
-                break
-            k0, k1 = inc[start[v]], inc[start[v] + 1]
-            nxt = k1 if k0 == j else k0
-            if used[nxt]:
-                break
-            j = nxt
-        walks.append((v0, v, loop, edges, flips))
 
-    for v0 in ends:
-        for j in inc[start[v0]:start[v0 + 1]]:
-            if not used[j]:
-                walk(v0, j, False)
-    for j in range(len(uvl)):
-        if not used[j]:
-            walk(uvl[j][0], j, True)
-    return walks
 
 
 def _arc_position(xy: np.ndarray, s: np.ndarray, p: np.ndarray) -> float:

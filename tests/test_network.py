@@ -171,3 +171,34 @@ def test_bad_network_parameters():
                {"ds": float("inf")}):
         with pytest.raises(ParameterError):
             build_network(ww, **kw)
+
+
+def test_walks_cover_every_chain_once_end_to_end():
+    """Random multigraphs (self-loops, parallel edges, cycles): each edge is walked once,
+    consecutive edges meet, a walk starts and stops where chains end or closes its cycle."""
+    from garsa_ompl.network import _walks
+
+    rng = np.random.default_rng(7)
+    for _ in range(2000):
+        nv = int(rng.integers(2, 9))
+        uv = rng.integers(0, nv, (int(rng.integers(1, 12)), 2))
+        if rng.random() < 0.3:  # a separate cycle
+            k = int(rng.integers(1, 4))
+            uv = np.r_[uv, [[nv + i, nv + (i + 1) % k] for i in range(k)]]
+            nv += k
+        deg = np.bincount(uv.ravel(), minlength=nv)
+        w = _walks(uv, deg)
+        assert sorted(w.edges.tolist()) == list(range(len(uv)))
+        at = 0
+        for v0, v1, loop, n in zip(w.v0, w.v1, w.loop, w.edge_count, strict=True):
+            v = v0
+            for e, flip in zip(w.edges[at:at + n], w.flips[at:at + n], strict=True):
+                a, b = uv[e][::-1] if flip else uv[e]
+                assert a == v
+                v = b
+            assert v == v1
+            if loop:
+                assert v1 == v0 and (deg[uv[w.edges[at:at + n]]] == 2).all()
+            else:
+                assert deg[v0] != 2 and deg[v1] != 2
+            at += n
