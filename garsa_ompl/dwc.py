@@ -263,6 +263,36 @@ def medial_axis(
     has_pt = a_is_pt | b_is_pt
     both_pt = a_is_pt & b_is_pt
 
+    # In water or on land, by the side of its sites an edge lies on. Every point of a Voronoi
+    # edge is nearer its two sites than any other boundary point, so the straight line to its
+    # nearest point on a segment site crosses no boundary: the edge is in water iff it lies
+    # on the segment's left (the water's side). It cannot cross its segment's line inside the
+    # segment's cell, so the sum of its end points' sides tells (one end may lie on the line,
+    # at a corner). An edge between two point sites is straight, and in water iff its middle
+    # leaves the corner into the water's wedge there. Corners shared by more than two
+    # segments (rings touching at a point) are tested against the polygon.
+    inside = np.empty(len(u), bool)
+    one = ~both_pt
+    d = sb[one] - sa[one]
+    inside[one] = _cross(d, p0[one] - sa[one]) + _cross(d, p1[one] - sa[one]) > 0.0
+    i2 = np.flatnonzero(both_pt)
+    if i2.size:
+        mid = 0.5 * (p0[i2] + p1[i2])
+        s_out = np.where(pt_cat[i2] == _CAT_START_POINT, pt_site[i2], nxt[pt_site[i2]])
+        s_in = np.where(pt_cat[i2] == _CAT_START_POINT, prv[pt_site[i2]], pt_site[i2])
+        corner = point[i2]
+        inside[i2] = _in_wedge(segf[s_out, 1] - corner, segf[s_in, 0] - corner, mid - corner)
+        shared = _shared_corners(key, nxt)
+        pinch = shared[pt_site[i2], np.where(pt_cat[i2] == _CAT_START_POINT, 0, 1)]
+        if pinch.any():
+            grid_water = shapely.transform(shifted, lambda xy: np.rint(xy / grid))
+            inside[i2[pinch]] = shapely.contains_xy(grid_water, mid[pinch, 0], mid[pinch, 1])
+    sel = np.flatnonzero(inside)
+    if sel.size == 0:
+        raise GeometryError("the water has no medial axis (degenerate geometry)")
+    u, v, p0, p1, point, sa, sb = u[sel], v[sel], p0[sel], p1[sel], point[sel], sa[sel], sb[sel]
+    curved, has_pt = curved[sel], has_pt[sel]
+
     # Parabola frame for curved edges (focus = point site, directrix = segment line).
     t_dir = sb - sa
     t_dir /= np.linalg.norm(t_dir, axis=1, keepdims=True)
@@ -287,39 +317,11 @@ def medial_axis(
             "n_dir": n_dir, "hs": hs, "u0": u0, "u1": u1, "point": point, "sa": sa,
             "has_pt": has_pt, "span": span}
 
-    # In water or on land: decided at each edge's middle by the side of its site it lies on.
-    # Every point of a Voronoi edge is nearer its two sites than any other boundary point, so
-    # the straight line to its nearest point on a segment site crosses no boundary: the edge
-    # is in water iff it lies on the segment's left (the water's side). For an edge between
-    # two point sites, iff it leaves the corner into the water's wedge there. Corners shared
-    # by more than two segments (rings touching at a point) are tested against the polygon.
-    mid = _points_on_edges(np.full(len(u), 0.5), np.arange(len(u)), geom)
-    inside = np.empty(len(u), bool)
-    one = ~both_pt
-    inside[one] = _cross(sb[one] - sa[one], mid[one] - sa[one]) > 0.0
-    i2 = np.flatnonzero(both_pt)
-    if i2.size:
-        s_out = np.where(pt_cat[i2] == _CAT_START_POINT, pt_site[i2], nxt[pt_site[i2]])
-        s_in = np.where(pt_cat[i2] == _CAT_START_POINT, prv[pt_site[i2]], pt_site[i2])
-        corner = point[i2]
-        inside[i2] = _in_wedge(segf[s_out, 1] - corner, segf[s_in, 0] - corner,
-                               mid[i2] - corner)
-        shared = _shared_corners(key, nxt)
-        pinch = shared[pt_site[i2], np.where(pt_cat[i2] == _CAT_START_POINT, 0, 1)]
-        if pinch.any():
-            grid_water = shapely.transform(shifted, lambda xy: np.rint(xy / grid))
-            k = i2[pinch]
-            inside[k] = shapely.contains_xy(grid_water, mid[k, 0], mid[k, 1])
-    sel = np.flatnonzero(inside)
-    if sel.size == 0:
-        raise GeometryError("the water has no medial axis (degenerate geometry)")
-    geom = {k: v[sel] for k, v in geom.items()}
-
     # Renumber the vertices used by kept edges; clearance at a vertex from its edge's site.
-    verts, inv = np.unique(np.r_[u[sel], v[sel]], return_inverse=True)
+    verts, inv = np.unique(np.r_[u, v], return_inverse=True)
     uv = inv.reshape(2, -1).T
     ends = np.r_[geom["p0"], geom["p1"]]
-    r_end = _clearance(ends, np.r_[np.arange(len(sel)), np.arange(len(sel))], geom) * grid
+    r_end = _clearance(ends, np.r_[np.arange(len(u)), np.arange(len(u))], geom) * grid
     vr = np.empty(len(verts))
     vr[uv.T.ravel()] = r_end
     v_xy = np.empty((len(verts), 2))
@@ -328,8 +330,8 @@ def medial_axis(
         vertex_xy=v_xy,
         vertex_r=vr,
         edge_uv=uv,
-        edge_length=length[sel],
-        edge_curved=curved[sel],
+        edge_length=length,
+        edge_curved=curved,
         ds=float(ds),
         grid_m=float(grid),
         n_segments=int(len(segs)),
@@ -347,8 +349,9 @@ def _read_diagram(pv: pyvoronoi.Pyvoronoi) -> tuple[np.ndarray, ...]:
     start vertices. Half-edges 2k and 2k + 1 are twins (Boost stores them in pairs).
     """
     with paused_gc():
-        vxy = np.fromiter(((v.X, v.Y) for v in pv.GetVertices()),
-                          dtype=np.dtype((float, 2)), count=pv.CountVertices()).reshape(-1, 2)
+        n_vertices = pv.CountVertices()
+        vxy = np.fromiter(itertools.chain.from_iterable((v.X, v.Y) for v in pv.GetVertices()),
+                          float, 2 * n_vertices).reshape(-1, 2)
         cells = pv.GetCells()
         n_cells = len(cells)
         site = np.fromiter((c.site for c in cells), np.int64, n_cells)
