@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import functools
 import platform
 import statistics
 import time
@@ -143,20 +144,21 @@ def run(seeds: int, iterations: int, maps: list[str] | None = None) -> list[dict
     return rows
 
 
-_PORT: list = []
+@functools.cache
+def _amsterdam_water():
+    """The Port of Amsterdam's OSM water polygons, unioned, in UTM 31N, and that CRS."""
+    from garsa_ompl.charts import read_gis
+
+    osm = read_gis(AMSTERDAM, repair=True)
+    return osm.water, osm.crs
 
 
 def _amsterdam_window(pair) -> Waterway:
-    """The Port of Amsterdam water (OSM polygons, unioned, in UTM 31N) within 1.5 km of the
-    pair's box, the part that holds the start."""
+    """The Port of Amsterdam water within 1.5 km of the pair's box, the part that holds the
+    start."""
     from shapely.geometry import Point, box
 
-    from garsa_ompl.charts import read_gis
-
-    if not _PORT:
-        osm = read_gis(AMSTERDAM, repair=True)
-        _PORT.append((osm.water, osm.crs))
-    water, crs = _PORT[0]
+    water, crs = _amsterdam_water()
     (x0, y0), (x1, y1) = np.min(pair, axis=0), np.max(pair, axis=0)
     clip = water.intersection(box(x0 - 1500, y0 - 1500, x1 + 1500, y1 + 1500))
     part = next(p for p in getattr(clip, "geoms", [clip]) if p.covers(Point(pair[0])))

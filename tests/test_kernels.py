@@ -109,7 +109,7 @@ def test_jumps_skip_only_water_with_a_flat_integrand(harbour_si, harbour_field):
     si, _, _ = harbour_si
     obj = DynamicWidthObjective(si, harbour_field)
     field = harbour_field
-    zone, f = obj._zone, obj._f
+    zone, f = obj._zone_grid.ravel().tolist(), obj._grid.ravel().tolist()
     rng = np.random.default_rng(4)
     x0, y0, x1, y1 = field.bounds
     checked = 0

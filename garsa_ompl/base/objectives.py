@@ -49,7 +49,6 @@ class DynamicWidthObjective(ob.OptimizationObjective):
         integrand = self.length_weight + narrowness_penalty(
             np.maximum(field.dwc_grid, 1e-3), self.xi)
         self._grid = integrand
-        self._f = integrand.ravel().tolist()
         space = si.getStateSpace()
         self._space = space
         self._straight = isinstance(space, ob.RealVectorStateSpace)
@@ -63,7 +62,7 @@ class DynamicWidthObjective(ob.OptimizationObjective):
             zone = distance_transform_edt(~penalised) * field.res
         else:
             zone = np.full(integrand.shape, 1e12)
-        self._zone = zone.ravel().tolist()
+        self._zone_grid = zone
         # A point whose interpolated distance is z is at least z - res/sqrt(2) from every
         # penalised node (bilinear weights of a 1-Lipschitz distance), and its integrand is
         # exactly length_weight when no penalised node is within a cell diagonal (sqrt(2) res).
@@ -98,41 +97,16 @@ class DynamicWidthObjective(ob.OptimizationObjective):
         length = self._space.distance(s1, s2)
         if length == 0.0:
             return 0.0
-        f, zone = self._f, self._zone
-        fld = self.field
-        x0, y0, inv, nx, ny = fld.x0, fld.y0, fld._inv, fld.nx, fld.ny
-        lw, step, inv_len, slack = self.length_weight, self.step, 1.0 / length, self._zone_slack
-        outside = self._outside
+        table, step, inv_len = self._table, self.step, 1.0 / length
+        step_at = kernels.integrand_step
         total = 0.0
         s = 0.0
         while s < length:
             run = step if step < length - s else length - s
-            t = (s + 0.5 * run) * inv_len
-            self._space.interpolate(s1, s2, t, self._scratch)
+            self._space.interpolate(s1, s2, (s + 0.5 * run) * inv_len, self._scratch)
             xm, ym = self._xy(self._scratch)
-            # one bilinear cell for both grids (same geometry)
-            gx = (xm - x0) * inv
-            gy = (ym - y0) * inv
-            i = int(gx)
-            j = int(gy)
-            if gx < 0.0 or gy < 0.0 or i >= nx - 1 or j >= ny - 1:
-                total += outside * run
-                s += run
-                continue
-            tx = gx - i
-            ty = gy - j
-            k = j * nx + i
-            za, zb, zc, zd = zone[k], zone[k + 1], zone[k + nx], zone[k + nx + 1]
-            free = (za + (zb - za) * tx) * (1.0 - ty) + (zc + (zd - zc) * tx) * ty - slack
-            if free > run:
-                # every point within `free` of the midpoint has no penalty: jump past it
-                run = 0.5 * run + free
-                if run > length - s:
-                    run = length - s
-                total += lw * run
-            else:
-                fa, fb, fc, fd = f[k], f[k + 1], f[k + nx], f[k + nx + 1]
-                total += ((fa + (fb - fa) * tx) * (1.0 - ty) + (fc + (fd - fc) * tx) * ty) * run
+            cost, run = step_at(table, xm, ym, run, length - s)
+            total += cost
             s += run
         return total
 
@@ -151,7 +125,7 @@ class DynamicWidthObjective(ob.OptimizationObjective):
             t = (np.arange(n) + 0.5) / n
             pts = a + t[:, None] * (b - a)
             vals = self.field._bilinear_many(self._grid, pts, -math.inf)
-            vals = np.where(np.isfinite(vals), vals, self.length_weight + 10.0)
+            vals = np.where(np.isfinite(vals), vals, self._outside)
             total += float(vals.sum()) * length / n
         return total
 

@@ -120,34 +120,20 @@ class ClearanceMotionValidator(ob.MotionValidator):
         x2, y2 = self._xy(s2)
         if self._straight:
             return kernels.trace_straight(self._table, x1, y1, x2, y2)
-        if self.checker.margin_at(x2, y2) < 0.0:
+        # along the space's own curve: the same end-point check and steps as trace_straight
+        table = self._table
+        if kernels.margin_at(table, x2, y2) < 0.0:
             return False
-        fld = self.checker.field
         length = self._space.distance(s1, s2)
-        grid = self.checker._margin
-        x0, y0, inv, nx, ny = fld.x0, fld.y0, fld._inv, fld.nx, fld.ny
-        min_step, max_step = self.min_step, self.max_step
         t = 0.0
         x, y = x1, y1
         while True:
-            gx = (x - x0) * inv
-            gy = (y - y0) * inv
-            i = int(gx)
-            j = int(gy)
-            if gx < 0.0 or gy < 0.0 or i >= nx - 1 or j >= ny - 1:
-                return False
-            tx = gx - i
-            ty = gy - j
-            k = j * nx + i
-            a, b, c, d = grid[k], grid[k + 1], grid[k + nx], grid[k + nx + 1]
-            m = (a + (b - a) * tx) * (1.0 - ty) + (c + (d - c) * tx) * ty
+            m = kernels.margin_at(table, x, y)
             if m < 0.0:
                 return False
             if length == 0.0:
                 return True
-            step = m / FIELD_SLOPE
-            t += (min_step if step < min_step else (max_step if step > max_step else step)
-                  ) / length
+            t += kernels.trace_step(table, m) / length
             if t >= 1.0:
                 return True
             self._space.interpolate(s1, s2, t, self._scratch)
