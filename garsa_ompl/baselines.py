@@ -18,7 +18,7 @@ import numpy as np
 import shapely
 
 from .errors import NoRouteError, ParameterError, PointError
-from .field import _ridge_discs
+from .field import axis_discs
 from .network import RouteNetwork
 from .waterway import Waterway
 
@@ -59,7 +59,7 @@ def rasterise(waterway: Waterway, res: float, min_clearance: float = 0.0, *,
     if min_clearance > 0 or min_dwc > 0:
         idx = np.flatnonzero(free)
         pts = np.column_stack([gx.ravel()[idx], gy.ravel()[idx]])
-        d = shapely.distance(waterway.water.boundary, shapely.points(pts))
+        d = waterway.boundary_distance(pts[:, 0], pts[:, 1])
         blocked = d < min_clearance
         if min_dwc > 0:
             assert network is not None
@@ -76,7 +76,8 @@ def _in_wide_discs(network: RouteNetwork, radius: float, x0: float, y0: float, r
                    shape: tuple[int, ...]) -> np.ndarray:
     """Grid mask of the nodes inside a maximal disc of the medial axis of radius >= ``radius``
     (the discs ``ridge_dwc`` uses, painted disc by disc over their bounding boxes)."""
-    cx, cy, cr = _ridge_discs(network, 2.0)
+    cxy, cr = axis_discs(network, 2.0)
+    cx, cy = cxy[:, 0], cxy[:, 1]
     keep = cr >= radius
     out = np.zeros(shape, bool)
     ny, nx = shape

@@ -8,7 +8,10 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from collections.abc import Sequence
+import threading
+import time
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, NoReturn
 
@@ -21,6 +24,7 @@ from .charts import (
     load_map,
 )
 from .errors import GarsaError, MapError, ParameterError
+from .evaluate import spi_text as _spi_json
 from .export import (
     assessment_json,
     feature_collection,
@@ -41,6 +45,42 @@ from .spi import DEFAULT_XI_M
 from .waterway import DEFAULT_TOLERANCE_M, Waterway
 
 PROG = "garsa-ompl"
+
+
+class Stages:
+    """Wall time of each stage of a command (s); a stage still running after ``notice`` s
+    says so on stderr, and how long it took when it ends."""
+
+    def __init__(self, notice: float = 2.0, show: bool | None = None) -> None:
+        self.times: dict[str, float] = {}
+        self.notice = notice
+        # progress lines are for a person watching: a terminal, or --verbose
+        self.show = sys.stderr.isatty() if show is None else show
+
+    @contextmanager
+    def __call__(self, name: str) -> Iterator[None]:
+        slow = threading.Event()
+
+        def announce() -> None:
+            slow.set()
+            print(f"{PROG}: {name} ...", file=sys.stderr, flush=True)
+
+        timer = threading.Timer(self.notice, announce)
+        timer.daemon = True
+        t0 = time.perf_counter()
+        if self.show:
+            timer.start()
+        try:
+            yield
+        finally:
+            timer.cancel()
+            dt = time.perf_counter() - t0
+            self.times[name] = self.times.get(name, 0.0) + dt
+            if slow.is_set():
+                print(f"{PROG}: {name} done in {dt:.1f} s", file=sys.stderr, flush=True)
+
+    def line(self) -> str:
+        return "timings (s): " + ", ".join(f"{k} {v:.2f}" for k, v in self.times.items())
 
 
 class _Parser(argparse.ArgumentParser):
@@ -75,6 +115,12 @@ def _pose(text: str) -> tuple[float, ...]:
         return _point(text)
     except argparse.ArgumentTypeError:
         raise argparse.ArgumentTypeError(f"expected X,Y[,HEADING], got {text!r}") from None
+
+
+def spi_text(value: float) -> str:
+    """An SPI for tables: two decimals, or ``inf``."""
+    v = _spi_json(value)
+    return v if isinstance(v, str) else f"{v:.2f}"
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -132,9 +178,13 @@ def _parser() -> argparse.ArgumentParser:
     pl.add_argument("--goal", type=_pose, help="X,Y[,HEADING] in the map's CRS")
     pl.add_argument("--planner", default="RRTstar", help="OMPL planner: RRTstar (default), "
                     "InformedRRTstar, SORRTstar, BITstar, AORRTC, FMT, RRT, RRTConnect, GARSA")
-    pl.add_argument("--time", type=float, default=1.0, help="planning time (s, default 1)")
-    pl.add_argument("--iterations", type=int, help="planner iterations instead of a time "
-                    "limit (reproducible with --seed)")
+    pl.add_argument("--time", type=float, help="planning time (s, default 1; with "
+                    "--iterations, whichever ends first)")
+    pl.add_argument("--iterations", type=int, help="planner iterations (reproducible with "
+                    "--seed; bounded by --time too, 600 s when --time is not given)")
+    pl.add_argument("--keep", type=float, default=0.8, help="fraction of the clearance the "
+                    "route offers that every point of the path keeps (default %(default)s)")
+    pl.add_argument("--verbose", action="store_true", help="print the time of each stage")
     pl.add_argument("--seed", type=int, help="OMPL random seed")
     pl.add_argument("--beam", type=float, default=ShipProfile.beam, help="ship beam (m)")
     pl.add_argument("--margin", type=float, default=ShipProfile.margin,
@@ -165,19 +215,23 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
-def _load(args: argparse.Namespace) -> tuple[Waterway, RouteNetwork]:
-    paths = [Path(p) for p in args.map] or [bundled_map()]
-    waterway = load_map(paths, draft=args.draft, repair=args.repair, layer=args.layer,
-                        where=args.where, ukc=args.ukc, hazard_buffer=args.hazard_buffer,
-                        structure_buffer=args.structure_buffer)
+def _load(args: argparse.Namespace, stages: Stages | None = None) -> tuple[Waterway,
+                                                                         RouteNetwork]:
+    stages = stages or Stages()
     for name in ("ds", "tolerance", "prune_ratio", "prune_min"):
         val = getattr(args, name)
         if not math.isfinite(val) or val < 0 or (val == 0 and name in ("ds", "prune_ratio")):
             raise ParameterError(f"--{name.replace('_', '-')} must be a positive number, "
                                  f"got {val}")
-    net = build_network(waterway, ds=args.ds, tolerance=args.tolerance,
-                        prune_ratio=args.prune_ratio, prune_min_m=args.prune_min,
-                        method=args.method)
+    paths = [Path(p) for p in args.map] or [bundled_map()]
+    with stages("read"):
+        waterway = load_map(paths, draft=args.draft, repair=args.repair, layer=args.layer,
+                            where=args.where, ukc=args.ukc, hazard_buffer=args.hazard_buffer,
+                            structure_buffer=args.structure_buffer)
+    with stages("network"):
+        net = build_network(waterway, ds=args.ds, tolerance=args.tolerance,
+                            prune_ratio=args.prune_ratio, prune_min_m=args.prune_min,
+                            method=args.method)
     return waterway, net
 
 
@@ -221,23 +275,30 @@ def _cmd_assess(args: argparse.Namespace) -> int:
         plot_assessment(net, result, args.plot)
     if args.gpx or args.rtz:
         best = result.routes[0]
-        wps, leg_w = waypoints(waterway, best.xy, best.width)
+        wps, _ = waypoints(waterway, best.xy, best.width)
         if args.gpx:
             write_gpx(args.gpx, waterway, wps, name=f"{waterway.name} route 1")
         if args.rtz:
-            write_rtz(args.rtz, waterway, wps, leg_w, args.speed, name=f"{waterway.name} route 1")
+            write_rtz(args.rtz, waterway, wps, args.speed, name=f"{waterway.name} route 1")
     return 0
 
 
 def _cmd_plan(args: argparse.Namespace) -> int:
     from .geometric import plan
 
-    for name in ("xi", "time", "beam"):
+    for name in ("xi", "beam"):
         val = getattr(args, name)
         if not (math.isfinite(val) and val > 0):
             raise ParameterError(f"--{name} must be a positive number, got {val}")
+    if args.time is not None and not (math.isfinite(args.time) and args.time > 0):
+        raise ParameterError(f"--time must be a positive number of seconds, got {args.time}")
     if args.iterations is not None and args.iterations < 1:
         raise ParameterError(f"--iterations must be at least 1, got {args.iterations}")
+    if args.seed is not None and not 0 <= args.seed < 2**32:
+        raise ParameterError(f"--seed must be an integer from 0 to {2**32 - 1}, got "
+                             f"{args.seed}")
+    if not (math.isfinite(args.keep) and 0 <= args.keep < 1):
+        raise ParameterError(f"--keep must be a fraction in [0, 1), got {args.keep}")
     ship = ShipProfile(beam=args.beam, margin=args.margin)
     _check_outputs([args.json, args.geojson, args.gpx, args.rtz, args.trajectory])
     if not (math.isfinite(args.dt) and args.dt > 0):
@@ -245,7 +306,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     if args.trajectory is not None and args.trajectory.suffix.lower() not in (
             ".csv", ".json", ".geojson"):
         raise ParameterError("--trajectory must end in .csv, .json or .geojson")
-    waterway, net = _load(args)
+    stages = Stages(show=True if args.verbose else None)
+    waterway, net = _load(args, stages)
     start: tuple[float, ...] | None = args.start or waterway.default_start
     goal: tuple[float, ...] | None = args.goal or waterway.default_goal
     if start is None or goal is None:
@@ -254,89 +316,108 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         raise ParameterError("give a heading for both --start and --goal, or for neither")
     s_local, g_local = waterway.to_local(np.array([start[:2], goal[:2]]))
     start_heading = goal_heading = None
-    if len(start) == 3 and len(goal) == 3:
-        start_heading = math.radians(90.0 - float(start[2]))  # compass -> counter-clockwise
-        goal_heading = math.radians(90.0 - float(goal[2]))
-    res = plan(net, tuple(s_local), tuple(g_local), ship=ship, planner=args.planner,
-               time_limit=args.time, iterations=args.iterations, seed=args.seed, xi=args.xi,
-               corridor=not args.no_corridor, start_heading=start_heading,
-               goal_heading=goal_heading)
+    if len(start) == 3 and len(goal) == 3:  # compass degrees -> counter-clockwise radians
+        start_heading = math.remainder(math.radians(90.0 - float(start[2])), 2 * math.pi)
+        goal_heading = math.remainder(math.radians(90.0 - float(goal[2])), 2 * math.pi)
+    with stages("plan"):
+        res = plan(net, tuple(s_local), tuple(g_local), ship=ship, planner=args.planner,
+                   time_limit=args.time, iterations=args.iterations, seed=args.seed,
+                   xi=args.xi, corridor=not args.no_corridor, start_heading=start_heading,
+                   goal_heading=goal_heading, keep=args.keep)
+    stages.times.pop("plan")
+    stages.times.update(res.timings or {})
     m = res.metrics
-    spi_txt = "inf" if math.isinf(m.spi) else f"{m.spi:.2f}"
     print(f"{waterway.name} ({waterway.epsg}): {res.planner} in the corridor of the SPI-best "
-          f"route ({res.route.length:.0f} m, SPI "
-          f"{'inf' if math.isinf(res.route.spi) else f'{res.route.spi:.2f}'})")
-    print(f"path: {m.length_m:.0f} m, min clearance {m.min_clearance_m:.1f} m, min DWC "
-          f"{m.min_dwc_m:.1f} m, SPI {spi_txt}, solved in {res.solve_time_s:.2f} s "
-          f"({res.vertices} vertices)")
+          f"route ({res.route.length:.0f} m, min DWC {res.route.min_dwc:.1f} m, SPI "
+          f"{spi_text(res.route.spi)})")
+    print(f"path: {m.length_m:.0f} m, min clearance {m.min_clearance_m:.1f} m (5th percentile "
+          f"{m.p5_clearance_m:.1f} m; the route offers {res.c_offer:.1f} m, every point keeps "
+          f"{res.required_clearance:.1f} m), clearance SPI {spi_text(m.clearance_spi)}, solved "
+          f"in {res.solve_time_s:.2f} s ({res.vertices} vertices"
+          + ("; the route's own polyline cost less and is returned" if res.from_route else "")
+          + ")")
     geo = waterway.map_crs.is_geographic
     path_rec = {"planner": res.planner,
                 "geometry": np.round(waterway.to_map(res.xy), 7 if geo else 3).tolist(),
                 "length_m": round(m.length_m, 3), "min_clearance_m": round(m.min_clearance_m, 3),
+                "p5_clearance_m": round(m.p5_clearance_m, 3),
+                "clearance_spi": spi_value(m.clearance_spi),
+                "offered_clearance_m": round(res.c_offer, 3),
+                "required_clearance_m": round(res.required_clearance, 3),
+                "from_route": res.from_route,
                 "min_dwc_m": round(m.min_dwc_m, 3), "spi": spi_value(m.spi),
                 "solve_time_s": round(res.solve_time_s, 4)}
-    if args.json:
-        write_json(args.json, {"route": route_record(waterway, res.route, 1), "path": path_rec})
-    if args.geojson:
-        feats = [{"type": "Feature", "properties": {"feature": "route",
-                                                    **{k: v for k, v in route_record(
-                                                        waterway, res.route, 1).items()
-                                                       if k != "geometry"}},
-                  "geometry": {"type": "LineString",
-                               "coordinates": route_record(waterway, res.route, 1)["geometry"]}},
-                 {"type": "Feature", "properties": {"feature": "path", **{
-                     k: v for k, v in path_rec.items() if k != "geometry"}},
-                  "geometry": {"type": "LineString", "coordinates": path_rec["geometry"]}}]
-        write_json(args.geojson, feature_collection(waterway, feats))
-    traj = _write_trajectory(args, waterway, net, res, ship) if args.trajectory else None
-    if args.gpx or args.rtz:
-        from .geometric.plan import path_widths
-
-        leg_w = path_widths(net, res.xy)
+    traj = None
+    if args.trajectory:
+        with stages("trajectory"):
+            traj, traj_text = _trajectory(args, waterway, net, res, ship)
+        path_rec["trajectory_min_clearance_m"] = round(float(traj_text["min_clearance_m"]), 3)
+    with stages("export"):
+        if traj is not None:
+            _write_trajectory(args, waterway, traj, traj_text)
+        if args.json:
+            write_json(args.json, {"route": route_record(waterway, res.route, 1),
+                                   "path": path_rec})
+        if args.geojson:
+            route_rec = route_record(waterway, res.route, 1)
+            feats = [{"type": "Feature", "properties": {"feature": "route", **{
+                          k: v for k, v in route_rec.items() if k != "geometry"}},
+                      "geometry": {"type": "LineString", "coordinates": route_rec["geometry"]}},
+                     {"type": "Feature", "properties": {"feature": "path", **{
+                         k: v for k, v in path_rec.items() if k != "geometry"}},
+                      "geometry": {"type": "LineString", "coordinates": path_rec["geometry"]}}]
+            write_json(args.geojson, feature_collection(waterway, feats))
         if args.gpx:  # with --trajectory, the timed track goes in too
             track = (traj.xy, traj.t) if traj is not None else None
             write_gpx(args.gpx, waterway, res.xy, name=f"{waterway.name} path", track=track)
         if args.rtz:  # leg speeds from the trajectory where there is one, else v_max
-            speed = np.full(len(leg_w), ship.v_max)
+            legs = len(res.xy) - 1
+            speed = np.full(legs, ship.v_max)
             if traj is not None:
-                legs = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(res.xy, axis=0), axis=1))]
-                which = np.clip(np.searchsorted(legs, traj.s, side="right") - 1, 0,
-                                len(leg_w) - 1)
-                for k in range(len(leg_w)):
+                at = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(res.xy, axis=0), axis=1))]
+                which = np.clip(np.searchsorted(at, traj.s, side="right") - 1, 0, legs - 1)
+                for k in range(legs):
                     on_leg = traj.speed[which == k]
                     if on_leg.size:
                         speed[k] = max(float(on_leg.max()), 0.1)
-            write_rtz(args.rtz, waterway, res.xy, leg_w, speed * 3600 / 1852,
+            write_rtz(args.rtz, waterway, res.xy, speed * 3600 / 1852,
                       name=f"{waterway.name} path", half_beam=0.5 * ship.beam)
+    if args.verbose:
+        print(stages.line())
     return 0
 
 
-def _write_trajectory(args: argparse.Namespace, waterway: Waterway, net: RouteNetwork,
-                      res: object, ship: ShipProfile) -> Any:
-    import csv
-    import io
-
-    import shapely
-
-    from .field import WidthField, ridge_dwc
+def _trajectory(args: argparse.Namespace, waterway: Waterway, net: RouteNetwork,
+                res: Any, ship: ShipProfile) -> tuple[Any, dict[str, Any]]:
+    """Time-parameterise a plan (ruckig along the smoothed path, or the DWA baseline) and
+    report it; the smoothing keeps the path's own clearance less 1 m."""
+    from .field import ridge_dwc
     from .trajectory import dwa_follow, smooth_path, time_parameterise, verify
 
-    xy = res.xy  # type: ignore[attr-defined]
+    xy = res.xy
     if args.follower == "ruckig":
-        smooth = smooth_path(waterway, xy, ship.min_clearance)
-        own = shapely.distance(waterway.water.boundary, shapely.points(smooth.xy))
+        keep = max(ship.min_clearance, res.metrics.min_clearance_m - 1.0)
+        smooth = smooth_path(waterway, xy, keep)
+        own = waterway.clearance(smooth.xy[:, 0], smooth.xy[:, 1])
         traj = time_parameterise(smooth, ridge_dwc(net, smooth.xy, own), ship, xi=args.xi,
                                  dt=args.dt)
         status = f"smoothed, max curvature {smooth.max_curvature:.4f} 1/m"
     else:
-        lo, hi = xy.min(axis=0) - 300, xy.max(axis=0) + 300
-        field = WidthField.from_network(net, window=(lo[0], lo[1], hi[0], hi[1]))
-        result = dwa_follow(res.route.xy, field, ship, dt=args.dt)  # type: ignore[attr-defined]
+        result = dwa_follow(res.route.xy, res.field, ship, dt=args.dt)
         traj, status = result.trajectory, result.status
     problems = verify(traj, ship, waterway)
+    clear = float(waterway.clearance(traj.x, traj.y).min())
     print(f"trajectory ({args.follower}, {status}): {traj.duration:.0f} s, max speed "
-          f"{traj.speed.max():.2f} m/s, {len(problems)} limit violations"
-          + (f": {problems[0]}" if problems else ""))
+          f"{traj.speed.max():.2f} m/s, min clearance {clear:.1f} m, {len(problems)} limit "
+          "violations" + (f": {problems[0]}" if problems else ""))
+    return traj, {"status": status, "violations": problems, "min_clearance_m": clear}
+
+
+def _write_trajectory(args: argparse.Namespace, waterway: Waterway, traj: Any,
+                      info: dict[str, Any]) -> None:
+    import csv
+    import io
+
     rows = traj.as_rows()
     lonlat = waterway.to_map(traj.xy)
     for row, (mx, my) in zip(rows, lonlat, strict=True):
@@ -351,15 +432,15 @@ def _write_trajectory(args: argparse.Namespace, waterway: Waterway, net: RouteNe
 
         _write_text(args.trajectory, buf.getvalue())
     elif suffix == ".json":
-        write_json(args.trajectory, {"follower": args.follower, "status": status,
-                                     "violations": problems, "samples": rows})
+        write_json(args.trajectory, {"follower": args.follower, "status": info["status"],
+                                     "min_clearance_m": info["min_clearance_m"],
+                                     "violations": info["violations"], "samples": rows})
     else:
         feats = [{"type": "Feature", "properties": {k: v for k, v in r.items()
                                                     if k not in ("map_x", "map_y")},
                   "geometry": {"type": "Point", "coordinates": [r["map_x"], r["map_y"]]}}
                  for r in rows]
         write_json(args.trajectory, feature_collection(waterway, feats))
-    return traj
 
 
 def _cmd_report(args: argparse.Namespace) -> int:
@@ -405,7 +486,7 @@ def _print_table(waterway: Waterway, net: RouteNetwork, result: Assessment, xi: 
     print(f"{'route':>5}  {'mean DWC (m)':>12}  {'min DWC (m)':>11}  {'length (m)':>10}  "
           f"{'SPI':>9}")
     for i, r in enumerate(result.routes):
-        spi = "inf" if math.isinf(r.spi) else f"{r.spi:.2f}"
+        spi = spi_text(r.spi)
         print(f"{i + 1:>5}  {r.mean_dwc:>12.0f}  {r.min_dwc:>11.0f}  {r.length:>10.0f}  "
               f"{spi:>9}")
 

@@ -25,3 +25,7 @@ class PointError(GarsaError):
 
 class NoRouteError(GarsaError):
     """Start and goal lie in waters that are not connected."""
+
+
+class ResourceError(GarsaError):
+    """The request would need more memory or time than the documented limits allow."""

@@ -3,6 +3,9 @@
 Clearances are exact (shapely, against the water polygon); the DWC of the cross-sections the
 path passes is the largest ridge disc containing each point (:func:`~garsa_ompl.field.ridge_dwc`);
 the SPI uses the same resampling as routes: the midpoints of ``ceil(L / ds)`` equal steps.
+The *clearance SPI* is eq. 9 with ``min(c(s), W(s))`` in place of ``W(s)``: what the ship's
+own clearance makes of the cross-sections it sails through (on the ridge ``c = W`` and it is the
+route's SPI; off the ridge it is lower).
 """
 
 from __future__ import annotations
@@ -31,11 +34,19 @@ class PathMetrics:
     max_curvature_per_m: float
     heading_changes: int
     in_water: bool
+    p5_clearance_m: float = math.nan
+    clearance_spi: float = math.nan
 
     def as_dict(self) -> dict[str, float | int | bool | str]:
         d: dict[str, float | int | bool | str] = asdict(self)
-        d["spi"] = "inf" if math.isinf(self.spi) else self.spi
+        d["spi"] = spi_text(self.spi)
+        d["clearance_spi"] = spi_text(self.clearance_spi)
         return d
+
+
+def spi_text(value: float) -> float | str:
+    """An SPI for JSON and tables: the number, or ``"inf"``."""
+    return "inf" if math.isinf(value) else value
 
 
 def resample(xy: np.ndarray, ds: float) -> tuple[np.ndarray, np.ndarray]:
@@ -55,9 +66,10 @@ def evaluate_path(network: RouteNetwork, xy: np.ndarray, xi: float = DEFAULT_XI_
     water = network.waterway.water
     _, pts = resample(xy, ds)
     dense = np.vstack([xy, pts])
-    inside = bool(shapely.contains_xy(water, dense[:, 0], dense[:, 1]).all())
-    clear = shapely.distance(water.boundary, shapely.points(dense))
-    clear = np.where(shapely.contains_xy(water, dense[:, 0], dense[:, 1]), clear, -clear)
+    wet = shapely.contains_xy(water, dense[:, 0], dense[:, 1])
+    inside = bool(wet.all())
+    clear = network.waterway.boundary_distance(dense[:, 0], dense[:, 1])
+    clear = np.where(wet, clear, -clear)
     c_pts = clear[len(xy):]
     w = ridge_dwc(network, pts, np.maximum(c_pts, 0.0))
     seg = np.diff(xy, axis=0)
@@ -68,6 +80,7 @@ def evaluate_path(network: RouteNetwork, xy: np.ndarray, xi: float = DEFAULT_XI_
     turn = np.abs((np.diff(heading) + math.pi) % (2 * math.pi) - math.pi)
     curv = turn / np.maximum(0.5 * (seg_len[:-1] + seg_len[1:]), 1e-9) if len(turn) else (
         np.zeros(1))
+    c_eff = np.minimum(np.maximum(c_pts, 0.0), w)
     return PathMetrics(
         length_m=float(seg_len.sum()),
         min_clearance_m=float(clear.min()),
@@ -78,4 +91,6 @@ def evaluate_path(network: RouteNetwork, xy: np.ndarray, xi: float = DEFAULT_XI_
         max_curvature_per_m=float(curv.max()) if len(curv) else 0.0,
         heading_changes=int((turn > turn_threshold).sum()),
         in_water=inside,
+        p5_clearance_m=float(np.percentile(c_pts, 5)),
+        clearance_spi=spi(c_eff, xi),
     )

@@ -134,7 +134,6 @@ def waypoints(waterway: Waterway, xy: np.ndarray, width: np.ndarray,
     import shapely
 
     line = shapely.LineString(xy)
-    boundary = waterway.water.boundary
     tol = float(tolerance)
     while True:
         simple = np.asarray(shapely.simplify(line, tol, preserve_topology=False).coords)
@@ -146,13 +145,45 @@ def waypoints(waterway: Waterway, xy: np.ndarray, width: np.ndarray,
             n = max(2, int(np.linalg.norm(simple[k + 1] - simple[k]) / 2.0) + 1)
             pts = simple[k] + np.linspace(0, 1, n)[:, None] * (simple[k + 1] - simple[k])
             inside = waterway.contains(pts[:, 0], pts[:, 1]).all()
-            clear = shapely.distance(boundary, shapely.points(pts)).min()
+            clear = waterway.boundary_distance(pts[:, 0], pts[:, 1]).min()
             if not inside or clear < 0.5 * leg_w[k] - 1e-6:
                 ok = False
                 break
         if ok or tol < 0.05:
             return simple, leg_w
         tol /= 2.0
+
+
+def leg_xtd(waterway: Waterway, wps: np.ndarray, half_beam: float = 0.0,
+            reach: float = 1852.0) -> tuple[np.ndarray, np.ndarray]:
+    """Port and starboard cross-track limits (m) of each leg between waypoints (local m):
+    the widest one-sided band along the leg that stays in water, less ``half_beam``, at most
+    ``reach`` m. Exact: the band's nearest land is found as the lowest vertex of the band's
+    part outside the water."""
+    import shapely
+
+    wps = np.asarray(wps, float)
+    water = waterway.water
+    shapely.prepare(water)
+    port, starboard = [], []
+    for a, b in zip(wps[:-1], wps[1:], strict=True):
+        d = b - a
+        length = float(np.hypot(*d))
+        if length == 0.0:
+            port.append(0.0)
+            starboard.append(0.0)
+            continue
+        left = np.array([-d[1], d[0]]) / length
+        for side, out in ((left, port), (-left, starboard)):
+            band = shapely.Polygon([a, b, b + reach * side, a + reach * side])
+            land = band.difference(water)
+            if land.is_empty:
+                room = reach
+            else:
+                pts = shapely.get_coordinates(land)
+                room = float(max(((pts - a) @ side).min(), 0.0))
+            out.append(max(room - half_beam, 0.0))
+    return np.asarray(port), np.asarray(starboard)
 
 
 def _vertex_index(xy: np.ndarray, subset: np.ndarray) -> np.ndarray:
@@ -214,14 +245,17 @@ def write_gpx(path: str | Path, waterway: Waterway, wps: np.ndarray, name: str =
     return _write_text(path, "\n".join(lines) + "\n")
 
 
-def write_rtz(path: str | Path, waterway: Waterway, wps: np.ndarray, leg_dwc: np.ndarray,
+def write_rtz(path: str | Path, waterway: Waterway, wps: np.ndarray,
               leg_speed_kn: np.ndarray | float, name: str = "garsa route",
               half_beam: float = 0.0) -> Path:
     """An RTZ 1.0 route (IEC 61174): ``routeInfo``, ``waypoints`` with positions (WGS84) and,
     on every waypoint after the first, the ``leg`` that arrives there: ``speedMax`` (kn) and
-    port/starboard cross-track limits (NM) of the leg's smallest DWC less ``half_beam`` (m)."""
+    port/starboard cross-track limits (NM): the real room to the shore on each side of the
+    leg less ``half_beam`` (m) (:func:`leg_xtd`), so the corridor an ECDIS draws from them
+    stays in navigable water."""
     from xml.sax.saxutils import quoteattr
 
+    port, starboard = leg_xtd(waterway, wps, half_beam)
     ll = _lonlat(waterway, wps)
     speeds = np.broadcast_to(np.asarray(leg_speed_kn, float), (max(len(wps) - 1, 0),))
     lines = ['<?xml version="1.0" encoding="UTF-8"?>',
@@ -234,12 +268,17 @@ def write_rtz(path: str | Path, waterway: Waterway, wps: np.ndarray, leg_dwc: np
     for i, (lon, lat) in enumerate(ll):
         body = f'<position lat="{lat:.8f}" lon="{lon:.8f}"/>'
         if i > 0:
-            xtd = max(float(leg_dwc[i - 1]) - half_beam, 0.0) / _M_PER_NM
-            body += (f'<leg portsideXTD="{xtd:.4f}" starboardXTD="{xtd:.4f}" '
+            xp, xs = port[i - 1] / _M_PER_NM, starboard[i - 1] / _M_PER_NM
+            body += (f'<leg portsideXTD="{_floor4(xp):.4f}" starboardXTD="{_floor4(xs):.4f}" '
                      f'geometryType="Loxodrome" speedMax="{speeds[i - 1]:.2f}"/>')
         lines.append(f'    <waypoint id="{i + 1}" name="WP{i + 1:03d}">{body}</waypoint>')
     lines += ["  </waypoints>", "</route>"]
     return _write_text(path, "\n".join(lines) + "\n")
+
+
+def _floor4(v: float) -> float:
+    """Round down to 4 decimals (a limit written rounded up would reach past the shore)."""
+    return math.floor(v * 1e4) / 1e4
 
 
 def read_rtz(path: str | Path) -> dict[str, Any]:

@@ -1,63 +1,158 @@
-"""WidthField: O(1) clearance and DWC at any point, from precomputed grids.
+"""WidthField: O(1) clearance and DWC at any point, from precomputed tiled grids.
 
-Two grids over the waterway (or a window of it), ``res`` metres apart:
+The grids are node grids ``res`` metres apart, stored in square tiles of ``TILE`` cells; only
+the tiles a plan needs exist (those the corridor of one route touches, or those of a window
+that meet the water), so memory grows with the corridor's area, not with the chart's. Three
+quantities, each a 1-Lipschitz function sampled at the nodes:
 
-* **clearance** — the exact signed distance to the water boundary at every grid node
-  (positive in water), from the nearest of the boundary segments met by a k-d tree of points
-  sampled every ``res / 2`` along them. Between nodes it is interpolated bilinearly. The
-  distance is 1-Lipschitz, so the interpolated value is within ``error_m = res`` of the true
-  clearance (bilinear error <= res / sqrt(2) plus node error <= res / 4): validity checks add
-  ``error_m`` to their threshold and are conservative.
-* **dwc** — the DWC of the cross-section through a point: the radius of the largest inscribed
-  circle that contains it, over the maximal discs of the whole medial axis (every ``res`` m,
-  painted onto the grid), at least the point's own clearance. On the ridge it is the ridge's
-  clearance W(s), except where a wider part's disc also contains the point (at junctions and
-  where a channel widens quickly): there the larger circle counts.
+* **clearance** — the signed distance to the original water boundary (positive in water), from
+  the nearest of the boundary segments met by a k-d tree of points sampled every ``res / 2``
+  along them (node error <= ``res / 4``), saturated at ``saturation`` m (the field stores
+  ``min(c, saturation)``: a plan needs no more, and the search stays local). Between nodes it
+  is interpolated bilinearly, within ``error_m = res`` of the true (saturated) clearance
+  (bilinear error <= res / sqrt(2) plus node error): the validity checks add ``error_m`` to
+  their threshold and are conservative.
+* **dwc** — the DWC of the cross-section through a point: the radius of the largest of the
+  painted maximal discs that contains it, at least the point's own clearance. The discs are
+  those of the corridor's route (or, without a corridor, of the whole medial axis), so the
+  value is a lower bound of the true DWC.
+* **corridor** (optional) — ``max_k (R_k - |x - c_k|)`` over the corridor discs (centre c_k,
+  radius R_k), cut off at ``-band``: exactly the signed distance outside the union of the discs
+  and a lower bound of it inside, positive exactly inside.
 
-Scalar calls (:meth:`clearance`, :meth:`dwc`) are pure-Python bilinear lookups on lists (no
-numpy, no allocation: a few hundred nanoseconds, for OMPL callbacks); :meth:`clearance_many`
-and :meth:`dwc_many` are vectorised.
+Scalar calls (:meth:`clearance`, :meth:`dwc`) go through the compiled kernels (O(1), no
+allocation); :meth:`clearance_many`, :meth:`dwc_many` and :meth:`corridor_many` are vectorised.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import shapely
-from scipy.ndimage import binary_dilation
 from scipy.spatial import cKDTree
 
-from .errors import ParameterError
+from . import kernels
+from .errors import ParameterError, ResourceError
 from .waterway import boundary_features
 
 if TYPE_CHECKING:
     from .network import RouteNetwork
 
-#: Grid nodes aimed at when no resolution is given (res between 1 and 5 m).
-DEFAULT_NODES = 400_000
-#: Grid nodes at most this many (a 32 MB float32 grid pair); res grows to stay under it.
-MAX_NODES = 4_000_000
+#: Cells per tile side.
+TILE = 32
+#: Grid nodes at most (every grid the planner uses is a few float64 values per node: ~60 bytes
+#: a node in all, 0.7 GB at this limit).
+MAX_NODES = 12_000_000
+#: Resolution limits (m) when it is chosen automatically.
+RES_MIN, RES_MAX = 0.5, 5.0
+#: Corridor discs are capped at this many xi: past it a ship has room enough, and the corridor
+#: (and its grids) stays a band along the route, not the whole bay.
+CORRIDOR_CAP_XI = 4.0
+
+
+@dataclass(frozen=True)
+class CorridorDiscs:
+    """Discs along a route: centres ``xy`` (n, 2) m, corridor radius ``radius`` (n,) m (the
+    room of the ship's centre: the disc's radius, capped, less the half beam), the disc's
+    true inscribed radius ``dwc`` (n,) m and its arc position ``s`` (n,) m along the route."""
+
+    xy: np.ndarray
+    radius: np.ndarray
+    dwc: np.ndarray
+    s: np.ndarray
+
+    @classmethod
+    def of_route(cls, xy: np.ndarray, width: np.ndarray, half_beam: float, cap: float,
+                 res: float, tolerance: float = 0.0) -> CorridorDiscs:
+        """Discs of a route polyline ``xy`` (m) with exact clearances ``width`` (m), thinned
+        to at most one per ``max(res, radius / 4)`` metres of route (a subset of the route's
+        discs: the union's edge dips by at most 1/128 of a radius between kept discs).
+        ``tolerance``
+        (m) is the boundary simplification the widths were measured on: radii shrink by it,
+        so every disc lies in the original water."""
+        xy = np.asarray(xy, float)
+        w = np.asarray(width, float) - tolerance
+        radius = np.minimum(w, cap) - half_beam
+        seg = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(xy, axis=0), axis=1))]
+        keep = np.zeros(len(xy), bool)
+        last = -math.inf
+        gap = np.maximum(res, radius / 4.0)
+        for i in range(len(xy)):  # one pass; routes have at most a few 1e5 samples
+            if seg[i] - last >= gap[i] or i == len(xy) - 1:
+                keep[i] = True
+                last = seg[i]
+        keep &= radius > 0
+        return cls(xy[keep], radius[keep], w[keep], seg[keep])
+
+    def window(self, band: float, s0: float = -math.inf,
+               s1: float = math.inf) -> tuple[float, float, float, float]:
+        """Bounding box (m) of the discs (those between arc positions ``s0`` and ``s1`` m)
+        grown by ``band`` m."""
+        sel = (self.s >= s0) & (self.s <= s1)
+        xy, r = self.xy[sel], self.radius[sel] + band
+        return (float((xy[:, 0] - r).min()), float((xy[:, 1] - r).min()),
+                float((xy[:, 0] + r).max()), float((xy[:, 1] + r).max()))
+
+    def legs(self, min_fill: float = 0.2) -> list[tuple[float, float]]:
+        """Arc ranges (s0, s1) m that split the route where its corridor fills less than
+        ``min_fill`` of its bounding box (a long or winding corridor, where a planner sampling
+        the box would mostly miss it): halved until each leg fills enough or is shorter than
+        eight corridor radii."""
+        out: list[tuple[float, float]] = []
+        todo = [(float(self.s[0]), float(self.s[-1]))]
+        while todo:
+            s0, s1 = todo.pop()
+            sel = (self.s >= s0) & (self.s <= s1)
+            r = float(self.radius[sel].mean())
+            x0, y0, x1, y1 = self.window(0.0, s0, s1)
+            fill = (s1 - s0 + 2 * r) * 2 * r / max((x1 - x0) * (y1 - y0), 1e-9)
+            inner = self.s[sel][1:-1]
+            if fill >= min_fill or s1 - s0 < 8 * r or len(inner) == 0:
+                out.append((s0, s1))
+                continue
+            mid = float(inner[np.argmin(np.abs(inner - 0.5 * (s0 + s1)))])
+            todo += [(mid, s1), (s0, mid)]
+        return sorted(out)
+
+    def polygon(self) -> Any:
+        """The corridor as a polygon (local m): the union of the discs."""
+        return shapely.union_all(shapely.buffer(shapely.points(self.xy), self.radius,
+                                                quad_segs=8))
 
 
 @dataclass
 class WidthField:
-    """Clearance and DWC grids (metres) with origin ``(x0, y0)`` and spacing ``res``."""
+    """Tiled clearance, DWC and (optionally) corridor grids in metres.
+
+    Node ``(i, j)`` is at ``(x0 + i res, y0 + j res)``; tile ``(ti, tj)`` holds nodes
+    ``ti T .. ti T + T`` by ``tj T .. tj T + T`` and is stored at ``tiles[tile_index[tj, ti]]``
+    (-1: not stored, off the grid).
+    """
 
     x0: float
     y0: float
     res: float
-    nx: int
-    ny: int
-    clearance_grid: np.ndarray
-    dwc_grid: np.ndarray
+    tile_index: np.ndarray
+    clearance_tiles: np.ndarray
+    dwc_tiles: np.ndarray
+    corridor_tiles: np.ndarray | None = None
+    corridor: CorridorDiscs | None = None
+    saturation: float = math.inf
+    _tables: dict[str, Any] = field(default_factory=dict, repr=False)
 
     def __post_init__(self) -> None:
-        self._c = self.clearance_grid.ravel().tolist()
-        self._w = self.dwc_grid.ravel().tolist()
-        self._inv = 1.0 / self.res
+        self._kernels = kernels
+        self._tables["clearance"] = self.table(self.clearance_tiles)
+        self._tables["dwc"] = self.table(self.dwc_tiles)
+
+    # -- geometry ---------------------------------------------------------------------------
+    @property
+    def tile(self) -> int:
+        """Cells per tile side."""
+        return int(self.clearance_tiles.shape[1]) - 1
 
     @property
     def error_m(self) -> float:
@@ -65,142 +160,354 @@ class WidthField:
         return self.res
 
     @property
+    def nodes(self) -> int:
+        """Grid nodes stored."""
+        return int(self.clearance_tiles.size)
+
+    @property
     def bounds(self) -> tuple[float, float, float, float]:
-        return (self.x0, self.y0, self.x0 + (self.nx - 1) * self.res,
-                self.y0 + (self.ny - 1) * self.res)
+        """(xmin, ymin, xmax, ymax) m of the grid's window."""
+        nty, ntx = self.tile_index.shape
+        span = self.tile * self.res
+        return (self.x0, self.y0, self.x0 + ntx * span, self.y0 + nty * span)
+
+    def node_xy(self) -> tuple[np.ndarray, np.ndarray]:
+        """Coordinates (m) of every stored node: two (tiles, T + 1, T + 1) arrays."""
+        return _node_xy(self.tile_index, self.tile, self.x0, self.y0, self.res)
+
+    def cached(self, key: tuple[Any, ...], make: Any) -> Any:
+        """``make()`` once per ``key`` for this field (tables shared by the checkers,
+        validators and objectives of several problems on it, e.g. the legs of one plan)."""
+        if key not in self._tables:
+            self._tables[key] = make()
+        return self._tables[key]
+
+    def table(self, values: np.ndarray, params: tuple[float, ...] = (),
+              unit: float = 1.0) -> Any:
+        """A kernel table (:mod:`garsa_ompl.kernels`) of per-node ``values`` shaped like the
+        tiles (optionally with a last axis of values per node), for coordinates in units of
+        ``unit`` metres (1000: states in km)."""
+        return self._kernels.make_table(self.tile_index, values, self.x0 / unit,
+                                        self.y0 / unit, self.res / unit, params)
 
     # -- construction -----------------------------------------------------------------------
     @classmethod
     def from_network(cls, network: RouteNetwork, res: float | None = None,
-                     window: tuple[float, float, float, float] | None = None) -> WidthField:
-        """Grids for a network's waterway; ``window`` (xmin, ymin, xmax, ymax, m) limits them."""
+                     window: tuple[float, float, float, float] | None = None,
+                     corridor: CorridorDiscs | None = None,
+                     max_nodes: int = MAX_NODES,
+                     saturation: float = math.inf) -> WidthField:
+        """Grids for a network's waterway.
+
+        With ``corridor``, only the tiles its discs (grown by a band of a few cells) touch are
+        stored, and the DWC is painted from its discs; otherwise the tiles of ``window``
+        (xmin, ymin, xmax, ymax, m; default the water's bounds) that meet the water, with the
+        DWC of the whole medial axis. ``res`` (m) defaults to a value from the window's area
+        (between 1 and 5 m). A grid of more than ``max_nodes`` nodes is refused with a
+        :class:`~garsa_ompl.errors.ResourceError`.
+        """
         water = network.waterway.water
-        xmin, ymin, xmax, ymax = window if window is not None else water.bounds
+        if window is not None:
+            xmin, ymin, xmax, ymax = (float(v) for v in window)
+            if not (xmax > xmin and ymax > ymin and all(math.isfinite(v) for v in window)):
+                raise ParameterError(f"field window must be (xmin, ymin, xmax, ymax) with "
+                                     f"xmin < xmax and ymin < ymax, got {window}")
+        elif corridor is not None:
+            xmin, ymin, xmax, ymax = corridor.window(0.0)
+        else:
+            xmin, ymin, xmax, ymax = water.bounds
         if res is None:
-            res = float(np.clip(math.sqrt((xmax - xmin) * (ymax - ymin) / DEFAULT_NODES), 1.0,
-                                5.0))
-        if not (res > 0 and math.isfinite(res)):
-            raise ParameterError(f"field resolution must be positive, got {res}")
-        while (xmax - xmin) * (ymax - ymin) / res**2 > MAX_NODES:
-            res *= 1.25
-        pad = 3 * res
-        x0, y0 = xmin - pad, ymin - pad
-        nx = int(math.ceil((xmax - xmin + 2 * pad) / res)) + 1
-        ny = int(math.ceil((ymax - ymin + 2 * pad) / res)) + 1
-        gx, gy = np.meshgrid(x0 + res * np.arange(nx), y0 + res * np.arange(ny))
-        inside = shapely.contains_xy(water, gx, gy)
-        near = binary_dilation(inside, iterations=3) | inside
-        px, py = gx[near], gy[near]
-        pts = np.column_stack([px, py])
-        dist = _boundary_distance(boundary_features(water).segments, pts, res / 2)
-        clear = np.full((ny, nx), -3.0 * res)
-        clear[near] = np.where(inside[near], dist, -dist)
-        # DWC: paint every maximal disc of the ridge (every ``res`` m) with its radius; keep
-        # the largest at each node, and at least the node's own clearance.
-        dwc = np.where(inside, np.maximum(clear, 0.0), 0.0)
-        cx, cy, cr = _ridge_discs(network, res)
-        for x, y, r in zip(cx.tolist(), cy.tolist(), cr.tolist(), strict=True):
-            i0 = max(int((x - r - x0) / res), 0)
-            i1 = min(int((x + r - x0) / res) + 2, nx)
-            j0 = max(int((y - r - y0) / res), 0)
-            j1 = min(int((y + r - y0) / res) + 2, ny)
-            if i0 >= i1 or j0 >= j1:
-                continue
-            dx = x0 + res * np.arange(i0, i1) - x
-            dy = y0 + res * np.arange(j0, j1) - y
-            disc = dy[:, None] ** 2 + dx[None, :] ** 2 <= r * r
-            block = dwc[j0:j1, i0:i1]
-            np.maximum(block, np.where(disc, r, 0.0), out=block)
-        dwc[~inside] = 0.0
-        return cls(float(x0), float(y0), float(res), nx, ny, clear.astype(np.float64), dwc)
+            res = float(np.clip(math.sqrt((xmax - xmin) * (ymax - ymin) / 400_000), 1.0, 5.0))
+        if not (isinstance(res, (int, float)) and res > 0 and math.isfinite(res)):
+            raise ParameterError(f"field resolution must be a positive number of metres, "
+                                 f"got {res}")
+        res = float(res)
+        band = 4.0 * res
+        span = TILE * res
+        if corridor is not None:
+            xmin, ymin, xmax, ymax = corridor.window(band)
+        x0, y0 = xmin - band, ymin - band
+        ntx = max(1, int(math.ceil((xmax + band - x0) / span)))
+        nty = max(1, int(math.ceil((ymax + band - y0) / span)))
+        if corridor is not None:
+            boxes = _disc_boxes(corridor.xy, corridor.radius + band)
+            used = np.zeros((nty, ntx), bool)
+            _, tiles = _box_tiles(boxes, x0, y0, span, ntx, nty)
+            used.ravel()[tiles] = True
+        else:
+            if ntx * nty > 4 * max_nodes // (TILE * TILE):
+                raise _too_big(ntx * nty * (TILE + 1) ** 2, res)
+            ti, tj = np.meshgrid(np.arange(ntx), np.arange(nty))
+            tb = shapely.box(x0 + ti * span - band, y0 + tj * span - band,
+                             x0 + (ti + 1) * span + band, y0 + (tj + 1) * span + band)
+            shapely.prepare(water)
+            used = shapely.intersects(water, tb)
+        ntiles = int(used.sum())
+        n_nodes = ntiles * (TILE + 1) ** 2
+        if n_nodes > max_nodes:
+            raise _too_big(n_nodes, res)
+        tile_index = np.full((nty, ntx), -1, dtype=np.int64)
+        tile_index[used] = np.arange(ntiles)
+        gx, gy = _node_xy(tile_index, TILE, x0, y0, res)
+        px, py = gx.ravel(), gy.ravel()
+        # paint the discs: corridor depth (corridor) and the DWC lower bound
+        if corridor is not None:
+            cxy, c_rad, c_dwc = corridor.xy, corridor.radius + band, corridor.dwc
+        else:
+            cxy, c_dwc = axis_discs(network, res, (x0, y0, *_far_corner(tile_index, x0,
+                                                                         y0, span)))
+            c_rad = c_dwc
+        depth, dwc = _paint(tile_index, x0, y0, res, cxy, c_rad, c_dwc,
+                            with_depth=corridor is not None)
+        # clearance: exact signed distance at the nodes
+        features = boundary_features(water)
+        # a node lies within c_rad of a disc centre whose clearance is at most dwc + the
+        # simplification tolerance: its nearest boundary point is within this reach
+        reach = (float(c_dwc.max() + c_rad.max()) + network.deviation + 2 * res
+                 if len(c_dwc) else math.inf)
+        segs = _segments_near(features.segments, (x0, y0, *_far_corner(tile_index, x0, y0,
+                                                                       span)), reach)
+        if not (saturation > 0):
+            raise ParameterError(f"saturation must be positive, got {saturation}")
+        dist = np.full(len(px), float(saturation))
+        # a node deep in a corridor disc (in the water) is at least that deep from the shore
+        ask = (np.ones(len(px), bool) if depth is None
+               else depth.ravel() - band < saturation)
+        dist[ask] = _boundary_distance(segs, np.column_stack([px[ask], py[ask]]), res / 2,
+                                       upper=saturation)
+        if corridor is not None:
+            assert depth is not None
+            surely_wet = depth.ravel() - band > 0.0  # inside a disc that lies in the water
+            inside = surely_wet.copy()
+            rest = ~surely_wet
+            inside[rest] = shapely.contains_xy(water, px[rest], py[rest])
+        else:
+            inside = shapely.contains_xy(water, px, py)
+        clear = np.where(inside, dist, -dist).reshape(gx.shape)
+        dwc = np.where(inside.reshape(gx.shape), np.maximum(dwc, clear), 0.0)
+        corridor_tiles = None
+        if depth is not None:
+            corridor_tiles = np.maximum(depth - band, -band)
+        return cls(float(x0), float(y0), res, tile_index, clear, dwc, corridor_tiles, corridor,
+                   float(saturation))
 
     # -- scalar queries (OMPL callbacks) ------------------------------------------------------
     def clearance(self, x: float, y: float) -> float:
         """Interpolated signed clearance (m) at local point (x, y); -inf off the grid."""
-        return self._bilinear(self._c, x, y)
+        return float(self._kernels.value_at(self._tables["clearance"], x, y, -math.inf))
 
     def dwc(self, x: float, y: float) -> float:
         """Interpolated DWC (m) at local point (x, y); 0 off the grid."""
-        v = self._bilinear(self._w, x, y)
-        return 0.0 if v == -math.inf else v
-
-    def _bilinear(self, grid: list[float], x: float, y: float) -> float:
-        fx = (x - self.x0) * self._inv
-        fy = (y - self.y0) * self._inv
-        i = int(fx)
-        j = int(fy)
-        if fx < 0.0 or fy < 0.0 or i >= self.nx - 1 or j >= self.ny - 1:
-            return -math.inf
-        tx = fx - i
-        ty = fy - j
-        k = j * self.nx + i
-        a = grid[k]
-        b = grid[k + 1]
-        c = grid[k + self.nx]
-        d = grid[k + self.nx + 1]
-        return (a + (b - a) * tx) * (1.0 - ty) + (c + (d - c) * tx) * ty
+        return float(self._kernels.value_at(self._tables["dwc"], x, y, 0.0))
 
     # -- vectorised queries ----------------------------------------------------------------------
     def clearance_many(self, xy: np.ndarray) -> np.ndarray:
         """Interpolated signed clearance (m) at (n, 2) local points; -inf off the grid."""
-        return self._bilinear_many(self.clearance_grid, xy, -math.inf)
+        return self.sample(self.clearance_tiles, xy, -math.inf)
 
     def dwc_many(self, xy: np.ndarray) -> np.ndarray:
         """Interpolated DWC (m) at (n, 2) local points; 0 off the grid."""
-        return self._bilinear_many(self.dwc_grid, xy, 0.0)
+        return self.sample(self.dwc_tiles, xy, 0.0)
 
-    def _bilinear_many(self, grid: np.ndarray, xy: np.ndarray, outside: float) -> np.ndarray:
+    def corridor_many(self, xy: np.ndarray) -> np.ndarray:
+        """Interpolated depth (m) into the corridor at (n, 2) points; < 0 outside."""
+        if self.corridor_tiles is None:
+            raise ParameterError("this field has no corridor")
+        return self.sample(self.corridor_tiles, xy, -math.inf)
+
+    def sample(self, tiles: np.ndarray, xy: np.ndarray, outside: float) -> np.ndarray:
+        """Bilinear values of per-node ``tiles`` at (n, 2) points; ``outside`` off the grid."""
         xy = np.asarray(xy, dtype=float).reshape(-1, 2)
-        fx = (xy[:, 0] - self.x0) * self._inv
-        fy = (xy[:, 1] - self.y0) * self._inv
-        i = np.floor(fx).astype(np.int64)
-        j = np.floor(fy).astype(np.int64)
-        ok = (i >= 0) & (j >= 0) & (i < self.nx - 1) & (j < self.ny - 1)
-        ic, jc = np.where(ok, i, 0), np.where(ok, j, 0)
-        tx, ty = fx - ic, fy - jc
-        a, b = grid[jc, ic], grid[jc, ic + 1]
-        c, d = grid[jc + 1, ic], grid[jc + 1, ic + 1]
+        t = self.tile
+        with np.errstate(invalid="ignore"):
+            fx = (xy[:, 0] - self.x0) / self.res
+            fy = (xy[:, 1] - self.y0) / self.res
+            ok = (fx >= 0) & (fy >= 0)
+        i = np.where(ok, fx, 0).astype(np.int64)
+        j = np.where(ok, fy, 0).astype(np.int64)
+        ti, tj = i // t, j // t
+        nty, ntx = self.tile_index.shape
+        ok &= (ti < ntx) & (tj < nty)
+        k = np.where(ok, self.tile_index[np.minimum(tj, nty - 1), np.minimum(ti, ntx - 1)], -1)
+        ok &= k >= 0
+        k = np.where(ok, k, 0)
+        li, lj = i - ti * t, j - tj * t
+        li, lj = np.where(ok, li, 0), np.where(ok, lj, 0)
+        tx, ty = fx - i, fy - j
+        a, b = tiles[k, lj, li], tiles[k, lj, li + 1]
+        c, d = tiles[k, lj + 1, li], tiles[k, lj + 1, li + 1]
         val = (a + (b - a) * tx) * (1 - ty) + (c + (d - c) * tx) * ty
         return np.where(ok, val, outside)
 
 
-def _ridge_discs(network: RouteNetwork, spacing: float) -> tuple[np.ndarray, np.ndarray,
-                                                                  np.ndarray]:
-    """Centres (x, y) and radii (m) of the maximal discs of the whole medial axis (pruned
-    branches included: a corner's discs are real inscribed circles), ``spacing`` m apart."""
-    samples = network.axis.sample(ds=spacing)
-    keep = samples.r > 0
-    return samples.xy[keep, 0], samples.xy[keep, 1], samples.r[keep]
+def _too_big(nodes: int, res: float) -> ResourceError:
+    return ResourceError(
+        f"the planning grid would need {nodes:.2g} nodes at {res:g} m resolution (limit "
+        f"{MAX_NODES:.2g}); plan a shorter leg, keep the corridor (no --no-corridor) or "
+        "raise the resolution")
+
+
+def _far_corner(tile_index: np.ndarray, x0: float, y0: float, span: float) -> tuple[float,
+                                                                                       float]:
+    nty, ntx = tile_index.shape
+    return x0 + ntx * span, y0 + nty * span
+
+
+def _node_xy(tile_index: np.ndarray, t: int, x0: float, y0: float,
+             res: float) -> tuple[np.ndarray, np.ndarray]:
+    tj, ti = np.nonzero(tile_index >= 0)
+    order = np.argsort(tile_index[tj, ti])
+    tj, ti = tj[order], ti[order]
+    k = np.arange(t + 1)
+    xs = x0 + (ti[:, None] * t + k[None, :]) * res
+    ys = y0 + (tj[:, None] * t + k[None, :]) * res
+    n = len(ti)
+    gx = np.broadcast_to(xs[:, None, :], (n, t + 1, t + 1))
+    gy = np.broadcast_to(ys[:, :, None], (n, t + 1, t + 1))
+    return np.ascontiguousarray(gx), np.ascontiguousarray(gy)
+
+
+def _disc_boxes(xy: np.ndarray, r: np.ndarray) -> np.ndarray:
+    return np.column_stack([xy[:, 0] - r, xy[:, 1] - r, xy[:, 0] + r, xy[:, 1] + r])
+
+
+def _box_tiles(boxes: np.ndarray, x0: float, y0: float, span: float, ntx: int,
+               nty: int) -> tuple[np.ndarray, np.ndarray]:
+    """Every (box, flat tile position) pair where a box overlaps a tile of the window."""
+    i0 = np.clip(np.floor((boxes[:, 0] - x0) / span), 0, ntx - 1).astype(np.int64)
+    j0 = np.clip(np.floor((boxes[:, 1] - y0) / span), 0, nty - 1).astype(np.int64)
+    i1 = np.clip(np.floor((boxes[:, 2] - x0) / span), 0, ntx - 1).astype(np.int64)
+    j1 = np.clip(np.floor((boxes[:, 3] - y0) / span), 0, nty - 1).astype(np.int64)
+    w, h = i1 - i0 + 1, j1 - j0 + 1
+    counts = w * h
+    box = np.repeat(np.arange(len(boxes)), counts)
+    local = np.arange(int(counts.sum())) - np.repeat(np.cumsum(counts) - counts, counts)
+    ww = w[box]
+    ti = i0[box] + local % ww
+    tj = j0[box] + local // ww
+    return box, tj * ntx + ti
+
+
+def _paint(tile_index: np.ndarray, x0: float, y0: float, res: float, cxy: np.ndarray,
+           radius: np.ndarray, dwc: np.ndarray, with_depth: bool,
+           chunk: int = 1024) -> tuple[np.ndarray | None, np.ndarray]:
+    """Per stored node: ``max_k (radius_k - d_k)`` (if ``with_depth``; -inf where no disc's
+    box reaches) and ``max_k dwc_k`` over discs with ``d_k <= min(radius_k, dwc_k)``, over
+    the discs' boxes of half side ``radius``."""
+    ntiles = int((tile_index >= 0).sum())
+    n1 = TILE + 1
+    nty, ntx = tile_index.shape
+    depth = np.full((ntiles, n1, n1), -np.inf) if with_depth else None
+    best = np.zeros((ntiles, n1, n1))
+    if len(cxy) == 0:
+        return depth, best
+    span = TILE * res
+    disc, pos = _box_tiles(_disc_boxes(cxy, radius), x0, y0, span, ntx, nty)
+    tile = tile_index.ravel()[pos]
+    keep = tile >= 0
+    disc, pos, tile = disc[keep], pos[keep], tile[keep]
+    order = np.argsort(tile, kind="stable")
+    disc, pos, tile = disc[order], pos[order], tile[order]
+    k = np.arange(n1)
+    reach2 = np.minimum(radius, dwc) ** 2
+    for a in range(0, len(tile), chunk):
+        d, p, t = disc[a:a + chunk], pos[a:a + chunk], tile[a:a + chunk]
+        xs = x0 + ((p % ntx)[:, None] * TILE + k) * res - cxy[d, 0][:, None]
+        ys = y0 + ((p // ntx)[:, None] * TILE + k) * res - cxy[d, 1][:, None]
+        d2 = ys[:, :, None] ** 2 + xs[:, None, :] ** 2
+        starts = np.flatnonzero(np.r_[True, t[1:] != t[:-1]])
+        tiles_here = t[starts]
+        val = np.where(d2 <= reach2[d][:, None, None], dwc[d][:, None, None], 0.0)
+        best[tiles_here] = np.maximum(best[tiles_here],
+                                      np.maximum.reduceat(val, starts, axis=0))
+        if depth is not None:
+            dep = radius[d][:, None, None] - np.sqrt(d2)
+            depth[tiles_here] = np.maximum(depth[tiles_here],
+                                           np.maximum.reduceat(dep, starts, axis=0))
+    return depth, best
+
+
+def axis_discs(network: RouteNetwork, spacing: float,
+                window: tuple[float, float, float, float] | None = None
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """Centres (n, 2) and radii (m) of maximal discs of the whole medial axis (pruned branches
+    included: a corner's discs are real inscribed circles), thinned to one per
+    ``max(spacing, r / 8)`` m cell and per radius octave, and shrunk by the network's
+    simplification tolerance so that they lie in the original water; with ``window``
+    (xmin, ymin, xmax, ymax), only discs that reach into it."""
+    cached = network.__dict__.setdefault("_disc_cache", {})
+    key = round(spacing, 6)
+    if key not in cached:
+        samples = network.axis.sample(ds=spacing)
+        r = samples.r - network.deviation
+        keep = r > 0
+        xy, r = samples.xy[keep], r[keep]
+        cell = np.maximum(spacing, 2.0 ** np.floor(np.log2(np.maximum(r, 1e-9))) / 8.0)
+        key_xy = np.floor(xy / cell[:, None]).astype(np.int64)
+        octave = np.floor(np.log2(np.maximum(r, 1e-9))).astype(np.int64)
+        keys = np.column_stack([octave, key_xy])
+        order = np.lexsort((-r, *keys.T[::-1]))
+        ks = keys[order]
+        first = np.r_[True, np.any(ks[1:] != ks[:-1], axis=1)]
+        chosen = order[first]
+        cached[key] = (xy[chosen], r[chosen])
+    xy, r = cached[key]
+    if window is not None:
+        x0, y0, x1, y1 = window
+        near = ((xy[:, 0] + r >= x0) & (xy[:, 0] - r <= x1) & (xy[:, 1] + r >= y0)
+                & (xy[:, 1] - r <= y1))
+        xy, r = xy[near], r[near]
+    return xy, r
 
 
 def ridge_dwc(network: RouteNetwork, pts: np.ndarray, own: np.ndarray,
-              spacing: float = 2.0) -> np.ndarray:
+              spacing: float = 2.0, chunk: int = 20_000) -> np.ndarray:
     """DWC (m) at points in water: the radius of the largest maximal disc of the medial axis
-    (discs every ``spacing`` m) that contains each point, at least its own clearance ``own``
-    (m)."""
+    (thinned, see :func:`axis_discs`) that contains each point, at least its own clearance
+    ``own`` (m). The search is bounded: an R-tree of the discs' boxes gives each point only
+    the discs whose box holds it."""
     pts = np.asarray(pts, float).reshape(-1, 2)
-    out = np.asarray(own, float).copy()
+    out = np.asarray(own, float).reshape(-1).copy()
     if len(pts) == 0:
         return out
-    cx, cy, cr = _ridge_discs(network, spacing)
-    tree = cKDTree(np.column_stack([cx, cy]))
-    hits = tree.query_ball_point(pts, float(cr.max()), workers=-1)
-    counts = np.array([len(h) for h in hits])
-    if counts.sum() == 0:
+    cxy, cr = axis_discs(network, spacing)
+    if len(cr) == 0:
         return out
-    who = np.repeat(np.arange(len(pts)), counts)
-    idx = np.concatenate([np.asarray(h, dtype=np.int64) for h in hits if len(h)])
-    d2 = (cx[idx] - pts[who, 0]) ** 2 + (cy[idx] - pts[who, 1]) ** 2
-    val = np.where(d2 <= cr[idx] ** 2, cr[idx], 0.0)
-    best = np.zeros(len(pts))
-    np.maximum.at(best, who, val)
-    return np.maximum(out, best)
+    cache = network.__dict__.setdefault("_disc_tree", {})
+    if spacing not in cache:
+        cache[spacing] = shapely.STRtree(shapely.box(*_disc_boxes(cxy, cr).T))
+    tree = cache[spacing]
+    for a in range(0, len(pts), chunk):
+        p = pts[a:a + chunk]
+        who, idx = tree.query(shapely.points(p))
+        if len(who) == 0:
+            continue
+        d2 = (cxy[idx, 0] - p[who, 0]) ** 2 + (cxy[idx, 1] - p[who, 1]) ** 2
+        val = np.where(d2 <= cr[idx] ** 2, cr[idx], 0.0)
+        best = np.zeros(len(p))
+        np.maximum.at(best, who, val)
+        out[a:a + chunk] = np.maximum(out[a:a + chunk], best)
+    return out
 
 
-def _boundary_distance(segments: np.ndarray, pts: np.ndarray, h: float, k: int = 4) -> np.ndarray:
+def _segments_near(segments: np.ndarray, window: tuple[float, float, float, float],
+                   reach: float) -> np.ndarray:
+    """The segments whose box comes within ``reach`` m of ``window`` (all when none does)."""
+    if not math.isfinite(reach):
+        return segments
+    x0, y0, x1, y1 = window
+    lo = segments.min(axis=1)
+    hi = segments.max(axis=1)
+    near = ((hi[:, 0] >= x0 - reach) & (lo[:, 0] <= x1 + reach) & (hi[:, 1] >= y0 - reach)
+            & (lo[:, 1] <= y1 + reach))
+    return segments[near] if near.any() else segments
+
+
+def _boundary_distance(segments: np.ndarray, pts: np.ndarray, h: float, k: int = 4,
+                       chunk: int = 500_000, upper: float = math.inf) -> np.ndarray:
     """Distance (m) from ``pts`` to the nearest of ``segments``, via a k-d tree of points
     every ``h`` m along them (exact when the nearest segment has a sample among the k
-    nearest; otherwise within h / 2)."""
+    nearest; otherwise within h / 2), saturated at ``upper`` m."""
     a, b = segments[:, 0], segments[:, 1]
     seg_len = np.linalg.norm(b - a, axis=1)
     n = np.maximum(1, np.ceil(seg_len / h)).astype(np.int64)
@@ -208,12 +515,21 @@ def _boundary_distance(segments: np.ndarray, pts: np.ndarray, h: float, k: int =
     start = np.repeat(np.r_[0, np.cumsum(n + 1)[:-1]], n + 1)
     t = (np.arange(len(sid)) - start) / np.repeat(n, n + 1)
     samples = a[sid] + t[:, None] * (b - a)[sid]
+    tree = cKDTree(samples)
     kk = min(k, len(samples))
-    _, j = cKDTree(samples).query(pts, k=kk, workers=-1)
-    s = sid[np.asarray(j).reshape(len(pts), kk)]
-    sa, sd = a[s], (b - a)[s]
-    rel = pts[:, None, :] - sa
-    tt = np.clip(np.einsum("nkj,nkj->nk", rel, sd) / np.maximum(
-        np.einsum("nkj,nkj->nk", sd, sd), 1e-300), 0.0, 1.0)
-    diff = rel - tt[..., None] * sd
-    return np.sqrt(np.einsum("nkj,nkj->nk", diff, diff)).min(axis=1)
+    out = np.empty(len(pts))
+    for c in range(0, len(pts), chunk):
+        p = pts[c:c + chunk]
+        bound = upper + h if math.isfinite(upper) else math.inf
+        dk, j = tree.query(p, k=kk, workers=-1, distance_upper_bound=bound)
+        j = np.asarray(j).reshape(len(p), kk)
+        missing = j >= len(samples)  # fewer than k samples within the bound
+        s = sid[np.where(missing, 0, j)]
+        sa, sd = a[s], (b - a)[s]
+        rel = p[:, None, :] - sa
+        tt = np.clip(np.einsum("nkj,nkj->nk", rel, sd) / np.maximum(
+            np.einsum("nkj,nkj->nk", sd, sd), 1e-300), 0.0, 1.0)
+        diff = rel - tt[..., None] * sd
+        dist = np.sqrt(np.einsum("nkj,nkj->nk", diff, diff))
+        out[c:c + chunk] = np.where(missing, upper, dist).min(axis=1)
+    return np.minimum(out, upper)

@@ -130,6 +130,9 @@ class RouteNetwork:
     graph: nx.MultiGraph
     ds: float
     tolerance: float
+    #: Largest distance (m) from an original boundary vertex to the simplified boundary the
+    #: network was built on: widths against the original water are at least W - deviation.
+    deviation: float = 0.0
     _tree: Any = field(default=None, repr=False)
     _net: Any = field(default=None, repr=False)
 
@@ -335,7 +338,27 @@ def build_network(
             axis = march_axis(water, v=1.0, dt=ds)
         kept = prune(axis, prune_ratio, prune_min_m)
         graph = _pathway_graph(axis, kept)
-    return RouteNetwork(waterway, axis, kept, graph, float(ds), float(tolerance))
+    return RouteNetwork(waterway, axis, kept, graph, float(ds), float(tolerance),
+                        deviation=simplification_deviation(waterway.water, water))
+
+
+def simplification_deviation(original: Any, simplified: Any) -> float:
+    """Largest distance (m) from a vertex of ``original``'s boundary to ``simplified``'s
+    boundary (0 when they are the same geometry); an R-tree of the simplified segments."""
+    if original is simplified:
+        return 0.0
+    pts = shapely.get_coordinates(original.boundary)
+    ring = shapely.get_coordinates(shapely.get_rings(shapely.get_parts(simplified)))
+    lines = shapely.get_parts(shapely.line_merge(simplified.boundary))
+    segs = []
+    for line in lines:
+        c = shapely.get_coordinates(line)
+        segs.append(np.stack([c[:-1], c[1:]], axis=1))
+    if not segs or len(ring) == 0:
+        return 0.0
+    tree = shapely.STRtree(shapely.linestrings(np.concatenate(segs)))
+    _, dist = tree.query_nearest(shapely.points(pts), return_distance=True, all_matches=False)
+    return float(dist.max()) if len(dist) else 0.0
 
 
 def _chains(uv: np.ndarray, nv: int) -> tuple[np.ndarray, np.ndarray]:

@@ -118,11 +118,10 @@ def plot_comparison(network: RouteNetwork, paths: dict[str, np.ndarray], out: st
     fig, ax = plt.subplots(figsize=(11, 6.5), dpi=110)
     _draw_water(ax, network)
     colors = ["#d95f02", "#7570b3", "#1b9e77", "#e7298a", "#66a61e"]
-    import shapely
 
     for (name, xy), c in zip(paths.items(), colors, strict=False):
         _, pts = resample(xy, 2.0)
-        own = shapely.distance(network.waterway.water.boundary, shapely.points(pts))
+        own = network.waterway.boundary_distance(pts[:, 0], pts[:, 1])
         w = ridge_dwc(network, pts, own)
         i = int(np.argmin(w))
         ax.plot(xy[:, 0], xy[:, 1], color=c, lw=2, label=f"{name}: narrowest {w[i]:.0f} m")

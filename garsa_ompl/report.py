@@ -13,8 +13,6 @@ import math
 import tempfile
 from pathlib import Path
 
-import shapely
-
 from .baselines import astar, rasterise
 from .evaluate import PathMetrics, evaluate_path
 from .field import ridge_dwc
@@ -52,7 +50,7 @@ def write_report(network: RouteNetwork, start: tuple[float, float], goal: tuple[
     grid = rasterise(ww, 5.0, min_clearance=ship.min_clearance)
     a_star = astar(grid, start, goal)
     smooth = smooth_path(ww, planned.xy, ship.min_clearance)
-    own = shapely.distance(ww.water.boundary, shapely.points(smooth.xy))
+    own = ww.boundary_distance(smooth.xy[:, 0], smooth.xy[:, 1])
     traj = time_parameterise(smooth, ridge_dwc(network, smooth.xy, own), ship, xi=xi)
     problems = verify(traj, ship, ww)
     paths = {"A* (grid)": a_star, "RRT* (length)": plain.xy, "GARSA + RRT* + ruckig": traj.xy}

@@ -185,9 +185,27 @@ class Waterway:
 
     def clearance(self, x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
         """Exact distance (m) from local points to the water boundary (0 on or off the water)."""
-        pts = shapely.points(np.asarray(x, float), np.asarray(y, float))
-        d = shapely.distance(self.water.boundary, pts)
+        d = self.boundary_distance(x, y)
         return np.where(self.contains(x, y), d, 0.0)
+
+    def boundary_distance(self, x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
+        """Exact distance (m) from local points to the water boundary, on either side: the
+        nearest boundary segment from an R-tree of them (O(log n) a point)."""
+        xs, ys = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
+        tree = self.__dict__.get("_segment_tree")
+        if tree is None:
+            segs = boundary_features(self.water).segments
+            tree = shapely.STRtree(shapely.linestrings(segs))
+            self.__dict__["_segment_tree"] = tree
+        pts = shapely.points(xs.ravel(), ys.ravel())
+        out = np.full(len(pts), np.nan)
+        ok = np.isfinite(xs.ravel()) & np.isfinite(ys.ravel())
+        if ok.any():
+            idx, dist = tree.query_nearest(pts[ok], return_distance=True, all_matches=False)
+            res = np.empty(int(ok.sum()))
+            res[idx[0]] = dist
+            out[ok] = res
+        return out.reshape(xs.shape) if xs.ndim else out.reshape(())
 
     def parts(self) -> list[Polygon]:
         """The connected water bodies."""

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import shutil
-import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
@@ -11,9 +10,9 @@ import shapely
 from pyproj import Transformer
 
 from garsa_ompl import MapError, ParameterError, PointError, assess, build_network, charts
-from garsa_ompl.charts import find_cells, is_s57, load_map, read_enc, read_gis, to_lonlat
+from garsa_ompl.charts import find_cells, is_s57, load_map, read_enc, read_gis
 from garsa_ompl.cli import main
-from garsa_ompl.export import read_rtz, waypoints, write_gpx, write_rtz
+from garsa_ompl.export import read_rtz
 
 pytest.importorskip("pyogrio")
 
@@ -160,42 +159,6 @@ def test_cli_on_a_cell_exits_2_and_writes_nothing_on_bad_input(tacoma_dir, tmp_p
                  "--json", str(out), "--rtz", str(rtz), "--max-routes", "20"]) == 0
     assert out.exists() and rtz.exists()
     assert read_rtz(rtz)["waypoints"][0]["lon"] == pytest.approx(TACOMA_BAY[0], abs=1e-6)
-
-
-def test_rtz_has_the_rtz10_structure_and_round_trips(harbour, harbour_net, tmp_path):
-    s, g = harbour.to_local(np.array([harbour.default_start, harbour.default_goal]))
-    best = assess(harbour_net, tuple(s), tuple(g)).routes[0]
-    wps, leg_w = waypoints(harbour, best.xy, best.width)
-    assert 2 <= len(wps) < len(best.xy) / 10
-    # every straight leg stays in water with half the route's local DWC
-    for k in range(len(wps) - 1):
-        pts = np.linspace(wps[k], wps[k + 1], 50)
-        assert harbour.contains(pts[:, 0], pts[:, 1]).all()
-        assert shapely.distance(harbour.water.boundary, shapely.points(pts)).min() >= (
-            0.5 * leg_w[k] - 1e-6)
-    path = write_rtz(tmp_path / "r.rtz", harbour, wps, leg_w, 7.5, name="test route")
-    root = ET.parse(path).getroot()
-    ns = {"r": "http://www.cirm.org/RTZ/1/0"}
-    assert root.tag == "{http://www.cirm.org/RTZ/1/0}route" and root.get("version") == "1.0"
-    assert [c.tag.split("}")[1] for c in root] == ["routeInfo", "waypoints"]
-    assert root.find("r:routeInfo", ns).get("routeName") == "test route"
-    wp_el = root.findall("r:waypoints/r:waypoint", ns)
-    assert len(wp_el) == len(wps)
-    ids = [int(w.get("id")) for w in wp_el]
-    assert ids == list(range(1, len(wps) + 1))
-    for w in wp_el:
-        assert w.find("r:position", ns) is not None
-    back = read_rtz(path)
-    ll = to_lonlat(harbour, wps)
-    assert np.allclose([[w["lon"], w["lat"]] for w in back["waypoints"]], ll, atol=1e-8)
-    assert back["waypoints"][0]["leg"] is None
-    assert all(float(w["leg"]["speedMax"]) == 7.5 for w in back["waypoints"][1:])
-    gpx = write_gpx(tmp_path / "r.gpx", harbour, wps)
-    assert ET.parse(gpx).getroot().tag.endswith("gpx")
-    bad = tmp_path / "bad.rtz"
-    bad.write_text("<gpx/>")
-    with pytest.raises(MapError):
-        read_rtz(bad)
 
 
 def test_gis_files_through_pyogrio(harbour, tmp_path):

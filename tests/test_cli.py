@@ -157,7 +157,11 @@ def test_plan_json_and_seeded_runs_are_reproducible(tmp_path, harbour):
     b = _plan_json(tmp_path, "b.json")
     assert set(a) == {"route", "path"}
     assert set(a["path"]) == {"planner", "geometry", "length_m", "min_clearance_m", "min_dwc_m",
-                              "spi", "solve_time_s"}
+                              "spi", "solve_time_s", "p5_clearance_m", "clearance_spi",
+                              "offered_clearance_m", "required_clearance_m", "from_route"}
+    # the path keeps the clearance its route offers (the floor is 0.8 of it)
+    assert a["path"]["min_clearance_m"] >= 0.8 * a["path"]["offered_clearance_m"]
+    assert a["path"]["min_clearance_m"] >= a["path"]["required_clearance_m"]
     assert a["path"]["geometry"] == b["path"]["geometry"]
     xy = np.array(a["path"]["geometry"])
     assert shapely.contains_xy(harbour.water, xy[:, 0], xy[:, 1]).all()

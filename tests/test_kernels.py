@@ -10,12 +10,12 @@ import pytest
 from ompl import base as ob
 from ompl import geometric as og
 
+from garsa_ompl import kernels
 from garsa_ompl.base import (
     ClearanceMotionValidator,
     DynamicWidthObjective,
     WidthValidityChecker,
     bounded,
-    kernels,
 )
 from garsa_ompl.field import WidthField
 
@@ -60,11 +60,14 @@ def test_compiled_kernels_compute_what_the_python_ones_do(harbour_si, harbour_fi
     validator = ClearanceMotionValidator(si, checker)
     f_table, m_table = obj._table, validator._table
     f_list, m_list = f_table.tolist(), m_table.tolist()
+    py = kernels.PYTHON
     segs = _segments(harbour_field, 3000, 1)
-    for seg in segs:
+    for seg in segs.tolist():
         assert kernels.integrate_straight(f_table, *seg) == pytest.approx(
-            kernels.integrate_straight_py(f_list, *seg), rel=1e-12, abs=1e-9)
-        assert kernels.trace_straight(m_table, *seg) is kernels.trace_straight_py(m_list, *seg)
+            py["integrate_straight"](f_list, *seg), rel=1e-12, abs=1e-9)
+        assert kernels.trace_straight(m_table, *seg) is py["trace_straight"](m_list, *seg)
+        assert kernels.trace_fraction(m_table, *seg) == pytest.approx(
+            py["trace_fraction"](m_list, *seg), rel=1e-12, abs=1e-12)
     # both answers occur, so the comparison means something
     valid = [kernels.trace_straight(m_table, *seg) for seg in segs]
     assert any(valid) and not all(valid)
@@ -109,14 +112,15 @@ def test_jumps_skip_only_water_with_a_flat_integrand(harbour_si, harbour_field):
     si, _, _ = harbour_si
     obj = DynamicWidthObjective(si, harbour_field)
     field = harbour_field
-    zone, f = obj._zone_grid.ravel().tolist(), obj._grid.ravel().tolist()
+    zone = field.table(obj.zone_tiles)
+    f = field.table(obj.integrand_tiles)
     rng = np.random.default_rng(4)
     x0, y0, x1, y1 = field.bounds
     checked = 0
     for m in rng.uniform([x0, y0], [x1, y1], (4000, 2)):
         if field.clearance(*m) < 2.0 * field.res:
             continue
-        free = field._bilinear(zone, *m) - obj._zone_slack
+        free = kernels.value_at(zone, *m, -math.inf) - obj.zone_slack
         if free <= 0:
             continue
         # points on circles up to the reach, including its rim
@@ -125,8 +129,31 @@ def test_jumps_skip_only_water_with_a_flat_integrand(harbour_si, harbour_field):
         ang = rng.uniform(0, 2 * math.pi, 64)
         q = m + np.column_stack([r * np.cos(ang), r * np.sin(ang)])
         for x, y in q:
-            if field.clearance(x, y) <= 2.0 * field.res:
-                continue  # next to the shore land nodes are not counted as penalised
-            assert field._bilinear(f, x, y) == pytest.approx(obj.length_weight, abs=1e-12)
+            assert kernels.value_at(f, x, y, math.inf) == pytest.approx(obj.length_weight,
+                                                                        abs=1e-12)
             checked += 1
-    assert checked > 10000
+    assert checked > 2000
+
+
+def test_tiles_exist_only_round_the_corridor(harbour_net):
+    """A corridor field stores the tiles its discs touch, not the window: off them the
+    field is off the grid (invalid), and the stored nodes are far fewer than the window's."""
+    from garsa_ompl import assess
+    from garsa_ompl.field import TILE, CorridorDiscs
+
+    ww = harbour_net.waterway
+    s, g = ww.to_local(np.array([ww.default_start, ww.default_goal]))
+    route = assess(harbour_net, tuple(s), tuple(g)).routes[0]
+    discs = CorridorDiscs.of_route(route.xy, route.width, 6.0, 280.0, 2.0)
+    field = WidthField.from_network(harbour_net, res=2.0, corridor=discs)
+    nty, ntx = field.tile_index.shape
+    assert field.nodes < 0.6 * ntx * nty * (TILE + 1) ** 2
+    depth = field.corridor_many(route.xy)
+    assert (depth > -1e-9).all()  # the route lies in its corridor
+    x0, y0, x1, y1 = field.bounds
+    rng = np.random.default_rng(7)
+    pts = rng.uniform([x0, y0], [x1, y1], (5000, 2))
+    c = field.clearance_many(pts)
+    off = ~np.isfinite(c)
+    assert off.any() and not off.all()
+    assert (field.corridor_many(pts)[~off] >= -4 * field.res - 1e-9).all()

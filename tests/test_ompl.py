@@ -98,7 +98,7 @@ def test_validity_and_motion_checks_are_conservative(shortcut_net):
 
 
 def test_plain_rrtstar_takes_the_shortcut_garsa_does_not(shortcut_net):
-    kw = dict(ship=SMALL, iterations=1500, field_res=2.0)
+    kw = dict(ship=SMALL, iterations=4000, field_res=2.0)
     plain = plan(shortcut_net, SHORTCUT_START, SHORTCUT_GOAL, objective="length",
                  corridor=False, **kw)
     width = plan(shortcut_net, SHORTCUT_START, SHORTCUT_GOAL, objective="dwc", corridor=False,
@@ -115,25 +115,32 @@ def test_plain_rrtstar_takes_the_shortcut_garsa_does_not(shortcut_net):
 
 @pytest.mark.parametrize("planner,iterations", [
     ("RRTstar", 1500), ("InformedRRTstar", 1500), ("SORRTstar", 1500), ("BITstar", 5000),
-    ("AORRTC", 600), ("FMT", 1000), ("GARSA", 1)])
+    ("AORRTC", 3000), ("FMT", 1000), ("GARSA", 1)])
 def test_every_planner_solves_the_default_harbour(harbour_net, harbour_points, planner,
                                                   iterations):
     s, g = harbour_points
-    if planner == "AORRTC":
-        # OMPL 2.0.1's AORRTC segfaults after its initial search in most runs here (upstream);
-        # plan() isolates it: a valid path or a clear PlanningError, never a dead process.
-        try:
-            res = plan(harbour_net, s, g, planner=planner, iterations=iterations)
-        except PlanningError as exc:
-            assert "crashed" in str(exc)
-            return
-    else:
-        res = plan(harbour_net, s, g, planner=planner, iterations=iterations)
+    res = plan(harbour_net, s, g, planner=planner, iterations=iterations)
     assert res.planner == planner
     assert np.allclose(res.xy[0], s) and np.allclose(res.xy[-1], g)
     assert res.metrics.in_water
     assert exact_clearance(harbour_net, res.xy, 0.5) >= ShipProfile().min_clearance
     assert res.metrics.min_dwc_m >= 45.0  # never through the 30 m canal
+
+
+def test_aorrtc_solves_in_process_at_harbour_scale(harbour_net, harbour_points):
+    """OMPL 2.0.1's AORRTC loses its nearest neighbours to float rounding at coordinates of
+    thousands of units and then dereferences a null motion; plan() works in km, where it
+    solves (in this process: a crash would end the test run)."""
+    s, g = harbour_points
+    solved = 0
+    for _ in range(10):
+        try:
+            res = plan(harbour_net, s, g, planner="AORRTC", iterations=3000)
+        except PlanningError:
+            continue
+        assert res.metrics.in_water and res.metrics.min_clearance_m >= res.required_clearance
+        solved += 1
+    assert solved >= 9
 
 
 def test_objective_cost_equals_an_independent_integral(harbour_net, harbour_points):
@@ -154,15 +161,48 @@ def test_objective_cost_equals_an_independent_integral(harbour_net, harbour_poin
             a[0], a[1], b[0], b[1] = x1, y1, x2, y2
             total += obj.motionCost(a, b).value()
             assert obj.motionCostHeuristic(a, b).value() <= obj.motionCost(a, b).value() + 1e-9
-        # independent: 0.2 m trapezoids of length_weight + penalty(W), W from the field
+        # independent: 0.2 m trapezoids of length_weight + p(min(c, xi)), c from the field
         line = shapely.LineString(xy)
         t = np.linspace(0, line.length, int(line.length / 0.2) + 1)
         pts = shapely.get_coordinates(shapely.line_interpolate_point(line, t))
-        f = obj.length_weight + narrowness_penalty(field.dwc_many(pts), 70.0)
+        c = np.clip(field.clearance_many(pts), 70e-3, 70.0)
+        f = obj.length_weight + narrowness_penalty(c, 70.0)
         reference = float(np.trapezoid(f, t))
         penalised += reference > 1.05 * obj.length_weight * line.length
         assert total == pytest.approx(reference, rel=0.01)
     assert penalised >= 3  # the narrow routes really carry a penalty
+
+
+def test_objective_on_the_ridge_is_the_spi_summand_and_land_costs_more(harbour_net,
+                                                                       harbour_points):
+    """On the ridge c = W: the integrand is length_weight plus the SPI's penalty of W; off the
+    ridge it is larger; land and off-grid cost more than any water."""
+    route = assess(harbour_net, *harbour_points).routes[-1]  # through the 30 m canal
+    field = WidthField.from_network(harbour_net, res=1.0)
+    space = _space(field)
+    si = ob.SpaceInformation(space)
+    si.setup()
+    obj = DynamicWidthObjective(si, field, xi=70.0)
+    inner = route.width > 3.0 * field.res
+    on = obj.integrand_many(route.xy[inner])
+    expected = obj.length_weight + narrowness_penalty(route.width[inner], 70.0)
+    assert np.all(on >= expected - 1e-9)  # the field's clearance is at most W (+ its error)
+    narrow = route.width[inner] < 60.0
+    assert narrow.sum() > 100
+    # within the field's error of W: the penalty's slope 1/(W ln 10) times res, plus slack
+    tol = field.res / (route.width[inner][narrow] * math.log(10)) + 0.02
+    assert np.all(on[narrow] - expected[narrow] <= tol)
+    # off the ridge, 10 m towards the bank of the canal, the cost per metre grows
+    s_mid = np.argmin(route.width)
+    d = route.xy[s_mid + 5] - route.xy[s_mid - 5]
+    normal = np.array([-d[1], d[0]]) / np.hypot(*d)
+    off = obj.integrand_many(route.xy[s_mid] + 10.0 * normal)[0]
+    assert off > obj.integrand_many(route.xy[s_mid])[0] + 0.1
+    land = obj.integrand_many(np.array([[-500.0, -500.0], [route.xy[s_mid][0] + 200.0 *
+                                                           normal[0], route.xy[s_mid][1] +
+                                                           200.0 * normal[1]]]))
+    water_max = obj.integrand_many(route.xy).max()
+    assert np.all(land > water_max)
 
 
 def test_objective_combines_with_ompl_objectives(shortcut_net):

@@ -1,16 +1,25 @@
-"""``DynamicWidthObjective``: path cost tied to the DWC through the SPI's narrowness penalty.
+"""``DynamicWidthObjective``: path cost tied to the ship's clearance and the DWC (eq. 9).
 
-The cost of a motion is ``integral (length_weight + p(W(s))) ds`` with
-``p(W) = -log10(W / xi)`` where ``W < xi`` and 0 elsewhere: the summand of the SPI's
-denominator (eq. 9), per metre. W is the field's DWC. ``motionCost`` integrates with the
-midpoint rule at ``step`` metres (default the field's resolution) along the motion, straight in
-RealVector spaces and along the space's own curves (Dubins, Reeds-Shepp) otherwise;
-``motionCostHeuristic`` is ``length_weight`` times the straight distance, a lower bound, so
-informed planners (InformedRRT*, SORRT*, BIT*) work. The integrand is precomputed on the
-field's grid; across water with no penalty (W >= xi everywhere within reach, known from a
-distance transform of the penalised cells) the integral is exactly ``length_weight`` times the
-distance, so a motion there costs a few lookups however long it is. Straight motions run
-through ``kernels.integrate_straight`` (compiled with numba when the ``fast`` extra is installed).
+The cost of a motion is the integral along it of
+
+``f(x) = length_weight + p(min(c(x), xi))``,  ``p(c) = -log10(c / xi)`` for ``c < xi``, else 0,
+
+where ``c(x)`` is the ship's own clearance (distance to the shore, from the field). On the
+ridge the clearance is the cross-section's DWC, ``c = W``, so the integral along a route is
+``length_weight * L`` plus ``ds`` times the denominator of the route's SPI (eq. 9): the paper's
+penalty. Off the ridge ``c < W`` and the cost grows, so the optimiser keeps the ship where its
+clearance is largest, up to xi: wherever it keeps xi from every shore it pays length only.
+``c`` is clipped at ``xi / 1000`` (``p <= 3``); on land and off the grid the integrand is
+``length_weight + 4``, more than anywhere in water.
+
+``motionCost`` integrates with the midpoint rule at ``step`` metres (default twice the field's
+resolution), straight in RealVector spaces and along the space's own curves (Dubins,
+Reeds-Shepp) otherwise; ``motionCostHeuristic`` is ``length_weight`` times the straight
+distance, a lower bound. Where the field's clearance exceeds xi by more than the reach of a
+step (plus the field's interpolation slack), the integrand is exactly ``length_weight`` all
+round and the integral jumps ahead, so a motion through open water costs a few lookups however
+long it is. Straight motions run through ``kernels.integrate_straight`` (compiled with numba
+when the ``fast`` extra is installed).
 """
 
 from __future__ import annotations
@@ -20,57 +29,72 @@ from typing import Any
 
 import numpy as np
 from ompl import base as ob
-from scipy.ndimage import distance_transform_edt
 
+from .. import kernels
+from ..errors import ParameterError
 from ..field import WidthField
 from ..spi import DEFAULT_XI_M, narrowness_penalty
-from . import kernels
 from .validity import xy_reader
 
 #: Default weight of length against narrowness (per metre): 10 m of extra length cost as much
-#: as one metre where W = xi * 10**-0.1 = 0.79 xi.
+#: as one metre where c = xi * 10**-0.1 = 0.79 xi.
 DEFAULT_LENGTH_WEIGHT = 0.1
+#: Clearances below ``xi * CLEARANCE_FLOOR`` cost as much as that (p <= 3).
+CLEARANCE_FLOOR = 1e-3
+#: Integrand above the length weight on land and off the grid (more than p's maximum, 3).
+LAND_PENALTY = 4.0
+
+
+def clearance_integrand(clearance: np.ndarray, xi: float, length_weight: float) -> np.ndarray:
+    """``length_weight + p(min(c, xi))`` per metre for clearances ``c`` (m); land (c <= 0)
+    costs ``length_weight + LAND_PENALTY``."""
+    c = np.asarray(clearance, float)
+    pen = narrowness_penalty(np.clip(c, xi * CLEARANCE_FLOOR, None), xi)
+    return np.where(c > 0.0, length_weight + pen, length_weight + LAND_PENALTY)
 
 
 class DynamicWidthObjective(ob.OptimizationObjective):
     """Integrated narrowness penalty plus a length term; see the module docstring."""
 
     def __init__(self, si: Any, field: WidthField, xi: float = DEFAULT_XI_M,
-                 length_weight: float = DEFAULT_LENGTH_WEIGHT, step: float | None = None) -> None:
+                 length_weight: float = DEFAULT_LENGTH_WEIGHT, step: float | None = None,
+                 unit: float = 1.0) -> None:
         super().__init__(si)
-        if not (xi > 0 and math.isfinite(xi)):
-            raise ValueError(f"xi must be positive, got {xi}")
-        if not (length_weight > 0 and math.isfinite(length_weight)):
-            raise ValueError(f"length_weight must be positive, got {length_weight}")
+        if not (isinstance(unit, (int, float)) and unit > 0 and math.isfinite(unit)):
+            raise ParameterError(f"unit must be a positive number of metres, got {unit!r}")
+        self.unit = u = float(unit)
+        for name, val in (("xi", xi), ("length_weight", length_weight)):
+            if not (isinstance(val, (int, float)) and val > 0 and math.isfinite(val)):
+                raise ParameterError(f"{name} must be a positive number, got {val!r}")
+        if step is not None and not (step > 0 and math.isfinite(step)):
+            raise ParameterError(f"step must be a positive number of metres, got {step!r}")
+        kernels.warm_up()
         self.field = field
         self.xi = float(xi)
         self.length_weight = float(length_weight)
         self.step = float(step if step is not None else 2.0 * field.res)
-        integrand = self.length_weight + narrowness_penalty(
-            np.maximum(field.dwc_grid, 1e-3), self.xi)
-        self._grid = integrand
+        self.integrand_tiles = field.cached(
+            ("integrand", self.xi, self.length_weight),
+            lambda: clearance_integrand(field.clearance_tiles, self.xi, self.length_weight))
         space = si.getStateSpace()
         self._space = space
         self._straight = isinstance(space, ob.RealVectorStateSpace)
         self._scratch = None if self._straight else space.allocState()
         self._xy = xy_reader(space)
         self._inv_step = 1.0 / self.step
-        # Distance (m) to the nearest penalised grid cell: motions jump across penalty-free
-        # water, where the integrand is exactly length_weight.
-        penalised = (integrand > self.length_weight) & (field.clearance_grid > 0)
-        if penalised.any():
-            zone = distance_transform_edt(~penalised) * field.res
-        else:
-            zone = np.full(integrand.shape, 1e12)
-        self._zone_grid = zone
-        # A point whose interpolated distance is z is at least z - res/sqrt(2) from every
-        # penalised node (bilinear weights of a 1-Lipschitz distance), and its integrand is
-        # exactly length_weight when no penalised node is within a cell diagonal (sqrt(2) res).
-        self._zone_slack = 1.5 * math.sqrt(2.0) * field.res
-        self._outside = self.length_weight + 10.0  # integrand off the grid
-        self._table = kernels.integrand_table(
-            integrand, zone, field.x0, field.y0, field.res, self.length_weight,
-            self._outside, self.step, self._zone_slack)
+        # Free zone: a point whose interpolated clearance exceeds xi by z is at least z - slack
+        # from every point whose cell has a node with clearance below xi (field error res,
+        # node error res / 4, a cell diagonal sqrt(2) res): there the integrand is flat.
+        self.zone_tiles = field.cached(("zone", self.xi), lambda: field.clearance_tiles - self.xi)
+        self.zone_slack = (1.25 + math.sqrt(2.0)) * field.res
+        self._outside = self.length_weight + LAND_PENALTY
+        # in state units: integrand per unit, lengths in units (the cost is the same number)
+        self._table = field.cached(
+            ("integrand table", self.xi, self.length_weight, self.step, u),
+            lambda: field.table(
+                np.stack([self.integrand_tiles * u, self.zone_tiles / u], axis=-1),
+                (self.length_weight * u, self._outside * u, self.step / u,
+                 self.zone_slack / u), unit=u))
         if self._straight and type(self).motionCost is DynamicWidthObjective.motionCost:
             # OMPL finds the instance's attribute before the class's: this closure is the
             # same computation as motionCost below, without its attribute look-ups (OMPL
@@ -97,7 +121,7 @@ class DynamicWidthObjective(ob.OptimizationObjective):
         length = self._space.distance(s1, s2)
         if length == 0.0:
             return 0.0
-        table, step, inv_len = self._table, self.step, 1.0 / length
+        table, step, inv_len = self._table, self.step / self.unit, 1.0 / length
         step_at = kernels.integrand_step
         total = 0.0
         s = 0.0
@@ -113,21 +137,24 @@ class DynamicWidthObjective(ob.OptimizationObjective):
     def motionCostHeuristic(self, s1: Any, s2: Any) -> Any:  # noqa: N802
         x1, y1 = self._xy(s1)
         x2, y2 = self._xy(s2)
-        return ob.Cost(self.length_weight * math.hypot(x2 - x1, y2 - y1))
+        return ob.Cost(self.length_weight * self.unit * math.hypot(x2 - x1, y2 - y1))
+
+    def integrand_many(self, xy: np.ndarray) -> np.ndarray:
+        """The integrand (per metre) at (n, 2) points, vectorised."""
+        return self.field.sample(self.integrand_tiles, xy, self._outside)
 
     def path_cost(self, xy: np.ndarray) -> float:
-        """The cost of a polyline (n, 2) in local metres, vectorised (same integral)."""
+        """The cost of a polyline (n, 2) in local metres (midpoint rule at ``step``, without
+        the jumps: the same integral)."""
         xy = np.asarray(xy, float)
-        total = 0.0
-        for a, b in zip(xy[:-1], xy[1:], strict=True):
-            length = float(np.hypot(*(b - a)))
-            n = int(length * self._inv_step) + 1
-            t = (np.arange(n) + 0.5) / n
-            pts = a + t[:, None] * (b - a)
-            vals = self.field._bilinear_many(self._grid, pts, -math.inf)
-            vals = np.where(np.isfinite(vals), vals, self._outside)
-            total += float(vals.sum()) * length / n
-        return total
+        seg = np.diff(xy, axis=0)
+        length = np.hypot(seg[:, 0], seg[:, 1])
+        n = (length * self._inv_step).astype(np.int64) + 1
+        which = np.repeat(np.arange(len(seg)), n)
+        t = (np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n) + 0.5) / n[which]
+        pts = xy[:-1][which] + t[:, None] * seg[which]
+        vals = self.integrand_many(pts)
+        return float((vals * (length / n)[which]).sum())
 
 
 def _straight_motion_cost(table: Any) -> Any:

@@ -10,7 +10,8 @@ Motions are checked by sphere tracing on the field: where the field exceeds the 
 field), so the validator steps by that much, never less than ``min_step``. No returned path can
 cut a corner between two checked states, unlike OMPL's fixed-resolution discrete checks.
 Works on RealVector(2) (straight motions) and SE2, Dubins and Reeds-Shepp spaces (the space's
-own interpolation, its curves).
+own interpolation, its curves). ``checkMotion(s1, s2, last_valid)`` also reports how far a
+motion is valid: OMPL's ``(state, fraction)`` pair is filled with the last valid point.
 """
 
 from __future__ import annotations
@@ -22,8 +23,9 @@ from typing import Any
 import numpy as np
 from ompl import base as ob
 
+from .. import kernels
+from ..errors import ParameterError
 from ..field import WidthField
-from . import kernels
 
 #: Upper bound on the slope of the bilinearly interpolated clearance (1-Lipschitz data,
 #: node error <= res / 4): sqrt(2) * 1.5.
@@ -42,10 +44,11 @@ def xy_reader(space: Any) -> Callable[[Any], tuple[float, float]]:
                      "SE2, Dubins or Reeds-Shepp")
 
 
-def bounded(space: Any, field: WidthField) -> Any:
-    """Give a state space (RealVector(2), SE2, Dubins, Reeds-Shepp) the field's x/y bounds."""
+def bounded(space: Any, field: WidthField, unit: float = 1.0) -> Any:
+    """Give a state space (RealVector(2), SE2, Dubins, Reeds-Shepp) the field's x/y bounds,
+    in units of ``unit`` metres."""
     bounds = ob.RealVectorBounds(2)
-    x0, y0, x1, y1 = field.bounds
+    x0, y0, x1, y1 = (v / unit for v in field.bounds)
     bounds.setLow(0, x0)
     bounds.setHigh(0, x1)
     bounds.setLow(1, y0)
@@ -55,36 +58,60 @@ def bounded(space: Any, field: WidthField) -> Any:
 
 
 class WidthValidityChecker(ob.StateValidityChecker):
-    """Valid where the field's clearance is at least ``min_clearance`` (m), conservatively."""
+    """Valid where the field's clearance is at least ``min_clearance`` (m), conservatively.
 
-    def __init__(self, si: Any, field: WidthField, min_clearance: float) -> None:
+    ``unit`` is the length of one state coordinate in metres (default 1; 1000 for states in
+    km); clearances and margins are metres whatever the unit.
+    """
+
+    def __init__(self, si: Any, field: WidthField, min_clearance: float,
+                 unit: float = 1.0) -> None:
         super().__init__(si)
-        if not (min_clearance >= 0 and math.isfinite(min_clearance)):
-            raise ValueError(f"min_clearance must be >= 0 m, got {min_clearance}")
+        if not (isinstance(unit, (int, float)) and unit > 0 and math.isfinite(unit)):
+            raise ParameterError(f"unit must be a positive number of metres, got {unit!r}")
+        self.unit = float(unit)
+        if not (isinstance(min_clearance, (int, float)) and min_clearance >= 0
+                and math.isfinite(min_clearance)):
+            raise ParameterError(f"min_clearance must be a number >= 0 m, got {min_clearance!r}")
+        kernels.warm_up()
         self.field = field
         self.min_clearance = float(min_clearance)
         self.threshold = self.min_clearance + field.error_m
         self._xy = xy_reader(si.getStateSpace())
-        self._set_margin(field.clearance_grid - self.threshold)
+        self._straight = isinstance(si.getStateSpace(), ob.RealVectorStateSpace)
+        self._set_margin(field.cached(("margin", self.threshold),
+                                      lambda: field.clearance_tiles - self.threshold))
 
-    def _set_margin(self, grid: np.ndarray) -> None:
-        """The precomputed margin grid (m above the threshold; < 0 invalid) all checks use."""
-        self.margin_grid = grid
-        self._margin = grid.ravel().tolist()
-        self._lookup = self.field._bilinear
+    def _set_margin(self, tiles: np.ndarray) -> None:
+        """The precomputed margin tiles (m above the threshold; < 0 invalid) all checks use."""
+        self.margin_tiles = tiles
+        self.margin_table = self.field.cached(
+            ("margin table", id(tiles), self.unit),
+            lambda: self.field.table(tiles / self.unit, unit=self.unit))
+        table, at = self.margin_table, kernels.margin_at
+        if type(self).isValid is WidthValidityChecker.isValid:
+            # OMPL finds the instance's attribute before the class's: the same check as
+            # isValid below, without its attribute look-ups
+            if self._straight:
+                self.isValid = lambda s: at(table, s[0], s[1]) >= 0.0  # type: ignore[method-assign]
 
     def isValid(self, state: Any) -> bool:  # noqa: N802 (OMPL's name)
         x, y = self._xy(state)
-        return bool(self._lookup(self._margin, x, y) >= 0.0)
+        return bool(kernels.margin_at(self.margin_table, x, y) >= 0.0)
 
     def clearance(self, state: Any) -> float:
         """Distance (m, conservative) from the state to the nearest invalid state."""
         x, y = self._xy(state)
-        return float(self._lookup(self._margin, x, y))
+        return float(kernels.margin_at(self.margin_table, x, y)) * self.unit
 
     def margin_at(self, x: float, y: float) -> float:
-        """Margin (m) above the validity threshold at a point; < 0 is invalid."""
-        return self._lookup(self._margin, x, y)
+        """Margin (m) above the validity threshold at local point (x, y) m; < 0 invalid."""
+        u = self.unit
+        return float(kernels.margin_at(self.margin_table, x / u, y / u)) * u
+
+    def margin_many(self, xy: np.ndarray) -> np.ndarray:
+        """Margins (m) at (n, 2) points, vectorised; -inf off the grid."""
+        return self.field.sample(self.margin_tiles, xy, -math.inf)
 
 
 class ClearanceMotionValidator(ob.MotionValidator):
@@ -93,8 +120,10 @@ class ClearanceMotionValidator(ob.MotionValidator):
     def __init__(self, si: Any, checker: WidthValidityChecker,
                  min_step: float | None = None, max_step: float = math.inf) -> None:
         super().__init__(si)
+        kernels.warm_up()
         self.checker = checker
         self.min_step = float(min_step if min_step is not None else checker.field.res / 8)
+        unit = checker.unit
         self.max_step = float(max_step)
         space = si.getStateSpace()
         self._space = space
@@ -102,49 +131,96 @@ class ClearanceMotionValidator(ob.MotionValidator):
         # reused for curved motions (no allocation per call); freed by release()
         self._scratch = None if self._straight else space.allocState()
         self._xy = xy_reader(space)
-        fld = checker.field
-        # the checker's margin grid as it is now, with this validator's steps
-        self._table = kernels.margin_table(checker.margin_grid, fld.x0, fld.y0, fld.res,
-                                           self.min_step, self.max_step, FIELD_SLOPE)
+        # the checker's margin tiles as they are now, with this validator's steps
+        self._table = checker.field.cached(
+            ("trace table", id(checker.margin_tiles), unit, self.min_step, self.max_step),
+            lambda: checker.field.table(checker.margin_tiles / unit,
+                                        (self.min_step / unit, self.max_step / unit,
+                                         FIELD_SLOPE), unit=unit))
         if self._straight and type(self).checkMotion is ClearanceMotionValidator.checkMotion:
             # OMPL finds the instance's attribute before the class's: the same check as
             # checkMotion below without its attribute look-ups. Subclasses keep theirs.
-            self.checkMotion = _straight_check(self._table)  # type: ignore[method-assign]
+            self.checkMotion = _straight_check(self._table, space)  # type: ignore[method-assign]
 
     def release(self) -> None:
         """Drop the scratch state (Python owns it) before the space goes."""
         self._scratch = None
 
     def checkMotion(self, s1: Any, s2: Any, *last_valid: Any) -> bool:  # noqa: N802
+        if last_valid:
+            return self._check_with_last_valid(s1, s2, last_valid[0])
         x1, y1 = self._xy(s1)
         x2, y2 = self._xy(s2)
         if self._straight:
-            return kernels.trace_straight(self._table, x1, y1, x2, y2)
-        # along the space's own curve: the same end-point check and steps as trace_straight
-        table = self._table
-        if kernels.margin_at(table, x2, y2) < 0.0:
+            return bool(kernels.trace_straight(self._table, x1, y1, x2, y2))
+        if kernels.margin_at(self._table, x2, y2) < 0.0:
             return False
+        return self._curve_fraction(s1, s2) >= 1.0
+
+    def _check_with_last_valid(self, s1: Any, s2: Any, out: Any) -> bool:
+        """The ``(s1, s2, lastValid)`` overload: fills ``out`` (a ``(state, fraction)`` pair)
+        with the last valid point of the motion and its fraction when it is invalid."""
+        if self._straight:
+            x1, y1 = self._xy(s1)
+            x2, y2 = self._xy(s2)
+            frac = float(kernels.trace_fraction(self._table, x1, y1, x2, y2))
+        else:
+            frac = self._curve_fraction(s1, s2)
+        if frac >= 1.0:
+            return True
+        _fill_last_valid(self._space, s1, s2, frac, out)
+        return False
+
+    def _curve_fraction(self, s1: Any, s2: Any) -> float:
+        """Along the space's own curve: the same steps as ``trace_fraction``."""
+        table = self._table
+        end_ok = kernels.margin_at(table, *self._xy(s2)) >= 0.0
         length = self._space.distance(s1, s2)
-        t = 0.0
-        x, y = x1, y1
+        t = last = 0.0
+        x, y = self._xy(s1)
         while True:
             m = kernels.margin_at(table, x, y)
-            if m < 0.0:
-                return False
+            if not (m >= 0.0):
+                return last
+            last = t
             if length == 0.0:
-                return True
+                return 1.0 if end_ok else 0.0
             t += kernels.trace_step(table, m) / length
             if t >= 1.0:
-                return True
+                return 1.0 if end_ok else last
             self._space.interpolate(s1, s2, t, self._scratch)
             x, y = self._xy(self._scratch)
 
 
-def _straight_check(table: Any) -> Any:
+def _fill_last_valid(space: Any, s1: Any, s2: Any, frac: float, out: Any) -> None:
+    """Write the state at ``frac`` of the motion into OMPL's ``lastValid`` pair (or a
+    ``[state, fraction]`` list), where it has a state to fill."""
+    state = None
+    try:
+        state = out[0]
+    except (TypeError, IndexError):
+        state = getattr(out, "first", None)
+    if state is not None:
+        space.interpolate(s1, s2, frac, state)
+    try:
+        out[1] = frac
+    except (TypeError, IndexError):
+        if hasattr(out, "second"):
+            out.second = frac
+
+
+def _straight_check(table: Any, space: Any) -> Any:
     """``checkMotion`` for RealVector states over ``table``, closed over its data."""
     trace = kernels.trace_straight
+    fraction = kernels.trace_fraction
 
     def check_motion(s1: Any, s2: Any, *last_valid: Any) -> bool:
+        if last_valid:
+            frac = fraction(table, s1[0], s1[1], s2[0], s2[1])
+            if frac >= 1.0:
+                return True
+            _fill_last_valid(space, s1, s2, frac, last_valid[0])
+            return False
         return trace(table, s1[0], s1[1], s2[0], s2[1])
 
     return check_motion

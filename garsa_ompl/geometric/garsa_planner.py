@@ -19,15 +19,16 @@ from ompl import base as ob
 
 
 def valid_simplification(si: Any, xy: np.ndarray, tolerance: float = 20.0) -> np.ndarray | None:
-    """Fewest-vertex Douglas-Peucker version of a polyline whose legs pass ``si``'s motion
-    checks (tolerance halved until they do); None when even the dense polyline fails."""
+    """Fewest-vertex Douglas-Peucker version of a polyline (in the space's units) whose legs
+    pass ``si``'s motion checks (``tolerance`` halved until they do, nine times at most);
+    None when even the dense polyline fails."""
     import shapely
 
     line = shapely.LineString(np.asarray(xy, float))
     path_xy = np.asarray(xy, float)
     tol = tolerance
     scratch = [si.allocState(), si.allocState()]
-    while tol >= 0.05:
+    while tol >= tolerance / 512:
         cand = np.asarray(shapely.simplify(line, tol, preserve_topology=False).coords)
         if _legs_valid(si, cand, scratch):
             return cand

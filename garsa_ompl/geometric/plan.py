@@ -1,15 +1,27 @@
 """``plan()``: network -> SPI-best route -> OMPL in its corridor with the DWC objective -> path.
 
 The route is the best-ranked one the ship fits (minimum DWC at least its ``min_clearance``).
-The width field covers a window round that route; states are restricted to its corridor
-(:class:`~garsa_ompl.base.CorridorValidityChecker`, unless ``corridor=False``); the objective is
-:class:`~garsa_ompl.base.DynamicWidthObjective`. The solution is shortcut by OMPL's
-``PathSimplifier`` (which uses the same motion validator, so it stays valid) and every returned
-path is re-checked against the water polygon itself.
+What the route offers the ship is ``c_offer = min(xi, the route's min DWC, the clearance of the
+start, the clearance of the goal)``; every state of the path must keep ``max(min_clearance,
+keep * c_offer)`` from the shore (``keep`` 0.8 by default; in the corridor only: without it,
+the ship's ``min_clearance`` alone), so the path keeps the clearance its route offers. The width field covers only the route's corridor
+(:class:`~garsa_ompl.field.CorridorDiscs`) at a resolution chosen from ``c_offer`` (a tenth of
+it, 0.5-5 m; the field's error bound is its resolution), so memory grows with the corridor's
+area, not with the chart's; a grid past :data:`~garsa_ompl.field.MAX_NODES` nodes is refused
+up front. States are restricted to the corridor
+(:class:`~garsa_ompl.base.CorridorValidityChecker`, unless ``corridor=False``); the objective
+is :class:`~garsa_ompl.base.DynamicWidthObjective`. OMPL works in kilometres (``UNIT``): OMPL
+2.0.1's AORRTC loses its neighbours to float rounding at coordinates of thousands of units.
 
-Planning runs under an iteration budget (reproducible with a seed) or a time limit (not
-reproducible under load); PRM and PRM* would deadlock with a Python objective (their solve
-holds the GIL across threads) and are refused.
+The solution is shortcut by OMPL's ``PathSimplifier`` (which uses the same motion validator, so
+it stays valid). In the corridor with the DWC objective, the route's own polyline (simplified
+as far as the motion checks allow) is a candidate too: the answer is whichever costs less, so
+the path is never worse than the assessed route under the objective. Every returned path is
+re-checked against the water polygon itself.
+
+Planning runs under an iteration budget (reproducible with a seed) and a time limit (not
+reproducible under load), whichever ends first; PRM and PRM* would deadlock with a Python
+objective (their solve holds the GIL across threads) and are refused.
 """
 
 from __future__ import annotations
@@ -26,12 +38,12 @@ from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 
-from ..base.corridor import Corridor, CorridorValidityChecker
+from ..base.corridor import CorridorValidityChecker
 from ..base.objectives import DEFAULT_LENGTH_WEIGHT, DynamicWidthObjective
 from ..base.validity import ClearanceMotionValidator, WidthValidityChecker, bounded
-from ..errors import GarsaError, NoRouteError, ParameterError, PointError
+from ..errors import GarsaError, NoRouteError, ParameterError, PointError, ResourceError
 from ..evaluate import PathMetrics, evaluate_path
-from ..field import WidthField
+from ..field import CORRIDOR_CAP_XI, RES_MAX, RES_MIN, CorridorDiscs, WidthField
 from ..network import RouteNetwork
 from ..routes import Route, assess
 from ..ship import ShipProfile
@@ -42,54 +54,20 @@ from .garsa_planner import valid_simplification
 PLANNERS = ("RRTstar", "InformedRRTstar", "SORRTstar", "BITstar", "AORRTC", "FMT", "RRT",
             "RRTConnect", "GARSA")
 #: Planners whose solve deadlocks with Python callbacks in these bindings.
+_UNBOUND = "compiled into the OMPL 2.0.1 wheel's libompl.so but not bound in its Python module"
 REFUSED = {"PRM": "deadlocks with a Python objective", "PRMstar":
-           "deadlocks with a Python objective", "LazyPRMstar": "not in the OMPL wheel",
-           "AITstar": "not in the OMPL wheel", "ABITstar": "not in the OMPL wheel",
-           "EITstar": "not in the OMPL wheel"}
-
-
-#: Planners that crash the process in OMPL 2.0.1 (AORRTC segfaults after its initial search in
-#: most runs here, an upstream bug); they run in a forked child and are retried with the
-#: next random streams.
-CRASHY = {"AORRTC"}
-CRASH_RETRIES = 4
-
-
-def _solve_isolated(args: tuple[Any, ...]) -> PlanResult:
-    """Run ``_solve`` in a forked child so an OMPL crash cannot take the caller down."""
-    import multiprocessing as mp
-
-    ctx = mp.get_context("fork")
-    for attempt in range(CRASH_RETRIES):
-        parent, child = ctx.Pipe(duplex=False)
-        proc = ctx.Process(target=_child_solve, args=(child, args, attempt))
-        proc.start()
-        child.close()
-        try:
-            kind, payload = parent.recv()
-        except EOFError:  # the child died without an answer: the OMPL crash
-            proc.join()
-            continue
-        proc.join()
-        if kind == "ok":
-            return payload  # type: ignore[no-any-return]
-        raise payload
-    raise PlanningError(f"{args[5]} crashed {CRASH_RETRIES} times (an OMPL 2.0.1 bug); "
-                        "use another planner")
-
-
-def _child_solve(conn: Any, args: tuple[Any, ...], attempt: int) -> None:
-    import faulthandler
-
-    faulthandler.disable()  # a crash here is expected and handled by the parent
-    ou.setLogLevel(ou.LogLevel.LOG_NONE)
-    for _ in range(attempt):  # draw fresh seeds: each retry sees other random streams
-        ou.RNG()
-    try:
-        conn.send(("ok", _solve(*args)))
-    except GarsaError as exc:
-        conn.send(("error", exc))
-    conn.close()
+           "deadlocks with a Python objective", "LazyPRMstar": _UNBOUND,
+           "AITstar": _UNBOUND, "ABITstar": _UNBOUND, "EITstar": _UNBOUND, "TRRT": _UNBOUND,
+           "CForest": _UNBOUND}
+#: Metres per OMPL state coordinate in plan(): states are in km.
+UNIT = 1000.0
+#: Fraction of the clearance the route offers that every state of the path keeps.
+KEEP_FRACTION = 0.8
+#: plan() picks the SPI-best of this many shortest candidate routes (Yen's enumeration is
+#: the cost on charts with many islets).
+PLAN_MAX_ROUTES = 100
+#: Time cap (s) of a solve bounded by iterations alone.
+MAX_SOLVE_S = 600.0
 
 
 class PlanningError(GarsaError):
@@ -98,8 +76,14 @@ class PlanningError(GarsaError):
 
 @dataclass(frozen=True)
 class PlanResult:
-    """A planned path (local m) with the route it refines and the evaluator's scores;
-    ``vertices`` is the planner's tree size (for BIT*, the samples it drew)."""
+    """A planned path (local m) with the route it refines and the evaluator's scores.
+
+    ``vertices`` is the planner's tree size (for BIT*, the samples it drew); ``c_offer`` (m)
+    the clearance the route offers and ``required_clearance`` (m) what every state kept;
+    ``from_route`` is True when the route's own polyline cost less than the planner's path
+    and was returned; ``field`` is the width field planned on; ``timings`` the seconds of
+    each stage (routes, field, setup, solve, simplify, evaluate).
+    """
 
     route: Route
     xy: np.ndarray
@@ -107,7 +91,17 @@ class PlanResult:
     metrics: PathMetrics
     solve_time_s: float
     vertices: int
-    corridor: Any
+    corridor: CorridorDiscs | None
+    c_offer: float = math.nan
+    required_clearance: float = math.nan
+    from_route: bool = False
+    field: WidthField | None = None
+    timings: dict[str, float] | None = None
+
+    @property
+    def corridor_polygon(self) -> Any:
+        """The corridor as a polygon (local m), or None without one."""
+        return None if self.corridor is None else self.corridor.polygon()
 
 
 def _make_planner(name: str, si: Any) -> Any:
@@ -120,12 +114,15 @@ def _make_planner(name: str, si: Any) -> Any:
     return getattr(og, name)(si)
 
 
-def _counting_ptc(limit: int) -> Any:
+def _counting_ptc(limit: int, seconds: float) -> Any:
+    """Ends after ``limit`` checks or ``seconds``, whichever comes first."""
     count = [0]
+    deadline = time.perf_counter() + seconds
+    clock = time.perf_counter
 
     def done() -> bool:
         count[0] += 1
-        return count[0] > limit
+        return count[0] > limit or clock() > deadline
 
     return ob.PlannerTerminationCondition(done)
 
@@ -136,7 +133,7 @@ def plan(
     goal: tuple[float, float],
     ship: ShipProfile | None = None,
     planner: str = "RRTstar",
-    time_limit: float = 1.0,
+    time_limit: float | None = None,
     iterations: int | None = None,
     seed: int | None = None,
     xi: float = DEFAULT_XI_M,
@@ -147,24 +144,52 @@ def plan(
     objective: str = "dwc",
     start_heading: float | None = None,
     goal_heading: float | None = None,
+    keep: float = KEEP_FRACTION,
 ) -> PlanResult:
     """Plan a path from ``start`` to ``goal`` (local m) for ``ship``; see the module doc.
 
     ``iterations`` bounds the planner by termination-condition checks (deterministic with a
-    ``seed``); otherwise ``time_limit`` seconds. ``objective="length"`` swaps in OMPL's own
-    path-length objective (the plain baseline; use it with ``corridor=False``). Headings
-    (radians, counter-clockwise from +x) plan in a Dubins space whose turning radius is
-    ``ship.v_max / ship.r_max``.
+    ``seed``) and ``time_limit`` (s) by time, whichever ends first; ``time_limit`` defaults to
+    1 s alone, or to a cap of ``MAX_SOLVE_S`` beside ``iterations``. ``objective="length"``
+    swaps in OMPL's own path-length objective (the plain baseline; use it with
+    ``corridor=False``). Headings (radians, counter-clockwise from +x, any value: wrapped) plan
+    in a Dubins space whose turning radius is ``ship.v_max / ship.r_max``. ``keep`` (0-1) is
+    the fraction of the offered clearance every state keeps; ``field_res`` (m) overrides the
+    field's resolution.
     """
     ship = ship or ShipProfile()
+    if not isinstance(ship, ShipProfile):
+        raise ParameterError(f"ship must be a ShipProfile, got {type(ship).__name__}")
+    if iterations is not None and not (_is_int(iterations) and iterations > 0):
+        raise ParameterError(f"iterations must be a positive integer, got {iterations!r}")
+    if time_limit is None:
+        time_limit = 1.0 if iterations is None else MAX_SOLVE_S
+    if not (_is_number(time_limit) and time_limit > 0 and math.isfinite(time_limit)):
+        raise ParameterError(f"time limit must be a positive number of seconds, got "
+                             f"{time_limit!r}")
+    if seed is not None and not (_is_int(seed) and 0 <= seed < 2**32):
+        raise ParameterError(f"seed must be an integer from 0 to 2**32 - 1, got {seed!r}")
+    if not (_is_number(keep) and 0.0 <= keep < 1.0):
+        raise ParameterError(f"keep must be a fraction in [0, 1), got {keep!r}")
+    if field_res is not None and not (_is_number(field_res) and field_res > 0
+                                      and math.isfinite(field_res)):
+        raise ParameterError(f"field_res must be a positive number of metres, got "
+                             f"{field_res!r}")
+    if not isinstance(planner, str) or planner in REFUSED or planner not in PLANNERS:
+        _make_planner(str(planner), None)  # raises the clear error
+    if objective not in ("dwc", "length"):
+        raise ParameterError(f"objective must be 'dwc' or 'length', got {objective!r}")
+    if (start_heading is None) != (goal_heading is None):
+        raise ParameterError("give both headings or neither")
+    headings = None
+    if start_heading is not None and goal_heading is not None:
+        if not all(_is_number(h) and math.isfinite(h) for h in (start_heading, goal_heading)):
+            raise ParameterError("headings must be finite numbers of radians")
+        headings = (math.remainder(float(start_heading), 2 * math.pi),
+                    math.remainder(float(goal_heading), 2 * math.pi))
     ou.setLogLevel(ou.LogLevel.LOG_ERROR)
-    if iterations is not None and not (isinstance(iterations, int) and iterations > 0):
-        raise ParameterError(f"iterations must be a positive integer, got {iterations}")
-    if not (time_limit > 0 and math.isfinite(time_limit)):
-        raise ParameterError(f"time limit must be a positive number of seconds, got {time_limit}")
-    if planner in REFUSED or planner not in PLANNERS:
-        _make_planner(planner, None)  # raises the clear error
-    result = assess(network, start, goal, xi=xi)
+    t0 = time.perf_counter()
+    result = assess(network, start, goal, xi=xi, max_routes=PLAN_MAX_ROUTES)
     fits = [r for r in result.routes if r.min_dwc >= ship.min_clearance]
     if not fits:
         widest = max(r.min_dwc for r in result.routes)
@@ -172,107 +197,255 @@ def plan(
             f"no route is wide enough for this ship: it needs a DWC of {ship.min_clearance:g} m "
             f"(half beam + margin), the widest route's narrowest point is {widest:.1f} m")
     route = fits[0]
-    if objective not in ("dwc", "length"):
-        raise ParameterError(f"objective must be 'dwc' or 'length', got {objective!r}")
-    if (start_heading is None) != (goal_heading is None):
-        raise ParameterError("give both headings or neither")
-    headings = ((float(start_heading), float(goal_heading))
-                if start_heading is not None and goal_heading is not None else None)
-    args: tuple[Any, ...] = (network, route, start, goal, ship, planner, time_limit, iterations,
-                             seed, xi, corridor, length_weight, field_res, simplify, objective,
-                             headings)
-    out = _solve_isolated(args) if planner in CRASHY else _solve(*args)
+    timings = {"routes": time.perf_counter() - t0}
+    out = _solve(network, route, start, goal, ship, planner, float(time_limit), iterations,
+                 seed, xi, corridor, length_weight, field_res, simplify, objective, headings,
+                 float(keep), timings)
     gc.collect()  # OMPL objects die here, not at interpreter exit (nanobind's leak report)
     return out
+
+
+def _is_int(v: Any) -> bool:
+    return isinstance(v, (int, np.integer)) and not isinstance(v, (bool, np.bool_))
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(
+        v, (bool, np.bool_))
+
+
+def plan_resolution(c_offer: float, spare: float) -> float:
+    """Field resolution (m) for a plan: a tenth of the clearance the route offers, and at most
+    half the ``spare`` clearance (m) start and goal have beyond the required one, within
+    [RES_MIN, RES_MAX]."""
+    return float(np.clip(min(c_offer / 10.0, max(spare, 0.0) / 2.0), RES_MIN, RES_MAX))
+
+
+#: Clearance (in field resolutions, beyond xi or the required clearance) the plan's field
+#: saturates at: the objective and the checks are flat beyond it.
+SATURATION_CELLS = 40
+
+
+def _plan_field(network: RouteNetwork, route: Route, ship: ShipProfile, xi: float, res: float,
+                use_corridor: bool, fixed: bool, c_offer: float,
+                required: float) -> tuple[WidthField, CorridorDiscs | None]:
+    """The width field of a plan: the route's corridor (or the whole waterway); a grid over
+    the node limit is retried at coarser resolutions while the resolution stays within a
+    quarter of the clearance the route offers (and RES_MAX), then refused."""
+    limit = res if fixed else max(res, min(RES_MAX, c_offer / 4.0))
+    while True:
+        discs = None
+        saturation = max(xi, required) + SATURATION_CELLS * res
+        try:
+            if use_corridor:
+                discs = CorridorDiscs.of_route(route.xy, route.width, 0.5 * ship.beam,
+                                               CORRIDOR_CAP_XI * xi, res, network.deviation)
+                return WidthField.from_network(network, res=res, corridor=discs,
+                                               saturation=saturation), discs
+            return WidthField.from_network(network, res=res, saturation=saturation), None
+        except ResourceError:
+            if res * 1.5 > limit:
+                raise
+            res *= 1.5
 
 
 def _solve(network: RouteNetwork, route: Route, start: tuple[float, float],
            goal: tuple[float, float], ship: ShipProfile, planner_name: str,
            time_limit: float, iterations: int | None, seed: int | None, xi: float,
            use_corridor: bool, length_weight: float, field_res: float | None,
-           simplify: bool, objective_kind: str,
-           headings: tuple[float, float] | None) -> PlanResult:
-    reach = float(route.width.max()) + 4 * ship.min_clearance
-    lo, hi = route.xy.min(axis=0) - reach, route.xy.max(axis=0) + reach
-    if not use_corridor:
-        wb = network.waterway.water.bounds
-        lo, hi = np.array(wb[:2]), np.array(wb[2:])
-    field = WidthField.from_network(network, res=field_res, window=(lo[0], lo[1], hi[0], hi[1]))
+           simplify: bool, objective_kind: str, headings: tuple[float, float] | None,
+           keep: float, timings: dict[str, float]) -> PlanResult:
+    clock = time.perf_counter
+    t0 = clock()
+    ww = network.waterway
+    c_start, c_goal = (float(ww.clearance(*p)) for p in (start, goal))
+    c_offer = min(xi, route.min_dwc - network.deviation, c_start, c_goal)
+    # the floor keeps what the route offers; planning outside a corridor (the plain
+    # baselines) answers to the ship's own minimum alone
+    required = max(ship.min_clearance, keep * c_offer if use_corridor else 0.0)
+    res = field_res if field_res is not None else plan_resolution(
+        c_offer, min(c_start, c_goal) - required)
+    for name, c in (("start", c_start), ("goal", c_goal)):
+        if c < required + res:  # refused before any grid is built
+            raise PointError(
+                f"{name} is too close to the shore for this ship: clearance {c:.1f} m, it "
+                f"needs {required:.1f} m (+{res:.1f} m field tolerance)")
+    field, discs = _plan_field(network, route, ship, xi, float(res), use_corridor,
+                               field_res is not None, c_offer, required)
+    timings["field"] = clock() - t0
+    if planner_name == "GARSA" or discs is None or headings is not None:
+        legs = [(0.0, route.length)]
+    else:
+        legs = discs.legs()
+    route_s = route.s
+    xy_parts, solve_time, vertices, from_route = [], 0.0, 0, False
+    timings["setup"] = timings["solve"] = timings["simplify"] = 0.0
+    for k, (s0, s1) in enumerate(legs):
+        a = np.asarray(start, float) if k == 0 else _point_at(route.xy, route_s, s0)
+        b = np.asarray(goal, float) if k == len(legs) - 1 else _point_at(route.xy, route_s, s1)
+        share = (s1 - s0) / max(route.length, 1e-9)
+        window = None if len(legs) == 1 else discs.window(4 * field.res, s0, s1)  # type: ignore[union-attr]
+        leg_iters = None if iterations is None else max(1, int(round(iterations * share)))
+        xy, dt, n, own = _solve_leg(
+            network, field, route, a, b, ship, planner_name, time_limit * share, leg_iters,
+            seed if k == 0 else None, xi, use_corridor, length_weight, simplify,
+            objective_kind, headings, required, window, timings, first=k == 0,
+            last=k == len(legs) - 1, c_ends=(c_start, c_goal))
+        xy_parts.append(xy if k == 0 else xy[1:])
+        solve_time += dt
+        vertices += n
+        from_route = from_route or own
+    xy = np.concatenate(xy_parts)
+    if len(legs) > 1 and use_corridor and objective_kind == "dwc":
+        xy, shorter = _join_legs(network, field, xy, ship, required, xi, length_weight)
+    timings["legs"] = float(len(legs))
+    t0 = clock()
+    metrics = evaluate_path(network, xy, xi=xi, ds=network.ds)
+    timings["evaluate"] = clock() - t0
+    if not metrics.in_water or metrics.min_clearance_m < required - 1e-6:
+        raise PlanningError(  # the conservative checks make this unreachable; never hide it
+            f"internal check failed: path clearance {metrics.min_clearance_m:.2f} m < "
+            f"{required:.2f} m")
+    return PlanResult(route, xy, planner_name, metrics, solve_time, vertices, discs,
+                      c_offer=c_offer, required_clearance=required, from_route=from_route,
+                      field=field, timings=timings)
+
+
+def _point_at(xy: np.ndarray, s: np.ndarray, at: float) -> np.ndarray:
+    """The point (m) at arc position ``at`` m of a polyline with arc positions ``s``."""
+    return np.array([np.interp(at, s, xy[:, 0]), np.interp(at, s, xy[:, 1])])
+
+
+def _problem(field: WidthField, window: tuple[float, float, float, float] | None,
+             ship: ShipProfile, required: float, use_corridor: bool,
+             headings: tuple[float, float] | None) -> tuple[Any, Any, Any, Any]:
+    """Space (km), space information, checker and validator of one planning problem."""
+    u = UNIT
     space: Any
     if headings is None:
         space = ob.RealVectorStateSpace(2)
     else:
-        if planner_name == "GARSA":
-            raise ParameterError("the GARSA planner returns polylines: plan without headings")
-        space = ob.DubinsStateSpace(ship.v_max / ship.r_max)
-    bounded(space, field)
-    si = ob.SpaceInformation(space)
-    corridor = None
-    if use_corridor:
-        corridor = Corridor.of_route(route.xy, field, 0.5 * ship.beam)
-        checker: WidthValidityChecker = CorridorValidityChecker(si, field, ship.min_clearance,
-                                                                corridor)
+        space = ob.DubinsStateSpace(ship.v_max / ship.r_max / u)
+    if window is None:
+        bounded(space, field, u)
     else:
-        checker = WidthValidityChecker(si, field, ship.min_clearance)
+        bounds = ob.RealVectorBounds(2)
+        for axis, (lo, hi) in enumerate(((window[0], window[2]), (window[1], window[3]))):
+            bounds.setLow(axis, lo / u)
+            bounds.setHigh(axis, hi / u)
+        space.setBounds(bounds)
+    si = ob.SpaceInformation(space)
+    checker: WidthValidityChecker
+    if use_corridor:
+        checker = CorridorValidityChecker(si, field, required, unit=u)
+    else:
+        checker = WidthValidityChecker(si, field, required, unit=u)
     si.setStateValidityChecker(checker)
     validator = ClearanceMotionValidator(si, checker)
     si.setMotionValidator(validator)
     si.setup()
-    for name, p in (("start", start), ("goal", goal)):
-        m = checker.margin_at(*p)
-        if m < 0:
-            exact = float(network.waterway.clearance(*p))
+    return space, si, checker, validator
+
+
+def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, start: np.ndarray,
+               goal: np.ndarray, ship: ShipProfile, planner_name: str, time_limit: float,
+               iterations: int | None, seed: int | None, xi: float, use_corridor: bool,
+               length_weight: float, simplify: bool, objective_kind: str,
+               headings: tuple[float, float] | None, required: float,
+               window: tuple[float, float, float, float] | None, timings: dict[str, float],
+               first: bool, last: bool,
+               c_ends: tuple[float, float]) -> tuple[np.ndarray, float, int, bool]:
+    """Plan one leg of the route (the whole route when it is one leg): path (m), solve time,
+    tree size, and whether the route's own polyline won."""
+    clock = time.perf_counter
+    t0 = clock()
+    u = UNIT
+    if planner_name == "GARSA" and headings is not None:
+        raise ParameterError("the GARSA planner returns polylines: plan without headings")
+    space, si, checker, validator = _problem(field, window, ship, required, use_corridor,
+                                             headings)
+    for name, p, c, end in (("start", start, c_ends[0], first), ("goal", goal, c_ends[1], last)):
+        if end and checker.margin_at(*p) < 0:
+            where = "" if not use_corridor or float(field.corridor_many(np.array(p))[0]) >= 0 \
+                else " (or outside the route's corridor)"
             raise PointError(
-                f"{name} is too close to the shore for this ship: clearance {exact:.1f} m, it "
-                f"needs {ship.min_clearance:g} m (+{field.error_m:.1f} m field tolerance)")
+                f"{name} is too close to the shore for this ship{where}: clearance {c:.1f} m, "
+                f"it needs {required:.1f} m (+{field.error_m:.1f} m field tolerance)")
     s_state, g_state = space.allocState(), space.allocState()
     if headings is None:
-        s_state[0], s_state[1] = float(start[0]), float(start[1])
-        g_state[0], g_state[1] = float(goal[0]), float(goal[1])
+        s_state[0], s_state[1] = float(start[0]) / u, float(start[1]) / u
+        g_state[0], g_state[1] = float(goal[0]) / u, float(goal[1]) / u
     else:
-        s_state.setXY(float(start[0]), float(start[1]))
+        s_state.setXY(float(start[0]) / u, float(start[1]) / u)
         s_state.setYaw(float(headings[0]))
-        g_state.setXY(float(goal[0]), float(goal[1]))
+        g_state.setXY(float(goal[0]) / u, float(goal[1]) / u)
         g_state.setYaw(float(headings[1]))
     pdef = ob.ProblemDefinition(si)
-    pdef.setStartAndGoalStates(s_state, g_state, 1e-6)  # copies the states
+    pdef.setStartAndGoalStates(s_state, g_state, 1e-9)  # copies the states
     objective: Any
     if objective_kind == "length":
         objective = ob.PathLengthOptimizationObjective(si)
     else:
-        objective = DynamicWidthObjective(si, field, xi=xi, length_weight=length_weight)
+        objective = DynamicWidthObjective(si, field, xi=xi, length_weight=length_weight,
+                                          unit=u)
     pdef.setOptimizationObjective(objective)
     if seed is not None and ou.RNG.getSeed() != int(seed):
         ou.RNG.setSeed(int(seed))  # effective once per process, before any sampling
+    timings["setup"] += clock() - t0
+    from_route = False
+    leg_route = route.xy
+    if window is not None:  # the route's own stretch of this leg
+        s = route.s
+        a_s = float(s[np.argmin(np.hypot(*(route.xy - start).T))])
+        b_s = float(s[np.argmin(np.hypot(*(route.xy - goal).T))])
+        inner = (s > a_s) & (s < b_s)
+        leg_route = np.vstack([start, route.xy[inner], goal])
     if planner_name == "GARSA":
-        t0 = time.perf_counter()
-        fewer = valid_simplification(si, route.xy)
-        solve_time = time.perf_counter() - t0
+        t0 = clock()
+        fewer = valid_simplification(si, leg_route / u, tolerance=20.0 / u)
+        solve_time = clock() - t0
+        timings["solve"] += solve_time
         if fewer is None:
             raise PlanningError("the GARSA route does not pass the ship's validity checks")
-        xy, vertices = fewer, len(fewer)
-        del si, space, s_state, g_state, pdef, objective, validator, checker
+        xy, vertices = fewer * u, len(fewer)
     else:
         xy, solve_time, vertices = _ompl_solve(si, pdef, objective, planner_name, iterations,
                                                time_limit, field, headings, objective_kind,
-                                               simplify)
+                                               simplify, timings)
+        xy = xy * u
+        if use_corridor and objective_kind == "dwc" and headings is None:
+            # the route itself, simplified as far as the motion checks allow, is a candidate
+            own = valid_simplification(si, leg_route / u, tolerance=20.0 / u)
+            if own is not None and objective.path_cost(own * u) < objective.path_cost(xy):
+                xy, from_route = own * u, True
         validator.release()
         if isinstance(objective, DynamicWidthObjective):
             objective.release()
-        del pdef, objective, validator, checker, si, space, s_state, g_state
-    metrics = evaluate_path(network, xy, xi=xi, ds=network.ds)
-    if not metrics.in_water or metrics.min_clearance_m < ship.min_clearance - 1e-6:
-        raise PlanningError(  # the conservative checks make this unreachable; never hide it
-            f"internal check failed: path clearance {metrics.min_clearance_m:.2f} m < "
-            f"{ship.min_clearance:g} m")
-    return PlanResult(route, xy, planner_name, metrics, solve_time, vertices,
-                      corridor.polygon if corridor is not None else None)
+    del pdef, objective, validator, checker, si, space, s_state, g_state
+    return xy, solve_time, vertices, from_route
+
+
+def _join_legs(network: RouteNetwork, field: WidthField, xy: np.ndarray, ship: ShipProfile,
+               required: float, xi: float, length_weight: float) -> tuple[np.ndarray, bool]:
+    """Smooth the joins of a path planned leg by leg: the whole path's fewest-vertex valid
+    simplification, kept where it does not cost more under the objective."""
+    space, si, checker, validator = _problem(field, None, ship, required, True, None)
+    objective = DynamicWidthObjective(si, field, xi=xi, length_weight=length_weight, unit=UNIT)
+    fewer = valid_simplification(si, xy / UNIT, tolerance=field.res / UNIT)
+    better = fewer is not None and objective.path_cost(fewer * UNIT) <= objective.path_cost(xy)
+    out = fewer * UNIT if better and fewer is not None else xy
+    validator.release()
+    objective.release()
+    del objective, validator, checker, si, space
+    return out, better
 
 
 def _ompl_solve(si: Any, pdef: Any, objective: Any, planner_name: str, iterations: int | None,
                 time_limit: float, field: WidthField, headings: tuple[float, float] | None,
-                objective_kind: str, simplify: bool) -> tuple[np.ndarray, float, int]:
-    """Run an OMPL planner on a set-up problem; the path (local m), solve time and tree size."""
+                objective_kind: str, simplify: bool,
+                timings: dict[str, float]) -> tuple[np.ndarray, float, int]:
+    """Run an OMPL planner on a set-up problem; the path (state units), solve time and tree
+    size."""
     planner = _make_planner(planner_name, si)
     if planner_name == "FMT" and iterations is not None:
         planner.setNumSamples(max(100, iterations))
@@ -281,7 +454,7 @@ def _ompl_solve(si: Any, pdef: Any, objective: Any, planner_name: str, iteration
     if iterations is not None:
         # FMT* draws its samples up front (numSamples = iterations) and checks the condition
         # once per expanded node and neighbour: give it room to finish its batch.
-        ptc = _counting_ptc(iterations * (200 if planner_name == "FMT" else 1))
+        ptc = _counting_ptc(iterations * (200 if planner_name == "FMT" else 1), time_limit)
     else:
         ptc = ob.timedPlannerTerminationCondition(float(time_limit))
     t0 = time.perf_counter()
@@ -291,6 +464,8 @@ def _ompl_solve(si: Any, pdef: Any, objective: Any, planner_name: str, iteration
         budget = f"{iterations} iterations" if iterations is not None else f"{time_limit:g} s"
         raise PlanningError(f"{planner_name} found no valid path within {budget} "
                             f"(status: {status}); give it more time or iterations")
+    timings["solve"] = timings.get("solve", 0.0) + solve_time
+    t0 = time.perf_counter()
     path = pdef.getSolutionPath()
     raw = og.PathGeometric(path)
     if simplify:
@@ -305,11 +480,13 @@ def _ompl_solve(si: Any, pdef: Any, objective: Any, planner_name: str, iteration
         xy = np.array([(path.getState(i)[0], path.getState(i)[1])
                        for i in range(path.getStateCount())])
         if simplify and objective_kind == "dwc":
-            fewer = valid_simplification(si, xy, tolerance=field.res)
-            if fewer is not None and objective.path_cost(fewer) <= objective.path_cost(xy):
+            u = objective.unit
+            fewer = valid_simplification(si, xy, tolerance=field.res / u)
+            if fewer is not None and objective.path_cost(fewer * u) <= objective.path_cost(
+                    xy * u):
                 xy = fewer
     else:  # Dubins curves: dense samples along them
-        path.interpolate(max(2, int(path.length() / 2.0) + 1))
+        path.interpolate(max(2, int(path.length() * UNIT / 2.0) + 1))
         xy = np.array([(path.getState(i).getX(), path.getState(i).getY())
                        for i in range(path.getStateCount())])
     if planner_name == "BITstar":
@@ -322,6 +499,7 @@ def _ompl_solve(si: Any, pdef: Any, objective: Any, planner_name: str, iteration
         vertices = int(data.numVertices())
         del data
     del planner, path, raw
+    timings["simplify"] = timings.get("simplify", 0.0) + time.perf_counter() - t0
     return xy, solve_time, vertices
 
 
@@ -333,7 +511,7 @@ def path_widths(network: RouteNetwork, xy: np.ndarray) -> np.ndarray:
     for a, b in zip(xy[:-1], xy[1:], strict=True):
         n = max(2, int(np.hypot(*(b - a)) / 2.0) + 1)
         pts = a + np.linspace(0, 1, n)[:, None] * (b - a)
-        own = shapely.distance(network.waterway.water.boundary, shapely.points(pts))
+        own = network.waterway.boundary_distance(pts[:, 0], pts[:, 1])
         out.append(float(ridge_dwc(network, pts, own).min()))
     return np.asarray(out)
 
@@ -343,4 +521,5 @@ def exact_clearance(network: RouteNetwork, xy: np.ndarray, step: float = 0.5) ->
     line = shapely.LineString(np.asarray(xy, float))
     n = max(2, int(line.length / step) + 1)
     pts = shapely.line_interpolate_point(line, np.linspace(0, line.length, n))
-    return float(shapely.distance(network.waterway.water.boundary, pts).min())
+    xy_s = shapely.get_coordinates(pts)
+    return float(network.waterway.boundary_distance(xy_s[:, 0], xy_s[:, 1]).min())

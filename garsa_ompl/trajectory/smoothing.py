@@ -92,4 +92,4 @@ def _clear(waterway: Waterway, boundary: object, pts: np.ndarray, need: float,
     line = shapely.LineString(pts)
     dense = _resample(line, check_step)
     inside = waterway.contains(dense[:, 0], dense[:, 1]).all()
-    return bool(inside and shapely.distance(boundary, shapely.points(dense)).min() >= need)
+    return bool(inside and waterway.boundary_distance(dense[:, 0], dense[:, 1]).min() >= need)

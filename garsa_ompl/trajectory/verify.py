@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-import shapely
 
 from ..ship import ShipProfile
 from ..waterway import Waterway
@@ -36,9 +35,8 @@ def verify(traj: TimedTrajectory, ship: ShipProfile, waterway: Waterway | None =
     if np.any(np.diff(traj.s) < -1e-9):
         out.append("the ship moves backwards along the path")
     if waterway is not None:
-        pts = shapely.points(traj.xy)
         inside = waterway.contains(traj.x, traj.y)
-        clear = shapely.distance(waterway.water.boundary, pts)
+        clear = waterway.boundary_distance(traj.x, traj.y)
         if not inside.all():
             out.append(f"{int((~inside).sum())} samples are not in water")
         if clear.min() < ship.min_clearance - 1e-6:

@@ -1,0 +1,249 @@
+"""The per-motion loops behind the OMPL callbacks, on straight motions over a tiled grid.
+
+OMPL calls a motion validator and an objective hundreds of thousands of times per second of
+planning, one motion at a time, so the loop along a motion is what a planner's tree size
+depends on. Both loops are written once, over flat *tables*; with numba installed (the
+``fast`` extra) they are compiled, otherwise they run as plain Python over lists. Both versions
+compute the same numbers.
+
+A table is a tiled node grid (the layout of :class:`~garsa_ompl.field.WidthField`): square
+tiles of ``T`` cells (``T + 1`` nodes a side, neighbours sharing their edge nodes) are stored
+only where the field was computed; the others are off the grid. Layout, all float64:
+
+* ``table[0:HEADER]``: ``T + 1``, ``T``, ``x0``, ``y0``, ``1 / res``, four kernel parameters
+  (``P0 .. P3``), tiles across, tiles up, values per node, offset of the node data;
+* then one entry per tile position (row-major, ``tj * tiles_across + ti``): the stored tile's
+  number, or -1;
+* then the nodes, tile after tile, row-major inside a tile, ``values per node`` each.
+
+Node ``(i, j)`` of the whole grid is at ``(x0 + i res, y0 + j res)`` metres; values between
+nodes are bilinear.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import types
+from typing import Any
+
+import numpy as np
+
+#: Index of the first tile-index entry in a table; the header before it holds the layout.
+HEADER = 16
+#: Header slots of the four kernel parameters.
+P0, P1, P2, P3 = 5, 6, 7, 8
+
+
+def locate(table: Any, x: float, y: float) -> tuple[int, float, float]:
+    """Index of the lower-left node of the cell holding (x, y) m, and the position (tx, ty)
+    in [0, 1) inside the cell; index -1 off the grid."""
+    gx = (x - table[2]) * table[4]
+    gy = (y - table[3]) * table[4]
+    if not (gx >= 0.0 and gy >= 0.0):  # also false for NaN
+        return -1, 0.0, 0.0
+    i = int(gx)
+    j = int(gy)
+    t = int(table[1])
+    ti = i // t
+    tj = j // t
+    ntx = int(table[9])
+    if ti >= ntx or tj >= int(table[10]):
+        return -1, 0.0, 0.0
+    tile = int(table[HEADER + tj * ntx + ti])
+    if tile < 0:
+        return -1, 0.0, 0.0
+    n1 = int(table[0])
+    k = int(table[12]) + int(table[11]) * (tile * n1 * n1 + (j - tj * t) * n1 + (i - ti * t))
+    return k, gx - i, gy - j
+
+
+def value_at(table: Any, x: float, y: float, outside: float) -> float:
+    """Bilinear value at (x, y) m of a one-value-per-node table; ``outside`` off the grid."""
+    k, tx, ty = locate(table, x, y)
+    if k < 0:
+        return outside
+    row = int(table[0])
+    a = table[k]
+    b = table[k + 1]
+    c = table[k + row]
+    d = table[k + row + 1]
+    return (a + (b - a) * tx) * (1.0 - ty) + (c + (d - c) * tx) * ty
+
+
+def margin_at(table: Any, x: float, y: float) -> float:
+    """Bilinear margin (m) at (x, y) m from a ``margin_table``; -inf off the grid."""
+    return value_at(table, x, y, -math.inf)
+
+
+def trace_step(table: Any, margin: float) -> float:
+    """How far (m) a point with ``margin`` m may move before the next check: ``margin /
+    slope`` (a field of slope at most ``slope`` cannot cross zero sooner), clipped to
+    [min_step, max_step]."""
+    step = margin / table[P2]
+    if step < table[P0]:
+        return table[P0]
+    return table[P1] if step > table[P1] else step
+
+
+def trace_straight(table: Any, x1: float, y1: float, x2: float, y2: float) -> bool:
+    """Sphere tracing from (x1, y1) to (x2, y2) m: True if the margin stays >= 0 on the way.
+
+    ``table`` comes from ``margin_table``. Checks the end point first, then steps from the
+    start by ``trace_step``; off the grid is invalid.
+    """
+    if not (margin_at(table, x2, y2) >= 0.0):
+        return False
+    return trace_fraction(table, x1, y1, x2, y2) >= 1.0
+
+
+def trace_fraction(table: Any, x1: float, y1: float, x2: float, y2: float) -> float:
+    """The fraction of the motion (x1, y1)-(x2, y2) m known valid by sphere tracing: 1.0 when
+    the margin stays >= 0 all the way to a valid end point, else the position of the last
+    valid check (0.0 when the start itself is invalid)."""
+    end_ok = margin_at(table, x2, y2) >= 0.0
+    dx = x2 - x1
+    dy = y2 - y1
+    length = math.hypot(dx, dy)
+    t = 0.0
+    x = x1
+    y = y1
+    last = 0.0
+    while True:
+        m = margin_at(table, x, y)
+        if not (m >= 0.0):
+            return last
+        last = t
+        if length == 0.0:
+            return 1.0 if end_ok else 0.0
+        t += trace_step(table, m) / length
+        if t >= 1.0:
+            return 1.0 if end_ok else last
+        x = x1 + dx * t
+        y = y1 + dy * t
+
+
+def integrand_step(table: Any, x: float, y: float, run: float,
+                   rest: float) -> tuple[float, float]:
+    """One midpoint step of the integral in an ``integrand_table``: the midpoint (x, y) m of a
+    step of ``run`` m with ``rest`` m left from the step's start. Returns the step's cost and
+    its length, which is longer than ``run`` (up to ``rest``) where ``zone`` says the integrand
+    is exactly ``base`` all round: every point within ``zone`` of the midpoint costs ``base``.
+    Off the grid the integrand is ``outside``."""
+    k, tx, ty = locate(table, x, y)
+    if k < 0:
+        return table[P1] * run, run
+    row = 2 * int(table[0])  # f at k, zone at k + 1 (interleaved)
+    za = table[k + 1]
+    zb = table[k + 3]
+    zc = table[k + row + 1]
+    zd = table[k + row + 3]
+    free = (za + (zb - za) * tx) * (1.0 - ty) + (zc + (zd - zc) * tx) * ty - table[P3]
+    if free > run:
+        run = 0.5 * run + free
+        if run > rest:
+            run = rest
+        return table[P0] * run, run
+    fa = table[k]
+    fb = table[k + 2]
+    fc = table[k + row]
+    fd = table[k + row + 2]
+    return ((fa + (fb - fa) * tx) * (1.0 - ty) + (fc + (fd - fc) * tx) * ty) * run, run
+
+
+def integrate_straight(table: Any, x1: float, y1: float, x2: float, y2: float) -> float:
+    """Integral along the segment (x1, y1)-(x2, y2) m of the integrand in ``table``.
+
+    ``table`` comes from ``integrand_table``: the bilinear integrand ``f`` (per metre) and
+    ``zone``, a lower bound (m) of the distance to the nearest point where ``f`` exceeds
+    ``base``, before its interpolation slack. Midpoint rule at ``step`` m, by
+    ``integrand_step``.
+    """
+    dx = x2 - x1
+    dy = y2 - y1
+    length = math.hypot(dx, dy)
+    if length == 0.0:
+        return 0.0
+    step = table[P2]
+    inv_len = 1.0 / length
+    total = 0.0
+    s = 0.0
+    while s < length:
+        run = step if step < length - s else length - s
+        t = (s + 0.5 * run) * inv_len
+        cost, run = integrand_step(table, x1 + dx * t, y1 + dy * t, run, length - s)
+        total += cost
+        s += run
+    return total
+
+
+# Pure-Python versions, always available (tests compare the compiled ones against them):
+# bound to a snapshot of this module's names, so that they keep calling each other, not the
+# compiled pieces that replace the module's names below.
+_PURE = dict(globals())
+
+
+def _python(f: Any) -> Any:
+    return types.FunctionType(f.__code__, _PURE, f.__name__, f.__defaults__)
+
+
+PYTHON = {f.__name__: _python(f) for f in (locate, value_at, margin_at, trace_step,
+                                            trace_fraction, trace_straight, integrand_step,
+                                            integrate_straight)}
+_PURE.update(PYTHON)  # the pure versions call each other, never the compiled ones
+
+COMPILED = False
+if os.environ.get("GARSA_OMPL_NO_NUMBA", "") in ("", "0"):
+    try:
+        import numba
+    except ImportError:  # the `fast` extra is not installed: plain Python
+        pass
+    else:
+        _jit = numba.njit(cache=True, nogil=True)
+        # the module's own functions, whose names now lead to the compiled pieces
+        locate = _jit(locate)
+        value_at = _jit(value_at)
+        margin_at = _jit(margin_at)
+        trace_step = _jit(trace_step)
+        integrand_step = _jit(integrand_step)
+        trace_fraction = _jit(trace_fraction)
+        trace_straight = _jit(trace_straight)
+        integrate_straight = _jit(integrate_straight)
+        COMPILED = True
+
+
+def make_table(tile_index: np.ndarray, values: np.ndarray, x0: float, y0: float, res: float,
+               params: tuple[float, ...] = ()) -> Any:
+    """A kernel table from a tiled grid: ``tile_index`` (tiles up, tiles across; -1 where no
+    tile), ``values`` (tiles, T + 1, T + 1[, values per node]) and up to four parameters."""
+    nty, ntx = tile_index.shape
+    ntiles, n1 = values.shape[0], values.shape[1]
+    width = 1 if values.ndim == 3 else values.shape[3]
+    offset = HEADER + ntx * nty
+    out = np.zeros(offset + values.size)
+    out[:P0] = [n1, n1 - 1, x0, y0, 1.0 / res]
+    out[P0:P0 + len(params)] = params
+    out[9:13] = [ntx, nty, width, offset]
+    out[HEADER:offset] = tile_index.ravel()
+    out[offset:] = np.ascontiguousarray(values, dtype=np.float64).ravel()
+    assert ntiles == 0 or int(tile_index.max()) < ntiles
+    return out if COMPILED else out.tolist()
+
+
+_WARM = False
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's cache) every kernel now, on a tiny table, so that the
+    first real call inside a planning budget costs nothing extra."""
+    global _WARM
+    if _WARM or not COMPILED:
+        return
+    index = np.zeros((1, 1))
+    one = make_table(index, np.ones((1, 3, 3)), 0.0, 0.0, 1.0, (0.1, 10.0, 2.2))
+    two = make_table(index, np.ones((1, 3, 3, 2)), 0.0, 0.0, 1.0, (0.1, 10.0, 1.0, 0.0))
+    trace_straight(one, 0.1, 0.1, 1.5, 1.5)
+    trace_fraction(one, 0.1, 0.1, 1.5, 1.5)
+    value_at(one, 0.5, 0.5, 0.0)
+    integrate_straight(two, 0.1, 0.1, 1.5, 1.5)
+    _WARM = True
