@@ -96,11 +96,11 @@ class CorridorDiscs:
         return (float((xy[:, 0] - r).min()), float((xy[:, 1] - r).min()),
                 float((xy[:, 0] + r).max()), float((xy[:, 1] + r).max()))
 
-    def legs(self, min_fill: float = 0.2) -> list[tuple[float, float]]:
+    def legs(self, min_fill: float = 0.2, min_leg: float = 2000.0) -> list[tuple[float, float]]:
         """Arc ranges (s0, s1) m that split the route where its corridor fills less than
         ``min_fill`` of its bounding box (a long or winding corridor, where a planner sampling
         the box would mostly miss it): halved until each leg fills enough or is shorter than
-        eight corridor radii."""
+        ``max(min_leg, 8 corridor radii)`` m."""
         out: list[tuple[float, float]] = []
         todo = [(float(self.s[0]), float(self.s[-1]))]
         while todo:
@@ -110,7 +110,7 @@ class CorridorDiscs:
             x0, y0, x1, y1 = self.window(0.0, s0, s1)
             fill = (s1 - s0 + 2 * r) * 2 * r / max((x1 - x0) * (y1 - y0), 1e-9)
             inner = self.s[sel][1:-1]
-            if fill >= min_fill or s1 - s0 < 8 * r or len(inner) == 0:
+            if fill >= min_fill or s1 - s0 < max(min_leg, 8 * r) or len(inner) == 0:
                 out.append((s0, s1))
                 continue
             mid = float(inner[np.argmin(np.abs(inner - 0.5 * (s0 + s1)))])

@@ -4,8 +4,8 @@ The route is the best-ranked one the ship fits (minimum DWC at least its ``min_c
 What the route offers the ship is ``c_offer = min(xi, the route's min DWC, the clearance of the
 start, the clearance of the goal)``; every state of the path must keep ``max(min_clearance,
 keep * c_offer)`` from the shore (``keep`` 0.8 by default; in the corridor only: without it,
-the ship's ``min_clearance`` alone), so the path keeps the clearance its route offers. The width field covers only the route's corridor
-(:class:`~garsa_ompl.field.CorridorDiscs`) at a resolution chosen from ``c_offer`` (a tenth of
+the ship's ``min_clearance`` alone), so the path keeps the clearance its route offers. The
+width field covers only the route's corridor (:class:`~garsa_ompl.field.CorridorDiscs`) at a resolution chosen from ``c_offer`` (a tenth of
 it, 0.5-5 m; the field's error bound is its resolution), so memory grows with the corridor's
 area, not with the chart's; a grid past :data:`~garsa_ompl.field.MAX_NODES` nodes is refused
 up front. States are restricted to the corridor
@@ -16,7 +16,8 @@ is :class:`~garsa_ompl.base.DynamicWidthObjective`. OMPL works in kilometres (``
 The solution is shortcut by OMPL's ``PathSimplifier`` (which uses the same motion validator, so
 it stays valid). In the corridor with the DWC objective, the route's own polyline (simplified
 as far as the motion checks allow) is a candidate too: the answer is whichever costs less, so
-the path is never worse than the assessed route under the objective. Every returned path is
+the path is never worse than the assessed route under the objective, and it is the answer
+(``from_route``) where the planner found no path within its budget. Every returned path is
 re-checked against the water polygon itself.
 
 Planning runs under an iteration budget (reproducible with a seed) and a time limit (not
@@ -409,15 +410,26 @@ def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, start: np
             raise PlanningError("the GARSA route does not pass the ship's validity checks")
         xy, vertices = fewer * u, len(fewer)
     else:
-        xy, solve_time, vertices = _ompl_solve(si, pdef, objective, planner_name, iterations,
-                                               time_limit, field, headings, objective_kind,
-                                               simplify, timings)
-        xy = xy * u
-        if use_corridor and objective_kind == "dwc" and headings is None:
+        refine = use_corridor and objective_kind == "dwc" and headings is None
+        try:
+            xy, solve_time, vertices = _ompl_solve(si, pdef, objective, planner_name,
+                                                   iterations, time_limit, field, headings,
+                                                   objective_kind, simplify, timings)
+            xy = xy * u
+        except PlanningError:
+            if not refine:
+                raise
+            xy, solve_time, vertices = None, time_limit, 0  # the route answers below
+        if refine:
             # the route itself, simplified as far as the motion checks allow, is a candidate
+            # (and the answer where the planner found no path within its budget)
             own = valid_simplification(si, leg_route / u, tolerance=20.0 / u)
-            if own is not None and objective.path_cost(own * u) < objective.path_cost(xy):
+            if own is not None and (xy is None or objective.path_cost(own * u)
+                                    < objective.path_cost(xy)):
                 xy, from_route = own * u, True
+            if xy is None:
+                raise PlanningError(f"{planner_name} found no valid path and the route does "
+                                    "not pass the ship's validity checks")
         validator.release()
         if isinstance(objective, DynamicWidthObjective):
             objective.release()

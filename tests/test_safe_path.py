@@ -1,0 +1,73 @@
+"""The sailed path keeps the safety GARSA assessed: a dog-leg channel and a canal with bends,
+where a length-optimal path would cut the inner corners, and the trajectory after them."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import shapely
+
+from garsa_ompl import Waterway, build_network
+from garsa_ompl.geometric import plan
+from garsa_ompl.ship import ShipProfile
+from garsa_ompl.trajectory import smooth_path
+
+SHIP = ShipProfile(beam=12.0, margin=5.0)
+
+
+def _channel(centre: list[tuple[float, float]], half_width: float) -> Waterway:
+    line = shapely.LineString(centre)
+    water = line.buffer(half_width, cap_style="flat", join_style="mitre")
+    return Waterway.from_geometry(water)
+
+
+@pytest.fixture(scope="module")
+def dog_leg():
+    # 300 m wide: 3 km east, a right angle, 3 km north
+    centre = [(0.0, 0.0), (3000.0, 0.0), (3000.0, 3000.0)]
+    ww = _channel(centre, 150.0)
+    return ww, build_network(ww), centre
+
+
+@pytest.fixture(scope="module")
+def canal():
+    # 60 m wide with two 45 degree bends
+    centre = [(0.0, 0.0), (1500.0, 0.0), (2500.0, 1000.0), (4000.0, 1000.0)]
+    ww = _channel(centre, 30.0)
+    return ww, build_network(ww), shapely.LineString(centre)
+
+
+@pytest.mark.parametrize("planner", ["RRTstar", "BITstar"])
+def test_dog_leg_path_keeps_its_distance_at_the_inner_corner(dog_leg, planner):
+    ww, net, _ = dog_leg
+    res = plan(net, (100.0, 0.0), (3000.0, 2900.0), ship=SHIP, planner=planner,
+               iterations=4000)
+    clear = ww.clearance(res.xy[:, 0], res.xy[:, 1])
+    dense = shapely.line_interpolate_point(shapely.LineString(res.xy),
+                                           np.linspace(0, 1, 2000), normalized=True)
+    dense_xy = shapely.get_coordinates(dense)
+    assert ww.clearance(dense_xy[:, 0], dense_xy[:, 1]).min() >= 60.0
+    assert clear.min() >= 0.8 * res.c_offer
+    # the inner corner is at (2850, 150): a length-optimal path passes it at the ship's 11 m
+    corner = np.hypot(dense_xy[:, 0] - 2850.0, dense_xy[:, 1] - 150.0).min()
+    assert corner >= 55.0
+    assert res.metrics.length_m <= res.route.length + 1e-6
+
+
+def test_canal_path_follows_the_centre_line(canal):
+    ww, net, centre = canal
+    res = plan(net, (50.0, 0.0), (3950.0, 1000.0), ship=SHIP, iterations=4000)
+    dense = shapely.line_interpolate_point(shapely.LineString(res.xy),
+                                           np.linspace(0, 1, 3000), normalized=True)
+    off = shapely.distance(centre, dense)
+    assert np.percentile(off, 95) <= 4.0 and off.max() <= 8.0
+    assert res.metrics.min_clearance_m >= 0.8 * res.c_offer
+
+
+def test_trajectory_keeps_the_path_clearance(dog_leg):
+    ww, net, _ = dog_leg
+    res = plan(net, (100.0, 0.0), (3000.0, 2900.0), ship=SHIP, iterations=3000)
+    need = max(SHIP.min_clearance, res.metrics.min_clearance_m - 1.0)
+    smooth = smooth_path(ww, res.xy, need)
+    c = ww.clearance(smooth.xy[:, 0], smooth.xy[:, 1])
+    assert c.min() >= res.metrics.min_clearance_m - 1.0 - 1e-6
