@@ -173,7 +173,7 @@ def test_plan_json_and_seeded_runs_are_reproducible(tmp_path, harbour):
     (["plan", "--planner", "Nope"], "unknown planner"),
     (["plan", "--beam", "500"], "wide enough"),
     (["plan", "--start", "562200,5930604"], "too close to the shore"),
-    (["plan", "--iterations", "2"], "no valid path"),
+    (["plan", "--iterations", "2", "--no-corridor"], "no valid path"),
     (["plan", "--start", "562200,5930700,90"], "heading for both"),
 ])
 def test_plan_bad_input_exit_2(capsys, argv, needle):

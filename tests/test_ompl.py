@@ -248,7 +248,10 @@ def test_bad_planner_requests_fail_clearly(harbour_net, harbour_points):
     with pytest.raises(ParameterError, match="unknown planner"):
         plan(harbour_net, s, g, planner="Frobnicate", iterations=10)
     with pytest.raises(PlanningError, match="no valid path within 3 iterations"):
-        plan(harbour_net, s, g, planner="RRTstar", iterations=3)
+        plan(harbour_net, s, g, planner="RRTstar", iterations=3, corridor=False)
+    # in the corridor the route itself answers when the planner's budget finds nothing
+    short = plan(harbour_net, s, g, planner="RRTstar", iterations=3)
+    assert short.from_route and short.metrics.min_clearance_m >= short.required_clearance
     with pytest.raises(NoRouteError, match="wide enough"):
         plan(harbour_net, s, g, ship=ShipProfile(beam=300.0), iterations=10)
     near_quay = (s[0], 605.0 + 5_930_000.0)  # 5 m from the dock head

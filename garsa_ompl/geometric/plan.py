@@ -7,8 +7,8 @@ keep * c_offer)`` from the shore (``keep`` 0.8 by default; in the corridor only:
 the ship's ``min_clearance`` alone), so the path keeps the clearance its route offers. The
 width field covers only the route's corridor (:class:`~garsa_ompl.field.CorridorDiscs`) at a
 resolution chosen from ``c_offer`` (a tenth of it, 0.5-5 m; the field's error bound is its
-resolution), so memory grows with the corridor's area, not with the chart's; a grid past :data:`~garsa_ompl.field.MAX_NODES` nodes is refused
-up front. States are restricted to the corridor
+resolution), so memory grows with the corridor's area, not with the chart's; a grid past
+:data:`~garsa_ompl.field.MAX_NODES` nodes is refused up front. States are restricted to the corridor
 (:class:`~garsa_ompl.base.CorridorValidityChecker`, unless ``corridor=False``); the objective
 is :class:`~garsa_ompl.base.DynamicWidthObjective`. OMPL works in kilometres (``UNIT``): OMPL
 2.0.1's AORRTC loses its neighbours to float rounding at coordinates of thousands of units.
