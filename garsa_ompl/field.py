@@ -141,7 +141,7 @@ class WidthField:
     corridor_tiles: np.ndarray | None = None
     corridor: CorridorDiscs | None = None
     saturation: float = math.inf
-    _tables: dict[str, Any] = field(default_factory=dict, repr=False)
+    _tables: dict[Any, Any] = field(default_factory=dict, repr=False)
 
     def __post_init__(self) -> None:
         self._kernels = kernels

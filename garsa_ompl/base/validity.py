@@ -93,7 +93,7 @@ class WidthValidityChecker(ob.StateValidityChecker):
             # OMPL finds the instance's attribute before the class's: the same check as
             # isValid below, without its attribute look-ups
             if self._straight:
-                self.isValid = lambda s: at(table, s[0], s[1]) >= 0.0  # type: ignore[method-assign]
+                self.isValid = lambda s: at(table, s[0], s[1]) >= 0.0  # type: ignore[method-assign,assignment]
 
     def isValid(self, state: Any) -> bool:  # noqa: N802 (OMPL's name)
         x, y = self._xy(state)

@@ -419,7 +419,7 @@ def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, start: np
         except PlanningError:
             if not refine:
                 raise
-            xy, solve_time, vertices = None, time_limit, 0  # the route answers below
+            xy, solve_time, vertices = None, time_limit, 0  # type: ignore[assignment]
         if refine:
             # the route itself, simplified as far as the motion checks allow, is a candidate
             # (and the answer where the planner found no path within its budget)
@@ -434,6 +434,7 @@ def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, start: np
         if isinstance(objective, DynamicWidthObjective):
             objective.release()
     del pdef, objective, validator, checker, si, space, s_state, g_state
+    assert xy is not None
     return xy, solve_time, vertices, from_route
 
 
