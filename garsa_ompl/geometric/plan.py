@@ -516,19 +516,6 @@ def _ompl_solve(si: Any, pdef: Any, objective: Any, planner_name: str, iteration
     return xy, solve_time, vertices
 
 
-def path_widths(network: RouteNetwork, xy: np.ndarray) -> np.ndarray:
-    """Smallest DWC (m) met on each leg of a polyline (for RTZ cross-track limits)."""
-    from ..field import ridge_dwc
-
-    out = []
-    for a, b in zip(xy[:-1], xy[1:], strict=True):
-        n = max(2, int(np.hypot(*(b - a)) / 2.0) + 1)
-        pts = a + np.linspace(0, 1, n)[:, None] * (b - a)
-        own = network.waterway.boundary_distance(pts[:, 0], pts[:, 1])
-        out.append(float(ridge_dwc(network, pts, own).min()))
-    return np.asarray(out)
-
-
 def exact_clearance(network: RouteNetwork, xy: np.ndarray, step: float = 0.5) -> float:
     """Smallest exact clearance (m) along a polyline, sampled every ``step`` m."""
     line = shapely.LineString(np.asarray(xy, float))
