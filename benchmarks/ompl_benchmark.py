@@ -26,13 +26,13 @@ from ompl import util as ou
 from garsa_ompl import Waterway, assess, build_network, bundled_map
 from garsa_ompl.base import (
     ClearanceMotionValidator,
-    Corridor,
     CorridorValidityChecker,
     DynamicWidthObjective,
     bounded,
 )
-from garsa_ompl.field import WidthField
+from garsa_ompl.field import CORRIDOR_CAP_XI, CorridorDiscs, WidthField
 from garsa_ompl.ship import ShipProfile
+from garsa_ompl.spi import DEFAULT_XI_M
 
 OUT = Path(__file__).resolve().parent / "results"
 
@@ -44,13 +44,15 @@ def run(runs: int, seconds: float) -> Path:
     s, g = (tuple(p) for p in ww.to_local(np.array([ww.default_start, ww.default_goal])))
     ship = ShipProfile()
     route = next(r for r in assess(net, s, g).routes if r.min_dwc >= ship.min_clearance)
-    lo, hi = route.xy.min(axis=0) - 300, route.xy.max(axis=0) + 300
-    field = WidthField.from_network(net, window=(lo[0], lo[1], hi[0], hi[1]))
-    corridor = Corridor.of_route(route.xy, field, ship.beam / 2)
+    res = 3.0
+    discs = CorridorDiscs.of_route(route.xy, route.width, ship.beam / 2,
+                                   CORRIDOR_CAP_XI * DEFAULT_XI_M, res, net.deviation,
+                                   clearance=ww.clearance(route.xy[:, 0], route.xy[:, 1]))
+    field = WidthField.from_network(net, res=res, corridor=discs)
     space = bounded(ob.RealVectorStateSpace(2), field)
     ss = og.SimpleSetup(space)
     si = ss.getSpaceInformation()
-    checker = CorridorValidityChecker(si, field, ship.min_clearance, corridor)
+    checker = CorridorValidityChecker(si, field, ship.min_clearance)
     ss.setStateValidityChecker(checker)
     validator = ClearanceMotionValidator(si, checker)
     si.setMotionValidator(validator)
@@ -60,7 +62,8 @@ def run(runs: int, seconds: float) -> Path:
     objective = DynamicWidthObjective(si, field)
     ss.setOptimizationObjective(objective)
     ss.setup()
-    bench = ot.Benchmark(ss, "garsa harbour, DWC objective in the SPI-best corridor")
+    # one word: OMPL's log parser keeps only the last word of an experiment name
+    bench = ot.Benchmark(ss, "garsa_harbour_dwc_objective_in_the_spi_best_corridor")
     planners = [og.RRTstar(si), og.InformedRRTstar(si), og.SORRTstar(si), og.BITstar(si)]
     for p in planners:
         bench.addPlanner(p)

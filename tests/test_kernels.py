@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+import shapely
 from ompl import base as ob
 from ompl import geometric as og
 
@@ -144,12 +145,17 @@ def test_tiles_exist_only_round_the_corridor(harbour_net):
     ww = harbour_net.waterway
     s, g = ww.to_local(np.array([ww.default_start, ww.default_goal]))
     route = assess(harbour_net, tuple(s), tuple(g)).routes[0]
-    discs = CorridorDiscs.of_route(route.xy, route.width, 6.0, 280.0, 2.0)
+    discs = CorridorDiscs.of_route(route.xy, route.width, 6.0, 280.0, 2.0,
+                                   harbour_net.deviation,
+                                   clearance=ww.clearance(route.xy[:, 0], route.xy[:, 1]))
     field = WidthField.from_network(harbour_net, res=2.0, corridor=discs)
     nty, ntx = field.tile_index.shape
     assert field.nodes < 0.6 * ntx * nty * (TILE + 1) ** 2
     depth = field.corridor_many(route.xy)
     assert (depth > -1e-9).all()  # the route lies in its corridor
+    polygon = discs.polygon()
+    inside = shapely.contains_xy(polygon.buffer(field.res), route.xy[:, 0], route.xy[:, 1])
+    assert inside.all() and polygon.within(harbour_net.waterway.water)
     x0, y0, x1, y1 = field.bounds
     rng = np.random.default_rng(7)
     pts = rng.uniform([x0, y0], [x1, y1], (5000, 2))
@@ -157,3 +163,9 @@ def test_tiles_exist_only_round_the_corridor(harbour_net):
     off = ~np.isfinite(c)
     assert off.any() and not off.all()
     assert (field.corridor_many(pts)[~off] >= -4 * field.res - 1e-9).all()
+    # never water on land: at every stored node off the water by more than the field's
+    # error, the clearance is < 0 (a corridor disc reaching onto land broke this)
+    gx, gy = field.node_xy()
+    px, py, node_c = gx.ravel(), gy.ravel(), field.clearance_tiles.ravel()
+    far = ~ww.contains(px, py) & (ww.boundary_distance(px, py) > field.error_m)
+    assert far.sum() > 50 and (node_c[far] < 0).all()

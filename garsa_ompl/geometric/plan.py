@@ -79,7 +79,8 @@ class PlanningError(GarsaError):
 class PlanResult:
     """A planned path (local m) with the route it refines and the evaluator's scores.
 
-    ``vertices`` is the planner's tree size (for BIT*, the samples it drew); ``c_offer`` (m)
+    ``vertices`` is the planner's tree size (for BIT*, the samples it drew); ``corridor`` the
+    corridor's discs (``corridor.polygon()`` draws it); ``c_offer`` (m)
     the clearance the route offers and ``required_clearance`` (m) what every state kept;
     ``from_route`` is True when the route's own polyline cost less than the planner's path
     and was returned; ``field`` is the width field planned on; ``timings`` the seconds of
@@ -98,11 +99,6 @@ class PlanResult:
     from_route: bool = False
     field: WidthField | None = None
     timings: dict[str, float] | None = None
-
-    @property
-    def corridor_polygon(self) -> Any:
-        """The corridor as a polygon (local m), or None without one."""
-        return None if self.corridor is None else self.corridor.polygon()
 
 
 def _make_planner(name: str, si: Any) -> Any:
@@ -234,13 +230,15 @@ def _plan_field(network: RouteNetwork, route: Route, ship: ShipProfile, xi: floa
     the node limit is retried at coarser resolutions while the resolution stays within a
     quarter of the clearance the route offers (and RES_MAX), then refused."""
     limit = res if fixed else max(res, min(RES_MAX, c_offer / 4.0))
+    own = network.waterway.clearance(route.xy[:, 0], route.xy[:, 1]) if use_corridor else None
     while True:
         discs = None
         saturation = max(xi, required) + SATURATION_CELLS * res
         try:
             if use_corridor:
                 discs = CorridorDiscs.of_route(route.xy, route.width, 0.5 * ship.beam,
-                                               CORRIDOR_CAP_XI * xi, res, network.deviation)
+                                               CORRIDOR_CAP_XI * xi, res, network.deviation,
+                                               clearance=own)
                 return WidthField.from_network(network, res=res, corridor=discs,
                                                saturation=saturation), discs
             return WidthField.from_network(network, res=res, saturation=saturation), None
@@ -298,7 +296,7 @@ def _solve(network: RouteNetwork, route: Route, start: tuple[float, float],
         from_route = from_route or own
     xy = np.concatenate(xy_parts)
     if len(legs) > 1 and use_corridor and objective_kind == "dwc":
-        xy, shorter = _join_legs(network, field, xy, ship, required, xi, length_weight)
+        xy, _ = _join_legs(network, field, xy, ship, required, xi, length_weight)
     timings["legs"] = float(len(legs))
     t0 = clock()
     metrics = evaluate_path(network, xy, xi=xi, ds=network.ds)
