@@ -391,16 +391,10 @@ def _trajectory(args: argparse.Namespace, waterway: Waterway, net: RouteNetwork,
                 res: Any, ship: ShipProfile) -> tuple[Any, dict[str, Any]]:
     """Time-parameterise a plan (ruckig along the smoothed path, or the DWA baseline) and
     report it; the smoothing keeps the path's own clearance less 1 m."""
-    from .field import ridge_dwc
-    from .trajectory import dwa_follow, smooth_path, time_parameterise, verify
+    from .trajectory import dwa_follow, follow_path, verify
 
-    xy = res.xy
     if args.follower == "ruckig":
-        keep = max(ship.min_clearance, res.metrics.min_clearance_m - 1.0)
-        smooth = smooth_path(waterway, xy, keep)
-        own = waterway.clearance(smooth.xy[:, 0], smooth.xy[:, 1])
-        traj = time_parameterise(smooth, ridge_dwc(net, smooth.xy, own), ship, xi=args.xi,
-                                 dt=args.dt)
+        smooth, traj = follow_path(net, res.xy, ship, xi=args.xi, dt=args.dt)
         status = f"smoothed, max curvature {smooth.max_curvature:.4f} 1/m"
     else:
         result = dwa_follow(res.route.xy, res.field, ship, dt=args.dt)

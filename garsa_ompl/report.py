@@ -15,13 +15,12 @@ from pathlib import Path
 
 from .baselines import astar, rasterise
 from .evaluate import PathMetrics, evaluate_path
-from .field import ridge_dwc
 from .geometric import plan
 from .network import RouteNetwork
 from .routes import assess
 from .ship import ShipProfile
 from .spi import DEFAULT_XI_M
-from .trajectory import smooth_path, time_parameterise, verify
+from .trajectory import follow_path, verify
 
 
 def _img(path: Path) -> str:
@@ -49,9 +48,7 @@ def write_report(network: RouteNetwork, start: tuple[float, float], goal: tuple[
                  objective="length", corridor=False)
     grid = rasterise(ww, 5.0, min_clearance=ship.min_clearance)
     a_star = astar(grid, start, goal)
-    smooth = smooth_path(ww, planned.xy, ship.min_clearance)
-    own = ww.boundary_distance(smooth.xy[:, 0], smooth.xy[:, 1])
-    traj = time_parameterise(smooth, ridge_dwc(network, smooth.xy, own), ship, xi=xi)
+    _, traj = follow_path(network, planned.xy, ship, xi=xi)
     problems = verify(traj, ship, ww)
     paths = {"A* (grid)": a_star, "RRT* (length)": plain.xy, "GARSA + RRT* + ruckig": traj.xy}
     with tempfile.TemporaryDirectory(dir=out) as tmp:

@@ -40,7 +40,6 @@ def smooth_path(waterway: Waterway, xy: np.ndarray, min_clearance: float,
     xy = np.asarray(xy, float)
     line = shapely.LineString(xy)
     dense = _resample(line, 4.0)
-    boundary = waterway.water.boundary
     dev = float(deviation)
     while dev >= 0.0:
         if len(dense) >= 4:
@@ -50,7 +49,7 @@ def smooth_path(waterway: Waterway, xy: np.ndarray, min_clearance: float,
             cand = _sample_spline(tck, line.length, step)
         else:
             cand = None
-        if cand is not None and _clear(waterway, boundary, cand[0], min_clearance, check_step):
+        if cand is not None and _clear(waterway, cand[0], min_clearance, check_step):
             return SmoothPath(cand[0], cand[1], cand[2], cand[3], dev)
         if dev == 0.0:
             break
@@ -87,7 +86,7 @@ def _sample_spline(tck: object, approx_len: float, step: float) -> tuple[
     return np.column_stack([x, y]), si, heading, curv
 
 
-def _clear(waterway: Waterway, boundary: object, pts: np.ndarray, need: float,
+def _clear(waterway: Waterway, pts: np.ndarray, need: float,
            check_step: float) -> bool:
     line = shapely.LineString(pts)
     dense = _resample(line, check_step)

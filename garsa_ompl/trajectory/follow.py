@@ -1,0 +1,35 @@
+"""One way from a planned path to a timed trajectory that keeps the path's clearance."""
+
+from __future__ import annotations
+
+import numpy as np
+import shapely
+
+from ..field import ridge_dwc
+from ..network import RouteNetwork
+from ..ship import ShipProfile
+from ..spi import DEFAULT_XI_M
+from .ruckig_profile import TimedTrajectory, time_parameterise
+from .smoothing import SmoothPath, smooth_path
+
+#: How much clearance (m) smoothing may give up against the planned path.
+CLEARANCE_GIVE_M = 1.0
+
+
+def follow_path(network: RouteNetwork, xy: np.ndarray, ship: ShipProfile,
+                xi: float = DEFAULT_XI_M, dt: float = 1.0) -> tuple[SmoothPath,
+                                                                    TimedTrajectory]:
+    """Smooth a planned path (local m) keeping its own minimum clearance less
+    ``CLEARANCE_GIVE_M`` (never below ``ship.min_clearance``), then time-parameterise it with
+    ruckig under the DWC along it (sample step ``dt`` s)."""
+    ww = network.waterway
+    xy = np.asarray(xy, float)
+    line = shapely.LineString(xy)
+    dense = shapely.get_coordinates(shapely.line_interpolate_point(
+        line, np.linspace(0.0, line.length, max(2, int(line.length) + 1))))
+    path_min = float(ww.clearance(dense[:, 0], dense[:, 1]).min())
+    keep = max(ship.min_clearance, path_min - CLEARANCE_GIVE_M)
+    smooth = smooth_path(ww, xy, keep)
+    own = ww.boundary_distance(smooth.xy[:, 0], smooth.xy[:, 1])
+    traj = time_parameterise(smooth, ridge_dwc(network, smooth.xy, own), ship, xi=xi, dt=dt)
+    return smooth, traj
