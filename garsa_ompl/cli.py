@@ -164,6 +164,8 @@ def _parser() -> argparse.ArgumentParser:
                    "(m, default %(default)s)")
     a.add_argument("--max-routes", type=int, default=DEFAULT_MAX_ROUTES,
                    help="cap on enumerated routes, shortest first (default %(default)s)")
+    a.add_argument("--all-variants", action="store_true", help="list every route, also those "
+                   "that differ only by the side of islands under 1 ha they pass")
     a.add_argument("--json", type=Path, help="write the ranking as JSON")
     a.add_argument("--plot", type=Path, help="write a PNG: network heat map, routes, W(s)")
     a.add_argument("--gpx", type=Path, help="write the best route as GPX (WGS84 waypoints)")
@@ -262,7 +264,8 @@ def _cmd_assess(args: argparse.Namespace) -> int:
     _check_outputs([args.json, args.geojson, args.plot, args.gpx, args.rtz])
     waterway, net = _load(args)
     s_local, g_local = _endpoints(args, waterway)
-    result = assess(net, s_local, g_local, xi=args.xi, max_routes=args.max_routes)
+    result = assess(net, s_local, g_local, xi=args.xi, max_routes=args.max_routes,
+                    all_variants=args.all_variants)
     _print_table(waterway, net, result, args.xi)
     if args.json:
         write_json(args.json, assessment_json(net, result, args.xi))
@@ -476,13 +479,18 @@ def _print_table(waterway: Waterway, net: RouteNetwork, result: Assessment, xi: 
     print(f"network: {s['junctions']} junctions, {s['dead_ends']} dead ends, "
           f"{s['edges']} pathways, {s['length_m']:.0f} m of ridge")
     more = f" (capped at {result.max_routes}: more exist)" if result.truncated else ""
-    print(f"{len(result.routes)} candidate routes{more}, best first:")
+    fam = "" if sum(result.variants) == len(result.routes) else (
+        f" (one per family of {sum(result.variants)} variants round islets under 1 ha)")
+    print(f"{len(result.routes)} candidate routes{more}{fam}, best first "
+          "(* dominated: another is at least as safe and shorter):")
     print(f"{'route':>5}  {'mean DWC (m)':>12}  {'min DWC (m)':>11}  {'length (m)':>10}  "
-          f"{'SPI':>9}")
+          f"{'SPI':>9}  {'variants':>8}")
     for i, r in enumerate(result.routes):
         spi = spi_text(r.spi)
+        mark = "*" if result.dominated and result.dominated[i] else " "
+        n = result.variants[i] if result.variants else 1
         print(f"{i + 1:>5}  {r.mean_dwc:>12.0f}  {r.min_dwc:>11.0f}  {r.length:>10.0f}  "
-              f"{spi:>9}")
+              f"{spi:>9}{mark} {n:>8}")
 
 
 def _join_negative_points(argv: Sequence[str]) -> list[str]:

@@ -49,7 +49,10 @@ def assessment_json(network: RouteNetwork, assessment: Assessment, xi: float) ->
         "xi_m": xi,
         "ds_m": network.ds,
         "network": network.summary(),
-        "routes": [route_record(ww, r, i + 1) for i, r in enumerate(assessment.routes)],
+        "routes": [{**route_record(ww, r, i + 1),
+                    "dominated": bool(assessment.dominated[i]) if assessment.dominated else False,
+                    "variants": int(assessment.variants[i]) if assessment.variants else 1}
+                   for i, r in enumerate(assessment.routes)],
     }
 
 

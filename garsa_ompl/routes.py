@@ -3,8 +3,16 @@
 Routes are the simple paths of the route network between the attached start and goal,
 enumerated shortest first (Yen's algorithm) up to ``max_routes``, then ranked by SPI: routes
 with no cross-section narrower than xi (SPI infinite) first, then by decreasing SPI, ties broken
-by the larger mean DWC. The W(s) profile is resampled at the midpoints of ``ceil(L / ds)``
-equal arc-length steps, so a route and its reverse give the same samples and the same SPI.
+by the shorter length (a detour into open water buys nothing once no section is narrow). The
+W(s) profile is resampled at the midpoints of ``ceil(L / ds)`` equal arc-length steps, so a
+route and its reverse give the same samples and the same SPI.
+
+A route is *dominated* when another one has at least its SPI and its min DWC and is shorter.
+Routes that differ only by which side of islands smaller than ``FAMILY_ISLAND_M2`` they pass
+(buffered rocks and wrecks on a chart) are *variants* of one *family*: two routes are in the
+same family when they wind the same number of times round every larger island (the winding
+of route A followed by route B reversed, round a point of the island, is zero). By default
+one route per family is reported, its best-ranked variant, with the family's size.
 """
 
 from __future__ import annotations
@@ -22,6 +30,9 @@ from .network import Anchor, Pathway, RouteNetwork
 from .spi import DEFAULT_XI_M, _check_xi, spi
 
 DEFAULT_MAX_ROUTES = 1000
+#: Islands smaller than this (m2, 1 ha: a rock or wreck cluster under the default 20 m hazard
+#: buffer) do not make route families of their own.
+FAMILY_ISLAND_M2 = 10_000.0
 
 START, GOAL = "start", "goal"
 
@@ -78,13 +89,69 @@ class Assessment:
     start: Anchor
     goal: Anchor
     max_routes: int
+    #: per reported route: Pareto-dominated by another reported route
+    dominated: tuple[bool, ...] = ()
+    #: per reported route: variants in its family (1 with ``all_variants``)
+    variants: tuple[int, ...] = ()
 
 
 def rank_key(route: Route) -> tuple[int, float, float]:
-    """Sort key: infinite SPI first, then larger SPI, then larger mean DWC."""
+    """Sort key: infinite SPI first, then larger SPI, then shorter length."""
     value = route.spi
     return (0 if math.isinf(value) else 1, -value if math.isfinite(value) else 0.0,
-            -route.mean_dwc)
+            route.length)
+
+
+def dominated(routes: list[Route]) -> np.ndarray:
+    """Per route: another route has at least its SPI and min DWC and is shorter."""
+    spi_v = np.array([r.spi for r in routes])
+    mind = np.array([r.min_dwc for r in routes])
+    length = np.array([r.length for r in routes])
+    better = ((spi_v[None, :] >= spi_v[:, None]) & (mind[None, :] >= mind[:, None])
+              & (length[None, :] < length[:, None] - 1e-9))
+    return np.asarray(better.any(axis=1), dtype=bool)
+
+
+def island_points(network: RouteNetwork, min_area: float = FAMILY_ISLAND_M2) -> np.ndarray:
+    """The most inland point (pole of inaccessibility) of every island (hole of the water) of
+    at least ``min_area`` m2."""
+    import shapely
+    from shapely.ops import polylabel
+
+    pts = []
+    for part in network.waterway.parts():
+        for ring in part.interiors:
+            hole = shapely.Polygon(ring)
+            if hole.area >= min_area:
+                pts.append(shapely.get_coordinates(polylabel(hole, tolerance=1.0))[0])
+    return np.asarray(pts, float).reshape(-1, 2)
+
+
+def winding_angles(xy: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Signed angle (rad) a polyline sweeps round each of ``points``."""
+    if len(points) == 0:
+        return np.zeros(0)
+    a = xy[:-1, None, :] - points[None, :, :]
+    b = xy[1:, None, :] - points[None, :, :]
+    cross = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    dot = (a * b).sum(axis=-1)
+    return np.arctan2(cross, dot).sum(axis=0)
+
+
+def families(routes: list[Route], points: np.ndarray) -> list[tuple[int, ...]]:
+    """Family key of each route: its winding round every island point, in whole turns,
+    relative to the first route (all share start and goal, so the differences are whole)."""
+    import shapely
+
+    if not routes:
+        return []
+    # at 1 m from the route, no simplified path reaches an island's most inland point
+    # (islands of a hectare or more are tens of metres across)
+    angles = [winding_angles(np.asarray(shapely.simplify(shapely.LineString(r.xy), 1.0,
+                                                         preserve_topology=False).coords),
+                             points) for r in routes]
+    ref = angles[0]
+    return [tuple(int(v) for v in np.rint((a - ref) / (2 * math.pi))) for a in angles]
 
 
 def assess(
@@ -93,8 +160,11 @@ def assess(
     goal: tuple[float, float],
     xi: float = DEFAULT_XI_M,
     max_routes: int = DEFAULT_MAX_ROUTES,
+    all_variants: bool = False,
 ) -> Assessment:
-    """Every candidate route from ``start`` to ``goal`` (local m), ranked by SPI."""
+    """Every candidate route from ``start`` to ``goal`` (local m), ranked by SPI; one per
+    family (see the module doc) unless ``all_variants``. ``max_routes`` caps the enumerated
+    routes, shortest first."""
     _check_xi(xi)
     if not (isinstance(max_routes, int) and max_routes >= 1):
         raise ParameterError(f"max_routes must be a positive integer, got {max_routes}")
@@ -124,7 +194,19 @@ def assess(
         w = np.concatenate([pieces[0].width] + [p.width[1:] for p in pieces[1:]])
         routes.append(Route(xy, w, tuple(nodes), network.ds, float(xi)))
     routes.sort(key=rank_key)
-    return Assessment(routes, truncated, a_start, a_goal, max_routes)
+    variants = [1] * len(routes)
+    if not all_variants and len(routes) > 1:
+        keys = families(routes, island_points(network))
+        best: dict[tuple[int, ...], int] = {}
+        count: dict[tuple[int, ...], int] = {}
+        for i, fam in enumerate(keys):
+            best.setdefault(fam, i)
+            count[fam] = count.get(fam, 0) + 1
+        keep = sorted(best.values())
+        variants = [count[keys[i]] for i in keep]
+        routes = [routes[i] for i in keep]
+    return Assessment(routes, truncated, a_start, a_goal, max_routes,
+                      tuple(bool(d) for d in dominated(routes)), tuple(variants))
 
 
 def attach(network: RouteNetwork, anchors: list[tuple[str, Anchor]]) -> nx.MultiGraph:

@@ -20,7 +20,7 @@ def test_default_run_prints_a_ranking(capsys):
     out = capsys.readouterr().out
     assert "candidate routes" in out and "SPI" in out
     lines = [ln.split() for ln in out.splitlines()]
-    lines = [t for t in lines if len(t) == 5 and t[0].isdigit() and t[1].isdigit()]
+    lines = [t for t in lines if len(t) == 6 and t[0].isdigit() and t[1].isdigit()]
     assert len(lines) >= 4 and lines[0][0] == "1"
 
 
@@ -35,7 +35,8 @@ def test_assess_json_has_the_documented_shape(tmp_path, harbour):
     ranks = [r["rank"] for r in doc["routes"]]
     assert ranks == list(range(1, len(ranks) + 1))
     for r in doc["routes"]:
-        assert set(r) == {"rank", "length_m", "mean_dwc_m", "min_dwc_m", "spi", "geometry"}
+        assert set(r) == {"rank", "length_m", "mean_dwc_m", "min_dwc_m", "spi", "geometry",
+                          "dominated", "variants"}
         assert r["spi"] == "inf" or isinstance(r["spi"], float)
         xy = np.array(r["geometry"])
         assert shapely.contains_xy(harbour.water, xy[:, 0], xy[:, 1]).all()  # map CRS
@@ -221,3 +222,21 @@ def test_plan_with_bitstar_leaves_the_output_clean():
                           timeout=300)
     assert proc.returncode == 0, proc.stderr
     assert proc.stderr == "" and "path:" in proc.stdout
+
+
+def test_first_plan_on_a_fresh_numba_cache_succeeds_within_the_default_budget(tmp_path):
+    """Numba compiles (or loads) the kernels before the planner's clock starts: on an empty
+    cache the default 1 s plan still solves, and its solve time is the budget, not the
+    compilation on top. Outside the corridor, where no route polyline stands in for a
+    planner that found nothing, so a compilation eating the budget fails the run."""
+    import os
+
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba")}
+    out = tmp_path / "p.json"
+    proc = subprocess.run([sys.executable, "-m", "garsa_ompl.cli", "plan", "--no-corridor",
+                           "--json", str(out)], capture_output=True, text=True, timeout=300,
+                          env=env)
+    assert proc.returncode == 0, proc.stderr
+    path = json.loads(out.read_text())["path"]
+    assert not path["from_route"] and path["solve_time_s"] <= 1.5
+    assert any((tmp_path / "numba").rglob("*.nbi"))  # it really compiled into the empty cache

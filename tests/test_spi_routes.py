@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 import shapely
-from shapely.geometry import box
+from shapely.geometry import Point, box
 
 from garsa_ompl import (
     NoRouteError,
@@ -18,7 +18,7 @@ from garsa_ompl import (
     build_network,
     spi,
 )
-from garsa_ompl.routes import Route, rank_key
+from garsa_ompl.routes import Route, dominated, rank_key
 
 from .conftest import island_basin
 
@@ -100,14 +100,36 @@ def test_route_cap_is_reported(harbour, harbour_net):
     assert max(r.length for r in res.routes) <= sorted(r.length for r in full.routes)[1] + 1e-6
 
 
-def test_infinite_spi_ranks_first_ties_by_mean_dwc():
-    def route(widths):
-        xy = np.c_[np.arange(len(widths), dtype=float), np.zeros(len(widths))]
+def test_spi_ties_rank_by_length_and_dominated_routes_are_marked():
+    def route(widths, length):
+        xy = np.c_[np.linspace(0.0, length, len(widths)), np.zeros(len(widths))]
         return Route(xy, np.asarray(widths, float), ("start", "goal"), 1.0, 70.0)
 
-    wide, wider, narrow = route([80] * 50), route([90] * 50), route([80] * 49 + [10])
-    ordered = sorted([narrow, wide, wider], key=rank_key)
-    assert ordered == [wider, wide, narrow]
+    short, long_ = route([80] * 50, 500.0), route([90] * 50, 800.0)
+    narrow = route([80] * 49 + [10], 300.0)
+    ordered = sorted([narrow, long_, short], key=rank_key)
+    assert ordered == [short, long_, narrow]  # both SPIs infinite: the shorter first
+    # long_ is not dominated (wider), narrow is not (shortest); a longer copy of short is
+    copy = route([80] * 50, 600.0)
+    assert dominated([short, long_, narrow, copy]).tolist() == [False, False, False, True]
+
+
+def test_small_rocks_make_one_family_of_eight_variants():
+    """Three rocks in a row in a basin: 2**3 simple routes, one family; a large island
+    splits routes into families that stay apart."""
+    basin = box(0, 0, 3000, 400)
+    rocks = [Point(x, 200).buffer(30) for x in (800, 1500, 2200)]  # ~0.28 ha each
+    water = basin.difference(shapely.union_all(rocks))
+    net = build_network(Waterway.from_geometry(water))
+    full = assess(net, (100.0, 200.0), (2900.0, 200.0), all_variants=True)
+    assert len(full.routes) == 8 and full.variants == (1,) * 8
+    one = assess(net, (100.0, 200.0), (2900.0, 200.0))
+    assert len(one.routes) == 1 and one.variants == (8,)
+    assert one.routes[0] is not None and rank_key(one.routes[0]) == rank_key(full.routes[0])
+    big = basin.difference(shapely.union_all([Point(1500, 200).buffer(120)] + rocks[:1]))
+    net2 = build_network(Waterway.from_geometry(big))
+    fam = assess(net2, (100.0, 200.0), (2900.0, 200.0))
+    assert len(fam.routes) == 2 and sorted(fam.variants) == [2, 2]
 
 
 def test_disconnected_waters_raise():
