@@ -222,6 +222,8 @@ def read_enc(
         waters.append(water)
         higher.append(cov)
     merged = _as_polygonal(shapely.union_all(waters)) if waters else None
+    if merged is not None and len(waters) > 1:
+        merged = _close_seams(merged, higher[:-1])
     if merged is None or merged.is_empty:
         raise GeometryError(f"no water is deep enough for draft {draft:g} m + UKC {ukc:g} m")
     merged = merged if merged.is_valid else _as_polygonal(shapely.make_valid(merged))
@@ -230,6 +232,31 @@ def read_enc(
     depth_vals = np.array([d for r in raw for d in r[7]], dtype=float)
     return Waterway(merged, local_crs, WGS84, name,
                     explain=_Explainer(depth_polys, depth_vals, draft, ukc))
+
+
+#: Gaps narrower than twice this (m) along a coverage seam between cells are closed.
+SEAM_GAP_M = 0.5
+
+
+def _close_seams(water: Any, coverages: list[Any]) -> Any:
+    """Close the slits the cells' coverage seams leave in merged water: a morphological
+    closing by ``SEAM_GAP_M``, kept only within ``2 SEAM_GAP_M`` of a seam (the edge of a
+    larger-scale cell's coverage), so no land away from a seam is touched."""
+    if not coverages:
+        return water
+    seams = shapely.union_all([shapely.buffer(shapely.boundary(c), 2 * SEAM_GAP_M)
+                               for c in coverages])
+    closed = shapely.buffer(shapely.buffer(water, SEAM_GAP_M, quad_segs=2, join_style="mitre"),
+                            -SEAM_GAP_M, quad_segs=2, join_style="mitre")
+    patch = shapely.intersection(closed, seams)
+    out = _as_polygonal(shapely.union(water, patch))
+    # what is left of a slit: degenerate holes (under 1 m2) on a seam
+    parts = []
+    for part in getattr(out, "geoms", [out]):
+        keep = [r for r in part.interiors
+                if shapely.Polygon(r).area >= 1.0 or not seams.intersects(r)]
+        parts.append(shapely.Polygon(part.exterior, keep))
+    return _as_polygonal(shapely.union_all(parts))
 
 
 class _Explainer:

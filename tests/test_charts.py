@@ -209,3 +209,19 @@ def test_plan_on_a_cell_in_lonlat(tacoma_dir, tmp_path):
     assert np.allclose(path[0], TACOMA_BAY, atol=1e-6) and np.allclose(path[-1], TACOMA_CHANNEL,
                                                                        atol=1e-6)
     assert (path[:, 0] < -122.3).all() and (path[:, 1] > 47.2).all()  # lon/lat, not metres
+
+
+def test_merged_cells_leave_no_slit_along_their_coverage_seams():
+    """Four Kachemak Bay cells: where a harbour cell's coverage meets the approach cell's
+    water the merge left a zero-area hole 1 km long; no hole may be under 5 m2 or thinner
+    than 1 m, and no charted land away from the seams is lost."""
+    from .conftest import SHARED_DATA
+
+    root = SHARED_DATA / "noaa_alaska_kachemak_bay"
+    if not root.is_dir():
+        pytest.skip(f"NOAA Kachemak Bay cells not present at {root}")
+    merged = read_enc(root, draft=4.0)
+    holes = [shapely.Polygon(r) for p in merged.parts() for r in p.interiors]
+    assert len(holes) > 50  # the islets and charted rocks are still there
+    for h in holes:
+        assert h.area >= 5.0 and not h.buffer(-0.5).is_empty, (h.area, h.length)
