@@ -38,10 +38,10 @@ import shapely
 from garsa_ompl import NoRouteError, Waterway, build_network
 from garsa_ompl.baselines import astar, rasterise
 from garsa_ompl.evaluate import evaluate_path
-from garsa_ompl.field import WidthField, ridge_dwc
+from garsa_ompl.field import WidthField
 from garsa_ompl.geometric import plan
 from garsa_ompl.ship import ShipProfile
-from garsa_ompl.trajectory import dwa_follow, smooth_path, time_parameterise, verify
+from garsa_ompl.trajectory import dwa_follow, follow_path, verify
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "results"
@@ -123,14 +123,17 @@ def run(seeds: int, iterations: int, maps: list[str] | None = None) -> list[dict
                     print("   failed:", exc)
                     res, xy = None, None
                 record(method, seed, xy, time.perf_counter() - t0)
+                offer = {}
+                if res is not None and method == "GARSA + RRT*":
+                    offer = {"c_offer_m": res.c_offer, "route_length_m": res.route.length,
+                             "from_route": res.from_route}
+                    rows[-1].update(offer)
                 if method == "GARSA + RRT*" and res is not None:
                     t0 = time.perf_counter()
-                    smooth = smooth_path(ww, res.xy, ship.min_clearance)
-                    own = shapely.distance(ww.water.boundary, shapely.points(smooth.xy))
-                    traj = time_parameterise(smooth, ridge_dwc(net, smooth.xy, own), ship)
+                    _, traj = follow_path(net, res.xy, ship)
                     bad = verify(traj, ship, ww)
                     record("GARSA + RRT* + ruckig", seed, traj.xy, time.perf_counter() - t0,
-                           _traj_stats(traj, res.route.xy, len(bad)))
+                           {**_traj_stats(traj, res.route.xy, len(bad)), **offer})
         lo, hi = garsa.route.xy.min(axis=0) - 300, garsa.route.xy.max(axis=0) + 300
         field = WidthField.from_network(net, window=(lo[0], lo[1], hi[0], hi[1]))
         t0 = time.perf_counter()
@@ -209,9 +212,10 @@ def summarise(rows: list[dict], seeds: int, iterations: int) -> str:
     lines = [f"machine: {platform.machine()}, {platform.python_version()}; {seeds} seeds, "
              f"{iterations} iterations per OMPL run; medians over seeds (time: median [min-max])",
              "",
-             "| map | method | success | length (m) | min clearance (m) | min DWC (m) | "
-             "mean DWC (m) | SPI | time (s) | travel (s) | violations |",
-             "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+             "| map | method | success | length (m) | min clearance (m) | p5 clearance (m) | "
+             "clearance SPI | min DWC (m) | mean DWC (m) | SPI | time (s) | travel (s) | "
+             "violations |",
+             "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     keys = []
     for r in rows:
         k = (r["map"], r["method"])
@@ -232,8 +236,25 @@ def summarise(rows: list[dict], seeds: int, iterations: int) -> str:
         tt = (f"{statistics.median(times):.2f} [{min(times):.2f}-{max(times):.2f}]"
               if times else "-")
         lines.append(f"| {k[0]} | {k[1]} | {len(ok)}/{len(rs)} | {med('length_m')} | "
-                     f"{med('min_clearance_m')} | {med('min_dwc_m')} | {med('mean_dwc_m')} | "
+                     f"{med('min_clearance_m')} | {med('p5_clearance_m')} | "
+                     f"{med('clearance_spi')} | {med('min_dwc_m')} | {med('mean_dwc_m')} | "
                      f"{med('spi')} | {tt} | {med('travel_s')} | {med('violations')} |")
+    lines += ["", "Safe-path targets (issue 17), every run: path min clearance >= 0.8 c_offer, "
+              "trajectory >= 0.75 c_offer, path length <= the route's ridge length.", "",
+              "| map | method | runs | min clearance / c_offer (worst) | length / route "
+              "(worst) | meets |", "|---|---|---:|---:|---:|---|"]
+    for k in keys:
+        if k[1] not in ("GARSA + RRT*", "GARSA + RRT* + ruckig"):
+            continue
+        rs = [r for r in rows if (r["map"], r["method"]) == k and r["ok"] and "c_offer_m" in r]
+        if not rs:
+            continue
+        ratio = min(r["min_clearance_m"] / r["c_offer_m"] for r in rs)
+        longer = max(r["length_m"] / r["route_length_m"] for r in rs)
+        need = 0.8 if k[1] == "GARSA + RRT*" else 0.75
+        meets = ratio >= need and (k[1] != "GARSA + RRT*" or longer <= 1.0 + 1e-9)
+        lines.append(f"| {k[0]} | {k[1]} | {len(rs)} | {ratio:.2f} | {longer:.3f} | "
+                     f"{'yes' if meets else 'no'} |")
     return "\n".join(lines)
 
 
