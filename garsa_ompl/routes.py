@@ -17,6 +17,7 @@ one route per family is reported, its best-ranked variant, with the family's siz
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from dataclasses import dataclass
@@ -47,7 +48,7 @@ class Route:
     ds: float
     xi: float
 
-    @property
+    @functools.cached_property
     def length(self) -> float:
         """Route length (m)."""
         return float(np.linalg.norm(np.diff(self.xy, axis=0), axis=1).sum())
@@ -64,17 +65,17 @@ class Route:
         si = (np.arange(n) + 0.5) * (s[-1] / n)
         return si, np.interp(si, s, self.width)
 
-    @property
+    @functools.cached_property
     def mean_dwc(self) -> float:
         """Mean DWC over the profile (m)."""
         return float(self.profile()[1].mean())
 
-    @property
+    @functools.cached_property
     def min_dwc(self) -> float:
         """Smallest DWC met on the route (m)."""
         return float(self.width.min())
 
-    @property
+    @functools.cached_property
     def spi(self) -> float:
         """Safety Performance Index (eq. 9) of the profile."""
         return spi(self.profile()[1], self.xi)
@@ -138,20 +139,16 @@ def winding_angles(xy: np.ndarray, points: np.ndarray) -> np.ndarray:
     return np.arctan2(cross, dot).sum(axis=0)
 
 
-def families(routes: list[Route], points: np.ndarray) -> list[tuple[int, ...]]:
-    """Family key of each route: its winding round every island point, in whole turns,
-    relative to the first route (all share start and goal, so the differences are whole)."""
+def _route_winding(route: Route, points: np.ndarray) -> np.ndarray:
+    """Winding angles (rad) of a route round island points, on the route simplified to 1 m
+    (no simplified path reaches an island's most inland point: islands of a hectare or more
+    are tens of metres across)."""
     import shapely
 
-    if not routes:
-        return []
-    # at 1 m from the route, no simplified path reaches an island's most inland point
-    # (islands of a hectare or more are tens of metres across)
-    angles = [winding_angles(np.asarray(shapely.simplify(shapely.LineString(r.xy), 1.0,
-                                                         preserve_topology=False).coords),
-                             points) for r in routes]
-    ref = angles[0]
-    return [tuple(int(v) for v in np.rint((a - ref) / (2 * math.pi))) for a in angles]
+    if len(points) == 0:
+        return np.zeros(0)
+    line = shapely.simplify(shapely.LineString(route.xy), 1.0, preserve_topology=False)
+    return winding_angles(np.asarray(line.coords), points)
 
 
 def assess(
@@ -174,14 +171,20 @@ def assess(
         raise NoRouteError("start and goal lie in waters that are not connected")
     g = attach(network, [(START, a_start), (GOAL, a_goal)])
     simple, edge_of = _subdivided(g)
+    _drop_dead_ends(simple, (START, GOAL))
     try:
         paths = nx.shortest_simple_paths(simple, START, GOAL, weight="length")
         found = list(itertools.islice(paths, max_routes + 1))
     except nx.NetworkXNoPath:
         raise NoRouteError("start and goal lie in waters that are not connected") from None
     truncated = len(found) > max_routes
-    routes = []
-    for path in found[:max_routes]:
+    # Streamed: each route is built, scored and assigned to its family, and only each
+    # family's best-ranked variant keeps its geometry (all of them with all_variants).
+    points = island_points(network) if not all_variants else np.zeros((0, 2))
+    ref: np.ndarray | None = None
+    best: dict[Any, Route] = {}
+    count: dict[Any, int] = {}
+    for n_found, path in enumerate(found[:max_routes]):
         pieces: list[Pathway] = []
         nodes: list[Any] = [path[0]]
         for a, mid, b in zip(path[0:-2:2], path[1:-1:2], path[2::2], strict=True):
@@ -192,19 +195,19 @@ def assess(
             nodes.append(b)
         xy = np.concatenate([pieces[0].xy] + [p.xy[1:] for p in pieces[1:]])
         w = np.concatenate([pieces[0].width] + [p.width[1:] for p in pieces[1:]])
-        routes.append(Route(xy, w, tuple(nodes), network.ds, float(xi)))
-    routes.sort(key=rank_key)
-    variants = [1] * len(routes)
-    if not all_variants and len(routes) > 1:
-        keys = families(routes, island_points(network))
-        best: dict[tuple[int, ...], int] = {}
-        count: dict[tuple[int, ...], int] = {}
-        for i, fam in enumerate(keys):
-            best.setdefault(fam, i)
-            count[fam] = count.get(fam, 0) + 1
-        keep = sorted(best.values())
-        variants = [count[keys[i]] for i in keep]
-        routes = [routes[i] for i in keep]
+        route = Route(xy, w, tuple(nodes), network.ds, float(xi))
+        if all_variants:
+            fam: Any = n_found
+        else:
+            angles = _route_winding(route, points)
+            ref = angles if ref is None else ref
+            fam = tuple(int(v) for v in np.rint((angles - ref) / (2 * math.pi)))
+        count[fam] = count.get(fam, 0) + 1
+        if fam not in best or rank_key(route) < rank_key(best[fam]):
+            best[fam] = route
+    order = sorted(best, key=lambda f: rank_key(best[f]))
+    routes = [best[f] for f in order]
+    variants = [count[f] for f in order]
     return Assessment(routes, truncated, a_start, a_goal, max_routes,
                       tuple(bool(d) for d in dominated(routes)), tuple(variants))
 
@@ -243,6 +246,17 @@ def attach(network: RouteNetwork, anchors: list[tuple[str, Anchor]]) -> nx.Multi
             for piece, a, b in zip(pw.cut(cuts), chain[:-1], chain[1:], strict=True):
                 g.add_edge(a, b, pathway=piece, tail=a)
     return g
+
+
+def _drop_dead_ends(g: nx.Graph, keep: tuple[Any, ...]) -> None:
+    """Remove, in place, the branches no simple path between the ``keep`` nodes can use:
+    nodes of degree <= 1 other than those, repeatedly (Yen's spur searches would explore
+    them for every route)."""
+    leaves = [n for n, d in g.degree() if d <= 1 and n not in keep]
+    while leaves:
+        nbrs = {m for n in leaves for m in g.neighbors(n)}
+        g.remove_nodes_from(leaves)
+        leaves = [n for n in nbrs if n in g and g.degree(n) <= 1 and n not in keep]
 
 
 def _subdivided(g: nx.MultiGraph) -> tuple[nx.Graph, dict[Any, tuple[Any, Any, int]]]:
