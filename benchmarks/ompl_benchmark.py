@@ -31,6 +31,7 @@ from garsa_ompl.base import (
     bounded,
 )
 from garsa_ompl.field import CORRIDOR_CAP_XI, CorridorDiscs, WidthField
+from garsa_ompl.geometric import GarsaPlanner
 from garsa_ompl.ship import ShipProfile
 from garsa_ompl.spi import DEFAULT_XI_M
 
@@ -64,7 +65,8 @@ def run(runs: int, seconds: float) -> Path:
     ss.setup()
     # one word: OMPL's log parser keeps only the last word of an experiment name
     bench = ot.Benchmark(ss, "garsa_harbour_dwc_objective_in_the_spi_best_corridor")
-    planners = [og.RRTstar(si), og.InformedRRTstar(si), og.SORRTstar(si), og.BITstar(si)]
+    planners = [GarsaPlanner(si, net, ship), og.RRTstar(si), og.InformedRRTstar(si),
+                og.SORRTstar(si), og.BITstar(si)]
     for p in planners:
         bench.addPlanner(p)
     req = ot.Request()

@@ -1,13 +1,15 @@
-"""The GARSA route as a planner answer: the SPI-best route as a valid polyline.
+"""The GARSA route as an OMPL planner: the SPI-best route as a valid polyline.
 
-A Python subclass of ``ompl.base.Planner`` is called by OMPL in these bindings (OMPL 2.0.1,
-nanobind), but ``ProblemDefinition.addSolutionPath`` takes ownership of a Python-made
-``PathGeometric`` that Python also owns, and the process aborts with a double free when either
-lets go (seen here: "munmap_chunk(): invalid pointer" when the problem is dropped, "double free
-or corruption" at exit when both are kept). So GARSA does not register as an OMPL planner; the
-closest equivalent is ``plan(..., planner="GARSA")``, which answers the same problem (same
-space, validity checker and motion validator, same evaluator) with the route's polyline, and
-the benchmark scripts run it side by side with the OMPL planners.
+:class:`GarsaPlanner` is an ``ompl.base.Planner``: ``solve(ptc)`` reads start and goal from
+the planner input states, attaches them to the route network, takes the best-ranked route the
+ship fits, simplifies it as far as the space information's motion checks allow and hands it to
+the problem definition as a ``PathGeometric``. It runs in ``SimpleSetup`` and in
+``ompl.tools.Benchmark`` beside OMPL's own planners.
+
+In these bindings (OMPL 2.0.1, nanobind) the start must be read through
+``getPlannerInputStates().nextStart()``: ``ProblemDefinition.getStartState()`` hands Python
+ownership of a state the problem definition also frees, and the process aborts when the
+problem definition goes (that was the crash first blamed on ``addSolutionPath``).
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from typing import Any
 
 import numpy as np
 from ompl import base as ob
+from ompl import geometric as og
 
 
 def valid_simplification(si: Any, xy: np.ndarray, tolerance: float = 20.0) -> np.ndarray | None:
@@ -54,3 +57,65 @@ def _set(state: Any, x: float, y: float) -> None:
         state.setXY(float(x), float(y))
     else:
         state[0], state[1] = float(x), float(y)
+
+
+class GarsaPlanner(ob.Planner):
+    """OMPL planner answering with the SPI-best route of ``network`` (local metres; states
+    in units of ``unit`` metres, RealVector(2)). ``ship`` decides which routes fit (min DWC
+    at least its ``min_clearance``); ``xi`` (m) is the SPI's threshold."""
+
+    def __init__(self, si: Any, network: Any, ship: Any = None, xi: float | None = None,
+                 unit: float = 1.0, max_routes: int = 100) -> None:
+        super().__init__(si, "GARSA")
+        from ..base.validity import xy_reader
+        from ..ship import ShipProfile
+        from ..spi import DEFAULT_XI_M
+
+        if not isinstance(si.getStateSpace(), ob.RealVectorStateSpace):
+            raise ValueError("GarsaPlanner returns polylines: use a RealVector(2) space")
+        self.network = network
+        self.ship = ship or ShipProfile()
+        self.xi = float(xi if xi is not None else DEFAULT_XI_M)
+        self.unit = float(unit)
+        self.max_routes = int(max_routes)
+        self._xy = xy_reader(si.getStateSpace())
+        self.route: Any = None  # the last route answered with
+
+    def clear(self) -> None:
+        self.route = None
+        super().clear()
+
+    def solve(self, ptc: Any) -> Any:  # noqa: D401 - OMPL's name
+        from ..errors import GarsaError
+        from ..routes import assess
+
+        si = self.getSpaceInformation()
+        inputs = self.getPlannerInputStates()
+        inputs.restart()  # every solve answers the problem's first start and goal afresh
+        start = inputs.nextStart()
+        if start is None:
+            return ob.PlannerStatus(ob.PlannerStatus.INVALID_START)
+        goal = inputs.nextGoal(ptc)
+        if goal is None:
+            return ob.PlannerStatus(ob.PlannerStatus.INVALID_GOAL)
+        u = self.unit
+        (sx, sy), (gx, gy) = self._xy(start), self._xy(goal)
+        try:
+            routes = assess(self.network, (sx * u, sy * u), (gx * u, gy * u), xi=self.xi,
+                            max_routes=self.max_routes).routes
+        except GarsaError:
+            return ob.PlannerStatus(ob.PlannerStatus.INFEASIBLE)
+        fits = [r for r in routes if r.min_dwc >= self.ship.min_clearance]
+        if not fits:
+            return ob.PlannerStatus(ob.PlannerStatus.INFEASIBLE)
+        self.route = fits[0]
+        xy = valid_simplification(si, self.route.xy / u, tolerance=20.0 / u)
+        if xy is None:
+            return ob.PlannerStatus(ob.PlannerStatus.INFEASIBLE)
+        path = og.PathGeometric(si)
+        scratch = si.allocState()  # Python owns it (never si.freeState it: a double free)
+        for x, y in xy:
+            _set(scratch, x, y)
+            path.append(scratch)  # copies the state
+        self.getProblemDefinition().addSolutionPath(path, False, 0.0, self.getName())
+        return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION)
