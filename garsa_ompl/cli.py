@@ -7,9 +7,11 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
 import threading
 import time
+import warnings
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
@@ -26,6 +28,7 @@ from .charts import (
 from .errors import GarsaError, MapError, ParameterError
 from .evaluate import spi_text as _spi_json
 from .export import (
+    Outputs,
     assessment_json,
     feature_collection,
     network_features,
@@ -36,6 +39,7 @@ from .export import (
     write_gpx,
     write_json,
     write_rtz,
+    write_text,
 )
 from .maps import bundled_map
 from .network import DEFAULT_PRUNE_MIN_M, DEFAULT_PRUNE_RATIO, RouteNetwork, build_network
@@ -248,10 +252,30 @@ def _endpoints(args: argparse.Namespace, waterway: Waterway) -> tuple[tuple[floa
     return (float(s_local[0]), float(s_local[1])), (float(g_local[0]), float(g_local[1]))
 
 
-def _check_outputs(paths: Sequence[Path | None]) -> None:
-    for out in paths:
-        if out is not None and not (out.parent if str(out.parent) else Path(".")).is_dir():
+#: File types ``--plot`` writes (matplotlib's, by suffix).
+PLOT_SUFFIXES = (".png", ".pdf", ".svg", ".jpg", ".jpeg", ".eps", ".ps", ".tif", ".tiff",
+                 ".webp")
+
+
+def _check_outputs(paths: Sequence[Path | None], plot: Path | None = None) -> None:
+    """Refuse, before any work, outputs that cannot be written: an empty name, a folder,
+    a missing or read-only folder, a plot of a type matplotlib does not write."""
+    seen: set[Path] = set()
+    for out in [*paths, plot]:
+        if out is None:
+            continue
+        if str(out) in ("", ".") or out.is_dir():
+            raise MapError(f"{out or repr(str(out))}: is a folder, not a file to write")
+        parent = out.parent if str(out.parent) else Path(".")
+        if not parent.is_dir():
             raise MapError(f"{out}: the output folder does not exist")
+        if not os.access(parent, os.W_OK):
+            raise MapError(f"{out}: the output folder is not writable")
+        if out.resolve() in seen:
+            raise ParameterError(f"{out}: named for two outputs")
+        seen.add(out.resolve())
+    if plot is not None and plot.suffix.lower() not in PLOT_SUFFIXES:
+        raise ParameterError(f"{plot}: --plot must end in one of {', '.join(PLOT_SUFFIXES)}")
 
 
 def _cmd_assess(args: argparse.Namespace) -> int:
@@ -261,7 +285,7 @@ def _cmd_assess(args: argparse.Namespace) -> int:
         raise ParameterError(f"--max-routes must be at least 1, got {args.max_routes}")
     if not (math.isfinite(args.speed) and args.speed > 0):
         raise ParameterError(f"--speed must be a positive number of knots, got {args.speed}")
-    _check_outputs([args.json, args.geojson, args.plot, args.gpx, args.rtz])
+    _check_outputs([args.json, args.geojson, args.gpx, args.rtz], plot=args.plot)
     waterway, net = _load(args)
     s_local, g_local = _endpoints(args, waterway)
     result = assess(net, s_local, g_local, xi=args.xi, max_routes=args.max_routes,
@@ -275,7 +299,7 @@ def _cmd_assess(args: argparse.Namespace) -> int:
     if args.plot:
         from .plot import plot_assessment
 
-        plot_assessment(net, result, args.plot)
+        plot_assessment(net, result, Outputs.temporary(args.plot))
     if args.gpx or args.rtz:
         best = result.routes[0]
         wps, _ = waypoints(waterway, best.xy, best.width)
@@ -425,9 +449,7 @@ def _write_trajectory(args: argparse.Namespace, waterway: Waterway, traj: Any,
         writer = csv.DictWriter(buf, fieldnames=list(rows[0]))
         writer.writeheader()
         writer.writerows(rows)
-        from .export import _write_text
-
-        _write_text(args.trajectory, buf.getvalue())
+        write_text(args.trajectory, buf.getvalue())
     elif suffix == ".json":
         write_json(args.trajectory, {"follower": args.follower, "status": info["status"],
                                      "min_clearance_m": info["min_clearance_m"],
@@ -449,6 +471,16 @@ def _cmd_report(args: argparse.Namespace) -> int:
         raise ParameterError(f"--iterations must be at least 1, got {args.iterations}")
     if args.out.exists() and not args.out.is_dir():
         raise MapError(f"{args.out}: exists and is not a folder")
+    made = not args.out.exists()
+    try:
+        return _report(args, write_report)
+    except BaseException:
+        if made and args.out.is_dir() and not any(args.out.iterdir()):
+            args.out.rmdir()  # a failed run leaves no empty folder behind
+        raise
+
+
+def _report(args: argparse.Namespace, write_report: Any) -> int:
     waterway, net = _load(args)
     s_local, g_local = _endpoints(args, waterway)
     index = write_report(net, s_local, g_local, args.out,
@@ -459,7 +491,7 @@ def _cmd_report(args: argparse.Namespace) -> int:
 
 
 def _cmd_network(args: argparse.Namespace) -> int:
-    _check_outputs([args.geojson, args.plot])
+    _check_outputs([args.geojson], plot=args.plot)
     waterway, net = _load(args)
     s = net.summary()
     print(f"{waterway.name} ({waterway.epsg}): {s['junctions']} junctions, {s['dead_ends']} "
@@ -469,7 +501,7 @@ def _cmd_network(args: argparse.Namespace) -> int:
     if args.plot:
         from .plot import plot_assessment
 
-        plot_assessment(net, None, args.plot)
+        plot_assessment(net, None, Outputs.temporary(args.plot))
     return 0
 
 
@@ -512,14 +544,16 @@ def _join_negative_points(argv: Sequence[str]) -> list[str]:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit status (0 ok, 2 bad input)."""
     args = _parser().parse_args(_join_negative_points(sys.argv[1:] if argv is None else argv))
+    commands = {"assess": _cmd_assess, "plan": _cmd_plan, "report": _cmd_report,
+                "network": _cmd_network}
     try:
-        if args.command == "assess":
-            return _cmd_assess(args)
-        if args.command == "plan":
-            return _cmd_plan(args)
-        if args.command == "report":
-            return _cmd_report(args)
-        return _cmd_network(args)
+        # all outputs of a run appear together, or none does
+        with warnings.catch_warnings(), Outputs():
+            warnings.simplefilter("ignore", RuntimeWarning)  # e.g. shapely on NaN input
+            return commands[args.command](args)
+    except KeyboardInterrupt:
+        print(f"{PROG}: interrupted", file=sys.stderr)
+        return 130
     except GarsaError as exc:
         print(f"{PROG}: error: {exc}", file=sys.stderr)
         return 2

@@ -107,18 +107,8 @@ def feature_collection(waterway: Waterway, features: list[dict[str, Any]]) -> di
 
 
 def write_json(path: str | Path, doc: dict[str, Any]) -> Path:
-    """Write ``doc`` as JSON atomically (temporary file + rename)."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent or Path("."))
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            json.dump(doc, fh, separators=(",", ":"))
-            fh.write("\n")
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    """Write ``doc`` as JSON atomically (see :func:`write_text`)."""
+    return write_text(path, json.dumps(doc, separators=(",", ":")) + "\n")
 
 
 # -- waypoints, GPX and RTZ ------------------------------------------------------------------
@@ -206,16 +196,77 @@ def _lonlat(waterway: Waterway, xy: np.ndarray) -> np.ndarray:
     return to_lonlat(waterway, xy)
 
 
-def _write_text(path: str | Path, text: str) -> Path:
+class Outputs:
+    """All-or-nothing writing of a run's outputs: inside ``with Outputs():`` every write goes
+    to a temporary file beside its target, and the targets are replaced only when the block
+    ends without an error (otherwise the temporaries go and every target is as it was)."""
+
+    _active: Outputs | None = None
+
+    def __init__(self) -> None:
+        self.pending: list[tuple[Path, Path]] = []
+
+    def __enter__(self) -> Outputs:
+        Outputs._active = self
+        return self
+
+    def __exit__(self, kind: Any, exc: Any, tb: Any) -> None:
+        Outputs._active = None
+        if kind is None:
+            for tmp, final in self.pending:
+                try:
+                    os.replace(tmp, final)
+                except OSError as err:
+                    raise OSError(err.errno, err.strerror, str(final)) from None
+        else:
+            for tmp, _ in self.pending:
+                tmp.unlink(missing_ok=True)
+
+    @staticmethod
+    def temporary(final: str | Path) -> Path:
+        """A fresh temporary path (same folder and suffix) that becomes ``final``: at once
+        outside an :class:`Outputs` block (call :meth:`commit`), at its end inside one."""
+        final = Path(final)
+        try:
+            fd, name = tempfile.mkstemp(prefix=f".{final.name}.", suffix=final.suffix,
+                                        dir=final.parent if str(final.parent) else Path("."))
+        except OSError as err:
+            raise OSError(err.errno, err.strerror, str(final)) from None
+        os.close(fd)
+        tmp = Path(name)
+        os.chmod(tmp, 0o666 & ~_umask())  # what a plain open() would have made
+        if Outputs._active is not None:
+            Outputs._active.pending.append((tmp, final))
+        return tmp
+
+    @staticmethod
+    def commit(tmp: Path, final: str | Path) -> None:
+        """Move ``tmp`` to ``final`` now, unless an :class:`Outputs` block will."""
+        if Outputs._active is None or (tmp, Path(final)) not in Outputs._active.pending:
+            try:
+                os.replace(tmp, final)
+            except OSError as err:
+                tmp.unlink(missing_ok=True)
+                raise OSError(err.errno, err.strerror, str(final)) from None
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def write_text(path: str | Path, text: str) -> Path:
+    """Write ``text`` to ``path`` through a temporary file (all-or-nothing inside an
+    :class:`Outputs` block); errors name ``path``, the file gets the user's umask."""
     path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent or Path("."))
+    tmp = Outputs.temporary(path)
     try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
+        tmp.write_text(text, encoding="utf-8")
     except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+        tmp.unlink(missing_ok=True)
         raise
+    Outputs.commit(tmp, path)
     return path
 
 
@@ -245,7 +296,7 @@ def write_gpx(path: str | Path, waterway: Waterway, wps: np.ndarray, name: str =
                          "</trkpt>")
         lines.append("  </trkseg></trk>")
     lines.append("</gpx>")
-    return _write_text(path, "\n".join(lines) + "\n")
+    return write_text(path, "\n".join(lines) + "\n")
 
 
 def write_rtz(path: str | Path, waterway: Waterway, wps: np.ndarray,
@@ -276,7 +327,7 @@ def write_rtz(path: str | Path, waterway: Waterway, wps: np.ndarray,
                      f'geometryType="Loxodrome" speedMax="{speeds[i - 1]:.2f}"/>')
         lines.append(f'    <waypoint id="{i + 1}" name="WP{i + 1:03d}">{body}</waypoint>')
     lines += ["  </waypoints>", "</route>"]
-    return _write_text(path, "\n".join(lines) + "\n")
+    return write_text(path, "\n".join(lines) + "\n")
 
 
 def _floor4(v: float) -> float:

@@ -321,10 +321,15 @@ def build_network(
     ``method="exact"`` uses the segment Voronoi (:mod:`garsa_ompl.dwc`); ``"march"`` the
     paper's virtual ship (:mod:`garsa_ompl.march`) with v = 1 m/s and dt = ``ds`` s.
     """
-    for name, val in (("ds", ds), ("tolerance", tolerance + 1.0), ("prune_ratio", prune_ratio),
-                      ("prune_min_m", prune_min_m + 1.0)):
-        if not (val > 0 and math.isfinite(val)):
-            raise ParameterError(f"{name} must be positive, got {val}")
+    for name, val, least in (("ds", ds, 0.0), ("tolerance", tolerance, None),
+                             ("prune_ratio", prune_ratio, 0.0), ("prune_min_m", prune_min_m,
+                                                                 None)):
+        ok = isinstance(val, (int, float, np.integer, np.floating)) and not isinstance(
+            val, bool) and math.isfinite(val) and (val > least if least is not None
+                                                   else val >= 0)
+        if not ok:
+            need = "a positive number" if least is not None else "a number >= 0"
+            raise ParameterError(f"{name} must be {need}, got {val!r}")
     if method not in ("exact", "march"):
         raise ParameterError(f"unknown method {method!r} (use 'exact' or 'march')")
     water = waterway.simplified(tolerance)

@@ -166,6 +166,9 @@ def assess(
     if not (isinstance(max_routes, int) and max_routes >= 1):
         raise ParameterError(f"max_routes must be a positive integer, got {max_routes}")
     ww = network.waterway
+    if math.hypot(float(start[0]) - float(goal[0]), float(start[1]) - float(goal[1])) < 1.0:
+        raise ParameterError("start and goal are the same point (less than 1 m apart): "
+                             "there is no passage to assess")
     a_start, a_goal = network.anchor(start), network.anchor(goal)
     if ww.part_index(a_start.point) != ww.part_index(a_goal.point):
         raise NoRouteError("start and goal lie in waters that are not connected")

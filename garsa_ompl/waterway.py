@@ -144,7 +144,8 @@ class Waterway:
                 geom = shape(geom_doc)
             except Exception as exc:  # shapely raises several types for malformed input
                 raise MapError(f"{path}: malformed geometry ({exc})") from None
-            role = (feat.get("properties") or {}).get("role")
+            props = feat.get("properties")
+            role = props.get("role") if isinstance(props, dict) else None
             if geom.geom_type == "Point" and role in ("start", "goal"):
                 xy = (float(geom.x), float(geom.y))
                 start, goal = (xy, goal) if role == "start" else (start, xy)
