@@ -23,6 +23,7 @@ along the ridge onto the network.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any, NamedTuple, Protocol
 
@@ -90,8 +91,11 @@ class Pathway:
     def reversed(self) -> Pathway:
         return Pathway(self.xy[::-1], self.width[::-1])
 
-    def cut(self, s_cuts: list[float]) -> list[Pathway]:
-        """Split at increasing arc lengths ``s_cuts`` (m) into ``len(s_cuts) + 1`` pathways."""
+    def cut(self, s_cuts: list[float],
+            clearance: Callable[[np.ndarray], float] | None = None) -> list[Pathway]:
+        """Split at increasing arc lengths ``s_cuts`` (m) into ``len(s_cuts) + 1`` pathways;
+        the width at a cut is interpolated, and at most ``clearance(xy)`` (m) where given
+        (interpolating a ridge's widths can overstate the point's own clearance)."""
         s = self.s
         pieces: list[Pathway] = []
         lo_s, lo_xy, lo_w = 0.0, self.xy[0], self.width[0]
@@ -99,6 +103,8 @@ class Pathway:
             inner = (s > lo_s) & (s < sc)
             xy_c = np.array([np.interp(sc, s, self.xy[:, 0]), np.interp(sc, s, self.xy[:, 1])])
             w_c = float(np.interp(sc, s, self.width))
+            if clearance is not None and sc < s[-1]:
+                w_c = min(w_c, float(clearance(xy_c)))
             xy = np.vstack([lo_xy, self.xy[inner], xy_c])
             w = np.r_[lo_w, self.width[inner], w_c]
             pieces.append(Pathway(xy, w))
@@ -189,7 +195,9 @@ class RouteNetwork:
             legs_w.extend(path_w)
         junction_xy = np.asarray(legs_xy[-1])
         e, s = self._locate_on_network(junction_xy)
-        connector = Pathway(np.asarray(legs_xy, float), np.asarray(legs_w, float))
+        # widths against the original water: less the simplification's deviation
+        w = np.maximum(np.asarray(legs_w, float) - self.deviation, 0.0)
+        connector = Pathway(np.asarray(legs_xy, float), w)
         return Anchor((x, y), e, s, connector)
 
     # -- internals ---------------------------------------------------------------------------
@@ -342,9 +350,10 @@ def build_network(
 
             axis = march_axis(water, v=1.0, dt=ds)
         kept = prune(axis, prune_ratio, prune_min_m)
-        graph = _pathway_graph(axis, kept)
+        deviation = simplification_deviation(waterway.water, water)
+        graph = _pathway_graph(axis, kept, deviation)
     return RouteNetwork(waterway, axis, kept, graph, float(ds), float(tolerance),
-                        deviation=simplification_deviation(waterway.water, water))
+                        deviation=deviation)
 
 
 def simplification_deviation(original: Any, simplified: Any) -> float:
@@ -434,8 +443,9 @@ def prune(axis: AxisLike, prune_ratio: float = DEFAULT_PRUNE_RATIO,
     return alive
 
 
-def _pathway_graph(axis: AxisLike, kept: np.ndarray) -> nx.MultiGraph:
-    """The networkx graph of the kept chains (see module docstring)."""
+def _pathway_graph(axis: AxisLike, kept: np.ndarray, shift: float = 0.0) -> nx.MultiGraph:
+    """The networkx graph of the kept chains (see module docstring); widths less ``shift``
+    (m, the simplification's deviation: widths against the original water, lower bounds)."""
     ids = np.flatnonzero(kept)
     uv = axis.edge_uv[ids]
     nv = len(axis.vertex_xy)
@@ -445,7 +455,7 @@ def _pathway_graph(axis: AxisLike, kept: np.ndarray) -> nx.MultiGraph:
     first = np.zeros(len(walks.edges), bool)
     first[np.cumsum(walks.edge_count) - walks.edge_count] = True
     samples = axis.sample(ids[walks.edges], reverse=walks.flips, skip_first=~first)
-    xy, w = samples.xy, samples.r
+    xy, w = samples.xy, np.maximum(samples.r - shift, 0.0)
     bounds = samples.offset[np.r_[0, np.cumsum(walks.edge_count)]].tolist()
     g = nx.MultiGraph()
     for k, (v0, v1, loop) in enumerate(zip(walks.v0.tolist(), walks.v1.tolist(),
@@ -460,7 +470,7 @@ def _pathway_graph(axis: AxisLike, kept: np.ndarray) -> nx.MultiGraph:
         data["kind"] = "loop" if data.get("kind") == "loop" else (
             "junction" if d >= 3 else "dead_end")
         data["xy"] = tuple(axis.vertex_xy[n])
-        data["dwc"] = float(axis.vertex_r[n])
+        data["dwc"] = max(float(axis.vertex_r[n]) - shift, 0.0)
     return g
 
 

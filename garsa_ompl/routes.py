@@ -218,6 +218,12 @@ def assess(
 def attach(network: RouteNetwork, anchors: list[tuple[str, Anchor]]) -> nx.MultiGraph:
     """A copy of the network graph with each anchor's node joined by its connector."""
     g = network.graph.copy()
+    ww = network.waterway
+
+    def exact(xy: np.ndarray) -> float:
+        """The join point's own clearance (m) against the original water."""
+        return float(ww.clearance(xy[0], xy[1]))
+
     by_edge: dict[tuple[Any, Any, int], list[tuple[float, str, Anchor]]] = {}
     for name, anc in anchors:
         by_edge.setdefault(anc.edge, []).append((anc.s, name, anc))
@@ -246,7 +252,7 @@ def attach(network: RouteNetwork, anchors: list[tuple[str, Anchor]]) -> nx.Multi
         if cuts:
             g.remove_edge(u, v, k)
             chain = [tail, *cut_nodes, head]
-            for piece, a, b in zip(pw.cut(cuts), chain[:-1], chain[1:], strict=True):
+            for piece, a, b in zip(pw.cut(cuts, exact), chain[:-1], chain[1:], strict=True):
                 g.add_edge(a, b, pathway=piece, tail=a)
     return g
 
