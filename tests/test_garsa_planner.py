@@ -49,15 +49,23 @@ SCRIPT = textwrap.dedent("""
         assert planner.solve(ob.timedPlannerTerminationCondition(1.0))
         assert pdef.hasExactSolution()
     route = [r for r in assess(net, tuple(s), tuple(g)).routes if r.min_dwc >= 11.0][0]
+    refine = GarsaPlanner(si, net, refine="RRTstar", refine_time=0.5)
+    ss.setPlanner(refine)
+    ss.getProblemDefinition().clearSolutionPaths()
+    assert ss.solve(2.0) and ss.haveExactSolutionPath()
+    p = ss.getSolutionPath()
+    refined = [[p.getState(i)[0], p.getState(i)[1]] for i in range(p.getStateCount())]
     bench = ot.Benchmark(ss, "garsa_planner_test")
     bench.addPlanner(GarsaPlanner(si, net))
+    bench.addPlanner(GarsaPlanner(si, net, refine="RRTstar", refine_time=0.2))
     bench.addPlanner(og.RRTstar(si))
     req = ot.Request()
     req.maxTime, req.runCount, req.displayProgress, req.saveConsoleOutput = 0.3, 3, False, False
     bench.benchmark(req)
     bench.saveResultsToFile(sys.argv[1])
-    json.dump({"paths": paths, "route": route.xy.tolist()}, open(sys.argv[2], "w"))
-    del bench, req, planner, ss, si, checker, validator, a, b
+    json.dump({"paths": paths, "route": route.xy.tolist(), "width": route.width.tolist(),
+               "refined": refined}, open(sys.argv[2], "w"))
+    del bench, req, planner, refine, ss, si, checker, validator, a, b
 """)
 
 
@@ -80,4 +88,15 @@ def test_garsa_planner_in_simple_setup_and_benchmark(tmp_path):
     assert shapely.distance(route, shapely.points(first)).max() < 1e-6
     assert np.allclose(first[0], doc["route"][0]) and np.allclose(first[-1], doc["route"][-1])
     text = log.read_text()
-    assert "GARSA" in text and "RRTstar" in text
+    assert "GARSA" in text and "GARSA+RRTstar" in text and "RRTstar" in text
+    # refine mode: a path of its own (not the route's polyline) inside the route's corridor
+    refined = np.asarray(doc["refined"])
+    assert not np.array_equal(refined, first)
+    from garsa_ompl.field import CorridorDiscs
+
+    discs = CorridorDiscs.of_route(np.asarray(doc["route"]), np.asarray(doc["width"]), 6.0,
+                                   280.0, 4.0)
+    corridor = discs.polygon().buffer(5.0)  # the field's resolution and the band
+    dense = shapely.line_interpolate_point(shapely.LineString(refined),
+                                           np.linspace(0, 1, 500), normalized=True)
+    assert shapely.contains(corridor, dense).all()

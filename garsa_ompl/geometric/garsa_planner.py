@@ -62,11 +62,21 @@ def _set(state: Any, x: float, y: float) -> None:
 class GarsaPlanner(ob.Planner):
     """OMPL planner answering with the SPI-best route of ``network`` (local metres; states
     in units of ``unit`` metres, RealVector(2)). ``ship`` decides which routes fit (min DWC
-    at least its ``min_clearance``); ``xi`` (m) is the SPI's threshold."""
+    at least its ``min_clearance``); ``xi`` (m) is the SPI's threshold.
+
+    With ``refine`` (an OMPL planner's name, e.g. ``"RRTstar"``) the route is refined by
+    :func:`~garsa_ompl.geometric.plan` inside its corridor for ``refine_time`` s (the
+    termination condition OMPL passes cannot be read for a time, so the budget is set here),
+    and the refined path is returned where every leg passes this planner's own motion checks,
+    the route otherwise: "GARSA + RRT*" as one planner in a Benchmark.
+    """
 
     def __init__(self, si: Any, network: Any, ship: Any = None, xi: float | None = None,
-                 unit: float = 1.0, max_routes: int = 100) -> None:
-        super().__init__(si, "GARSA")
+                 unit: float = 1.0, max_routes: int = 100, refine: str | None = None,
+                 refine_time: float = 1.0) -> None:
+        super().__init__(si, "GARSA" if refine is None else f"GARSA+{refine}")
+        self.refine = refine
+        self.refine_time = float(refine_time)
         from ..base.validity import xy_reader
         from ..ship import ShipProfile
         from ..spi import DEFAULT_XI_M
@@ -112,6 +122,18 @@ class GarsaPlanner(ob.Planner):
         xy = valid_simplification(si, self.route.xy / u, tolerance=20.0 / u)
         if xy is None:
             return ob.PlannerStatus(ob.PlannerStatus.INFEASIBLE)
+        if self.refine is not None:
+            from .plan import plan
+
+            try:
+                refined = plan(self.network, (sx * u, sy * u), (gx * u, gy * u),
+                               ship=self.ship, planner=self.refine, xi=self.xi,
+                               time_limit=self.refine_time).xy / u
+            except GarsaError:
+                refined = None
+            if refined is not None and _legs_valid(si, refined,
+                                                   [si.allocState(), si.allocState()]):
+                xy = refined
         path = og.PathGeometric(si)
         scratch = si.allocState()  # Python owns it (never si.freeState it: a double free)
         for x, y in xy:
