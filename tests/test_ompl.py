@@ -186,12 +186,16 @@ def test_objective_on_the_ridge_is_the_spi_summand_and_land_costs_more(harbour_n
     inner = route.width > 3.0 * field.res
     on = obj.integrand_many(route.xy[inner])
     expected = obj.length_weight + narrowness_penalty(route.width[inner], 70.0)
-    assert np.all(on >= expected - 1e-9)  # the field's clearance is at most W (+ its error)
+    # W is a lower bound (the truth less up to twice the simplification's deviation) and the
+    # field's clearance is within its resolution of the truth
+    slack = field.res + 2 * harbour_net.deviation
+    upper = obj.length_weight + narrowness_penalty(route.width[inner] + slack, 70.0)
+    assert np.all(on >= upper - 1e-9)
     narrow = route.width[inner] < 60.0
     assert narrow.sum() > 100
     # within the field's error of W: the penalty's slope 1/(W ln 10) times res, plus slack
-    tol = field.res / (route.width[inner][narrow] * math.log(10)) + 0.02
-    assert np.all(on[narrow] - expected[narrow] <= tol)
+    tol = slack / (route.width[inner][narrow] * math.log(10)) + 0.02
+    assert np.all(np.abs(on[narrow] - expected[narrow]) <= tol)
     # off the ridge, 10 m towards the bank of the canal, the cost per metre grows
     s_mid = np.argmin(route.width)
     d = route.xy[s_mid + 5] - route.xy[s_mid - 5]
