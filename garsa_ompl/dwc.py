@@ -3,7 +3,7 @@
 The ridge of a waterway, where the paper's virtual ship is equidistant to two boundary elements,
 is the set of interior *primary* edges of the Voronoi diagram of the boundary's line features
 (segments) and point features (their endpoints). Boost.Polygon's segment Voronoi (through
-``pyvoronoi``) builds it exactly on an integer grid (1 mm by default). Every edge is then sampled
+``pyvoronoi``) builds it exactly on an integer grid (0.1 mm by default). Every edge is then sampled
 in closed form, vectorised over all edges:
 
 * segment-segment and point-point edges are straight; the clearance (the radius of the largest
@@ -378,29 +378,6 @@ def _read_diagram(pv: pyvoronoi.Pyvoronoi) -> tuple[np.ndarray, ...]:
     end[edge_id] = ring_v[pos + 1]
     cell[edge_id] = of_cell
     return vxy, site, cat, start, end, cell
-
-
-def _points_on_edges(frac: np.ndarray, which: np.ndarray, g: dict[str, np.ndarray]) -> np.ndarray:
-    """Points at parameter ``frac`` in [0, 1] on edges ``which`` (grid units)."""
-    out = np.empty((len(which), 2))
-    bent = g["curved"][which]
-    i = np.flatnonzero(~bent)
-    e = which[i]
-    p0 = g["p0"][e]
-    out[i] = p0 + frac[i, None] * (g["p1"][e] - p0)
-    i = np.flatnonzero(bent)
-    if i.size:
-        e = which[i]
-        u0 = g["u0"][e]
-        uu = u0 + frac[i] * (g["u1"][e] - u0)
-        hh = g["hs"][e]
-        ww = (uu * uu + hh * hh) / (2.0 * hh)
-        out[i] = g["foot"][e] + uu[:, None] * g["t_dir"][e] + ww[:, None] * g["n_dir"][e]
-        # Exact end vertices (no round-off of the parabola at its ends).
-        for end, key in ((0.0, "p0"), (1.0, "p1")):
-            k = i[frac[i] == end]
-            out[k] = g[key][which[k]]
-    return out
 
 
 def _clearance(xy: np.ndarray, which: np.ndarray, g: dict[str, np.ndarray]) -> np.ndarray:

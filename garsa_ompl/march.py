@@ -101,7 +101,6 @@ class MarchAxis:
     ds: float
     steps: int
     n_segments: int
-    grid_m: float = 0.0
     _bounds: np.ndarray | None = field(default=None, repr=False)
 
     @property
@@ -177,7 +176,6 @@ class _March:
         self.polys: list[np.ndarray] = []
         self.ws: list[np.ndarray] = []
         self.todo: list[tuple[int, np.ndarray]] = []
-        self.ends: list[tuple[str, np.ndarray]] = []  # why each branch stopped, and where
 
     # -- nodes ---------------------------------------------------------------------------
     def _node(self, xy: np.ndarray, r: float, terminal: bool = False) -> int:
@@ -245,7 +243,6 @@ class _March:
             i1, i2, i3 = (int(k) for k in order)
             d1, d2, d3 = dist[i1], dist[i2], dist[i3]
             if not np.isfinite(d2):
-                self.ends.append(("no second element", p.copy()))
                 break
             # Section II-D: three or more nearest elements -> a node.
             if travelled > 2 * step and d3 - d1 < 2.0 * step:
@@ -284,7 +281,6 @@ class _March:
                     u_new = _unit(u_new + min(1.0, (d2 - d1) / step) * diff / nd)
             w = float(min(d1, d2))
             if w < 0.5 * step or float(u_new @ u_prev) < -0.2:
-                self.ends.append(("shore" if w < 0.5 * step else "no way forward", p.copy()))
                 break
             pts.append(p.copy())
             ws.append(w)

@@ -114,7 +114,8 @@ class Pathway:
 
 @dataclass(frozen=True)
 class Anchor:
-    """Where a point joins the network: on ``edge`` at arc length ``s`` (m) from ``edge[0]``."""
+    """Where a point joins the network: on ``edge`` at arc length ``s`` (m) from the edge's
+    pathway's tail node (its ``tail`` attribute)."""
 
     point: tuple[float, float]
     edge: tuple[Any, Any, int]

@@ -107,8 +107,8 @@ def _spi_txt(v: float) -> str:
     return "inf" if np.isinf(v) else f"{v:.2f}"
 
 
-def plot_comparison(network: RouteNetwork, paths: dict[str, np.ndarray], out: str | Path,
-                    xi: float = 70.0) -> Path:
+def plot_comparison(network: RouteNetwork, paths: dict[str, np.ndarray],
+                    out: str | Path) -> Path:
     """Paths of several methods over the map, each with its narrowest cross-section marked
     (the paper's Fig. 10); PNG to ``out``."""
     from .evaluate import resample

@@ -53,7 +53,7 @@ def write_report(network: RouteNetwork, start: tuple[float, float], goal: tuple[
     paths = {"A* (grid)": a_star, "RRT* (length)": plain.xy, "GARSA + RRT* + ruckig": traj.xy}
     with tempfile.TemporaryDirectory(dir=out) as tmp:
         pics = [plot_assessment(network, result, Path(tmp) / "network.png"),
-                plot_comparison(network, paths, Path(tmp) / "compare.png", xi=xi),
+                plot_comparison(network, paths, Path(tmp) / "compare.png"),
                 plot_trajectory(traj, Path(tmp) / "trajectory.png")]
         imgs = [_img(p) for p in pics]
     ranking = "".join(

@@ -84,17 +84,22 @@ def test_validity_and_motion_checks_are_conservative(shortcut_net):
     water = shortcut_net.waterway.water
     a, b = space.allocState(), space.allocState()
     rng = np.random.default_rng(1)
+    valid_states = valid_motions = 0
     for _ in range(300):
         (ax, ay), (bx, by) = rng.uniform([0, 0], [1700, 900], (2, 2))
         a[0], a[1], b[0], b[1] = ax, ay, bx, by
         if checker.isValid(a):
+            valid_states += 1
             assert shapely.distance(water.boundary, shapely.Point(ax, ay)) >= 10.0
             assert water.contains(shapely.Point(ax, ay))
         if si.checkMotion(a, b):
+            valid_motions += 1
             seg = shapely.LineString([(ax, ay), (bx, by)])
             assert water.contains(seg)
             assert exact_clearance(shortcut_net, np.array([(ax, ay), (bx, by)]), 0.5) >= 10.0
     assert isinstance(checker.isValid(a), bool) and isinstance(checker.clearance(a), float)
+    # not vacuous: a checker refusing everything would pass the loop above
+    assert valid_states > 30 and valid_motions > 5
 
 
 def test_plain_rrtstar_takes_the_shortcut_garsa_does_not(shortcut_net):

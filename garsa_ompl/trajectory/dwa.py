@@ -23,7 +23,8 @@ from .ruckig_profile import TimedTrajectory
 
 @dataclass(frozen=True)
 class DwaResult:
-    """The followed trajectory and how it ended: 'reached', 'stalled' or 'step limit'."""
+    """The followed trajectory and how it ended: 'reached', 'stalled', 'collision' or
+    'step limit'."""
 
     trajectory: TimedTrajectory
     status: str
