@@ -110,27 +110,39 @@ def _spi_txt(v: float) -> str:
 def plot_comparison(network: RouteNetwork, paths: dict[str, np.ndarray],
                     out: str | Path) -> Path:
     """Paths of several methods over the map, each with its narrowest cross-section marked
-    (the paper's Fig. 10); PNG to ``out``."""
+    (the paper's Fig. 10), and below it the ship's clearance along each path against the DWC
+    of the cross-sections it passes; PNG to ``out``."""
     from .evaluate import resample
     from .field import ridge_dwc
 
     plt = _pyplot()
-    fig, ax = plt.subplots(figsize=(11, 6.5), dpi=110)
+    fig, (ax, cax) = plt.subplots(2, 1, figsize=(11, 9), dpi=110,
+                                  gridspec_kw={"height_ratios": [3, 1.2]})
     _draw_water(ax, network)
     colors = ["#d95f02", "#7570b3", "#1b9e77", "#e7298a", "#66a61e"]
 
     for (name, xy), c in zip(paths.items(), colors, strict=False):
-        _, pts = resample(xy, 2.0)
-        own = network.waterway.boundary_distance(pts[:, 0], pts[:, 1])
+        s, pts = resample(xy, 2.0)
+        own = network.waterway.clearance(pts[:, 0], pts[:, 1])
         w = ridge_dwc(network, pts, own)
         i = int(np.argmin(w))
-        ax.plot(xy[:, 0], xy[:, 1], color=c, lw=2, label=f"{name}: narrowest {w[i]:.0f} m")
+        ax.plot(xy[:, 0], xy[:, 1], color=c, lw=2,
+                label=f"{name}: narrowest {w[i]:.0f} m, closest to shore {own.min():.0f} m")
         ax.plot(*pts[i], "o", ms=14, mfc="none", mec=c, mew=2)
+        cax.plot(s / 1000.0, own, color=c, lw=1.5, label=f"{name} clearance")
+        cax.plot(s / 1000.0, w, color=c, lw=0.8, ls=":")
     ax.set_aspect("equal")
     ax.autoscale_view()
     ax.legend(loc="upper left", fontsize=8, framealpha=0.9)
     ax.set_title(f"{network.waterway.name}: paths compared (circles: narrowest cross-section)")
     ax.tick_params(labelsize=7)
+    cax.set_xlabel("distance along the path (km)")
+    cax.set_ylabel("m")
+    cax.set_title("clearance to the shore (solid) and DWC of the cross-section (dotted)",
+                  fontsize=9)
+    cax.set_ylim(bottom=0)
+    cax.tick_params(labelsize=7)
+    fig.tight_layout()
     out = Path(out)
     fig.savefig(out, bbox_inches="tight")
     plt.close(fig)

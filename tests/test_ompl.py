@@ -310,3 +310,30 @@ def test_checker_and_validator_on_se2_dubins_reeds_shepp(shortcut_net, make):
     assert si.checkMotion(a, c) and not si.checkMotion(a, land)
     c.setXY(1400.0, 200.0)  # across the 30 m shortcut: clearance 15 m >= 10 m + field error
     assert si.checkMotion(a, c) == (15.0 >= 10.0 + field.error_m)
+
+
+def test_motion_validator_reports_the_last_valid_point(shortcut_net):
+    """The (s1, s2, lastValid) form: on a motion that runs onto land it fills the last
+    valid state and its fraction (OMPL 2.0.1's trampoline never forwards this form from C++,
+    so it serves Python callers)."""
+    field = WidthField.from_network(shortcut_net, res=2.0)
+    space = _space(field)
+    si = ob.SpaceInformation(space)
+    checker = WidthValidityChecker(si, field, 10.0)
+    si.setStateValidityChecker(checker)
+    validator = ClearanceMotionValidator(si, checker)
+    si.setMotionValidator(validator)
+    si.setup()
+    a, b = space.allocState(), space.allocState()
+    a[0], a[1], b[0], b[1] = 300.0, 200.0, 850.0, 320.0  # from the basin onto land
+    last = [space.allocState(), -1.0]
+    assert validator.checkMotion(a, b, last) is False
+    frac, (x, y) = last[1], (last[0][0], last[0][1])
+    assert 0.0 < frac < 1.0
+    assert np.allclose([x, y], [300.0 + frac * 550.0, 200.0 + frac * 120.0])
+    assert checker.margin_at(x, y) >= 0.0  # the reported point is valid ...
+    beyond = frac + 0.05  # ... and not far short of where the motion becomes invalid
+    assert checker.margin_at(300.0 + beyond * 550.0, 200.0 + beyond * 120.0) < 0.0
+    b[0], b[1] = 500.0, 200.0  # a valid motion leaves the pair alone
+    last = [space.allocState(), -1.0]
+    assert validator.checkMotion(a, b, last) is True and last[1] == -1.0
