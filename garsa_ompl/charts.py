@@ -198,6 +198,7 @@ def read_enc(
 
     waters = []
     higher: list[Any] = []
+    deep_before_buffers = False
     for _cell, _band, depth_geoms, depth_ok, blocked, hazards, coverage, _ in sorted(
             raw, key=lambda r: -r[1]):
         ok = [g for g, k in zip(loc(depth_geoms), depth_ok, strict=True) if k]
@@ -207,6 +208,7 @@ def read_enc(
             higher.append(cov)
             continue
         water = shapely.union_all(ok)
+        deep_before_buffers = deep_before_buffers or not water.intersection(cov).is_empty
         land, lines = blocked
         stop = loc(land)
         if structure_buffer > 0:
@@ -225,13 +227,20 @@ def read_enc(
     if merged is not None and len(waters) > 1:
         merged = _close_seams(merged, higher[:-1])
     if merged is None or merged.is_empty:
+        if deep_before_buffers:
+            raise GeometryError(
+                f"no water is left: the water deep enough for draft {draft:g} m + UKC {ukc:g} m "
+                f"is all within --hazard-buffer {hazard_buffer:g} m of a hazard or "
+                f"--structure-buffer {structure_buffer:g} m of land or a structure")
         raise GeometryError(f"no water is deep enough for draft {draft:g} m + UKC {ukc:g} m")
     merged = merged if merged.is_valid else _as_polygonal(shapely.make_valid(merged))
     name = "+".join(c.path.name for c in cells)
     depth_polys = loc([g for r in raw for g in r[2]])
     depth_vals = np.array([d for r in raw for d in r[7]], dtype=float)
+    depth_bands = np.array([r[1] for r in raw for _ in r[2]], dtype=float)
     return Waterway(merged, local_crs, WGS84, name,
-                    explain=_Explainer(depth_polys, depth_vals, draft, ukc))
+                    explain=_Explainer(depth_polys, depth_vals, depth_bands, higher, draft,
+                                       ukc))
 
 
 #: Gaps narrower than twice this (m) along a coverage seam between cells are closed.
@@ -262,17 +271,24 @@ def _close_seams(water: Any, coverages: list[Any]) -> Any:
 class _Explainer:
     """Why a local point is not navigable on the chart: depth, hazard/structure, or land."""
 
-    def __init__(self, polys: list[Any], depth: np.ndarray, draft: float, ukc: float) -> None:
+    def __init__(self, polys: list[Any], depth: np.ndarray, band: np.ndarray,
+                 coverage: list[Any], draft: float, ukc: float) -> None:
         self._tree = shapely.STRtree(polys)
-        self._depth = depth
+        self._depth, self._band = depth, band
+        self._coverage = shapely.union_all(coverage) if coverage else None
         self._draft, self._ukc = draft, ukc
 
     def __call__(self, x: float, y: float) -> str | None:
-        hits = self._tree.query(shapely.Point(x, y), predicate="intersects")
+        p = shapely.Point(x, y)
+        hits = self._tree.query(p, predicate="intersects")
         if hits.size == 0:
-            return None  # land or off the chart: the caller says which
-        d = float(np.nanmax(self._depth[hits])) if np.isfinite(self._depth[hits]).any() else (
-            math.nan)
+            if self._coverage is not None and self._coverage.intersects(p):
+                return "on charted land"
+            return None  # off the chart: the caller says so
+        # the larger-scale cell's depth, as in the merged water
+        hits = hits[self._band[hits] == self._band[hits].max()]
+        vals = self._depth[hits]
+        d = float(np.nanmin(vals)) if np.isfinite(vals).any() else math.nan
         need = self._draft + self._ukc
         if not d >= need:
             return (f"in water charted {d:g} m deep, too shallow for draft {self._draft:g} m + "
@@ -340,6 +356,9 @@ def load_map(
 def _path_list(paths: str | Path | Sequence[str | Path]) -> list[Path]:
     if isinstance(paths, (str, Path)):
         return [Path(paths)]
+    if not isinstance(paths, (list, tuple)) or not all(isinstance(p, (str, Path))
+                                                       for p in paths):
+        raise MapError(f"maps must be a file name or a list of them, got {paths!r}")
     return [Path(p) for p in paths]
 
 

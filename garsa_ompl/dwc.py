@@ -201,6 +201,9 @@ def medial_axis(
     """
     if not (ds > 0.0 and math.isfinite(ds)):
         raise ParameterError(f"ds must be a positive number of metres, got {ds}")
+    if not isinstance(water, (Polygon, MultiPolygon)):
+        raise GeometryError(f"water must be a shapely Polygon or MultiPolygon, got "
+                            f"{type(water).__name__}")
     if water.is_empty or water.area <= 0.0:
         raise GeometryError("the water has zero area")
     xmin, ymin, xmax, ymax = water.bounds

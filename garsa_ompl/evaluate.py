@@ -16,6 +16,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 import shapely
 
+from .errors import of_type, polyline
 from .field import ridge_dwc
 from .network import RouteNetwork
 from .spi import DEFAULT_XI_M, spi
@@ -62,7 +63,8 @@ def resample(xy: np.ndarray, ds: float) -> tuple[np.ndarray, np.ndarray]:
 def evaluate_path(network: RouteNetwork, xy: np.ndarray, xi: float = DEFAULT_XI_M,
                   ds: float = 1.0, turn_threshold: float = math.radians(1.0)) -> PathMetrics:
     """Score a polyline (n, 2) in local metres."""
-    xy = np.asarray(xy, float)
+    of_type(network, RouteNetwork, "network")
+    xy = polyline(xy, "path")
     water = network.waterway.water
     _, pts = resample(xy, ds)
     dense = np.vstack([xy, pts])

@@ -35,7 +35,7 @@ import shapely
 from scipy.spatial import cKDTree
 
 from . import kernels
-from .errors import ParameterError, ResourceError
+from .errors import ParameterError, ResourceError, of_type, polyline
 from .waterway import boundary_features
 
 if TYPE_CHECKING:
@@ -211,6 +211,9 @@ class WidthField:
         (between 1 and 5 m). A grid of more than ``max_nodes`` nodes is refused with a
         :class:`~garsa_ompl.errors.ResourceError`.
         """
+        from .network import RouteNetwork
+
+        of_type(network, RouteNetwork, "network")
         water = network.waterway.water
         if window is not None:
             xmin, ymin, xmax, ymax = (float(v) for v in window)
@@ -471,8 +474,13 @@ def ridge_dwc(network: RouteNetwork, pts: np.ndarray, own: np.ndarray,
     (thinned, see :func:`axis_discs`) that contains each point, at least its own clearance
     ``own`` (m). The search is bounded: an R-tree of the discs' boxes gives each point only
     the discs whose box holds it."""
-    pts = np.asarray(pts, float).reshape(-1, 2)
-    out = np.asarray(own, float).reshape(-1).copy()
+    pts = polyline(pts, "pts", min_points=0)
+    try:
+        out = np.asarray(own, float).reshape(-1).copy()
+    except (TypeError, ValueError):
+        raise ParameterError("own must be the points' clearances in metres") from None
+    if len(out) != len(pts):
+        raise ParameterError(f"own has {len(out)} values for {len(pts)} points")
     if len(pts) == 0:
         return out
     cxy, cr = axis_discs(network, spacing)

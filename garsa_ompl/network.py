@@ -34,10 +34,12 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import breadth_first_order, connected_components, dijkstra
 
 from .dwc import Samples, medial_axis, paused_gc
-from .errors import ParameterError, PointError
+from .errors import ParameterError, PointError, ResourceError
 from .waterway import DEFAULT_TOLERANCE_M, Waterway
 
 DEFAULT_PRUNE_RATIO = 0.5
+#: Ridge samples at most (about 24 bytes each in the network, a few times that while built).
+MAX_RIDGE_SAMPLES = 50_000_000
 
 
 class AxisLike(Protocol):
@@ -341,6 +343,15 @@ def build_network(
             raise ParameterError(f"{name} must be {need}, got {val!r}")
     if method not in ("exact", "march"):
         raise ParameterError(f"unknown method {method!r} (use 'exact' or 'march')")
+    if not isinstance(waterway, Waterway):
+        raise ParameterError(f"waterway must be a Waterway, got {type(waterway).__name__}")
+    # the ridge is about as long as half the boundary: refuse a spacing that would sample it
+    # past the limit before building anything
+    est = 0.5 * float(waterway.water.length) / ds
+    if est > MAX_RIDGE_SAMPLES:
+        raise ResourceError(
+            f"ds = {ds:g} m would sample the ridge about {est:.2g} times (limit "
+            f"{MAX_RIDGE_SAMPLES:.2g}); raise --ds")
     water = waterway.simplified(tolerance)
     axis: AxisLike
     with paused_gc():

@@ -26,7 +26,7 @@ from typing import Any
 import networkx as nx
 import numpy as np
 
-from .errors import NoRouteError, ParameterError
+from .errors import NoRouteError, ParameterError, is_int, point
 from .network import Anchor, Pathway, RouteNetwork
 from .spi import DEFAULT_XI_M, _check_xi, spi
 
@@ -163,8 +163,12 @@ def assess(
     family (see the module doc) unless ``all_variants``. ``max_routes`` caps the enumerated
     routes, shortest first."""
     _check_xi(xi)
-    if not (isinstance(max_routes, int) and max_routes >= 1):
-        raise ParameterError(f"max_routes must be a positive integer, got {max_routes}")
+    if not isinstance(network, RouteNetwork):
+        raise ParameterError(f"network must be a RouteNetwork, got {type(network).__name__}")
+    if not (is_int(max_routes) and max_routes >= 1):
+        raise ParameterError(f"max_routes must be a positive integer, got {max_routes!r}")
+    max_routes = int(max_routes)
+    start, goal = point(start, "start"), point(goal, "goal")
     ww = network.waterway
     if math.hypot(float(start[0]) - float(goal[0]), float(start[1]) - float(goal[1])) < 1.0:
         raise ParameterError("start and goal are the same point (less than 1 m apart): "

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from .errors import ParameterError
+from .errors import ParameterError, is_number
 
 #: The paper's DWC threshold xi (m): cross-sections narrower than this are penalised.
 DEFAULT_XI_M = 70.0
@@ -30,7 +30,10 @@ def spi(width: np.ndarray, xi: float = DEFAULT_XI_M) -> float:
     ``mean(W) / sum(-log10(W_i / xi) for W_i < xi)``; ``inf`` when no sample is narrower than
     ``xi``, 0 when the route touches the shore.
     """
-    w = np.asarray(width, dtype=float)
+    try:
+        w = np.asarray(width, dtype=float)
+    except (TypeError, ValueError):
+        raise ParameterError("width must be an array of DWC samples in metres") from None
     if w.size == 0:
         raise ParameterError("SPI of an empty width profile")
     pen = float(narrowness_penalty(w, xi).sum())
@@ -40,5 +43,5 @@ def spi(width: np.ndarray, xi: float = DEFAULT_XI_M) -> float:
 
 
 def _check_xi(xi: float) -> None:
-    if not (xi > 0 and math.isfinite(xi)):
+    if not (is_number(xi) and xi > 0 and math.isfinite(xi)):
         raise ParameterError(f"xi must be a positive number of metres, got {xi}")

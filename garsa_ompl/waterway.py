@@ -30,6 +30,13 @@ WGS84 = CRS.from_epsg(4326)
 DEFAULT_TOLERANCE_M = 1.0
 
 
+#: ``repair`` refuses invalid polygons with more vertices than this.
+REPAIR_MAX_VERTICES = 100_000
+#: A lon/lat map wider or taller than this (degrees) is refused: one UTM-style projection
+#: distorts distances beyond a few zones.
+MAX_SPAN_DEG = 12.0
+
+
 @dataclass(frozen=True)
 class BoundaryFeatures:
     """The waterway boundary as the paper's geometric elements, in local metres.
@@ -97,6 +104,12 @@ class Waterway:
                         f"{name}: polygon {i} is invalid ({reason}); "
                         "fix the map or pass repair=True (CLI: --repair)"
                     )
+                n = int(shapely.get_num_coordinates(poly))
+                if n > REPAIR_MAX_VERTICES:
+                    raise GeometryError(
+                        f"{name}: polygon {i} is invalid ({reason}) and has {n} vertices; "
+                        f"--repair handles at most {REPAIR_MAX_VERTICES} (GEOS make_valid can "
+                        "take minutes on larger self-intersecting rings): fix it in a GIS")
                 fixed.extend(_collect_polygons(shapely.make_valid(poly)))
             else:
                 fixed.append(poly)
@@ -120,6 +133,8 @@ class Waterway:
         Point features with ``"role": "start"`` or ``"goal"`` give the map's default start and
         goal (map coordinates).
         """
+        if not isinstance(path, (str, Path)):
+            raise MapError(f"path must be a file name (str or Path), got {type(path).__name__}")
         path = Path(path)
         try:
             text = path.read_text(encoding="utf-8")
@@ -314,6 +329,13 @@ def _local_frame(map_crs: CRS, geom: Any) -> tuple[CRS, Transformer | None]:
     """The local metric CRS for a map and the transform into it (None when they coincide)."""
     if not map_crs.is_geographic and _is_metric(map_crs):
         return map_crs, None
+    if map_crs.is_geographic:
+        x0, y0, x1, y1 = geom.bounds
+        if x1 - x0 > MAX_SPAN_DEG or y1 - y0 > MAX_SPAN_DEG:
+            raise MapError(
+                f"the map spans {x1 - x0:.1f} deg of longitude and {y1 - y0:.1f} deg of "
+                f"latitude; one local metric projection serves at most {MAX_SPAN_DEG:g} deg "
+                "(distances would be distorted): clip it to the waters of the passage")
     lonlat = geom.centroid
     if not map_crs.is_geographic:
         t = Transformer.from_crs(map_crs, WGS84, always_xy=True)

@@ -225,3 +225,24 @@ def test_merged_cells_leave_no_slit_along_their_coverage_seams():
     assert len(holes) > 50  # the islets and charted rocks are still there
     for h in holes:
         assert h.area >= 5.0 and not h.buffer(-0.5).is_empty, (h.area, h.length)
+
+
+def test_refusals_on_merged_cells_say_what_the_chart_says(capsys):
+    """On the four Kachemak cells: a point on charted land is 'on charted land' (not 'outside
+    the map'); where the harbour cell charts a drying bank (-5.3 m) over the approach cell's
+    5.4 m, the reason quotes the harbour cell; a hazard buffer that eats all the water says
+    so rather than blaming the depth."""
+    from .conftest import SHARED_DATA
+
+    root = SHARED_DATA / "noaa_alaska_kachemak_bay"
+    if not root.is_dir():
+        pytest.skip(f"NOAA Kachemak Bay cells not present at {root}")
+    base = ["assess", str(root), "--draft", "4", "--goal", "-151.72,59.44"]
+    assert main([*base, "--start", "-151.444868,59.612185"]) == 2
+    assert "on charted land" in capsys.readouterr().err
+    assert main([*base, "--start", "-151.716850,59.446463"]) == 2
+    err = capsys.readouterr().err
+    assert "charted -5.3 m deep" in err and "5.4" not in err
+    assert main([*base, "--start", "-151.414,59.605", "--hazard-buffer", "1e6"]) == 2
+    err = capsys.readouterr().err
+    assert "no water is left" in err and "hazard-buffer" in err

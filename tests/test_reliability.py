@@ -144,3 +144,97 @@ def test_compass_headings_are_wrapped(harbour_net, harbour_points):
                start_heading=math.pi / 2 + 4 * math.pi, goal_heading=-math.pi / 2 - 2 * math.pi)
     first = res.xy[1] - res.xy[0]
     assert abs(math.atan2(first[1], first[0]) - math.pi / 2) < 0.2
+
+
+def test_api_entry_points_raise_the_projects_errors_naming_the_parameter(harbour_net):
+    from garsa_ompl import GarsaError, assess
+    from garsa_ompl.errors import PointError
+
+    with pytest.raises(GarsaError, match="path"):
+        Waterway.from_geojson(123)
+    with pytest.raises(ParameterError, match="waterway"):
+        build_network(None)
+    with pytest.raises(PointError, match="start"):
+        assess(harbour_net, "a", "b")
+    with pytest.raises(ParameterError, match="max_routes"):
+        assess(harbour_net, (562200.0, 5930700.0), (564200.0, 5930950.0), max_routes=True)
+    two = assess(harbour_net, (562200.0, 5930700.0), (564200.0, 5930950.0),
+                 max_routes=np.int64(2))
+    assert len(two.routes) <= 2 and two.truncated
+    with pytest.raises(ParameterError, match="network"):
+        assess(None, (0.0, 0.0), (1.0, 1.0))
+
+
+def test_requests_that_would_exhaust_memory_are_refused_up_front(capsys, tmp_path,
+                                                                  monkeypatch):
+    assert main(["assess", "--ds", "1e-4"]) == 2
+    assert "would sample the ridge" in _one_line(capsys)
+    # a lon/lat polygon round the globe: no single local projection serves it
+    doc = {"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {},
+           "geometry": mapping(box(-170.0, -10.0, 170.0, 10.0))}]}
+    world = tmp_path / "world.geojson"
+    world.write_text(json.dumps(doc))
+    assert main(["assess", str(world), "--start", "0,0", "--goal", "10,0"]) == 2
+    assert "one local metric projection" in _one_line(capsys)
+    # --repair on a self-intersecting ring past the vertex limit (limit lowered for the test)
+    import garsa_ompl.waterway as waterway_module
+
+    monkeypatch.setattr(waterway_module, "REPAIR_MAX_VERTICES", 3)
+    bowtie = {"type": "Polygon", "coordinates": [[[0, 0], [1000, 1000], [1000, 0], [500, -10],
+                                                  [0, 1000], [0, 500], [0, 0]]]}
+    doc = {"type": "FeatureCollection", "crs": {"type": "name", "properties": {
+        "name": "urn:ogc:def:crs:EPSG::32632"}}, "features": [
+        {"type": "Feature", "properties": {}, "geometry": bowtie}]}
+    bad = tmp_path / "bowtie.geojson"
+    bad.write_text(json.dumps(doc))
+    assert main(["network", str(bad), "--repair"]) == 2
+    assert "--repair handles at most 3" in _one_line(capsys)
+
+
+def test_nan_coordinates_give_one_line_and_no_warning(tmp_path):
+    import subprocess
+    import sys
+
+    doc = {"type": "FeatureCollection", "crs": {"type": "name", "properties": {
+        "name": "urn:ogc:def:crs:EPSG::32632"}}, "features": [{"type": "Feature",
+        "properties": {}, "geometry": {"type": "Polygon", "coordinates": [
+            [[0, 0], [1000, 0], [1000, float("nan")], [0, 1000], [0, 0]]]}}]}
+    path = tmp_path / "nan.geojson"
+    path.write_text(json.dumps(doc))
+    for extra in ([], ["--repair"]):
+        proc = subprocess.run([sys.executable, "-m", "garsa_ompl.cli", "assess", str(path),
+                               "--start", "10,10", "--goal", "900,10", *extra],
+                              capture_output=True, text=True, timeout=120)
+        assert proc.returncode == 2
+        assert len(proc.stderr.strip().splitlines()) == 1, proc.stderr
+        assert "Warning" not in proc.stderr
+
+
+def test_wrong_types_raise_the_projects_errors(harbour, harbour_net, harbour_points):
+    """A wrong-type call anywhere in the public API raises a GarsaError, never a raw
+    TypeError/AttributeError/numpy error."""
+    from garsa_ompl import GarsaError, assess, medial_axis, spi
+    from garsa_ompl.charts import load_map
+    from garsa_ompl.evaluate import evaluate_path
+    from garsa_ompl.field import WidthField, ridge_dwc
+    from garsa_ompl.ship import ShipProfile
+    from garsa_ompl.trajectory import follow_path, smooth_path
+
+    s, g = harbour_points
+    calls = [
+        lambda: Waterway.from_geometry(123), lambda: build_network(harbour, ds="a"),
+        lambda: assess(harbour_net, s, g, xi="a"), lambda: assess(harbour_net, (1,), g),
+        lambda: spi("x"), lambda: spi([]), lambda: evaluate_path(harbour_net, None),
+        lambda: evaluate_path(harbour_net, [[0.0, 0.0]]),
+        lambda: evaluate_path(None, np.array([s, g])),
+        lambda: WidthField.from_network(harbour_net, window=(1, 1, 0, 0)),
+        lambda: WidthField.from_network(None), lambda: ridge_dwc(harbour_net, "a", "b"),
+        lambda: ShipProfile(beam="a"), lambda: plan(harbour_net, "a", "b"),
+        lambda: plan(harbour_net, s, g, planner=3), lambda: plan(harbour_net, s, g, ship="x"),
+        lambda: smooth_path(harbour, None, 5.0),
+        lambda: follow_path(harbour_net, [[0.0, 0.0]], ShipProfile()),
+        lambda: load_map(123), lambda: medial_axis(None),
+    ]
+    for call in calls:
+        with pytest.raises(GarsaError):
+            call()

@@ -42,7 +42,16 @@ from ompl import util as ou
 from ..base.corridor import CorridorValidityChecker
 from ..base.objectives import DEFAULT_LENGTH_WEIGHT, DynamicWidthObjective
 from ..base.validity import ClearanceMotionValidator, WidthValidityChecker, bounded
-from ..errors import GarsaError, NoRouteError, ParameterError, PointError, ResourceError
+from ..errors import (
+    GarsaError,
+    NoRouteError,
+    ParameterError,
+    PointError,
+    ResourceError,
+    is_int,
+    is_number,
+    point,
+)
 from ..evaluate import PathMetrics, evaluate_path
 from ..field import CORRIDOR_CAP_XI, RES_MAX, RES_MIN, CorridorDiscs, WidthField
 from ..network import RouteNetwork
@@ -154,21 +163,22 @@ def plan(
     the fraction of the offered clearance every state keeps; ``field_res`` (m) overrides the
     field's resolution.
     """
+    start, goal = point(start, "start"), point(goal, "goal")
     ship = ship or ShipProfile()
     if not isinstance(ship, ShipProfile):
         raise ParameterError(f"ship must be a ShipProfile, got {type(ship).__name__}")
-    if iterations is not None and not (_is_int(iterations) and iterations > 0):
+    if iterations is not None and not (is_int(iterations) and iterations > 0):
         raise ParameterError(f"iterations must be a positive integer, got {iterations!r}")
     if time_limit is None:
         time_limit = 1.0 if iterations is None else MAX_SOLVE_S
-    if not (_is_number(time_limit) and time_limit > 0 and math.isfinite(time_limit)):
+    if not (is_number(time_limit) and time_limit > 0 and math.isfinite(time_limit)):
         raise ParameterError(f"time limit must be a positive number of seconds, got "
                              f"{time_limit!r}")
-    if seed is not None and not (_is_int(seed) and 0 <= seed < 2**32):
+    if seed is not None and not (is_int(seed) and 0 <= seed < 2**32):
         raise ParameterError(f"seed must be an integer from 0 to 2**32 - 1, got {seed!r}")
-    if not (_is_number(keep) and 0.0 <= keep < 1.0):
+    if not (is_number(keep) and 0.0 <= keep < 1.0):
         raise ParameterError(f"keep must be a fraction in [0, 1), got {keep!r}")
-    if field_res is not None and not (_is_number(field_res) and field_res > 0
+    if field_res is not None and not (is_number(field_res) and field_res > 0
                                       and math.isfinite(field_res)):
         raise ParameterError(f"field_res must be a positive number of metres, got "
                              f"{field_res!r}")
@@ -180,7 +190,7 @@ def plan(
         raise ParameterError("give both headings or neither")
     headings = None
     if start_heading is not None and goal_heading is not None:
-        if not all(_is_number(h) and math.isfinite(h) for h in (start_heading, goal_heading)):
+        if not all(is_number(h) and math.isfinite(h) for h in (start_heading, goal_heading)):
             raise ParameterError("headings must be finite numbers of radians")
         headings = (math.remainder(float(start_heading), 2 * math.pi),
                     math.remainder(float(goal_heading), 2 * math.pi))
@@ -200,15 +210,6 @@ def plan(
                  float(keep), timings)
     gc.collect()  # OMPL objects die here, not at interpreter exit (nanobind's leak report)
     return out
-
-
-def _is_int(v: Any) -> bool:
-    return isinstance(v, (int, np.integer)) and not isinstance(v, (bool, np.bool_))
-
-
-def _is_number(v: Any) -> bool:
-    return isinstance(v, (int, float, np.integer, np.floating)) and not isinstance(
-        v, (bool, np.bool_))
 
 
 def plan_resolution(c_offer: float, spare: float) -> float:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import shapely
 
+from ..errors import polyline
 from ..field import ridge_dwc
 from ..network import RouteNetwork
 from ..ship import ShipProfile
@@ -23,7 +24,7 @@ def follow_path(network: RouteNetwork, xy: np.ndarray, ship: ShipProfile,
     ``CLEARANCE_GIVE_M`` (never below ``ship.min_clearance``), then time-parameterise it with
     ruckig under the DWC along it (sample step ``dt`` s)."""
     ww = network.waterway
-    xy = np.asarray(xy, float)
+    xy = polyline(xy, "path")
     line = shapely.LineString(xy)
     dense = shapely.get_coordinates(shapely.line_interpolate_point(
         line, np.linspace(0.0, line.length, max(2, int(line.length) + 1))))

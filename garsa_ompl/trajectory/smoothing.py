@@ -14,6 +14,7 @@ import numpy as np
 import shapely
 from scipy.interpolate import splev, splprep
 
+from ..errors import polyline
 from ..waterway import Waterway
 
 
@@ -37,7 +38,7 @@ def smooth_path(waterway: Waterway, xy: np.ndarray, min_clearance: float,
                 deviation: float = 5.0, step: float = 1.0, check_step: float = 0.5
                 ) -> SmoothPath:
     """Smooth a path (local m) into a curvature-continuous one with clearance >= min_clearance."""
-    xy = np.asarray(xy, float)
+    xy = polyline(xy, "path")
     line = shapely.LineString(xy)
     dense = _resample(line, 4.0)
     dev = float(deviation)
