@@ -1,4 +1,4 @@
-"""The bundled maps: the repository's ``maps/`` folder (installed: garsa_ompl.bundled_maps)."""
+"""The bundled maps: the repository's ``maps/`` folder, linked as garsa_ompl/bundled_maps."""
 
 from __future__ import annotations
 
