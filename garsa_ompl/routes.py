@@ -28,6 +28,7 @@ import numpy as np
 
 from .errors import NoRouteError, ParameterError, is_int, point
 from .network import Anchor, Pathway, RouteNetwork
+from .simple_paths import shortest_simple_paths
 from .spi import DEFAULT_XI_M, _check_xi, spi
 
 DEFAULT_MAX_ROUTES = 1000
@@ -51,12 +52,13 @@ class Route:
     @functools.cached_property
     def length(self) -> float:
         """Route length (m)."""
-        return float(np.linalg.norm(np.diff(self.xy, axis=0), axis=1).sum())
+        return float(self.s[-1])
 
-    @property
+    @functools.cached_property
     def s(self) -> np.ndarray:
         """Cumulative arc length (m) of the polyline vertices."""
-        return np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(self.xy, axis=0), axis=1))]
+        d = np.diff(self.xy, axis=0)
+        return np.r_[0.0, np.cumsum(np.hypot(d[:, 0], d[:, 1]))]
 
     def profile(self) -> tuple[np.ndarray, np.ndarray]:
         """W(s) at the midpoints of ceil(L / ds) equal steps: (s in m, W in m)."""
@@ -128,27 +130,20 @@ def island_points(network: RouteNetwork, min_area: float = FAMILY_ISLAND_M2) -> 
     return np.asarray(pts, float).reshape(-1, 2)
 
 
-def winding_angles(xy: np.ndarray, points: np.ndarray) -> np.ndarray:
-    """Signed angle (rad) a polyline sweeps round each of ``points``."""
-    if len(points) == 0:
-        return np.zeros(0)
-    a = xy[:-1, None, :] - points[None, :, :]
-    b = xy[1:, None, :] - points[None, :, :]
-    cross = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
-    dot = (a * b).sum(axis=-1)
-    return np.arctan2(cross, dot).sum(axis=0)
-
-
-def _route_winding(route: Route, points: np.ndarray) -> np.ndarray:
-    """Winding angles (rad) of a route round island points, on the route simplified to 1 m
-    (no simplified path reaches an island's most inland point: islands of a hectare or more
-    are tens of metres across)."""
-    import shapely
-
-    if len(points) == 0:
-        return np.zeros(0)
-    line = shapely.simplify(shapely.LineString(route.xy), 1.0, preserve_topology=False)
-    return winding_angles(np.asarray(line.coords), points)
+def winding_angles(xy: np.ndarray, points: np.ndarray, chunk: int = 4096) -> np.ndarray:
+    """Signed angle (rad) a polyline ``xy`` (m) sweeps round each of ``points`` (m); additive
+    along the polyline, so a route's winding is the sum of its pathways'."""
+    total = np.zeros(len(points))
+    if len(points) == 0 or len(xy) < 2:
+        return total
+    for i in range(0, len(xy) - 1, chunk):
+        part = xy[i:i + chunk + 1]
+        a = part[:-1, None, :] - points[None, :, :]
+        b = part[1:, None, :] - points[None, :, :]
+        cross = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+        dot = (a * b).sum(axis=-1)
+        total += np.arctan2(cross, dot).sum(axis=0)
+    return total
 
 
 def assess(
@@ -177,36 +172,37 @@ def assess(
     if ww.part_index(a_start.point) != ww.part_index(a_goal.point):
         raise NoRouteError("start and goal lie in waters that are not connected")
     g = attach(network, [(START, a_start), (GOAL, a_goal)])
-    simple, edge_of = _subdivided(g)
-    _drop_dead_ends(simple, (START, GOAL))
-    try:
-        paths = nx.shortest_simple_paths(simple, START, GOAL, weight="length")
-        found = list(itertools.islice(paths, max_routes + 1))
-    except nx.NetworkXNoPath:
-        raise NoRouteError("start and goal lie in waters that are not connected") from None
+    names, edge_keys, found = _enumerate(g, START, GOAL, max_routes + 1)
+    if not found:
+        raise NoRouteError("start and goal lie in waters that are not connected")
     truncated = len(found) > max_routes
     # Streamed: each route is built, scored and assigned to its family, and only each
     # family's best-ranked variant keeps its geometry (all of them with all_variants).
     points = island_points(network) if not all_variants else np.zeros((0, 2))
     ref: np.ndarray | None = None
+    winding: dict[int, np.ndarray] = {}  # per edge id: its pathway's winding, tail to head
     best: dict[Any, Route] = {}
     count: dict[Any, int] = {}
-    for n_found, path in enumerate(found[:max_routes]):
+    for n_found, (path_nodes, path_edges) in enumerate(found[:max_routes]):
         pieces: list[Pathway] = []
-        nodes: list[Any] = [path[0]]
-        for a, mid, b in zip(path[0:-2:2], path[1:-1:2], path[2::2], strict=True):
-            u, v, k = edge_of[mid]
-            data = g.edges[u, v, k]
+        nodes: list[Any] = [names[path_nodes[0]]]
+        angles = np.zeros(len(points))
+        for a, e, b in zip(path_nodes[:-1], path_edges, path_nodes[1:], strict=True):
+            data = g.edges[edge_keys[e]]
             pw: Pathway = data["pathway"]
-            pieces.append(pw if data["tail"] == a else pw.reversed())
-            nodes.append(b)
+            forward = data["tail"] == names[a]
+            pieces.append(pw if forward else pw.reversed())
+            nodes.append(names[b])
+            if len(points):
+                if e not in winding:
+                    winding[e] = winding_angles(pw.xy, points)
+                angles += winding[e] if forward else -winding[e]
         xy = np.concatenate([pieces[0].xy] + [p.xy[1:] for p in pieces[1:]])
         w = np.concatenate([pieces[0].width] + [p.width[1:] for p in pieces[1:]])
         route = Route(xy, w, tuple(nodes), network.ds, float(xi))
         if all_variants:
             fam: Any = n_found
         else:
-            angles = _route_winding(route, points)
             ref = angles if ref is None else ref
             fam = tuple(int(v) for v in np.rint((angles - ref) / (2 * math.pi)))
         count[fam] = count.get(fam, 0) + 1
@@ -261,25 +257,30 @@ def attach(network: RouteNetwork, anchors: list[tuple[str, Anchor]]) -> nx.Multi
     return g
 
 
-def _drop_dead_ends(g: nx.Graph, keep: tuple[Any, ...]) -> None:
-    """Remove, in place, the branches no simple path between the ``keep`` nodes can use:
-    nodes of degree <= 1 other than those, repeatedly (Yen's spur searches would explore
-    them for every route)."""
-    leaves = [n for n, d in g.degree() if d <= 1 and n not in keep]
+def _enumerate(g: nx.MultiGraph, source: Any, target: Any, limit: int
+               ) -> tuple[list[Any], list[tuple[Any, Any, int]],
+                          list[tuple[list[int], list[int]]]]:
+    """The ``limit`` shortest simple paths from ``source`` to ``target`` as (node ids, edge
+    ids), with the node names and multigraph edge keys the ids stand for. Branches no simple
+    path between the two can use (nodes with fewer than two distinct neighbours) are dropped
+    first, so that the spur searches never explore them."""
+    nbrs = {n: {m for m in g.neighbors(n) if m != n} for n in g.nodes}
+    leaves = [n for n, m in nbrs.items() if len(m) <= 1 and n not in (source, target)]
     while leaves:
-        nbrs = {m for n in leaves for m in g.neighbors(n)}
-        g.remove_nodes_from(leaves)
-        leaves = [n for n in nbrs if n in g and g.degree(n) <= 1 and n not in keep]
-
-
-def _subdivided(g: nx.MultiGraph) -> tuple[nx.Graph, dict[Any, tuple[Any, Any, int]]]:
-    """A simple graph with a middle node on every multigraph edge (for Yen's algorithm)."""
-    simple = nx.Graph()
-    edge_of: dict[Any, tuple[Any, Any, int]] = {}
-    for u, v, k, pw in g.edges(keys=True, data="pathway"):
-        mid = ("edge", u, v, k)
-        half = pw.length / 2.0
-        simple.add_edge(u, mid, length=half)
-        simple.add_edge(mid, v, length=half)
-        edge_of[mid] = (u, v, k)
-    return simple, edge_of
+        touched = set()
+        for n in leaves:
+            for m in nbrs.pop(n):
+                nbrs[m].discard(n)
+                touched.add(m)
+        leaves = [n for n in touched if n in nbrs and len(nbrs[n]) <= 1
+                  and n not in (source, target)]
+    names = list(nbrs)
+    index = {n: i for i, n in enumerate(names)}
+    keys = [(a, b, k) for a, b, k in g.edges(keys=True) if a in index and b in index]
+    if source not in index or target not in index:
+        return names, keys, []
+    lengths = [g.edges[key]["pathway"].length for key in keys]
+    paths = shortest_simple_paths(len(names), [index[a] for a, _, _ in keys],
+                                  [index[b] for _, b, _ in keys], lengths,
+                                  index[source], index[target])
+    return names, keys, [(nodes, edges) for _, nodes, edges in itertools.islice(paths, limit)]
