@@ -333,6 +333,9 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     if args.trajectory is not None and args.trajectory.suffix.lower() not in (
             ".csv", ".json", ".geojson"):
         raise ParameterError("--trajectory must end in .csv, .json or .geojson")
+    from . import kernels
+
+    kernels.warm_up_in_background()  # overlaps reading the map and building the network
     stages = Stages(show=True if args.verbose else None)
     waterway, net = _load(args, stages)
     start: tuple[float, ...] | None = args.start or waterway.default_start
@@ -566,5 +569,18 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 2
 
 
+def run() -> None:
+    """The ``garsa-ompl`` command: :func:`main`, then exit without tearing the interpreter
+    down. Every output is written, closed and moved into place inside ``main``; unloading
+    numba, OMPL and scipy module by module would add 0.2-0.3 s to every run for nothing."""
+    code = main()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a closed pipe: nothing left to tell
+            pass
+    os._exit(code)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    run()

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 import os
+import threading
 import types
 from typing import Any
 
@@ -231,11 +232,28 @@ def make_table(tile_index: np.ndarray, values: np.ndarray, x0: float, y0: float,
 
 
 _WARM = False
+_WARMING: threading.Thread | None = None
+
+
+def warm_up_in_background() -> None:
+    """Start :func:`warm_up` on a daemon thread (loading the kernels from numba's cache takes
+    ~0.4 s, which can overlap reading the map); :func:`warm_up` then waits for it."""
+    global _WARMING
+    if _WARM or not COMPILED or _WARMING is not None:
+        return
+    _WARMING = threading.Thread(target=_warm, name="garsa-kernels", daemon=True)
+    _WARMING.start()
 
 
 def warm_up() -> None:
     """Compile (or load from numba's cache) every kernel now, on a tiny table, so that the
     first real call inside a planning budget costs nothing extra."""
+    if _WARMING is not None:
+        _WARMING.join()
+    _warm()
+
+
+def _warm() -> None:
     global _WARM
     if _WARM or not COMPILED:
         return
