@@ -47,7 +47,7 @@ def run(runs: int, seconds: float) -> Path:
     route = next(r for r in assess(net, s, g).routes if r.min_dwc >= ship.min_clearance)
     res = 3.0
     discs = CorridorDiscs.of_route(route.xy, route.width, ship.beam / 2,
-                                   CORRIDOR_CAP_XI * DEFAULT_XI_M, res, net.deviation,
+                                   CORRIDOR_CAP_XI * DEFAULT_XI_M, res,
                                    clearance=ww.clearance(route.xy[:, 0], route.xy[:, 1]))
     field = WidthField.from_network(net, res=res, corridor=discs)
     space = bounded(ob.RealVectorStateSpace(2), field)

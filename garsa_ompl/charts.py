@@ -24,7 +24,7 @@ import shapely
 from pyproj import CRS, Transformer
 
 from .errors import GeometryError, MapError, ParameterError
-from .waterway import WGS84, Waterway, _as_polygonal, _collect_polygons, _local_frame
+from .waterway import WGS84, Waterway, _collect_polygons, _local_frame, polygonal_part
 
 DEFAULT_UKC_M = 1.0
 DEFAULT_HAZARD_BUFFER_M = 20.0
@@ -223,7 +223,7 @@ def read_enc(
             water = water.difference(shapely.union_all(higher))
         waters.append(water)
         higher.append(cov)
-    merged = _as_polygonal(shapely.union_all(waters)) if waters else None
+    merged = polygonal_part(shapely.union_all(waters)) if waters else None
     if merged is not None and len(waters) > 1:
         merged = _close_seams(merged, higher[:-1])
     if merged is None or merged.is_empty:
@@ -233,7 +233,7 @@ def read_enc(
                 f"is all within --hazard-buffer {hazard_buffer:g} m of a hazard or "
                 f"--structure-buffer {structure_buffer:g} m of land or a structure")
         raise GeometryError(f"no water is deep enough for draft {draft:g} m + UKC {ukc:g} m")
-    merged = merged if merged.is_valid else _as_polygonal(shapely.make_valid(merged))
+    merged = merged if merged.is_valid else polygonal_part(shapely.make_valid(merged))
     name = "+".join(c.path.name for c in cells)
     depth_polys = loc([g for r in raw for g in r[2]])
     depth_vals = np.array([d for r in raw for d in r[7]], dtype=float)
@@ -258,14 +258,14 @@ def _close_seams(water: Any, coverages: list[Any]) -> Any:
     closed = shapely.buffer(shapely.buffer(water, SEAM_GAP_M, quad_segs=2, join_style="mitre"),
                             -SEAM_GAP_M, quad_segs=2, join_style="mitre")
     patch = shapely.intersection(closed, seams)
-    out = _as_polygonal(shapely.union(water, patch))
+    out = polygonal_part(shapely.union(water, patch))
     # what is left of a slit: degenerate holes (under 1 m2) on a seam
     parts = []
     for part in getattr(out, "geoms", [out]):
         keep = [r for r in part.interiors
                 if shapely.Polygon(r).area >= 1.0 or not seams.intersects(r)]
         parts.append(shapely.Polygon(part.exterior, keep))
-    return _as_polygonal(shapely.union_all(parts))
+    return polygonal_part(shapely.union_all(parts))
 
 
 class _Explainer:

@@ -66,18 +66,15 @@ class CorridorDiscs:
 
     @classmethod
     def of_route(cls, xy: np.ndarray, width: np.ndarray, half_beam: float, cap: float,
-                 res: float, tolerance: float = 0.0,
-                 clearance: np.ndarray | None = None) -> CorridorDiscs:
+                 res: float, clearance: np.ndarray | None = None) -> CorridorDiscs:
         """Discs of a route polyline ``xy`` (m) with exact clearances ``width`` (m), thinned
         to at most one per ``max(res, radius / 4)`` metres of route (a subset of the route's
         discs: the union's edge dips by at most 1/128 of a radius between kept discs).
-        ``tolerance``
-        (m) is the boundary simplification the widths were measured on: radii shrink by it,
-        so every disc lies in the original water; ``clearance`` (m), the exact clearance of
-        each route point against the original water, caps them too (at a start or goal the
-        route's width is its cross-section's DWC, not the point's own clearance)."""
-        xy = np.asarray(xy, float)
-        w = np.asarray(width, float) - tolerance
+        The widths are lower bounds against the original water (the network's), so every
+        disc lies in it; ``clearance`` (m), the exact clearance of each route point against the
+        original water, caps them too (at a start or goal the route's width is its
+        cross-section's DWC, not the point's own clearance)."""
+        w = np.asarray(width, float)
         if clearance is not None:
             w = np.minimum(w, np.asarray(clearance, float))
         radius = np.minimum(w, cap) - half_beam

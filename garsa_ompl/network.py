@@ -35,7 +35,7 @@ from scipy.sparse.csgraph import breadth_first_order, connected_components, dijk
 
 from .dwc import Samples, medial_axis, paused_gc
 from .errors import ParameterError, PointError, ResourceError
-from .waterway import DEFAULT_TOLERANCE_M, Waterway
+from .waterway import DEFAULT_TOLERANCE_M, Waterway, polygonal_part
 
 DEFAULT_PRUNE_RATIO = 0.5
 #: Ridge samples at most (about 24 bytes each in the network, a few times that while built).
@@ -139,8 +139,9 @@ class RouteNetwork:
     graph: nx.MultiGraph
     ds: float
     tolerance: float
-    #: Largest distance (m) from an original boundary vertex to the simplified boundary the
-    #: network was built on: widths against the original water are at least W - deviation.
+    #: Taken off every width (m): the largest distance from an original boundary vertex to
+    #: the simplified boundary the network was built on, so that each width is at most the
+    #: original water's clearance and at least it less ``tolerance``.
     deviation: float = 0.0
     _tree: Any = field(default=None, repr=False)
     _net: Any = field(default=None, repr=False)
@@ -327,7 +328,8 @@ def build_network(
     method: str = "exact",
 ) -> RouteNetwork:
     """Build the route network of a waterway; ``ds`` sample spacing (m), ``tolerance`` the
-    boundary simplification (m), ``prune_ratio`` and ``prune_min_m`` the pruning rule.
+    largest amount (m) by which a reported width may understate the original water's
+    clearance (the boundary is simplified by about half of it), ``prune_ratio`` and ``prune_min_m`` the pruning rule.
 
     ``method="exact"`` uses the segment Voronoi (:mod:`garsa_ompl.dwc`); ``"march"`` the
     paper's virtual ship (:mod:`garsa_ompl.march`) with v = 1 m/s and dt = ``ds`` s.
@@ -353,6 +355,14 @@ def build_network(
             f"ds = {ds:g} m would sample the ridge about {est:.2g} times (limit "
             f"{MAX_RIDGE_SAMPLES:.2g}); raise --ds")
     water = waterway.simplified(tolerance)
+    # Widths are measured in the simplified water and lowered by its measured deviation: at
+    # most the original's clearance, and at least it less twice the deviation (<= tolerance).
+    deviation = simplification_deviation(waterway.water, water)
+    if 2.0 * deviation > tolerance + 0.01:
+        # a topology repair moved the boundary further: clip to the original water instead
+        # (clearances in water inside the original are lower bounds with no shift)
+        water = polygonal_part(shapely.intersection(water, waterway.water))
+        deviation = 0.0
     axis: AxisLike
     with paused_gc():
         if method == "exact":
@@ -362,7 +372,6 @@ def build_network(
 
             axis = march_axis(water, v=1.0, dt=ds)
         kept = prune(axis, prune_ratio, prune_min_m)
-        deviation = simplification_deviation(waterway.water, water)
         graph = _pathway_graph(axis, kept, deviation)
     return RouteNetwork(waterway, axis, kept, graph, float(ds), float(tolerance),
                         deviation=deviation)

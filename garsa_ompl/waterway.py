@@ -27,6 +27,9 @@ from .errors import GeometryError, MapError, ParameterError, PointError
 WGS84 = CRS.from_epsg(4326)
 
 #: Default Douglas-Peucker tolerance of the boundary decomposition (m): keeps 5 m features.
+#: Share of the width tolerance given to Douglas-Peucker: just under half, because GEOS's
+#: topology-preserving variant overshoots its tolerance by about 1 % (Tacoma: 0.505 m at 0.5 m).
+SIMPLIFY_SHARE = 0.48
 DEFAULT_TOLERANCE_M = 1.0
 
 
@@ -121,7 +124,7 @@ class Waterway:
             merged = shapely.transform(merged, lambda xy: np.column_stack(to_local.transform(
                 xy[:, 0], xy[:, 1])))
             merged = shapely.make_valid(merged) if not merged.is_valid else merged
-        water = _as_polygonal(merged)
+        water = polygonal_part(merged)
         if water.is_empty or water.area <= 0.0:
             raise GeometryError(f"{name}: the water has zero area")
         return cls(water, local_crs, map_crs, name, default_start, default_goal)
@@ -236,18 +239,23 @@ class Waterway:
         raise PointError(f"point {xy[0]:.2f},{xy[1]:.2f} (local m) is not in water")
 
     def simplified(self, tolerance: float = DEFAULT_TOLERANCE_M) -> Polygon | MultiPolygon:
-        """The water with its boundary simplified (Douglas-Peucker, topology kept), in m."""
+        """The water with its boundary simplified for widths within ``tolerance`` (m) of the
+        truth: Douglas-Peucker (topology kept) at ``SIMPLIFY_SHARE * tolerance``, so that the
+        boundary moves at most about half the tolerance either way, and a width measured in it
+        and lowered by that deviation (see ``build_network``) errs by at most ``tolerance``,
+        low."""
         if not (tolerance >= 0.0 and math.isfinite(tolerance)):
             raise ParameterError(f"tolerance must be >= 0 m, got {tolerance}")
         if tolerance == 0.0:
             return self.water
+        tolerance = SIMPLIFY_SHARE * tolerance
         # Plain Douglas-Peucker is fast; keep it when it leaves a valid polygon with the same
         # parts and islands, else use the (slower) topology-preserving variant.
         fast = shapely.simplify(self.water, tolerance, preserve_topology=False)
         if fast.is_valid and _ring_count(fast) == _ring_count(self.water) and not fast.is_empty:
-            return _as_polygonal(fast)
+            return polygonal_part(fast)
         simple = shapely.simplify(self.water, tolerance, preserve_topology=True)
-        return _as_polygonal(simple if simple.is_valid else shapely.make_valid(simple))
+        return polygonal_part(simple if simple.is_valid else shapely.make_valid(simple))
 
     def features(self, tolerance: float = DEFAULT_TOLERANCE_M) -> BoundaryFeatures:
         """Decompose the (simplified) boundary into line and point features (local m)."""
@@ -311,7 +319,8 @@ def _collect_polygons(geometry: Any) -> list[Polygon]:
     return []
 
 
-def _as_polygonal(geom: Any) -> Polygon | MultiPolygon:
+def polygonal_part(geom: Any) -> Polygon | MultiPolygon:
+    """The polygons of any geometry (m), as one Polygon or MultiPolygon (empty if none)."""
     polys = [p for p in _collect_polygons(geom) if not p.is_empty and p.area > 0]
     if not polys:
         return Polygon()

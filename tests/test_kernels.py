@@ -146,7 +146,6 @@ def test_tiles_exist_only_round_the_corridor(harbour_net):
     s, g = ww.to_local(np.array([ww.default_start, ww.default_goal]))
     route = assess(harbour_net, tuple(s), tuple(g)).routes[0]
     discs = CorridorDiscs.of_route(route.xy, route.width, 6.0, 280.0, 2.0,
-                                   harbour_net.deviation,
                                    clearance=ww.clearance(route.xy[:, 0], route.xy[:, 1]))
     field = WidthField.from_network(harbour_net, res=2.0, corridor=discs)
     nty, ntx = field.tile_index.shape

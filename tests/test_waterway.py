@@ -118,8 +118,11 @@ def test_simplification_keeps_five_metre_features():
     y[(x > 500) & (x < 510)] = -5.0
     water = Polygon(np.r_[np.c_[x, y], [[1000, 100], [0, 100]]])
     ww = Waterway.from_geometry(water)
-    simple = ww.simplified()
+    # for widths within 2 m of the truth the boundary may move 0.96 m: the noise goes; at
+    # the default 1 m (0.48 m either way) the 0.6 m peak-to-peak noise has to stay
+    simple = ww.simplified(2.0)
     assert len(simple.exterior.coords) < 20
+    assert len(ww.simplified().exterior.coords) > 20
     assert simple.buffer(-0.01).intersects(LineString([(505, -1), (505, -4)]))
     with pytest.raises(ParameterError):
         ww.simplified(-1)

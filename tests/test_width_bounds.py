@@ -1,5 +1,5 @@
 """Every width the network reports is a lower bound of the truth on the original water
-(issue 13): random channels with islands and boundary spikes, simplified at 1 m."""
+(issue 13): random channels with islands and boundary spikes, at several tolerances."""
 
 from __future__ import annotations
 
@@ -35,19 +35,20 @@ def spiky_waters(draw):
     return water, length, width
 
 
-@settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
-@given(spiky_waters())
-def test_reported_widths_never_exceed_the_original_clearance(case):
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(spiky_waters(), st.sampled_from([0.3, 1.0, 2.5]))
+def test_reported_widths_never_exceed_the_original_clearance(case, tolerance):
     water, length, width = case
     ww = Waterway.from_geometry(water)
-    net = build_network(ww, tolerance=1.0)
+    net = build_network(ww, tolerance=tolerance)
     boundary = water.boundary
     for _, _, pw in net.graph.edges(data="pathway"):
         inside = shapely.contains_xy(water, pw.xy[:, 0], pw.xy[:, 1])
         true = np.where(inside, shapely.distance(boundary, shapely.points(pw.xy)), 0.0)
         assert np.all(pw.width <= true + 0.01)
-        # and not much lower: at most twice the measured deviation (plus 1 cm)
-        assert np.all(pw.width >= true - (2 * net.deviation + 0.01))
+        # and not much lower: at most the simplification tolerance (plus 1 cm)
+        assert np.all(pw.width >= true - (net.tolerance + 0.01))
+        assert net.deviation <= net.tolerance + 0.01
     start, goal = (20.0, width / 2), (length - 20.0, width / 2)
     if not (water.contains(Point(start)) and water.contains(Point(goal))):
         return
@@ -64,8 +65,9 @@ def test_reported_widths_never_exceed_the_original_clearance(case):
 
 
 def test_a_spike_no_longer_flatters_the_channel():
-    """The issue's case: a 40 m channel with a 0.9 m spike reported min DWC 20.00 m where
-    the truth is 19.10 m."""
+    """The issue's case: a 40 m channel with a 0.9 m spike reported min DWC 20.00 m. The
+    narrowest cross-section is the gap between the spike's tip and the far bank, 39.1 m: its
+    largest inscribed circle has radius 19.55 m (centred 0.45 m off the centre line)."""
     x = np.linspace(0.0, 1000.0, 201)
     y = np.zeros_like(x)
     y[100] = 0.9
@@ -73,6 +75,13 @@ def test_a_spike_no_longer_flatters_the_channel():
     net = build_network(Waterway.from_geometry(water))
     (route,) = assess(net, (10.0, 20.0), (990.0, 20.0)).routes
     true = shapely.distance(water.boundary, shapely.points(route.xy))
-    assert route.min_dwc <= 19.10 + 0.01
+    assert 19.55 - (net.tolerance + 0.01) <= route.min_dwc <= 19.55 + 0.01
     assert np.all(route.width[1:-1] <= true[1:-1] + 0.01)
+    # for any tolerance: a coarse one removes the spike and the width is lowered instead
+    for tolerance in (2.0, 5.0):
+        coarse = build_network(Waterway.from_geometry(water), tolerance=tolerance)
+        (r,) = assess(coarse, (10.0, 20.0), (990.0, 20.0)).routes
+        assert 19.55 - (tolerance + 0.01) <= r.min_dwc <= 19.55 + 0.01
+        assert np.all(r.width[1:-1] <= shapely.distance(
+            water.boundary, shapely.points(r.xy[1:-1])) + 0.01)
     assert box(0, 0, 1000, 40).area > 0

@@ -238,7 +238,7 @@ def _plan_field(network: RouteNetwork, route: Route, ship: ShipProfile, xi: floa
         try:
             if use_corridor:
                 discs = CorridorDiscs.of_route(route.xy, route.width, 0.5 * ship.beam,
-                                               CORRIDOR_CAP_XI * xi, res, network.deviation,
+                                               CORRIDOR_CAP_XI * xi, res,
                                                clearance=own)
                 return WidthField.from_network(network, res=res, corridor=discs,
                                                saturation=saturation), discs
@@ -259,7 +259,7 @@ def _solve(network: RouteNetwork, route: Route, start: tuple[float, float],
     t0 = clock()
     ww = network.waterway
     c_start, c_goal = (float(ww.clearance(*p)) for p in (start, goal))
-    c_offer = min(xi, route.min_dwc - network.deviation, c_start, c_goal)
+    c_offer = min(xi, route.min_dwc, c_start, c_goal)
     # the floor keeps what the route offers; planning outside a corridor (the plain
     # baselines) answers to the ship's own minimum alone
     required = max(ship.min_clearance, keep * c_offer if use_corridor else 0.0)
