@@ -147,8 +147,8 @@ def _parser() -> argparse.ArgumentParser:
         sp.add_argument("--ds", type=float, default=1.0, help="sample spacing along the ridge "
                         "(m, default 1)")
         sp.add_argument("--tolerance", type=float, default=DEFAULT_TOLERANCE_M,
-                        help="width tolerance: reported widths understate the truth by at most this "
-                        "(m, default %(default)s; the boundary is simplified by 0.48 of it)")
+                        help="width tolerance: reported widths understate the truth by at "
+                        "most this (m, default %(default)s; the boundary moves 0.48 of it)")
         sp.add_argument("--prune-ratio", type=float, default=DEFAULT_PRUNE_RATIO,
                         help="pruning rule: relative reach beyond the junction disc "
                         "(default %(default)s)")

@@ -329,7 +329,8 @@ def build_network(
 ) -> RouteNetwork:
     """Build the route network of a waterway; ``ds`` sample spacing (m), ``tolerance`` the
     largest amount (m) by which a reported width may understate the original water's
-    clearance (the boundary is simplified by about half of it), ``prune_ratio`` and ``prune_min_m`` the pruning rule.
+    clearance (the boundary is simplified by about half of it), ``prune_ratio`` and
+    ``prune_min_m`` the pruning rule.
 
     ``method="exact"`` uses the segment Voronoi (:mod:`garsa_ompl.dwc`); ``"march"`` the
     paper's virtual ship (:mod:`garsa_ompl.march`) with v = 1 m/s and dt = ``ds`` s.
