@@ -20,11 +20,12 @@ from .waterway import BoundaryFeatures, Waterway
 
 
 def __getattr__(name: str) -> Any:
-    """``plan`` needs the 'plan' extra (ompl, ruckig): imported on first use."""
-    if name == "plan":
-        from .geometric import plan
+    """``plan``, ``plan_request`` and ``PlanRequest`` need the 'plan' extra (ompl, ruckig):
+    imported on first use."""
+    if name in ("plan", "plan_request", "PlanRequest"):
+        from . import geometric
 
-        return plan
+        return getattr(geometric, name)
     raise AttributeError(f"module 'garsa_ompl' has no attribute {name!r}")
 
 __all__ = [
@@ -36,6 +37,7 @@ __all__ = [
     "MedialAxis",
     "NoRouteError",
     "ParameterError",
+    "PlanRequest",
     "Pathway",
     "PointError",
     "Route",
@@ -48,6 +50,7 @@ __all__ = [
     "bundled_map",
     "medial_axis",
     "plan",
+    "plan_request",
     "spi",
 ]
 __version__ = "0.1.0"

@@ -327,9 +327,18 @@ def load_map(
     ukc: float = DEFAULT_UKC_M,
     hazard_buffer: float = DEFAULT_HAZARD_BUFFER_M,
     structure_buffer: float = DEFAULT_STRUCTURE_BUFFER_M,
+    ship: Any = None,
 ) -> Waterway:
     """Any supported map: S-57 cells or ENC folders (by content; need ``draft``), GeoJSON,
-    or another OGR vector file (``layer``/``where`` select the water polygons)."""
+    or another OGR vector file (``layer``/``where`` select the water polygons).
+
+    ``ship`` (a :class:`~garsa_ompl.ship.ShipProfile`) supplies ``draft`` and ``ukc`` (m)
+    instead of the keywords."""
+    from_ship = ship is not None
+    if ship is not None:
+        if draft is not None or ukc != DEFAULT_UKC_M:
+            raise ParameterError("give the ship or draft/ukc, not both")
+        draft, ukc = ship.draft, ship.ukc
     plist = _path_list(paths)
     for p in plist:
         if not p.exists():
@@ -343,7 +352,7 @@ def load_map(
             raise ParameterError(f"{plist[0]}: {what} needs the ship's draft (--draft M)")
         return read_enc(plist, draft, ukc=ukc, hazard_buffer=hazard_buffer,
                         structure_buffer=structure_buffer)
-    if draft is not None:
+    if draft is not None and not from_ship:  # a ship's own draft is simply not needed
         raise ParameterError(f"{plist[0]}: --draft applies to S-57 charts only")
     if len(plist) != 1:
         raise MapError("give one map file (several files only for S-57 cells)")

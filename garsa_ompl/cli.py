@@ -45,7 +45,7 @@ from .maps import bundled_map
 from .network import DEFAULT_PRUNE_MIN_M, DEFAULT_PRUNE_RATIO, RouteNetwork, build_network
 from .routes import DEFAULT_MAX_ROUTES, Assessment, assess
 from .ship import ShipProfile
-from .spi import DEFAULT_XI_M
+from .spi import DEFAULT_XI_M, check_xi
 from .waterway import DEFAULT_TOLERANCE_M, Waterway
 
 PROG = "garsa-ompl"
@@ -127,6 +127,15 @@ def spi_text(value: float) -> str:
     return v if isinstance(v, str) else f"{v:.2f}"
 
 
+def _objectives() -> list[str]:
+    """The registered objectives' names (base.OBJECTIVES; ["dwc", "length"] without ompl)."""
+    try:
+        from .base.objectives import OBJECTIVES
+    except ImportError:
+        return ["dwc", "length"]
+    return list(OBJECTIVES)
+
+
 def _parser() -> argparse.ArgumentParser:
     p = _Parser(prog=PROG, description="Safety-first route assessment in restricted waters "
                 "(GARSA: dynamic width characteristic and SPI).")
@@ -161,12 +170,20 @@ def _parser() -> argparse.ArgumentParser:
                         "instead of rejecting them")
         sp.add_argument("--geojson", type=Path, help="write features (GeoJSON, map CRS)")
 
+    def ship_options(sp: argparse.ArgumentParser) -> None:
+        sp.add_argument("--beam", type=float, default=ShipProfile.beam,
+                        help="ship beam (m, default %(default)s)")
+        sp.add_argument("--margin", type=float, default=ShipProfile.margin,
+                        help="clearance beyond half the beam (m, default %(default)s)")
+        sp.add_argument("--xi", type=_xi_arg, default=DEFAULT_XI_M,
+                        help="DWC threshold of the SPI (m, default %(default)s, the paper's), "
+                        "or 'pianc': half the ship's PIANC one-way channel width")
+
     a = sub.add_parser("assess", help="rank every candidate route between start and goal")
     common(a)
+    ship_options(a)
     a.add_argument("--start", type=_point, help="X,Y in the map's CRS (lon,lat for RFC 7946)")
     a.add_argument("--goal", type=_point, help="X,Y in the map's CRS (lon,lat for RFC 7946)")
-    a.add_argument("--xi", type=float, default=DEFAULT_XI_M, help="DWC threshold of the SPI "
-                   "(m, default %(default)s)")
     a.add_argument("--max-routes", type=int, default=DEFAULT_MAX_ROUTES,
                    help="cap on enumerated routes, shortest first (default %(default)s)")
     a.add_argument("--all-variants", action="store_true", help="list every route, also those "
@@ -180,6 +197,7 @@ def _parser() -> argparse.ArgumentParser:
 
     pl = sub.add_parser("plan", help="plan a path along the SPI-best route with OMPL")
     common(pl)
+    ship_options(pl)
     pl.add_argument("--start", type=_pose, help="X,Y[,HEADING] in the map's CRS; heading in "
                     "degrees clockwise from north (plans with Dubins curves)")
     pl.add_argument("--goal", type=_pose, help="X,Y[,HEADING] in the map's CRS")
@@ -193,10 +211,9 @@ def _parser() -> argparse.ArgumentParser:
                     "route offers that every point of the path keeps (default %(default)s)")
     pl.add_argument("--verbose", action="store_true", help="print the time of each stage")
     pl.add_argument("--seed", type=int, help="OMPL random seed")
-    pl.add_argument("--beam", type=float, default=ShipProfile.beam, help="ship beam (m)")
-    pl.add_argument("--margin", type=float, default=ShipProfile.margin,
-                    help="clearance beyond half the beam (m)")
-    pl.add_argument("--xi", type=float, default=DEFAULT_XI_M, help="DWC threshold (m)")
+    pl.add_argument("--objective", choices=tuple(_objectives()), default="dwc",
+                    help="optimisation objective: dwc (clearance and DWC, default) or length "
+                    "(OMPL's path length, the plain baseline; with --no-corridor)")
     pl.add_argument("--no-corridor", action="store_true", help="plan in the whole waterway")
     pl.add_argument("--json", type=Path, help="write route and path as JSON")
     pl.add_argument("--gpx", type=Path, help="write the path as GPX")
@@ -209,10 +226,9 @@ def _parser() -> argparse.ArgumentParser:
 
     rp = sub.add_parser("report", help="write a self-contained HTML report")
     common(rp)
+    ship_options(rp)
     rp.add_argument("--start", type=_point, help="X,Y in the map's CRS")
     rp.add_argument("--goal", type=_point, help="X,Y in the map's CRS")
-    rp.add_argument("--xi", type=float, default=DEFAULT_XI_M, help="DWC threshold (m)")
-    rp.add_argument("--beam", type=float, default=ShipProfile.beam, help="ship beam (m)")
     rp.add_argument("--iterations", type=int, default=1500, help="OMPL iterations")
     rp.add_argument("--out", type=Path, required=True, help="output folder")
 
@@ -232,14 +248,47 @@ def _load(args: argparse.Namespace, stages: Stages | None = None) -> tuple[Water
                                  f"got {val}")
     paths = [Path(p) for p in args.map] or [bundled_map()]
     with stages("read"):
-        waterway = load_map(paths, draft=args.draft, repair=args.repair, layer=args.layer,
-                            where=args.where, ukc=args.ukc, hazard_buffer=args.hazard_buffer,
+        waterway = load_map(paths, ship=_ship(args), repair=args.repair, layer=args.layer,
+                            where=args.where, hazard_buffer=args.hazard_buffer,
                             structure_buffer=args.structure_buffer)
     with stages("network"):
         net = build_network(waterway, ds=args.ds, tolerance=args.tolerance,
                             prune_ratio=args.prune_ratio, prune_min_m=args.prune_min,
                             method=args.method)
     return waterway, net
+
+
+def _ship(args: argparse.Namespace) -> ShipProfile:
+    """The one ShipProfile of a run, from --beam, --margin, --draft and --ukc."""
+    for name in ("beam", "margin", "draft", "ukc"):
+        val = getattr(args, name, None)
+        if val is not None and not math.isfinite(val):
+            raise ParameterError(f"--{name} must be a finite number, got {val}")
+    try:
+        return ShipProfile(beam=getattr(args, "beam", ShipProfile.beam),
+                           margin=getattr(args, "margin", ShipProfile.margin),
+                           draft=args.draft, ukc=args.ukc)
+    except ParameterError as exc:  # name the option, not the field
+        raise ParameterError(str(exc).replace("ship ", "--", 1)) from None
+
+
+def _xi(args: argparse.Namespace) -> float:
+    """--xi in metres: a number, or 'pianc' for the ship's PIANC one-way channel half-width."""
+    xi = _ship(args).pianc_xi() if args.xi == "pianc" else args.xi
+    try:
+        check_xi(xi)
+    except ParameterError as exc:  # name the option
+        raise ParameterError(f"--{exc}") from None
+    return float(xi)
+
+
+def _xi_arg(text: str) -> float | str:
+    if text.strip().lower() == "pianc":
+        return "pianc"
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected metres or 'pianc', got {text!r}") from None
 
 
 def _endpoints(args: argparse.Namespace, waterway: Waterway) -> tuple[tuple[float, float],
@@ -280,8 +329,7 @@ def _check_outputs(paths: Sequence[Path | None], plot: Path | None = None) -> No
 
 
 def _cmd_assess(args: argparse.Namespace) -> int:
-    if not (math.isfinite(args.xi) and args.xi > 0):
-        raise ParameterError(f"--xi must be a positive number of metres, got {args.xi}")
+    xi = _xi(args)
     if args.max_routes < 1:
         raise ParameterError(f"--max-routes must be at least 1, got {args.max_routes}")
     if not (math.isfinite(args.speed) and args.speed > 0):
@@ -289,11 +337,11 @@ def _cmd_assess(args: argparse.Namespace) -> int:
     _check_outputs([args.json, args.geojson, args.gpx, args.rtz], plot=args.plot)
     waterway, net = _load(args)
     s_local, g_local = _endpoints(args, waterway)
-    result = assess(net, s_local, g_local, xi=args.xi, max_routes=args.max_routes,
+    result = assess(net, s_local, g_local, xi=xi, max_routes=args.max_routes,
                     all_variants=args.all_variants)
-    _print_table(waterway, net, result, args.xi)
+    _print_table(waterway, net, result, xi)
     if args.json:
-        write_json(args.json, assessment_json(net, result, args.xi))
+        write_json(args.json, assessment_json(net, result, xi))
     if args.geojson:
         write_json(args.geojson, feature_collection(
             waterway, network_features(net) + route_features(net, result)))
@@ -314,10 +362,7 @@ def _cmd_assess(args: argparse.Namespace) -> int:
 def _cmd_plan(args: argparse.Namespace) -> int:
     from .geometric import plan
 
-    for name in ("xi", "beam"):
-        val = getattr(args, name)
-        if not (math.isfinite(val) and val > 0):
-            raise ParameterError(f"--{name} must be a positive number, got {val}")
+    ship, xi = _ship(args), _xi(args)
     if args.time is not None and not (math.isfinite(args.time) and args.time > 0):
         raise ParameterError(f"--time must be a positive number of seconds, got {args.time}")
     if args.iterations is not None and args.iterations < 1:
@@ -327,7 +372,6 @@ def _cmd_plan(args: argparse.Namespace) -> int:
                              f"{args.seed}")
     if not (math.isfinite(args.keep) and 0 <= args.keep < 1):
         raise ParameterError(f"--keep must be a fraction in [0, 1), got {args.keep}")
-    ship = ShipProfile(beam=args.beam, margin=args.margin)
     _check_outputs([args.json, args.geojson, args.gpx, args.rtz, args.trajectory])
     if not (math.isfinite(args.dt) and args.dt > 0):
         raise ParameterError(f"--dt must be a positive number of seconds, got {args.dt}")
@@ -353,7 +397,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     with stages("plan"):
         res = plan(net, tuple(s_local), tuple(g_local), ship=ship, planner=args.planner,
                    time_limit=args.time, iterations=args.iterations, seed=args.seed,
-                   xi=args.xi, corridor=not args.no_corridor, start_heading=start_heading,
+                   xi=xi, objective=args.objective, corridor=not args.no_corridor,
+                   start_heading=start_heading,
                    goal_heading=goal_heading, keep=args.keep)
     stages.times.pop("plan")
     stages.times.update(res.timings or {})
@@ -425,7 +470,7 @@ def _trajectory(args: argparse.Namespace, waterway: Waterway, net: RouteNetwork,
     from .trajectory import dwa_follow, follow_path, verify
 
     if args.follower == "ruckig":
-        smooth, traj = follow_path(net, res.xy, ship, xi=args.xi, dt=args.dt)
+        smooth, traj = follow_path(net, res.xy, ship, xi=res.request.xi, dt=args.dt)
         status = f"smoothed, max curvature {smooth.max_curvature:.4f} 1/m"
     else:
         result = dwa_follow(res.route.xy, res.field, ship, dt=args.dt)
@@ -469,8 +514,7 @@ def _write_trajectory(args: argparse.Namespace, waterway: Waterway, traj: Any,
 def _cmd_report(args: argparse.Namespace) -> int:
     from .report import write_report
 
-    if not (math.isfinite(args.xi) and args.xi > 0):
-        raise ParameterError(f"--xi must be a positive number of metres, got {args.xi}")
+    _xi(args)  # refused before the folder is made
     if args.iterations < 1:
         raise ParameterError(f"--iterations must be at least 1, got {args.iterations}")
     if args.out.exists() and not args.out.is_dir():
@@ -487,8 +531,7 @@ def _cmd_report(args: argparse.Namespace) -> int:
 def _report(args: argparse.Namespace, write_report: Any) -> int:
     waterway, net = _load(args)
     s_local, g_local = _endpoints(args, waterway)
-    index = write_report(net, s_local, g_local, args.out,
-                         ship=ShipProfile(beam=args.beam), xi=args.xi,
+    index = write_report(net, s_local, g_local, args.out, ship=_ship(args), xi=_xi(args),
                          iterations=args.iterations)
     print(f"report: {index}")
     return 0

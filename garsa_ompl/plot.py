@@ -1,6 +1,7 @@
 """Matplotlib figures: the network as a width heat map, routes over the map, W(s) profiles.
 
-Needs the ``plot`` extra (matplotlib); figures are drawn with the Agg backend, no display.
+Needs the ``plot`` extra (matplotlib); figures are drawn on their own Agg canvas (no pyplot, no
+process-wide backend), no display.
 """
 
 from __future__ import annotations
@@ -15,13 +16,15 @@ if TYPE_CHECKING:
     from .routes import Assessment
 
 
-def _pyplot() -> Any:
-    import matplotlib
+def _figure(**kw: Any) -> Any:
+    """A matplotlib Figure on its own Agg canvas: no pyplot state, no backend switched for
+    the rest of the process."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+    fig = Figure(**kw)
+    FigureCanvasAgg(fig)
+    return fig
 
 
 def _draw_water(ax: Any, network: RouteNetwork) -> None:
@@ -46,9 +49,8 @@ def plot_assessment(network: RouteNetwork, assessment: Assessment | None, out: s
     from matplotlib.collections import LineCollection
     from matplotlib.colors import LinearSegmentedColormap, Normalize
 
-    plt = _pyplot()
     with_profiles = assessment is not None and assessment.routes
-    fig = plt.figure(figsize=(12, 8.5 if with_profiles else 6.5), dpi=110)
+    fig = _figure(figsize=(12, 8.5 if with_profiles else 6.5), dpi=110)
     ax = fig.add_axes((0.05, 0.36, 0.82, 0.6) if with_profiles else (0.05, 0.06, 0.82, 0.9))
     _draw_water(ax, network)
     segs, widths = [], []
@@ -99,7 +101,6 @@ def plot_assessment(network: RouteNetwork, assessment: Assessment | None, out: s
     ax.tick_params(labelsize=7)
     out = Path(out)
     fig.savefig(out)
-    plt.close(fig)
     return out
 
 
@@ -115,9 +116,8 @@ def plot_comparison(network: RouteNetwork, paths: dict[str, np.ndarray],
     from .evaluate import resample
     from .field import ridge_dwc
 
-    plt = _pyplot()
-    fig, (ax, cax) = plt.subplots(2, 1, figsize=(11, 9), dpi=110,
-                                  gridspec_kw={"height_ratios": [3, 1.2]})
+    fig = _figure(figsize=(11, 9), dpi=110)
+    ax, cax = fig.subplots(2, 1, gridspec_kw={"height_ratios": [3, 1.2]})
     _draw_water(ax, network)
     colors = ["#d95f02", "#7570b3", "#1b9e77", "#e7298a", "#66a61e"]
 
@@ -145,14 +145,13 @@ def plot_comparison(network: RouteNetwork, paths: dict[str, np.ndarray],
     fig.tight_layout()
     out = Path(out)
     fig.savefig(out, bbox_inches="tight")
-    plt.close(fig)
     return out
 
 
 def plot_trajectory(traj: Any, out: str | Path, v_lim: bool = True) -> Path:
     """Speed (with v_lim) and turn-rate profiles of a trajectory; PNG to ``out``."""
-    plt = _pyplot()
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(10, 5), dpi=110, sharex=True)
+    fig = _figure(figsize=(10, 5), dpi=110)
+    a1, a2 = fig.subplots(2, 1, sharex=True)
     a1.plot(traj.t, traj.speed, lw=1.4, label="speed")
     if v_lim:
         a1.plot(traj.t, traj.v_lim, lw=1, ls="--", color="k", label="v_lim(s)")
@@ -165,5 +164,4 @@ def plot_trajectory(traj: Any, out: str | Path, v_lim: bool = True) -> Path:
     a2.grid(alpha=0.3)
     out = Path(out)
     fig.savefig(out, bbox_inches="tight")
-    plt.close(fig)
     return out

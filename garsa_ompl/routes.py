@@ -29,7 +29,7 @@ import numpy as np
 from .errors import NoRouteError, ParameterError, is_int, point
 from .network import Anchor, Pathway, RouteNetwork
 from .simple_paths import shortest_simple_paths
-from .spi import DEFAULT_XI_M, _check_xi, spi
+from .spi import DEFAULT_XI_M, check_xi, spi
 
 DEFAULT_MAX_ROUTES = 1000
 #: Islands smaller than this (m2, 1 ha: a rock or wreck cluster under the default 20 m hazard
@@ -157,7 +157,7 @@ def assess(
     """Every candidate route from ``start`` to ``goal`` (local m), ranked by SPI; one per
     family (see the module doc) unless ``all_variants``. ``max_routes`` caps the enumerated
     routes, shortest first."""
-    _check_xi(xi)
+    check_xi(xi)
     if not isinstance(network, RouteNetwork):
         raise ParameterError(f"network must be a RouteNetwork, got {type(network).__name__}")
     if not (is_int(max_routes) and max_routes >= 1):

@@ -1,11 +1,17 @@
-"""ShipProfile: the ship's size and limits, its clearance needs and a PIANC-derived xi."""
+"""ShipProfile: the ship's size and limits, its clearance and depth needs, a PIANC-derived xi.
+
+The one description of the ship: chart loading reads its draft and under-keel clearance, the
+planner its minimum clearance, the trajectory its speed, turn-rate, acceleration and jerk
+limits, the RTZ export its beam, and ``--xi pianc`` its PIANC channel width.
+"""
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
 
-from .errors import ParameterError
+from .charts import DEFAULT_UKC_M
+from .errors import ParameterError, is_number
 
 #: PIANC WG 121 (2014) concept design, basic manoeuvring lane W_BM as a multiple of the beam B.
 PIANC_MANOEUVRING = {"good": 1.3, "moderate": 1.5, "poor": 1.8}
@@ -14,11 +20,17 @@ PIANC_MANOEUVRING = {"good": 1.3, "moderate": 1.5, "poor": 1.8}
 @dataclass(frozen=True)
 class ShipProfile:
     """A ship: sizes in metres, speeds in m/s, turn rate in rad/s, accelerations m/s^2,
-    jerk m/s^3. Defaults describe a small harbour vessel."""
+    jerk m/s^3. Defaults describe a small harbour vessel.
+
+    ``draft`` (m, None: not given) and ``ukc`` (under-keel clearance, m) decide which charted
+    water is deep enough (``charts.load_map(ship=...)``); ``margin`` (m) is the clearance the
+    ship keeps beyond half its beam.
+    """
 
     beam: float = 12.0
     length: float = 80.0
-    draft: float = 5.0
+    draft: float | None = None
+    ukc: float = DEFAULT_UKC_M
     v_max: float = 4.0
     r_max: float = math.radians(3.0)
     a_max: float = 0.1
@@ -30,10 +42,14 @@ class ShipProfile:
     def __post_init__(self) -> None:
         for name in ("beam", "length", "draft", "v_max", "r_max", "a_max", "j_max"):
             val = getattr(self, name)
-            if not (isinstance(val, (int, float)) and math.isfinite(val) and val > 0):
+            if val is None and name == "draft":
+                continue
+            if not (is_number(val) and math.isfinite(val) and val > 0):
                 raise ParameterError(f"ship {name} must be a positive number, got {val!r}")
-        if not (math.isfinite(self.margin) and self.margin >= 0):
-            raise ParameterError(f"ship margin must be >= 0 m, got {self.margin!r}")
+        for name in ("margin", "ukc"):
+            val = getattr(self, name)
+            if not (is_number(val) and math.isfinite(val) and val >= 0):
+                raise ParameterError(f"ship {name} must be >= 0 m, got {val!r}")
         if self.a_lat_max is not None and not (self.a_lat_max > 0):
             raise ParameterError(f"ship a_lat_max must be positive, got {self.a_lat_max!r}")
         if self.manoeuvrability not in PIANC_MANOEUVRING:

@@ -17,7 +17,7 @@ def narrowness_penalty(width: np.ndarray, xi: float = DEFAULT_XI_M) -> np.ndarra
 
     A sample with W = 0 (touching the shore) has an infinite penalty.
     """
-    _check_xi(xi)
+    check_xi(xi)
     w = np.asarray(width, dtype=float)
     with np.errstate(divide="ignore"):
         pen = -np.log10(np.maximum(w, 0.0) / xi)
@@ -42,6 +42,6 @@ def spi(width: np.ndarray, xi: float = DEFAULT_XI_M) -> float:
     return float(w.mean()) / pen
 
 
-def _check_xi(xi: float) -> None:
+def check_xi(xi: float) -> None:
     if not (is_number(xi) and xi > 0 and math.isfinite(xi)):
         raise ParameterError(f"xi must be a positive number of metres, got {xi}")

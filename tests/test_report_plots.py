@@ -30,3 +30,21 @@ def test_report_is_self_contained(tmp_path, capsys):
     assert not re.search(r"https?:|//[a-z0-9]|url\(", text, flags=re.I)
     assert "<script" not in page.lower()
     assert "Ranking" in page and "Paths compared" in page and "limit violations" in page
+
+
+def test_plotting_leaves_the_process_matplotlib_state_alone(tmp_path):
+    """No pyplot, no backend switched: a user's interactive session is left as it was."""
+    import subprocess
+    import sys
+
+    code = ("import sys, matplotlib; matplotlib.use('svg'); "
+            "from garsa_ompl import Waterway, build_network; "
+            "from garsa_ompl.maps import bundled_map; from garsa_ompl.plot import plot_assessment; "
+            "net = build_network(Waterway.from_geojson(bundled_map())); "
+            f"plot_assessment(net, None, {str(tmp_path / 'n.png')!r}); "
+            "print(matplotlib.get_backend(), 'matplotlib.pyplot' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["svg", "False"]
+    assert (tmp_path / "n.png").stat().st_size > 10_000

@@ -2,15 +2,17 @@
 
 from .. import kernels
 from .corridor import CorridorValidityChecker
-from .objectives import DynamicWidthObjective
+from .objectives import OBJECTIVES, DynamicWidthObjective, make_objective
 from .validity import ClearanceMotionValidator, WidthValidityChecker, bounded, xy_reader
 
 __all__ = [
     "ClearanceMotionValidator",
     "CorridorValidityChecker",
     "DynamicWidthObjective",
+    "OBJECTIVES",
     "WidthValidityChecker",
     "bounded",
     "kernels",
+    "make_objective",
     "xy_reader",
 ]

@@ -25,6 +25,7 @@ when the ``fast`` extra is installed).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -166,3 +167,33 @@ def _straight_motion_cost(table: Any) -> Any:
         return cost(integrate(table, s1[0], s1[1], s2[0], s2[1]))
 
     return motion_cost
+
+
+def _width_objective(si: Any, field: WidthField, xi: float, length_weight: float,
+                     unit: float) -> Any:
+    return DynamicWidthObjective(si, field, xi=xi, length_weight=length_weight, unit=unit)
+
+
+def _length_objective(si: Any, field: WidthField, xi: float, length_weight: float,
+                      unit: float) -> Any:
+    return ob.PathLengthOptimizationObjective(si)
+
+
+#: The objectives ``plan()`` and ``--objective`` know, by name: a factory
+#: ``(si, field, xi m, length_weight per m, unit m) -> ob.OptimizationObjective``. To add one,
+#: write its class and register a factory here. Objectives with a ``path_cost(xy)`` method
+#: (costs in local metres) also judge the route's own polyline and the leg joins in plan().
+OBJECTIVES: dict[str, Callable[[Any, WidthField, float, float, float], Any]] = {
+    "dwc": _width_objective,      # DynamicWidthObjective: clearance and DWC (the default)
+    "length": _length_objective,  # OMPL's path length (the plain baseline)
+}
+
+
+def make_objective(name: str, si: Any, field: WidthField, xi: float = DEFAULT_XI_M,
+                   length_weight: float = DEFAULT_LENGTH_WEIGHT, unit: float = 1.0) -> Any:
+    """The registered objective ``name`` (see :data:`OBJECTIVES`) for space information
+    ``si`` over ``field``; ``xi`` in m, ``unit`` metres per state coordinate."""
+    if not isinstance(name, str) or name not in OBJECTIVES:
+        raise ParameterError(f"unknown objective {name!r}; choose one of "
+                             f"{', '.join(OBJECTIVES)}")
+    return OBJECTIVES[name](si, field, xi, length_weight, unit)

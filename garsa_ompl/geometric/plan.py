@@ -27,10 +27,13 @@ objective (their solve holds the GIL across threads) and are refused.
 
 from __future__ import annotations
 
+import contextlib
 import gc
 import math
 import time
-from dataclasses import dataclass
+from collections.abc import Iterator
+from dataclasses import dataclass, fields
+from dataclasses import field as dc_field
 from typing import Any
 
 import numpy as np
@@ -40,7 +43,7 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from ..base.corridor import CorridorValidityChecker
-from ..base.objectives import DEFAULT_LENGTH_WEIGHT, DynamicWidthObjective
+from ..base.objectives import DEFAULT_LENGTH_WEIGHT, OBJECTIVES, make_objective
 from ..base.validity import ClearanceMotionValidator, WidthValidityChecker, bounded
 from ..errors import (
     GarsaError,
@@ -57,7 +60,7 @@ from ..field import CORRIDOR_CAP_XI, RES_MAX, RES_MIN, CorridorDiscs, WidthField
 from ..network import RouteNetwork
 from ..routes import Route, assess
 from ..ship import ShipProfile
-from ..spi import DEFAULT_XI_M
+from ..spi import DEFAULT_XI_M, check_xi
 from .garsa_planner import valid_simplification
 
 #: Planners that work with a Python objective (each tested) and the GARSA planner itself.
@@ -93,7 +96,7 @@ class PlanResult:
     the clearance the route offers and ``required_clearance`` (m) what every state kept;
     ``from_route`` is True when the route's own polyline cost less than the planner's path
     and was returned; ``field`` is the width field planned on; ``timings`` the seconds of
-    each stage (routes, field, setup, solve, simplify, evaluate).
+    each stage (routes, field, setup, solve, simplify, evaluate); ``request`` the request.
     """
 
     route: Route
@@ -108,6 +111,8 @@ class PlanResult:
     from_route: bool = False
     field: WidthField | None = None
     timings: dict[str, float] | None = None
+    #: what was asked for
+    request: PlanRequest | None = None
 
 
 def _make_planner(name: str, si: Any) -> Any:
@@ -133,83 +138,171 @@ def _counting_ptc(limit: int, seconds: float) -> Any:
     return ob.PlannerTerminationCondition(done)
 
 
+@dataclass(frozen=True)
+class PlanRequest:
+    """What one plan is asked for, validated once on construction (local metres, seconds,
+    radians); see :func:`plan` for the meaning of each field.
+
+    ``time_limit`` None becomes 1 s alone, or the cap ``MAX_SOLVE_S`` beside ``iterations``;
+    headings are wrapped into (-pi, pi].
+    """
+
+    start: tuple[float, float]
+    goal: tuple[float, float]
+    ship: ShipProfile = dc_field(default_factory=ShipProfile)
+    planner: str = "RRTstar"
+    time_limit: float | None = None
+    iterations: int | None = None
+    seed: int | None = None
+    xi: float = DEFAULT_XI_M
+    corridor: bool = True
+    length_weight: float = DEFAULT_LENGTH_WEIGHT
+    field_res: float | None = None
+    simplify: bool = True
+    objective: str = "dwc"
+    start_heading: float | None = None
+    goal_heading: float | None = None
+    keep: float = KEEP_FRACTION
+
+    def __post_init__(self) -> None:
+        put = object.__setattr__
+        put(self, "start", point(self.start, "start"))
+        put(self, "goal", point(self.goal, "goal"))
+        if not isinstance(self.ship, ShipProfile):
+            raise ParameterError(f"ship must be a ShipProfile, got {type(self.ship).__name__}")
+        check_xi(self.xi)
+        put(self, "xi", float(self.xi))
+        it = self.iterations
+        if it is not None and not (is_int(it) and it > 0):
+            raise ParameterError(f"iterations must be a positive integer, got {it!r}")
+        limit = self.time_limit
+        if limit is None:
+            limit = 1.0 if it is None else MAX_SOLVE_S
+        if not (is_number(limit) and limit > 0 and math.isfinite(limit)):
+            raise ParameterError(f"time limit must be a positive number of seconds, got "
+                                 f"{limit!r}")
+        put(self, "time_limit", float(limit))
+        if self.seed is not None and not (is_int(self.seed) and 0 <= self.seed < 2**32):
+            raise ParameterError(f"seed must be an integer from 0 to 2**32 - 1, got "
+                                 f"{self.seed!r}")
+        if not (is_number(self.keep) and 0.0 <= self.keep < 1.0):
+            raise ParameterError(f"keep must be a fraction in [0, 1), got {self.keep!r}")
+        put(self, "keep", float(self.keep))
+        res = self.field_res
+        if res is not None and not (is_number(res) and res > 0 and math.isfinite(res)):
+            raise ParameterError(f"field_res must be a positive number of metres, got {res!r}")
+        lw = self.length_weight
+        if not (is_number(lw) and lw > 0 and math.isfinite(lw)):
+            raise ParameterError(f"length_weight must be a positive number, got {lw!r}")
+        if not isinstance(self.planner, str) or self.planner in REFUSED \
+                or self.planner not in PLANNERS:
+            _make_planner(str(self.planner), None)  # raises the clear error
+        if not isinstance(self.objective, str) or self.objective not in OBJECTIVES:
+            raise ParameterError(f"unknown objective {self.objective!r}; choose one of "
+                                 f"{', '.join(OBJECTIVES)}")
+        if (self.start_heading is None) != (self.goal_heading is None):
+            raise ParameterError("give both headings or neither")
+        for name in ("start_heading", "goal_heading"):
+            h = getattr(self, name)
+            if h is None:
+                continue
+            if not (is_number(h) and math.isfinite(h)):
+                raise ParameterError("headings must be finite numbers of radians")
+            put(self, name, math.remainder(float(h), 2 * math.pi))
+
+    @property
+    def headings(self) -> tuple[float, float] | None:
+        """(start, goal) headings (rad, counter-clockwise from +x), or None."""
+        if self.start_heading is None or self.goal_heading is None:
+            return None
+        return (self.start_heading, self.goal_heading)
+
+    @property
+    def solve_limit(self) -> float:
+        """The solve's time limit (s)."""
+        assert self.time_limit is not None  # set in __post_init__
+        return self.time_limit
+
+
+@dataclass(frozen=True)
+class _Leg:
+    """One leg of a plan: its end points (m), budget and place among the legs."""
+
+    start: np.ndarray
+    goal: np.ndarray
+    time_limit: float
+    iterations: int | None
+    seed: int | None
+    window: tuple[float, float, float, float] | None
+    first: bool
+    last: bool
+
+
 def plan(
     network: RouteNetwork,
     start: tuple[float, float],
     goal: tuple[float, float],
     ship: ShipProfile | None = None,
-    planner: str = "RRTstar",
-    time_limit: float | None = None,
-    iterations: int | None = None,
-    seed: int | None = None,
-    xi: float = DEFAULT_XI_M,
-    corridor: bool = True,
-    length_weight: float = DEFAULT_LENGTH_WEIGHT,
-    field_res: float | None = None,
-    simplify: bool = True,
-    objective: str = "dwc",
-    start_heading: float | None = None,
-    goal_heading: float | None = None,
-    keep: float = KEEP_FRACTION,
+    **options: Any,
 ) -> PlanResult:
     """Plan a path from ``start`` to ``goal`` (local m) for ``ship``; see the module doc.
 
-    ``iterations`` bounds the planner by termination-condition checks (deterministic with a
-    ``seed``) and ``time_limit`` (s) by time, whichever ends first; ``time_limit`` defaults to
-    1 s alone, or to a cap of ``MAX_SOLVE_S`` beside ``iterations``. ``objective="length"``
-    swaps in OMPL's own path-length objective (the plain baseline; use it with
-    ``corridor=False``). Headings (radians, counter-clockwise from +x, any value: wrapped) plan
-    in a Dubins space whose turning radius is ``ship.v_max / ship.r_max``. ``keep`` (0-1) is
-    the fraction of the offered clearance every state keeps; ``field_res`` (m) overrides the
-    field's resolution.
+    Parameters
+    ----------
+    network : the route network of the waterway.
+    start, goal : (x, y) in local metres.
+    ship : the ship (default ``ShipProfile()``).
+    **options : the other fields of :class:`PlanRequest`:
+        ``planner`` (an OMPL planner name or "GARSA"), ``time_limit`` (s), ``iterations``
+        (termination-condition checks, deterministic with a ``seed``; with ``time_limit``,
+        whichever ends first), ``xi`` (m), ``corridor`` (plan in the route's corridor),
+        ``length_weight`` (per m), ``field_res`` (m, overrides the field's resolution),
+        ``simplify``, ``objective`` (a name in ``base.OBJECTIVES``: "dwc", or "length", the
+        plain baseline, best with ``corridor=False``), ``start_heading``/``goal_heading``
+        (rad, counter-clockwise from +x, wrapped; plan in a Dubins space whose turning radius
+        is ``ship.v_max / ship.r_max``), ``keep`` (0-1, the share of the offered clearance
+        every state keeps).
+
+    Returns
+    -------
+    PlanResult : the path (m), its route, metrics and timings.
     """
-    start, goal = point(start, "start"), point(goal, "goal")
-    ship = ship or ShipProfile()
-    if not isinstance(ship, ShipProfile):
-        raise ParameterError(f"ship must be a ShipProfile, got {type(ship).__name__}")
-    if iterations is not None and not (is_int(iterations) and iterations > 0):
-        raise ParameterError(f"iterations must be a positive integer, got {iterations!r}")
-    if time_limit is None:
-        time_limit = 1.0 if iterations is None else MAX_SOLVE_S
-    if not (is_number(time_limit) and time_limit > 0 and math.isfinite(time_limit)):
-        raise ParameterError(f"time limit must be a positive number of seconds, got "
-                             f"{time_limit!r}")
-    if seed is not None and not (is_int(seed) and 0 <= seed < 2**32):
-        raise ParameterError(f"seed must be an integer from 0 to 2**32 - 1, got {seed!r}")
-    if not (is_number(keep) and 0.0 <= keep < 1.0):
-        raise ParameterError(f"keep must be a fraction in [0, 1), got {keep!r}")
-    if field_res is not None and not (is_number(field_res) and field_res > 0
-                                      and math.isfinite(field_res)):
-        raise ParameterError(f"field_res must be a positive number of metres, got "
-                             f"{field_res!r}")
-    if not isinstance(planner, str) or planner in REFUSED or planner not in PLANNERS:
-        _make_planner(str(planner), None)  # raises the clear error
-    if objective not in ("dwc", "length"):
-        raise ParameterError(f"objective must be 'dwc' or 'length', got {objective!r}")
-    if (start_heading is None) != (goal_heading is None):
-        raise ParameterError("give both headings or neither")
-    headings = None
-    if start_heading is not None and goal_heading is not None:
-        if not all(is_number(h) and math.isfinite(h) for h in (start_heading, goal_heading)):
-            raise ParameterError("headings must be finite numbers of radians")
-        headings = (math.remainder(float(start_heading), 2 * math.pi),
-                    math.remainder(float(goal_heading), 2 * math.pi))
-    ou.setLogLevel(ou.LogLevel.LOG_ERROR)
-    t0 = time.perf_counter()
-    result = assess(network, start, goal, xi=xi, max_routes=PLAN_MAX_ROUTES)
-    fits = [r for r in result.routes if r.min_dwc >= ship.min_clearance]
-    if not fits:
-        widest = max(r.min_dwc for r in result.routes)
-        raise NoRouteError(
-            f"no route is wide enough for this ship: it needs a DWC of {ship.min_clearance:g} m "
-            f"(half beam + margin), the widest route's narrowest point is {widest:.1f} m")
-    route = fits[0]
-    timings = {"routes": time.perf_counter() - t0}
-    out = _solve(network, route, start, goal, ship, planner, float(time_limit), iterations,
-                 seed, xi, corridor, length_weight, field_res, simplify, objective, headings,
-                 float(keep), timings)
+    unknown = set(options) - {f.name for f in fields(PlanRequest)}
+    if unknown:
+        raise ParameterError(f"unknown plan option(s): {', '.join(sorted(unknown))}")
+    return plan_request(network, PlanRequest(start, goal, ship or ShipProfile(), **options))
+
+
+def plan_request(network: RouteNetwork, request: PlanRequest) -> PlanResult:
+    """Carry out a :class:`PlanRequest` on ``network``; see :func:`plan`."""
+    if not isinstance(request, PlanRequest):
+        raise ParameterError(f"request must be a PlanRequest, got {type(request).__name__}")
+    with _ompl_log_level(ou.LogLevel.LOG_ERROR):
+        t0 = time.perf_counter()
+        result = assess(network, request.start, request.goal, xi=request.xi,
+                        max_routes=PLAN_MAX_ROUTES)
+        need = request.ship.min_clearance
+        fits = [r for r in result.routes if r.min_dwc >= need]
+        if not fits:
+            widest = max(r.min_dwc for r in result.routes)
+            raise NoRouteError(
+                f"no route is wide enough for this ship: it needs a DWC of {need:g} m (half "
+                f"beam + margin), the widest route's narrowest point is {widest:.1f} m")
+        timings = {"routes": time.perf_counter() - t0}
+        out = _solve(network, fits[0], request, timings)
     gc.collect()  # OMPL objects die here, not at interpreter exit (nanobind's leak report)
     return out
+
+
+@contextlib.contextmanager
+def _ompl_log_level(level: Any) -> Iterator[None]:
+    """OMPL's (process-wide) log level set for the duration of a plan, then restored."""
+    previous = ou.getLogLevel()
+    ou.setLogLevel(level)
+    try:
+        yield
+    finally:
+        ou.setLogLevel(previous)
 
 
 def plan_resolution(c_offer: float, spare: float) -> float:
@@ -249,56 +342,57 @@ def _plan_field(network: RouteNetwork, route: Route, ship: ShipProfile, xi: floa
             res *= 1.5
 
 
-def _solve(network: RouteNetwork, route: Route, start: tuple[float, float],
-           goal: tuple[float, float], ship: ShipProfile, planner_name: str,
-           time_limit: float, iterations: int | None, seed: int | None, xi: float,
-           use_corridor: bool, length_weight: float, field_res: float | None,
-           simplify: bool, objective_kind: str, headings: tuple[float, float] | None,
-           keep: float, timings: dict[str, float]) -> PlanResult:
+def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
+           timings: dict[str, float]) -> PlanResult:
     clock = time.perf_counter
     t0 = clock()
-    ww = network.waterway
-    c_start, c_goal = (float(ww.clearance(*p)) for p in (start, goal))
+    ww, ship, xi = network.waterway, request.ship, request.xi
+    c_start, c_goal = (float(ww.clearance(*p)) for p in (request.start, request.goal))
     c_offer = min(xi, route.min_dwc, c_start, c_goal)
     # the floor keeps what the route offers; planning outside a corridor (the plain
     # baselines) answers to the ship's own minimum alone
-    required = max(ship.min_clearance, keep * c_offer if use_corridor else 0.0)
-    res = field_res if field_res is not None else plan_resolution(
+    required = max(ship.min_clearance, request.keep * c_offer if request.corridor else 0.0)
+    res = request.field_res if request.field_res is not None else plan_resolution(
         c_offer, min(c_start, c_goal) - required)
     for name, c in (("start", c_start), ("goal", c_goal)):
         if c < required + res:  # refused before any grid is built
             raise PointError(
                 f"{name} is too close to the shore for this ship: clearance {c:.1f} m, it "
                 f"needs {required:.1f} m (+{res:.1f} m field tolerance)")
-    field, discs = _plan_field(network, route, ship, xi, float(res), use_corridor,
-                               field_res is not None, c_offer, required)
+    field, discs = _plan_field(network, route, ship, xi, float(res), request.corridor,
+                               request.field_res is not None, c_offer, required)
     timings["field"] = clock() - t0
-    if planner_name == "GARSA" or discs is None or headings is not None:
-        legs = [(0.0, route.length)]
+    if request.planner == "GARSA" or discs is None or request.headings is not None:
+        spans = [(0.0, route.length)]
     else:
-        legs = discs.legs()
+        spans = discs.legs()
     route_s = route.s
     xy_parts, solve_time, vertices, from_route = [], 0.0, 0, False
     timings["setup"] = timings["solve"] = timings["simplify"] = 0.0
-    for k, (s0, s1) in enumerate(legs):
-        a = np.asarray(start, float) if k == 0 else _point_at(route.xy, route_s, s0)
-        b = np.asarray(goal, float) if k == len(legs) - 1 else _point_at(route.xy, route_s, s1)
+    for k, (s0, s1) in enumerate(spans):
+        last = k == len(spans) - 1
         share = (s1 - s0) / max(route.length, 1e-9)
-        window = None if len(legs) == 1 else discs.window(4 * field.res, s0, s1)  # type: ignore[union-attr]
-        leg_iters = None if iterations is None else max(1, int(round(iterations * share)))
-        xy, dt, n, own = _solve_leg(
-            network, field, route, a, b, ship, planner_name, time_limit * share, leg_iters,
-            seed if k == 0 else None, xi, use_corridor, length_weight, simplify,
-            objective_kind, headings, required, window, timings, first=k == 0,
-            last=k == len(legs) - 1, c_ends=(c_start, c_goal))
+        its = request.iterations
+        leg = _Leg(
+            start=np.asarray(request.start, float) if k == 0 else _point_at(route.xy, route_s,
+                                                                            s0),
+            goal=np.asarray(request.goal, float) if last else _point_at(route.xy, route_s, s1),
+            time_limit=request.solve_limit * share,
+            iterations=None if its is None else max(1, int(round(its * share))),
+            seed=request.seed if k == 0 else None,
+            window=None if len(spans) == 1 or discs is None
+            else discs.window(4 * field.res, s0, s1),
+            first=k == 0, last=last)
+        xy, dt, n, own = _solve_leg(network, field, route, request, leg, required,
+                                    (c_start, c_goal), timings)
         xy_parts.append(xy if k == 0 else xy[1:])
         solve_time += dt
         vertices += n
         from_route = from_route or own
     xy = np.concatenate(xy_parts)
-    if len(legs) > 1 and use_corridor and objective_kind == "dwc":
-        xy, _ = _join_legs(network, field, xy, ship, required, xi, length_weight)
-    timings["legs"] = float(len(legs))
+    if len(spans) > 1 and request.corridor:
+        xy, _ = _join_legs(field, xy, request, required)
+    timings["legs"] = float(len(spans))
     t0 = clock()
     metrics = evaluate_path(network, xy, xi=xi, ds=network.ds)
     timings["evaluate"] = clock() - t0
@@ -306,9 +400,9 @@ def _solve(network: RouteNetwork, route: Route, start: tuple[float, float],
         raise PlanningError(  # the conservative checks make this unreachable; never hide it
             f"internal check failed: path clearance {metrics.min_clearance_m:.2f} m < "
             f"{required:.2f} m")
-    return PlanResult(route, xy, planner_name, metrics, solve_time, vertices, discs,
+    return PlanResult(route, xy, request.planner, metrics, solve_time, vertices, discs,
                       c_offer=c_offer, required_clearance=required, from_route=from_route,
-                      field=field, timings=timings)
+                      field=field, timings=timings, request=request)
 
 
 def _point_at(xy: np.ndarray, s: np.ndarray, at: float) -> np.ndarray:
@@ -347,24 +441,23 @@ def _problem(field: WidthField, window: tuple[float, float, float, float] | None
     return space, si, checker, validator
 
 
-def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, start: np.ndarray,
-               goal: np.ndarray, ship: ShipProfile, planner_name: str, time_limit: float,
-               iterations: int | None, seed: int | None, xi: float, use_corridor: bool,
-               length_weight: float, simplify: bool, objective_kind: str,
-               headings: tuple[float, float] | None, required: float,
-               window: tuple[float, float, float, float] | None, timings: dict[str, float],
-               first: bool, last: bool,
-               c_ends: tuple[float, float]) -> tuple[np.ndarray, float, int, bool]:
+def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, request: PlanRequest,
+               leg: _Leg, required: float, c_ends: tuple[float, float],
+               timings: dict[str, float]) -> tuple[np.ndarray, float, int, bool]:
     """Plan one leg of the route (the whole route when it is one leg): path (m), solve time,
     tree size, and whether the route's own polyline won."""
     clock = time.perf_counter
     t0 = clock()
     u = UNIT
+    planner_name, headings = request.planner, request.headings
+    use_corridor, window = request.corridor, leg.window
+    start, goal = leg.start, leg.goal
     if planner_name == "GARSA" and headings is not None:
         raise ParameterError("the GARSA planner returns polylines: plan without headings")
-    space, si, checker, validator = _problem(field, window, ship, required, use_corridor,
-                                             headings)
-    for name, p, c, end in (("start", start, c_ends[0], first), ("goal", goal, c_ends[1], last)):
+    space, si, checker, validator = _problem(field, window, request.ship, required,
+                                             use_corridor, headings)
+    for name, p, c, end in (("start", start, c_ends[0], leg.first),
+                            ("goal", goal, c_ends[1], leg.last)):
         if end and checker.margin_at(*p) < 0:
             where = "" if not use_corridor or float(field.corridor_many(np.array(p))[0]) >= 0 \
                 else " (or outside the route's corridor)"
@@ -382,15 +475,11 @@ def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, start: np
         g_state.setYaw(float(headings[1]))
     pdef = ob.ProblemDefinition(si)
     pdef.setStartAndGoalStates(s_state, g_state, 1e-9)  # copies the states
-    objective: Any
-    if objective_kind == "length":
-        objective = ob.PathLengthOptimizationObjective(si)
-    else:
-        objective = DynamicWidthObjective(si, field, xi=xi, length_weight=length_weight,
-                                          unit=u)
+    objective = make_objective(request.objective, si, field, xi=request.xi,
+                               length_weight=request.length_weight, unit=u)
     pdef.setOptimizationObjective(objective)
-    if seed is not None and ou.RNG.getSeed() != int(seed):
-        ou.RNG.setSeed(int(seed))  # effective once per process, before any sampling
+    if leg.seed is not None and ou.RNG.getSeed() != int(leg.seed):
+        ou.RNG.setSeed(int(leg.seed))  # effective once per process, before any sampling
     timings["setup"] += clock() - t0
     from_route = False
     leg_route = route.xy
@@ -409,16 +498,15 @@ def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, start: np
             raise PlanningError("the GARSA route does not pass the ship's validity checks")
         xy, vertices = fewer * u, len(fewer)
     else:
-        refine = use_corridor and objective_kind == "dwc" and headings is None
+        refine = use_corridor and hasattr(objective, "path_cost") and headings is None
         try:
-            xy, solve_time, vertices = _ompl_solve(si, pdef, objective, planner_name,
-                                                   iterations, time_limit, field, headings,
-                                                   objective_kind, simplify, timings)
+            xy, solve_time, vertices = _ompl_solve(si, pdef, objective, request, leg, field,
+                                                   timings)
             xy = xy * u
         except PlanningError:
             if not refine:
                 raise
-            xy, solve_time, vertices = None, time_limit, 0  # type: ignore[assignment]
+            xy, solve_time, vertices = None, leg.time_limit, 0  # type: ignore[assignment]
         if refine:
             # the route itself, simplified as far as the motion checks allow, is a candidate
             # (and the answer where the planner found no path within its budget)
@@ -430,34 +518,39 @@ def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, start: np
                 raise PlanningError(f"{planner_name} found no valid path and the route does "
                                     "not pass the ship's validity checks")
         validator.release()
-        if isinstance(objective, DynamicWidthObjective):
+        if hasattr(objective, "release"):
             objective.release()
     del pdef, objective, validator, checker, si, space, s_state, g_state
     assert xy is not None
     return xy, solve_time, vertices, from_route
 
 
-def _join_legs(network: RouteNetwork, field: WidthField, xy: np.ndarray, ship: ShipProfile,
-               required: float, xi: float, length_weight: float) -> tuple[np.ndarray, bool]:
+def _join_legs(field: WidthField, xy: np.ndarray, request: PlanRequest,
+               required: float) -> tuple[np.ndarray, bool]:
     """Smooth the joins of a path planned leg by leg: the whole path's fewest-vertex valid
-    simplification, kept where it does not cost more under the objective."""
-    space, si, checker, validator = _problem(field, None, ship, required, True, None)
-    objective = DynamicWidthObjective(si, field, xi=xi, length_weight=length_weight, unit=UNIT)
-    fewer = valid_simplification(si, xy / UNIT, tolerance=field.res / UNIT)
-    better = fewer is not None and objective.path_cost(fewer * UNIT) <= objective.path_cost(xy)
-    out = fewer * UNIT if better and fewer is not None else xy
+    simplification, kept where it does not cost more under the objective (objectives without
+    a ``path_cost`` keep the joins)."""
+    space, si, checker, validator = _problem(field, None, request.ship, required, True, None)
+    objective = make_objective(request.objective, si, field, xi=request.xi,
+                               length_weight=request.length_weight, unit=UNIT)
+    out, better = xy, False
+    if hasattr(objective, "path_cost"):
+        fewer = valid_simplification(si, xy / UNIT, tolerance=field.res / UNIT)
+        better = fewer is not None and objective.path_cost(fewer * UNIT) <= objective.path_cost(
+            xy)
+        out = fewer * UNIT if better and fewer is not None else xy
+        objective.release()
     validator.release()
-    objective.release()
     del objective, validator, checker, si, space
     return out, better
 
 
-def _ompl_solve(si: Any, pdef: Any, objective: Any, planner_name: str, iterations: int | None,
-                time_limit: float, field: WidthField, headings: tuple[float, float] | None,
-                objective_kind: str, simplify: bool,
-                timings: dict[str, float]) -> tuple[np.ndarray, float, int]:
+def _ompl_solve(si: Any, pdef: Any, objective: Any, request: PlanRequest, leg: _Leg,
+                field: WidthField, timings: dict[str, float]) -> tuple[np.ndarray, float, int]:
     """Run an OMPL planner on a set-up problem; the path (state units), solve time and tree
     size."""
+    planner_name, iterations, time_limit = request.planner, leg.iterations, leg.time_limit
+    headings, simplify = request.headings, request.simplify
     planner = _make_planner(planner_name, si)
     if planner_name == "FMT" and iterations is not None:
         planner.setNumSamples(max(100, iterations))
@@ -491,7 +584,7 @@ def _ompl_solve(si: Any, pdef: Any, objective: Any, planner_name: str, iteration
     if headings is None:
         xy = np.array([(path.getState(i)[0], path.getState(i)[1])
                        for i in range(path.getStateCount())])
-        if simplify and objective_kind == "dwc":
+        if simplify and hasattr(objective, "path_cost"):
             u = objective.unit
             fewer = valid_simplification(si, xy, tolerance=field.res / u)
             if fewer is not None and objective.path_cost(fewer * u) <= objective.path_cost(

@@ -1,0 +1,90 @@
+"""One ship, one plan request, one objective registry (issue 14)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+pytest.importorskip("ompl")
+
+from ompl import base as ob  # noqa: E402
+
+from garsa_ompl import PlanRequest, ShipProfile, plan  # noqa: E402
+from garsa_ompl.base import OBJECTIVES  # noqa: E402
+from garsa_ompl.cli import main  # noqa: E402
+from garsa_ompl.errors import ParameterError  # noqa: E402
+
+
+def _ends(ww):
+    s, g = ww.to_local(np.array([ww.default_start, ww.default_goal]))
+    return tuple(s), tuple(g)
+
+
+def test_plan_request_is_validated_once_and_frozen():
+    req = PlanRequest((0.0, 0.0), (10.0, 0.0), start_heading=3 * math.pi / 2,
+                      goal_heading=-4.0, iterations=np.int64(5))
+    assert req.headings == pytest.approx((-math.pi / 2, -4.0 + 2 * math.pi))
+    assert req.time_limit == 600.0  # the cap beside iterations
+    assert PlanRequest((0.0, 0.0), (1.0, 1.0)).time_limit == 1.0
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        req.xi = 3.0  # type: ignore[misc]
+    for bad in ({"xi": 0}, {"seed": -1}, {"keep": 1.0}, {"objective": "speed"},
+                {"planner": "PRM"}, {"iterations": True}, {"start_heading": 1.0},
+                {"length_weight": -1}, {"field_res": math.nan}):
+        with pytest.raises(ParameterError):
+            PlanRequest((0.0, 0.0), (1.0, 1.0), **bad)
+
+
+def test_plan_refuses_an_unknown_option(harbour_net):
+    s, g = _ends(harbour_net.waterway)
+    with pytest.raises(ParameterError, match="unknown plan option"):
+        plan(harbour_net, s, g, time=1.0)
+
+
+def test_an_objective_is_one_factory_and_one_registry_entry(harbour_net):
+    made = []
+
+    def straight(si, field, xi, length_weight, unit):
+        made.append((xi, unit))
+        return ob.PathLengthOptimizationObjective(si)
+
+    OBJECTIVES["straight"] = straight
+    try:
+        s, g = _ends(harbour_net.waterway)
+        res = plan(harbour_net, s, g, objective="straight", corridor=False, iterations=1500,
+                   seed=3, planner="RRTConnect")
+    finally:
+        del OBJECTIVES["straight"]
+    assert made and made[0] == (70.0, 1000.0)
+    assert res.request is not None and res.request.objective == "straight"
+    assert res.metrics.in_water
+
+
+def test_cli_objective_and_pianc_xi(capsys, tmp_path):
+    out = tmp_path / "p.json"
+    assert main(["plan", "--objective", "length", "--no-corridor", "--iterations", "1500",
+                 "--seed", "2", "--json", str(out)]) == 0
+    assert out.stat().st_size > 0
+    capsys.readouterr()
+    assert main(["assess", "--xi", "pianc", "--beam", "20"]) == 0
+    expected = ShipProfile(beam=20.0).pianc_xi()
+    assert f"xi = {expected:g} m" in capsys.readouterr().out
+    with pytest.raises(SystemExit) as exc:
+        main(["assess", "--xi", "wide"])
+    assert exc.value.code == 2
+    assert "expected metres or 'pianc'" in capsys.readouterr().err
+
+
+def test_the_ship_supplies_draft_and_ukc_to_chart_loading(tmp_path):
+    from garsa_ompl.charts import load_map
+    from garsa_ompl.maps import bundled_map
+
+    ship = ShipProfile(draft=7.5, ukc=0.5)
+    assert load_map(bundled_map(), ship=ship).water.equals(load_map(bundled_map()).water)
+    with pytest.raises(ParameterError, match="not both"):
+        load_map(bundled_map(), ship=ship, draft=3.0)
+    with pytest.raises(ParameterError):
+        ShipProfile(draft=-1.0)
