@@ -26,7 +26,6 @@ from .charts import (
     load_map,
 )
 from .errors import GarsaError, MapError, ParameterError
-from .evaluate import spi_text as _spi_json
 from .export import (
     Outputs,
     assessment_json,
@@ -34,7 +33,6 @@ from .export import (
     network_features,
     route_features,
     route_record,
-    spi_value,
     waypoints,
     write_gpx,
     write_json,
@@ -43,9 +41,10 @@ from .export import (
 )
 from .maps import bundled_map
 from .network import DEFAULT_PRUNE_MIN_M, DEFAULT_PRUNE_RATIO, RouteNetwork, build_network
+from .polyline import arc_length
 from .routes import DEFAULT_MAX_ROUTES, Assessment, assess
 from .ship import ShipProfile
-from .spi import DEFAULT_XI_M, check_xi
+from .spi import DEFAULT_XI_M, check_xi, spi_json, spi_text
 from .waterway import DEFAULT_TOLERANCE_M, Waterway
 
 PROG = "garsa-ompl"
@@ -119,12 +118,6 @@ def _pose(text: str) -> tuple[float, ...]:
         return _point(text)
     except argparse.ArgumentTypeError:
         raise argparse.ArgumentTypeError(f"expected X,Y[,HEADING], got {text!r}") from None
-
-
-def spi_text(value: float) -> str:
-    """An SPI for tables: two decimals, or ``inf``."""
-    v = _spi_json(value)
-    return v if isinstance(v, str) else f"{v:.2f}"
 
 
 def _objectives() -> list[str]:
@@ -417,11 +410,11 @@ def _cmd_plan(args: argparse.Namespace) -> int:
                 "geometry": np.round(waterway.to_map(res.xy), 7 if geo else 3).tolist(),
                 "length_m": round(m.length_m, 3), "min_clearance_m": round(m.min_clearance_m, 3),
                 "p5_clearance_m": round(m.p5_clearance_m, 3),
-                "clearance_spi": spi_value(m.clearance_spi),
+                "clearance_spi": spi_json(m.clearance_spi),
                 "offered_clearance_m": round(res.c_offer, 3),
                 "required_clearance_m": round(res.required_clearance, 3),
                 "from_route": res.from_route,
-                "min_dwc_m": round(m.min_dwc_m, 3), "spi": spi_value(m.spi),
+                "min_dwc_m": round(m.min_dwc_m, 3), "spi": spi_json(m.spi),
                 "solve_time_s": round(res.solve_time_s, 4)}
     traj = None
     if args.trajectory:
@@ -450,7 +443,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
             legs = len(res.xy) - 1
             speed = np.full(legs, ship.v_max)
             if traj is not None:
-                at = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(res.xy, axis=0), axis=1))]
+                at = arc_length(res.xy)
                 which = np.clip(np.searchsorted(at, traj.s, side="right") - 1, 0, legs - 1)
                 for k in range(legs):
                     on_leg = traj.speed[which == k]

@@ -19,7 +19,8 @@ import shapely
 from .errors import of_type, polyline
 from .field import ridge_dwc
 from .network import RouteNetwork
-from .spi import DEFAULT_XI_M, spi
+from .polyline import arc_length
+from .spi import DEFAULT_XI_M, spi, spi_json
 
 
 @dataclass(frozen=True)
@@ -40,21 +41,15 @@ class PathMetrics:
 
     def as_dict(self) -> dict[str, float | int | bool | str]:
         d: dict[str, float | int | bool | str] = asdict(self)
-        d["spi"] = spi_text(self.spi)
-        d["clearance_spi"] = spi_text(self.clearance_spi)
+        d["spi"] = spi_json(self.spi)
+        d["clearance_spi"] = spi_json(self.clearance_spi)
         return d
-
-
-def spi_text(value: float) -> float | str:
-    """An SPI for JSON and tables: the number, or ``"inf"``."""
-    return "inf" if math.isinf(value) else value
 
 
 def resample(xy: np.ndarray, ds: float) -> tuple[np.ndarray, np.ndarray]:
     """Points at the midpoints of ceil(L / ds) equal steps along a polyline: (s, xy)."""
     xy = np.asarray(xy, float)
-    seg = np.linalg.norm(np.diff(xy, axis=0), axis=1)
-    s = np.r_[0.0, np.cumsum(seg)]
+    s = arc_length(xy)
     n = max(1, math.ceil(s[-1] / ds - 1e-9))
     si = (np.arange(n) + 0.5) * (s[-1] / n)
     return si, np.column_stack([np.interp(si, s, xy[:, 0]), np.interp(si, s, xy[:, 1])])

@@ -17,16 +17,12 @@ import numpy as np
 
 from .network import RouteNetwork
 from .routes import Assessment, Route
+from .spi import spi_json
 from .waterway import Waterway
 
 
 def _round(xy: np.ndarray, geographic: bool) -> list[list[float]]:
     return np.round(xy, 7 if geographic else 3).tolist()
-
-
-def spi_value(v: float) -> float | str:
-    """JSON form of an SPI: a number, or the string 'inf'."""
-    return "inf" if math.isinf(v) else round(v, 6)
 
 
 def route_record(waterway: Waterway, route: Route, rank: int) -> dict[str, Any]:
@@ -36,7 +32,7 @@ def route_record(waterway: Waterway, route: Route, rank: int) -> dict[str, Any]:
         "length_m": round(route.length, 3),
         "mean_dwc_m": round(route.mean_dwc, 3),
         "min_dwc_m": round(route.min_dwc, 3),
-        "spi": spi_value(route.spi),
+        "spi": spi_json(route.spi),
         "geometry": _round(waterway.to_map(route.xy), waterway.map_crs.is_geographic),
     }
 

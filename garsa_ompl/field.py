@@ -36,6 +36,7 @@ from scipy.spatial import cKDTree
 
 from . import kernels
 from .errors import ParameterError, ResourceError, of_type, polyline
+from .polyline import arc_length
 from .waterway import boundary_features
 
 if TYPE_CHECKING:
@@ -78,7 +79,7 @@ class CorridorDiscs:
         if clearance is not None:
             w = np.minimum(w, np.asarray(clearance, float))
         radius = np.minimum(w, cap) - half_beam
-        seg = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(xy, axis=0), axis=1))]
+        seg = arc_length(xy)
         keep = np.zeros(len(xy), bool)
         last = -math.inf
         gap = np.maximum(res, radius / 4.0)

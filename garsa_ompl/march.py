@@ -31,6 +31,7 @@ from shapely.geometry import MultiPolygon, Polygon
 
 from .dwc import Samples
 from .errors import GarsaError, ParameterError
+from .polyline import segment_lengths
 from .waterway import boundary_features
 
 
@@ -156,8 +157,7 @@ def march_axis(
     for part in getattr(water, "geoms", [water]):
         m.explore_from(np.asarray(part.representative_point().coords[0]))
     uv = np.asarray(m.edges, dtype=np.int64).reshape(-1, 2)
-    lengths = np.array([float(np.linalg.norm(np.diff(p, axis=0), axis=1).sum())
-                        for p in m.polys])
+    lengths = np.array([float(segment_lengths(p).sum()) for p in m.polys])
     return MarchAxis(np.asarray(m.node_xy, float).reshape(-1, 2), np.asarray(m.node_r, float),
                      uv, lengths, m.polys, m.ws, step, m.steps, el.n_seg)
 

@@ -35,6 +35,7 @@ from scipy.sparse.csgraph import breadth_first_order, connected_components, dijk
 
 from .dwc import Samples, medial_axis, paused_gc
 from .errors import ParameterError, PointError, ResourceError
+from .polyline import arc_length, segment_lengths
 from .waterway import DEFAULT_TOLERANCE_M, Waterway, polygonal_part
 
 DEFAULT_PRUNE_RATIO = 0.5
@@ -82,13 +83,12 @@ class Pathway:
     @property
     def s(self) -> np.ndarray:
         """Cumulative arc length (m) at every sample."""
-        step = np.linalg.norm(np.diff(self.xy, axis=0), axis=1)
-        return np.r_[0.0, np.cumsum(step)]
+        return arc_length(self.xy)
 
     @property
     def length(self) -> float:
         """Length (m)."""
-        return float(np.linalg.norm(np.diff(self.xy, axis=0), axis=1).sum())
+        return float(segment_lengths(self.xy).sum())
 
     def reversed(self) -> Pathway:
         return Pathway(self.xy[::-1], self.width[::-1])
@@ -267,7 +267,7 @@ class RouteNetwork:
         on_net = np.zeros(nv, bool)
         on_net[uv[self.kept].ravel()] = True
         xy, r = ax.edge_samples(edge)
-        s = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(xy, axis=0), axis=1))]
+        s = arc_length(xy)
         s_hit = _arc_position(xy, s, hit)
         dist, pred = dijkstra(graph, indices=[uv[edge, 0], uv[edge, 1]], return_predecessors=True)
         dist[0] += s_hit

@@ -11,6 +11,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .spi import spi_text
+
 if TYPE_CHECKING:
     from .network import RouteNetwork
     from .routes import Assessment
@@ -78,7 +80,7 @@ def plot_assessment(network: RouteNetwork, assessment: Assessment | None, out: s
         for i, r in enumerate(assessment.routes[:top]):
             c = colors[i % len(colors)]
             ax.plot(r.xy[:, 0], r.xy[:, 1], color=c, lw=5, alpha=0.35, zorder=2,
-                    label=f"route {i + 1}: {r.length:.0f} m, SPI {_spi_txt(r.spi)}")
+                    label=f"route {i + 1}: {r.length:.0f} m, SPI {spi_text(r.spi)}")
         sx, sy = assessment.start.point
         gx, gy = assessment.goal.point
         ax.plot(sx, sy, "k^", ms=9, zorder=7, label="start")
@@ -102,10 +104,6 @@ def plot_assessment(network: RouteNetwork, assessment: Assessment | None, out: s
     out = Path(out)
     fig.savefig(out)
     return out
-
-
-def _spi_txt(v: float) -> str:
-    return "inf" if np.isinf(v) else f"{v:.2f}"
 
 
 def plot_comparison(network: RouteNetwork, paths: dict[str, np.ndarray],

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import base64
 import html
-import math
 import tempfile
 from pathlib import Path
 
@@ -19,17 +18,13 @@ from .geometric import plan
 from .network import RouteNetwork
 from .routes import assess
 from .ship import ShipProfile
-from .spi import DEFAULT_XI_M
+from .spi import DEFAULT_XI_M, spi_text
 from .trajectory import follow_path, verify
 
 
 def _img(path: Path) -> str:
     data = base64.b64encode(path.read_bytes()).decode("ascii")
     return f'<img alt="{html.escape(path.stem)}" src="data:image/png;base64,{data}">'
-
-
-def _fmt(v: float) -> str:
-    return "inf" if math.isinf(v) else f"{v:.2f}"
 
 
 def write_report(network: RouteNetwork, start: tuple[float, float], goal: tuple[float, float],
@@ -58,13 +53,13 @@ def write_report(network: RouteNetwork, start: tuple[float, float], goal: tuple[
         imgs = [_img(p) for p in pics]
     ranking = "".join(
         f"<tr><td>{i + 1}</td><td>{r.mean_dwc:.0f}</td><td>{r.min_dwc:.0f}</td>"
-        f"<td>{r.length:.0f}</td><td>{_fmt(r.spi)}</td></tr>"
+        f"<td>{r.length:.0f}</td><td>{spi_text(r.spi)}</td></tr>"
         for i, r in enumerate(result.routes))
     scored: dict[str, PathMetrics] = {name: evaluate_path(network, xy, xi=xi, ds=network.ds)
                                       for name, xy in paths.items()}
     compare = "".join(
         f"<tr><td>{html.escape(n)}</td><td>{m.length_m:.0f}</td><td>{m.min_clearance_m:.1f}</td>"
-        f"<td>{m.min_dwc_m:.1f}</td><td>{m.mean_dwc_m:.0f}</td><td>{_fmt(m.spi)}</td>"
+        f"<td>{m.min_dwc_m:.1f}</td><td>{m.mean_dwc_m:.0f}</td><td>{spi_text(m.spi)}</td>"
         f"<td>{m.heading_changes}</td></tr>" for n, m in scored.items())
     doc = f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8">

@@ -28,6 +28,7 @@ import numpy as np
 
 from .errors import NoRouteError, ParameterError, is_int, point
 from .network import Anchor, Pathway, RouteNetwork
+from .polyline import arc_length
 from .simple_paths import shortest_simple_paths
 from .spi import DEFAULT_XI_M, check_xi, spi
 
@@ -57,8 +58,7 @@ class Route:
     @functools.cached_property
     def s(self) -> np.ndarray:
         """Cumulative arc length (m) of the polyline vertices."""
-        d = np.diff(self.xy, axis=0)
-        return np.r_[0.0, np.cumsum(np.hypot(d[:, 0], d[:, 1]))]
+        return arc_length(self.xy)
 
     def profile(self) -> tuple[np.ndarray, np.ndarray]:
         """W(s) at the midpoints of ceil(L / ds) equal steps: (s in m, W in m)."""

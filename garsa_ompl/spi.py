@@ -45,3 +45,13 @@ def spi(width: np.ndarray, xi: float = DEFAULT_XI_M) -> float:
 def check_xi(xi: float) -> None:
     if not (is_number(xi) and xi > 0 and math.isfinite(xi)):
         raise ParameterError(f"xi must be a positive number of metres, got {xi}")
+
+
+def spi_text(value: float) -> str:
+    """An SPI for tables and pictures: two decimals, or ``inf`` (no section narrower than xi)."""
+    return "inf" if math.isinf(value) else f"{value:.2f}"
+
+
+def spi_json(value: float) -> float | str:
+    """An SPI for JSON (which has no infinity): the number to 6 decimals, or ``"inf"``."""
+    return "inf" if math.isinf(value) else round(float(value), 6)

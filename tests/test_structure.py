@@ -88,3 +88,15 @@ def test_the_ship_supplies_draft_and_ukc_to_chart_loading(tmp_path):
         load_map(bundled_map(), ship=ship, draft=3.0)
     with pytest.raises(ParameterError):
         ShipProfile(draft=-1.0)
+
+
+def test_one_arc_length_and_one_spi_text():
+    from garsa_ompl.polyline import arc_length, point_at
+    from garsa_ompl.spi import spi_json, spi_text
+
+    xy = np.array([[0.0, 0.0], [3.0, 4.0], [3.0, 10.0]])
+    s = arc_length(xy)
+    assert s.tolist() == [0.0, 5.0, 11.0]
+    assert point_at(xy, s, 8.0).tolist() == [3.0, 7.0]
+    assert spi_text(math.inf) == "inf" and spi_text(1.23456) == "1.23"
+    assert spi_json(math.inf) == "inf" and spi_json(1.23456789) == 1.234568

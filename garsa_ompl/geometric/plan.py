@@ -58,6 +58,7 @@ from ..errors import (
 from ..evaluate import PathMetrics, evaluate_path
 from ..field import CORRIDOR_CAP_XI, RES_MAX, RES_MIN, CorridorDiscs, WidthField
 from ..network import RouteNetwork
+from ..polyline import point_at
 from ..routes import Route, assess
 from ..ship import ShipProfile
 from ..spi import DEFAULT_XI_M, check_xi
@@ -374,9 +375,9 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
         share = (s1 - s0) / max(route.length, 1e-9)
         its = request.iterations
         leg = _Leg(
-            start=np.asarray(request.start, float) if k == 0 else _point_at(route.xy, route_s,
+            start=np.asarray(request.start, float) if k == 0 else point_at(route.xy, route_s,
                                                                             s0),
-            goal=np.asarray(request.goal, float) if last else _point_at(route.xy, route_s, s1),
+            goal=np.asarray(request.goal, float) if last else point_at(route.xy, route_s, s1),
             time_limit=request.solve_limit * share,
             iterations=None if its is None else max(1, int(round(its * share))),
             seed=request.seed if k == 0 else None,
@@ -403,11 +404,6 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
     return PlanResult(route, xy, request.planner, metrics, solve_time, vertices, discs,
                       c_offer=c_offer, required_clearance=required, from_route=from_route,
                       field=field, timings=timings, request=request)
-
-
-def _point_at(xy: np.ndarray, s: np.ndarray, at: float) -> np.ndarray:
-    """The point (m) at arc position ``at`` m of a polyline with arc positions ``s``."""
-    return np.array([np.interp(at, s, xy[:, 0]), np.interp(at, s, xy[:, 1])])
 
 
 def _problem(field: WidthField, window: tuple[float, float, float, float] | None,

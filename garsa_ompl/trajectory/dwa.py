@@ -17,6 +17,7 @@ import numpy as np
 import shapely
 
 from ..field import WidthField
+from ..polyline import arc_length
 from ..ship import ShipProfile
 from .ruckig_profile import TimedTrajectory
 
@@ -106,7 +107,7 @@ def dwa_follow(route_xy: np.ndarray, field: WidthField, ship: ShipProfile,
     t = arr[:, 0]
     acc = arr[:, 5]
     jerk = np.r_[np.diff(acc) / np.diff(t), 0.0] if len(t) > 1 else np.zeros(1)
-    s = np.r_[0.0, np.cumsum(np.hypot(np.diff(arr[:, 1]), np.diff(arr[:, 2])))]
+    s = arc_length(arr[:, 1:3])
     traj = TimedTrajectory(t, s, arr[:, 1], arr[:, 2], arr[:, 3], arr[:, 4], acc, jerk,
                            arr[:, 6], np.full(len(t), ship.v_max))
     return DwaResult(traj, status, wps)

@@ -15,6 +15,7 @@ import shapely
 from scipy.interpolate import splev, splprep
 
 from ..errors import polyline
+from ..polyline import arc_length
 from ..waterway import Waterway
 
 
@@ -57,7 +58,7 @@ def smooth_path(waterway: Waterway, xy: np.ndarray, min_clearance: float,
         dev = dev / 2.0 if dev > 0.25 else 0.0
     # fall back to the polyline itself (curvature concentrated at its vertices)
     pts = _resample(line, step)
-    s = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))]
+    s = arc_length(pts)
     hd = np.unwrap(np.arctan2(np.gradient(pts[:, 1]), np.gradient(pts[:, 0])))
     return SmoothPath(pts, s, hd, np.gradient(hd, s), 0.0)
 
@@ -73,7 +74,7 @@ def _sample_spline(tck: object, approx_len: float, step: float) -> tuple[
     u = np.linspace(0.0, 1.0, max(50, int(4 * approx_len / step)))
     x, y = splev(u, tck)
     pts = np.column_stack([x, y])
-    s = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))]
+    s = arc_length(pts)
     # resample uniformly in arc length
     n = max(2, int(np.ceil(s[-1] / step)) + 1)
     si = np.linspace(0.0, s[-1], n)
