@@ -15,9 +15,8 @@ Built from the exact medial axis (:mod:`garsa_ompl.dwc`) in three vectorised ste
 3. **Pathways.** Every remaining chain becomes a graph edge holding its polyline and exact DWC
    samples; a closed chain without a junction (a basin round an island) gets one ``loop`` node.
 
-Start and goal attach as the paper's virtual ship moves (section II-C): straight away from the
-nearest boundary element until equidistant to two (the ridge of the full, unpruned axis), then
-along the ridge onto the network.
+Start and goal attach as the paper's virtual ship moves (section II-C): see
+:mod:`garsa_ompl.attach`.
 """
 
 from __future__ import annotations
@@ -31,10 +30,10 @@ import networkx as nx
 import numpy as np
 import shapely
 from scipy.sparse import coo_matrix
-from scipy.sparse.csgraph import breadth_first_order, connected_components, dijkstra
+from scipy.sparse.csgraph import breadth_first_order, connected_components
 
 from .dwc import Samples, medial_axis, paused_gc
-from .errors import ParameterError, PointError, ResourceError
+from .errors import ParameterError, ResourceError
 from .polyline import arc_length, segment_lengths
 from .waterway import DEFAULT_TOLERANCE_M, Waterway, polygonal_part
 
@@ -114,17 +113,6 @@ class Pathway:
         return pieces
 
 
-@dataclass(frozen=True)
-class Anchor:
-    """Where a point joins the network: on ``edge`` at arc length ``s`` (m) from the edge's
-    pathway's tail node (its ``tail`` attribute)."""
-
-    point: tuple[float, float]
-    edge: tuple[Any, Any, int]
-    s: float
-    connector: Pathway
-
-
 @dataclass
 class RouteNetwork:
     """The waterway's route network (networkx MultiGraph) in local metres.
@@ -143,8 +131,8 @@ class RouteNetwork:
     #: the simplified boundary the network was built on, so that each width is at most the
     #: original water's clearance and at least it less ``tolerance``.
     deviation: float = 0.0
-    _tree: Any = field(default=None, repr=False)
-    _net: Any = field(default=None, repr=False)
+    #: derived indexes (ridge R-tree, discs), built on first use by the modules that need them
+    cache: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
 
     # -- summary ---------------------------------------------------------------------------
     def count(self, kind: str) -> int:
@@ -171,152 +159,12 @@ class RouteNetwork:
         return p if data["tail"] == u else p.reversed()
 
     # -- attachment --------------------------------------------------------------------------
-    def anchor(self, point: tuple[float, float]) -> Anchor:
-        """Attach a local point (m) the way the paper's virtual ship moves; see module doc."""
-        x, y = float(point[0]), float(point[1])
-        if not (math.isfinite(x) and math.isfinite(y)):
-            raise PointError(f"point {x},{y} is not a finite coordinate")
-        ww = self.waterway
-        if not bool(ww.contains(x, y)):
-            xmin, ymin, xmax, ymax = ww.water.bounds
-            where = "outside the map" if not (xmin <= x <= xmax and ymin <= y <= ymax) else (
-                "on land")
-            if ww.explain is not None:
-                where = ww.explain(x, y) or where
-            raise PointError(f"point {_fmt(ww, (x, y))} is {where}")
-        p = np.array([x, y])
-        boundary = ww.water.boundary
-        q = np.asarray(shapely.shortest_line(shapely.Point(x, y), boundary).coords[1])
-        away = p - q
-        dist = float(np.hypot(*away))
-        hit, r_hit, edge = self._first_ridge_hit(p, away / dist if dist > 0 else None)
-        # The straight move away from the boundary is one cross-section whose DWC is r_hit.
-        legs_xy = [p, hit]
-        legs_w = [r_hit, r_hit]
-        if not self.kept[edge]:
-            path_xy, path_w = self._ridge_to_network(edge, hit)
-            legs_xy.extend(path_xy)
-            legs_w.extend(path_w)
-        junction_xy = np.asarray(legs_xy[-1])
-        e, s = self._locate_on_network(junction_xy)
-        # widths against the original water: less the simplification's deviation
-        w = np.maximum(np.asarray(legs_w, float) - self.deviation, 0.0)
-        connector = Pathway(np.asarray(legs_xy, float), w)
-        return Anchor((x, y), e, s, connector)
+    def anchor(self, point: tuple[float, float]) -> Any:
+        """Attach a local point (m) the way the paper's virtual ship moves: an
+        :class:`~garsa_ompl.attach.Anchor` (see :func:`garsa_ompl.attach.anchor`)."""
+        from .attach import anchor
 
-    # -- internals ---------------------------------------------------------------------------
-    def _ensure_index(self) -> None:
-        if self._tree is not None:
-            return
-        self._tree = shapely.STRtree(shapely.box(*self.axis.bounds().T))
-        # Network pieces, for locating a ridge point on a pathway.
-        net = []
-        for u, v, k, p in self.graph.edges(keys=True, data="pathway"):
-            seg = np.stack([p.xy[:-1], p.xy[1:]], axis=1)
-            net.append((u, v, k, seg, p.s))
-        self._net = net
-
-    def _first_ridge_hit(self, p: np.ndarray, direction: np.ndarray | None) -> tuple[
-            np.ndarray, float, int]:
-        """First point of the full ridge on the ray from ``p``: (xy, clearance, axis edge)."""
-        self._ensure_index()
-        if direction is not None:
-            reach = float(self.axis.vertex_r.max()) * 2.0 + 10.0 * self.ds
-            ray = shapely.LineString([p, p + direction * reach])
-            cand = self._tree.query(ray)
-            if cand.size:
-                seg, rr, edge_of = self.axis.sample(cand).pieces()
-                a, e = seg[:, 0], seg[:, 1] - seg[:, 0]
-                d = direction
-                w = a - p
-                denom = d[0] * e[:, 1] - d[1] * e[:, 0]
-                with np.errstate(divide="ignore", invalid="ignore"):
-                    t = (w[:, 0] * e[:, 1] - w[:, 1] * e[:, 0]) / denom
-                    f = (w[:, 0] * d[1] - w[:, 1] * d[0]) / denom
-                ok = np.isfinite(t) & (t >= -1e-9) & (f >= -1e-9) & (f <= 1 + 1e-9)
-                if ok.any():
-                    j = int(np.flatnonzero(ok)[np.argmin(t[ok])])
-                    fj = float(np.clip(f[j], 0.0, 1.0))
-                    hit = p + d * max(float(t[j]), 0.0)
-                    return hit, float(rr[j, 0] + fj * (rr[j, 1] - rr[j, 0])), int(edge_of[j])
-        return self._nearest_ridge(p)
-
-    def _nearest_ridge(self, p: np.ndarray) -> tuple[np.ndarray, float, int]:
-        pt = shapely.Point(p)
-        cand = self._tree.query(pt)
-        if cand.size == 0:
-            cand = np.atleast_1d(self._tree.nearest(pt))
-        seg, rr, edge_of = self.axis.sample(cand).pieces()
-        a, e = seg[:, 0], seg[:, 1] - seg[:, 0]
-        ll = np.einsum("ij,ij->i", e, e)
-        f = np.clip(np.einsum("ij,ij->i", p - a, e) / np.where(ll > 0, ll, 1.0), 0, 1)
-        d = np.linalg.norm(a + f[:, None] * e - p, axis=1)
-        j = int(np.argmin(d))
-        return (a[j] + f[j] * e[j], float(rr[j, 0] + f[j] * (rr[j, 1] - rr[j, 0])),
-                int(edge_of[j]))
-
-    def _ridge_to_network(self, edge: int, hit: np.ndarray) -> tuple[list[np.ndarray],
-                                                                       list[float]]:
-        """Follow the (pruned) ridge from ``hit`` on ``edge`` to the nearest network vertex."""
-        ax = self.axis
-        nv = len(ax.vertex_xy)
-        uv = ax.edge_uv
-        graph = coo_matrix((np.r_[ax.edge_length, ax.edge_length] + 1e-12,
-                            (np.r_[uv[:, 0], uv[:, 1]], np.r_[uv[:, 1], uv[:, 0]])),
-                           shape=(nv, nv)).tocsr()
-        on_net = np.zeros(nv, bool)
-        on_net[uv[self.kept].ravel()] = True
-        xy, r = ax.edge_samples(edge)
-        s = arc_length(xy)
-        s_hit = _arc_position(xy, s, hit)
-        dist, pred = dijkstra(graph, indices=[uv[edge, 0], uv[edge, 1]], return_predecessors=True)
-        dist[0] += s_hit
-        dist[1] += s[-1] - s_hit
-        target = np.where(on_net, dist, np.inf)
-        end_idx = np.unravel_index(np.argmin(target), target.shape)
-        side, goal = int(end_idx[0]), int(end_idx[1])
-        # From hit to the end vertex of this edge on the chosen side.
-        if side == 0:
-            inner = s < s_hit
-            out_xy = list(xy[inner][::-1])
-            out_w = list(r[inner][::-1])
-        else:
-            inner = s > s_hit
-            out_xy = list(xy[inner])
-            out_w = list(r[inner])
-        chain = []
-        v = goal
-        while v != uv[edge, side] and v >= 0:
-            chain.append(v)
-            v = pred[side, v]
-        chain.append(uv[edge, side])
-        chain.reverse()
-        for k in range(len(chain) - 1):
-            a, b = chain[k], chain[k + 1]
-            cand = np.flatnonzero(((uv[:, 0] == a) & (uv[:, 1] == b)) |
-                                  ((uv[:, 0] == b) & (uv[:, 1] == a)))
-            e2 = int(cand[np.argmin(ax.edge_length[cand])])
-            exy, er = ax.edge_samples(e2)
-            if uv[e2, 0] != a:
-                exy, er = exy[::-1], er[::-1]
-            out_xy.extend(exy[1:])
-            out_w.extend(er[1:])
-        return out_xy, out_w
-
-    def _locate_on_network(self, pt: np.ndarray) -> tuple[tuple[Any, Any, int], float]:
-        self._ensure_index()
-        best: tuple[float, tuple[Any, Any, int] | None, float] = (math.inf, None, 0.0)
-        for u, v, k, seg, s in self._net:
-            a, b = seg[:, 0], seg[:, 1]
-            e = b - a
-            ll = np.einsum("ij,ij->i", e, e)
-            f = np.clip(np.einsum("ij,ij->i", pt - a, e) / np.where(ll > 0, ll, 1.0), 0, 1)
-            d = np.linalg.norm(a + f[:, None] * e - pt, axis=1)
-            j = int(np.argmin(d))
-            if d[j] < best[0]:
-                best = (float(d[j]), (u, v, k), float(s[j] + f[j] * math.sqrt(ll[j])))
-        assert best[1] is not None
-        return best[1], best[2]
+        return anchor(self, point)
 
 
 def build_network(
@@ -570,21 +418,3 @@ def _walks(uv: np.ndarray, deg: np.ndarray) -> _Walks:
     by_rank = np.argsort(rank)
     v1 = np.where(last_flip, uv[last, 0], uv[last, 1])
     return _Walks(start_v[by_rank], v1, cyc[by_rank], seq, flips, per_chain)
-
-
-
-
-def _arc_position(xy: np.ndarray, s: np.ndarray, p: np.ndarray) -> float:
-    a, b = xy[:-1], xy[1:]
-    e = b - a
-    ll = np.einsum("ij,ij->i", e, e)
-    f = np.clip(np.einsum("ij,ij->i", p - a, e) / np.where(ll > 0, ll, 1.0), 0, 1)
-    d = np.linalg.norm(a + f[:, None] * e - p, axis=1)
-    j = int(np.argmin(d))
-    return float(s[j] + f[j] * math.sqrt(ll[j]))
-
-
-def _fmt(ww: Waterway, xy: tuple[float, float]) -> str:
-    m = ww.to_map(np.array([xy]))[0]
-    digits = 6 if ww.map_crs.is_geographic else 2
-    return f"{m[0]:.{digits}f},{m[1]:.{digits}f}"

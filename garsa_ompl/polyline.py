@@ -22,3 +22,16 @@ def point_at(xy: np.ndarray, s: np.ndarray, at: float) -> np.ndarray:
     """The point (m) at arc position ``at`` (m) of a polyline ``xy`` whose vertices have arc
     positions ``s`` (m; from :func:`arc_length`)."""
     return np.array([np.interp(at, s, xy[:, 0]), np.interp(at, s, xy[:, 1])])
+
+
+def project(a: np.ndarray, b: np.ndarray, p: np.ndarray) -> tuple[int, float, float]:
+    """The segment nearest to point ``p`` (m) among segments ``a[i] -> b[i]`` ((n, 2) each,
+    m): its index, the fraction (0-1) along it of the foot of the perpendicular, and the
+    distance (m)."""
+    e = b - a
+    ll = np.einsum("ij,ij->i", e, e)
+    f = np.clip(np.einsum("ij,ij->i", p - a, e) / np.where(ll > 0, ll, 1.0), 0.0, 1.0)
+    q = a + f[:, None] * e - p
+    d = np.hypot(q[:, 0], q[:, 1])
+    j = int(np.argmin(d))
+    return j, float(f[j]), float(d[j])

@@ -26,8 +26,9 @@ from typing import Any
 import networkx as nx
 import numpy as np
 
+from .attach import Anchor, attach
 from .errors import NoRouteError, ParameterError, is_int, point
-from .network import Anchor, Pathway, RouteNetwork
+from .network import Pathway, RouteNetwork
 from .polyline import arc_length
 from .simple_paths import shortest_simple_paths
 from .spi import DEFAULT_XI_M, check_xi, spi
@@ -213,48 +214,6 @@ def assess(
     variants = [count[f] for f in order]
     return Assessment(routes, truncated, a_start, a_goal, max_routes,
                       tuple(bool(d) for d in dominated(routes)), tuple(variants))
-
-
-def attach(network: RouteNetwork, anchors: list[tuple[str, Anchor]]) -> nx.MultiGraph:
-    """A copy of the network graph with each anchor's node joined by its connector."""
-    g = network.graph.copy()
-    ww = network.waterway
-
-    def exact(xy: np.ndarray) -> float:
-        """The join point's own clearance (m) against the original water."""
-        return float(ww.clearance(xy[0], xy[1]))
-
-    by_edge: dict[tuple[Any, Any, int], list[tuple[float, str, Anchor]]] = {}
-    for name, anc in anchors:
-        by_edge.setdefault(anc.edge, []).append((anc.s, name, anc))
-    for (u, v, k), items in by_edge.items():
-        data = g.edges[u, v, k]
-        pw: Pathway = data["pathway"]
-        tail = data["tail"]
-        head = v if tail == u else u
-        total = pw.length
-        items.sort(key=lambda t: t[0])
-        eps = 1e-6
-        cuts, cut_nodes = [], []
-        for s, name, anc in items:
-            if s <= eps:
-                join = tail
-            elif s >= total - eps:
-                join = head
-            else:
-                join = ("on", name)
-                cuts.append(s)
-                cut_nodes.append(join)
-                g.add_node(join, kind="split", xy=tuple(anc.connector.xy[-1]),
-                           dwc=float(anc.connector.width[-1]))
-            g.add_node(name, kind=name, xy=anc.point, dwc=float(anc.connector.width[0]))
-            g.add_edge(name, join, pathway=anc.connector, tail=name)
-        if cuts:
-            g.remove_edge(u, v, k)
-            chain = [tail, *cut_nodes, head]
-            for piece, a, b in zip(pw.cut(cuts, exact), chain[:-1], chain[1:], strict=True):
-                g.add_edge(a, b, pathway=piece, tail=a)
-    return g
 
 
 def _enumerate(g: nx.MultiGraph, source: Any, target: Any, limit: int
