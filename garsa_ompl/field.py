@@ -441,7 +441,7 @@ def axis_discs(network: RouteNetwork, spacing: float,
     ``max(spacing, r / 8)`` m cell and per radius octave, and shrunk by the network's
     simplification tolerance so that they lie in the original water; with ``window``
     (xmin, ymin, xmax, ymax), only discs that reach into it."""
-    cached = network.__dict__.setdefault("_disc_cache", {})
+    cached = network.cache.setdefault("discs", {})
     key = round(spacing, 6)
     if key not in cached:
         samples = network.axis.sample(ds=spacing)
@@ -484,7 +484,7 @@ def ridge_dwc(network: RouteNetwork, pts: np.ndarray, own: np.ndarray,
     cxy, cr = axis_discs(network, spacing)
     if len(cr) == 0:
         return out
-    cache = network.__dict__.setdefault("_disc_tree", {})
+    cache = network.cache.setdefault("disc_trees", {})
     if spacing not in cache:
         cache[spacing] = shapely.STRtree(shapely.box(*_disc_boxes(cxy, cr).T))
     tree = cache[spacing]
