@@ -150,7 +150,7 @@ def run(seeds: int, iterations: int, maps: list[str] | None = None) -> list[dict
 @functools.cache
 def _amsterdam_water():
     """The Port of Amsterdam's OSM water polygons, unioned, in UTM 31N, and that CRS."""
-    from garsa_ompl.charts import read_gis
+    from garsa_ompl.io import read_gis
 
     osm = read_gis(AMSTERDAM, repair=True)
     return osm.water, osm.crs

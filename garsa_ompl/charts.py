@@ -21,10 +21,10 @@ from typing import Any
 
 import numpy as np
 import shapely
-from pyproj import CRS, Transformer
+from pyproj import Transformer
 
 from .errors import GeometryError, MapError, ParameterError
-from .waterway import WGS84, Waterway, _collect_polygons, _local_frame, polygonal_part
+from .waterway import WGS84, Waterway, _local_frame, polygonal_part
 
 DEFAULT_UKC_M = 1.0
 DEFAULT_HAZARD_BUFFER_M = 20.0
@@ -146,7 +146,7 @@ def read_enc(
                                 ("structure_buffer", structure_buffer, False)):
         if not math.isfinite(val) or val < 0 or (positive and val == 0):
             raise ParameterError(f"{name} must be {'> 0' if positive else '>= 0'} m, got {val}")
-    cells = find_cells(_path_list(paths))
+    cells = find_cells(path_list(paths))
     need = draft + ukc
     raw = []
     for cell in cells:
@@ -296,73 +296,8 @@ class _Explainer:
         return "too close to a charted hazard or structure (inside its safety buffer)"
 
 
-def read_gis(path: str | Path, layer: str | int | None = None, where: str | None = None,
-             *, repair: bool = False) -> Waterway:
-    """Water polygons from any OGR vector file (GeoPackage, Shapefile, FlatGeobuf, GeoJSON).
-
-    ``layer`` picks a layer, ``where`` is an OGR SQL filter on its fields (e.g.
-    ``"natural = 'water'"``).
-    """
-    pyogrio = _pyogrio()
-    p = Path(path)
-    if not p.exists():
-        raise MapError(f"{p}: no such file")
-    try:
-        meta, _, wkb, _ = pyogrio.raw.read(p, layer=layer, where=where)
-    except Exception as exc:
-        raise MapError(f"{p}: cannot read ({str(exc).splitlines()[0]})") from None
-    geoms = [g for g in shapely.from_wkb(wkb) if g is not None]
-    crs_text = meta.get("crs")
-    crs = CRS.from_user_input(crs_text) if crs_text else WGS84
-    return Waterway.from_geometry(_collect_polygons(geoms), crs, repair=repair, name=p.name)
-
-
-def load_map(
-    paths: str | Path | Sequence[str | Path],
-    *,
-    draft: float | None = None,
-    repair: bool = False,
-    layer: str | None = None,
-    where: str | None = None,
-    ukc: float = DEFAULT_UKC_M,
-    hazard_buffer: float = DEFAULT_HAZARD_BUFFER_M,
-    structure_buffer: float = DEFAULT_STRUCTURE_BUFFER_M,
-    ship: Any = None,
-) -> Waterway:
-    """Any supported map: S-57 cells or ENC folders (by content; need ``draft``), GeoJSON,
-    or another OGR vector file (``layer``/``where`` select the water polygons).
-
-    ``ship`` (a :class:`~garsa_ompl.ship.ShipProfile`) supplies ``draft`` and ``ukc`` (m)
-    instead of the keywords."""
-    from_ship = ship is not None
-    if ship is not None:
-        if draft is not None or ukc != DEFAULT_UKC_M:
-            raise ParameterError("give the ship or draft/ukc, not both")
-        draft, ukc = ship.draft, ship.ukc
-    plist = _path_list(paths)
-    for p in plist:
-        if not p.exists():
-            raise MapError(f"{p}: no such file")
-    enc = [p.is_dir() or is_s57(p) for p in plist]
-    if any(enc):
-        if not all(enc):
-            raise MapError("S-57 cells and other map files cannot be mixed")
-        if draft is None:
-            what = "is a folder; an ENC folder" if plist[0].is_dir() else "is an ENC cell; it"
-            raise ParameterError(f"{plist[0]}: {what} needs the ship's draft (--draft M)")
-        return read_enc(plist, draft, ukc=ukc, hazard_buffer=hazard_buffer,
-                        structure_buffer=structure_buffer)
-    if draft is not None and not from_ship:  # a ship's own draft is simply not needed
-        raise ParameterError(f"{plist[0]}: --draft applies to S-57 charts only")
-    if len(plist) != 1:
-        raise MapError("give one map file (several files only for S-57 cells)")
-    p = plist[0]
-    if p.suffix.lower() in (".geojson", ".json") and layer is None and where is None:
-        return Waterway.from_geojson(p, repair=repair)
-    return read_gis(p, layer=layer, where=where, repair=repair)
-
-
-def _path_list(paths: str | Path | Sequence[str | Path]) -> list[Path]:
+def path_list(paths: str | Path | Sequence[str | Path]) -> list[Path]:
+    """One map path or a list of them, as a list of Paths (MapError for anything else)."""
     if isinstance(paths, (str, Path)):
         return [Path(paths)]
     if not isinstance(paths, (list, tuple)) or not all(isinstance(p, (str, Path))

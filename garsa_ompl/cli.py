@@ -19,26 +19,17 @@ from typing import Any, NoReturn
 
 import numpy as np
 
-from .charts import (
-    DEFAULT_HAZARD_BUFFER_M,
-    DEFAULT_STRUCTURE_BUFFER_M,
-    DEFAULT_UKC_M,
-    load_map,
-)
+from .charts import DEFAULT_HAZARD_BUFFER_M, DEFAULT_STRUCTURE_BUFFER_M, DEFAULT_UKC_M
 from .errors import GarsaError, MapError, ParameterError
 from .export import (
-    Outputs,
     assessment_json,
     feature_collection,
     network_features,
     route_features,
     route_record,
     waypoints,
-    write_gpx,
-    write_json,
-    write_rtz,
-    write_text,
 )
+from .io import Outputs, read_map, write_gpx, write_json, write_rtz, write_trajectory
 from .maps import bundled_map
 from .network import DEFAULT_PRUNE_MIN_M, DEFAULT_PRUNE_RATIO, RouteNetwork, build_network
 from .polyline import arc_length
@@ -241,7 +232,7 @@ def _load(args: argparse.Namespace, stages: Stages | None = None) -> tuple[Water
                                  f"got {val}")
     paths = [Path(p) for p in args.map] or [bundled_map()]
     with stages("read"):
-        waterway = load_map(paths, ship=_ship(args), repair=args.repair, layer=args.layer,
+        waterway = read_map(paths, ship=_ship(args), repair=args.repair, layer=args.layer,
                             where=args.where, hazard_buffer=args.hazard_buffer,
                             structure_buffer=args.structure_buffer)
     with stages("network"):
@@ -423,7 +414,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         path_rec["trajectory_min_clearance_m"] = round(float(traj_text["min_clearance_m"]), 3)
     with stages("export"):
         if traj is not None:
-            _write_trajectory(args, waterway, traj, traj_text)
+            write_trajectory(args.trajectory, waterway, traj, follower=args.follower,
+                             **traj_text)
         if args.json:
             write_json(args.json, {"route": route_record(waterway, res.route, 1),
                                    "path": path_rec})
@@ -474,34 +466,6 @@ def _trajectory(args: argparse.Namespace, waterway: Waterway, net: RouteNetwork,
           f"{traj.speed.max():.2f} m/s, min clearance {clear:.1f} m, {len(problems)} limit "
           "violations" + (f": {problems[0]}" if problems else ""))
     return traj, {"status": status, "violations": problems, "min_clearance_m": clear}
-
-
-def _write_trajectory(args: argparse.Namespace, waterway: Waterway, traj: Any,
-                      info: dict[str, Any]) -> None:
-    import csv
-    import io
-
-    rows = traj.as_rows()
-    lonlat = waterway.to_map(traj.xy)
-    for row, (mx, my) in zip(rows, lonlat, strict=True):
-        row["map_x"], row["map_y"] = float(mx), float(my)
-    suffix = args.trajectory.suffix.lower()
-    if suffix == ".csv":
-        buf = io.StringIO()
-        writer = csv.DictWriter(buf, fieldnames=list(rows[0]))
-        writer.writeheader()
-        writer.writerows(rows)
-        write_text(args.trajectory, buf.getvalue())
-    elif suffix == ".json":
-        write_json(args.trajectory, {"follower": args.follower, "status": info["status"],
-                                     "min_clearance_m": info["min_clearance_m"],
-                                     "violations": info["violations"], "samples": rows})
-    else:
-        feats = [{"type": "Feature", "properties": {k: v for k, v in r.items()
-                                                    if k not in ("map_x", "map_y")},
-                  "geometry": {"type": "Point", "coordinates": [r["map_x"], r["map_y"]]}}
-                 for r in rows]
-        write_json(args.trajectory, feature_collection(waterway, feats))
 
 
 def _cmd_report(args: argparse.Namespace) -> int:

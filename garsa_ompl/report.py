@@ -15,6 +15,7 @@ from pathlib import Path
 from .baselines import astar, rasterise
 from .evaluate import PathMetrics, evaluate_path
 from .geometric import plan
+from .io import write_text
 from .network import RouteNetwork
 from .routes import assess
 from .ship import ShipProfile
@@ -87,5 +88,5 @@ Not for navigation.</p>
 </body></html>
 """
     index = out / "index.html"
-    index.write_text(doc, encoding="utf-8")
+    write_text(index, doc)
     return index

@@ -23,7 +23,7 @@ class ShipProfile:
     jerk m/s^3. Defaults describe a small harbour vessel.
 
     ``draft`` (m, None: not given) and ``ukc`` (under-keel clearance, m) decide which charted
-    water is deep enough (``charts.load_map(ship=...)``); ``margin`` (m) is the clearance the
+    water is deep enough (``io.read_map(ship=...)``); ``margin`` (m) is the clearance the
     ship keeps beyond half its beam.
     """
 

@@ -8,7 +8,6 @@ simplified rings) and point features (their vertices), as in section II-A of the
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -20,7 +19,7 @@ import shapely
 from pyproj import CRS, Transformer
 from pyproj.aoi import AreaOfInterest
 from pyproj.database import query_utm_crs_info
-from shapely.geometry import MultiPolygon, Polygon, shape
+from shapely.geometry import MultiPolygon, Polygon
 
 from .errors import GeometryError, MapError, ParameterError, PointError
 
@@ -93,7 +92,7 @@ class Waterway:
         unioned.
         """
         map_crs = _as_crs(crs)
-        polygons = _collect_polygons(geometry)
+        polygons = collect_polygons(geometry)
         if not polygons:
             raise MapError(f"{name}: no polygon in the map (water must be Polygon/MultiPolygon)")
         fixed: list[Polygon] = []
@@ -113,7 +112,7 @@ class Waterway:
                         f"{name}: polygon {i} is invalid ({reason}) and has {n} vertices; "
                         f"--repair handles at most {REPAIR_MAX_VERTICES} (GEOS make_valid can "
                         "take minutes on larger self-intersecting rings): fix it in a GIS")
-                fixed.extend(_collect_polygons(shapely.make_valid(poly)))
+                fixed.extend(collect_polygons(shapely.make_valid(poly)))
             else:
                 fixed.append(poly)
         if not fixed:
@@ -131,48 +130,10 @@ class Waterway:
 
     @classmethod
     def from_geojson(cls, path: str | Path, *, repair: bool = False) -> Waterway:
-        """Read a GeoJSON file: RFC 7946 lon/lat, or a legacy ``crs`` member naming a CRS.
+        """Read a GeoJSON file (see :func:`garsa_ompl.io.readers.read_geojson`)."""
+        from .io.readers import read_geojson
 
-        Point features with ``"role": "start"`` or ``"goal"`` give the map's default start and
-        goal (map coordinates).
-        """
-        if not isinstance(path, (str, Path)):
-            raise MapError(f"path must be a file name (str or Path), got {type(path).__name__}")
-        path = Path(path)
-        try:
-            text = path.read_text(encoding="utf-8")
-        except FileNotFoundError:
-            raise MapError(f"{path}: no such file") from None
-        except (OSError, UnicodeDecodeError) as exc:
-            raise MapError(f"{path}: cannot read the file ({exc.__class__.__name__})") from None
-        try:
-            doc = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise MapError(f"{path}: not valid JSON (line {exc.lineno}: {exc.msg})") from None
-        if not isinstance(doc, dict) or "type" not in doc:
-            raise MapError(f"{path}: not a GeoJSON object")
-        crs = _geojson_crs(doc, path)
-        geoms: list[Any] = []
-        start = goal = None
-        for feat in _geojson_features(doc):
-            geom_doc = feat.get("geometry")
-            if not geom_doc:
-                continue
-            try:
-                geom = shape(geom_doc)
-            except Exception as exc:  # shapely raises several types for malformed input
-                raise MapError(f"{path}: malformed geometry ({exc})") from None
-            props = feat.get("properties")
-            role = props.get("role") if isinstance(props, dict) else None
-            if geom.geom_type == "Point" and role in ("start", "goal"):
-                xy = (float(geom.x), float(geom.y))
-                start, goal = (xy, goal) if role == "start" else (start, xy)
-                continue
-            geoms.append(geom)
-        if crs.is_geographic:
-            _check_lonlat(geoms, path)
-        return cls.from_geometry(geoms, crs, repair=repair, name=path.name,
-                                 default_start=start, default_goal=goal)
+        return read_geojson(path, repair=repair)
 
     # -- coordinates ---------------------------------------------------------------------------
     @property
@@ -304,24 +265,25 @@ _LOCAL_ENGINEERING = (
 )
 
 
-def _collect_polygons(geometry: Any) -> list[Polygon]:
+def collect_polygons(geometry: Any) -> list[Polygon]:
+    """Every polygon in a geometry, a collection or a list of them (m)."""
     if geometry is None:
         return []
     if isinstance(geometry, (list, tuple)):
         out: list[Polygon] = []
         for g in geometry:
-            out.extend(_collect_polygons(g))
+            out.extend(collect_polygons(g))
         return out
     if isinstance(geometry, Polygon):
         return [geometry]
     if hasattr(geometry, "geoms"):
-        return _collect_polygons(list(geometry.geoms))
+        return collect_polygons(list(geometry.geoms))
     return []
 
 
 def polygonal_part(geom: Any) -> Polygon | MultiPolygon:
     """The polygons of any geometry (m), as one Polygon or MultiPolygon (empty if none)."""
-    polys = [p for p in _collect_polygons(geom) if not p.is_empty and p.area > 0]
+    polys = [p for p in collect_polygons(geom) if not p.is_empty and p.area > 0]
     if not polys:
         return Polygon()
     return polys[0] if len(polys) == 1 else MultiPolygon(polys)
@@ -358,38 +320,3 @@ def _local_frame(map_crs: CRS, geom: Any) -> tuple[CRS, Transformer | None]:
         raise MapError(f"no UTM zone for lon {lon:.4f}, lat {lat:.4f}")
     local = CRS.from_epsg(int(infos[0].code))
     return local, Transformer.from_crs(map_crs, local, always_xy=True)
-
-
-def _geojson_crs(doc: dict[str, Any], path: Path) -> CRS:
-    member = doc.get("crs")
-    if not member:
-        return WGS84
-    try:
-        name = member["properties"]["name"]
-    except (KeyError, TypeError):
-        raise MapError(f"{path}: unreadable 'crs' member") from None
-    try:
-        crs = CRS.from_user_input(name)
-    except Exception:
-        raise MapError(f"{path}: unknown CRS {name!r}") from None
-    return WGS84 if crs.is_geographic else crs
-
-
-def _geojson_features(doc: dict[str, Any]) -> list[dict[str, Any]]:
-    kind = doc.get("type")
-    if kind == "FeatureCollection":
-        return [f for f in doc.get("features") or [] if isinstance(f, dict)]
-    if kind == "Feature":
-        return [doc]
-    return [{"geometry": doc, "properties": {}}]
-
-
-def _check_lonlat(geoms: list[Any], path: Path) -> None:
-    if not geoms:
-        return
-    xmin, ymin, xmax, ymax = shapely.total_bounds(geoms)
-    if xmin < -180 or xmax > 180 or ymin < -90 or ymax > 90:
-        raise MapError(
-            f"{path}: coordinates are not lon/lat (RFC 7946); add a 'crs' member naming the "
-            "projected CRS"
-        )

@@ -10,9 +10,9 @@ import shapely
 from pyproj import Transformer
 
 from garsa_ompl import MapError, ParameterError, PointError, assess, build_network, charts
-from garsa_ompl.charts import find_cells, is_s57, load_map, read_enc, read_gis
+from garsa_ompl.charts import find_cells, is_s57, read_enc
 from garsa_ompl.cli import main
-from garsa_ompl.export import read_rtz
+from garsa_ompl.io import read_gis, read_map, read_rtz
 
 pytest.importorskip("pyogrio")
 
@@ -130,7 +130,7 @@ def test_updates_out_of_sequence_and_bad_cells(tacoma_dir, tmp_path):
     with pytest.raises(ParameterError, match="draft"):
         read_enc(tacoma_dir, draft=-2.0)
     with pytest.raises(ParameterError, match="needs the ship's draft"):
-        load_map(tacoma_dir)
+        read_map(tacoma_dir)
 
 
 def test_cell_without_depth_areas_is_refused(tacoma_dir, monkeypatch):
@@ -172,7 +172,7 @@ def test_gis_files_through_pyogrio(harbour, tmp_path):
                       geometry_type="Polygon", crs="EPSG:32632")
     ww = read_gis(path, layer="areas", where="kind = 'water'")
     assert ww.water.area == pytest.approx(harbour.water.area, rel=1e-9)
-    assert load_map(path, layer="areas", where="kind = 'water'").crs.to_epsg() == 32632
+    assert read_map(path, layer="areas", where="kind = 'water'").crs.to_epsg() == 32632
     with pytest.raises(MapError):
         read_gis(path, layer="nope")
 

@@ -205,7 +205,7 @@ def test_plan_trajectory_outputs(tmp_path, capsys, suffix, follower):
 
 
 def test_plan_exports_gpx_track_and_rtz_leg_speeds(tmp_path):
-    from garsa_ompl.export import read_rtz
+    from garsa_ompl.io import read_rtz
 
     gpx, rtz = tmp_path / "p.gpx", tmp_path / "p.rtz"
     assert main(["plan", "--iterations", "3000", "--trajectory", str(tmp_path / "t.csv"),

@@ -214,9 +214,9 @@ def test_wrong_types_raise_the_projects_errors(harbour, harbour_net, harbour_poi
     """A wrong-type call anywhere in the public API raises a GarsaError, never a raw
     TypeError/AttributeError/numpy error."""
     from garsa_ompl import GarsaError, assess, medial_axis, spi
-    from garsa_ompl.charts import load_map
     from garsa_ompl.evaluate import evaluate_path
     from garsa_ompl.field import WidthField, ridge_dwc
+    from garsa_ompl.io import read_map
     from garsa_ompl.ship import ShipProfile
     from garsa_ompl.trajectory import follow_path, smooth_path
 
@@ -233,7 +233,7 @@ def test_wrong_types_raise_the_projects_errors(harbour, harbour_net, harbour_poi
         lambda: plan(harbour_net, s, g, planner=3), lambda: plan(harbour_net, s, g, ship="x"),
         lambda: smooth_path(harbour, None, 5.0),
         lambda: follow_path(harbour_net, [[0.0, 0.0]], ShipProfile()),
-        lambda: load_map(123), lambda: medial_axis(None),
+        lambda: read_map(123), lambda: medial_axis(None),
     ]
     for call in calls:
         with pytest.raises(GarsaError):

@@ -79,7 +79,7 @@ def test_cli_objective_and_pianc_xi(capsys, tmp_path):
 
 
 def test_the_ship_supplies_draft_and_ukc_to_chart_loading(tmp_path):
-    from garsa_ompl.charts import load_map
+    from garsa_ompl.io import read_map as load_map
     from garsa_ompl.maps import bundled_map
 
     ship = ShipProfile(draft=7.5, ukc=0.5)

@@ -1,0 +1,198 @@
+"""Map and route readers: GeoJSON, any OGR vector file, S-57 ENC cells (by content, through
+:mod:`garsa_ompl.charts`) and RTZ routes; every failure is a :class:`~garsa_ompl.errors.MapError`
+or :class:`~garsa_ompl.errors.ParameterError` naming the file."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import shapely
+from pyproj import CRS
+from shapely.geometry import shape
+
+from .. import charts
+from ..charts import (
+    DEFAULT_HAZARD_BUFFER_M,
+    DEFAULT_STRUCTURE_BUFFER_M,
+    DEFAULT_UKC_M,
+    is_s57,
+    read_enc,
+)
+from ..errors import MapError, ParameterError
+from ..waterway import WGS84, Waterway, collect_polygons
+
+
+def read_map(
+    paths: str | Path | Sequence[str | Path],
+    *,
+    draft: float | None = None,
+    repair: bool = False,
+    layer: str | None = None,
+    where: str | None = None,
+    ukc: float = DEFAULT_UKC_M,
+    hazard_buffer: float = DEFAULT_HAZARD_BUFFER_M,
+    structure_buffer: float = DEFAULT_STRUCTURE_BUFFER_M,
+    ship: Any = None,
+) -> Waterway:
+    """Any supported map, told apart by content: S-57 cells or ENC folders (need
+    ``draft``), GeoJSON, or another OGR vector file (``layer``/``where`` select the water
+    polygons); depths in m.
+
+    ``ship`` (a :class:`~garsa_ompl.ship.ShipProfile`) supplies ``draft`` and ``ukc`` (m)
+    instead of the keywords."""
+    from_ship = ship is not None
+    if ship is not None:
+        if draft is not None or ukc != DEFAULT_UKC_M:
+            raise ParameterError("give the ship or draft/ukc, not both")
+        draft, ukc = ship.draft, ship.ukc
+    plist = charts.path_list(paths)
+    for p in plist:
+        if not p.exists():
+            raise MapError(f"{p}: no such file")
+    enc = [p.is_dir() or is_s57(p) for p in plist]
+    if any(enc):
+        if not all(enc):
+            raise MapError("S-57 cells and other map files cannot be mixed")
+        if draft is None:
+            what = "is a folder; an ENC folder" if plist[0].is_dir() else "is an ENC cell; it"
+            raise ParameterError(f"{plist[0]}: {what} needs the ship's draft (--draft M)")
+        return read_enc(plist, draft, ukc=ukc, hazard_buffer=hazard_buffer,
+                        structure_buffer=structure_buffer)
+    if draft is not None and not from_ship:  # a ship's own draft is simply not needed
+        raise ParameterError(f"{plist[0]}: --draft applies to S-57 charts only")
+    if len(plist) != 1:
+        raise MapError("give one map file (several files only for S-57 cells)")
+    p = plist[0]
+    if p.suffix.lower() in (".geojson", ".json") and layer is None and where is None:
+        return read_geojson(p, repair=repair)
+    return read_gis(p, layer=layer, where=where, repair=repair)
+
+
+def read_geojson(path: str | Path, *, repair: bool = False) -> Waterway:
+    """Read a GeoJSON file: RFC 7946 lon/lat, or a legacy ``crs`` member naming a CRS.
+
+    Point features with ``"role": "start"`` or ``"goal"`` give the map's default start and
+    goal (map coordinates).
+    """
+    if not isinstance(path, (str, Path)):
+        raise MapError(f"path must be a file name (str or Path), got {type(path).__name__}")
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise MapError(f"{path}: no such file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise MapError(f"{path}: cannot read the file ({exc.__class__.__name__})") from None
+    try:
+        doc = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise MapError(f"{path}: not valid JSON (line {exc.lineno}: {exc.msg})") from None
+    if not isinstance(doc, dict) or "type" not in doc:
+        raise MapError(f"{path}: not a GeoJSON object")
+    crs = _geojson_crs(doc, path)
+    geoms: list[Any] = []
+    start = goal = None
+    for feat in _geojson_features(doc):
+        geom_doc = feat.get("geometry")
+        if not geom_doc:
+            continue
+        try:
+            geom = shape(geom_doc)
+        except Exception as exc:  # shapely raises several types for malformed input
+            raise MapError(f"{path}: malformed geometry ({exc})") from None
+        props = feat.get("properties")
+        role = props.get("role") if isinstance(props, dict) else None
+        if geom.geom_type == "Point" and role in ("start", "goal"):
+            xy = (float(geom.x), float(geom.y))
+            start, goal = (xy, goal) if role == "start" else (start, xy)
+            continue
+        geoms.append(geom)
+    if crs.is_geographic:
+        _check_lonlat(geoms, path)
+    return Waterway.from_geometry(geoms, crs, repair=repair, name=path.name,
+                             default_start=start, default_goal=goal)
+
+
+def read_gis(path: str | Path, layer: str | int | None = None, where: str | None = None,
+             *, repair: bool = False) -> Waterway:
+    """Water polygons from any OGR vector file (GeoPackage, Shapefile, FlatGeobuf, GeoJSON).
+
+    ``layer`` picks a layer, ``where`` is an OGR SQL filter on its fields (e.g.
+    ``"natural = 'water'"``).
+    """
+    pyogrio = charts._pyogrio()
+    p = Path(path)
+    if not p.exists():
+        raise MapError(f"{p}: no such file")
+    try:
+        meta, _, wkb, _ = pyogrio.raw.read(p, layer=layer, where=where)
+    except Exception as exc:
+        raise MapError(f"{p}: cannot read ({str(exc).splitlines()[0]})") from None
+    geoms = [g for g in shapely.from_wkb(wkb) if g is not None]
+    crs_text = meta.get("crs")
+    crs = CRS.from_user_input(crs_text) if crs_text else WGS84
+    return Waterway.from_geometry(collect_polygons(geoms), crs, repair=repair, name=p.name)
+
+
+def read_rtz(path: str | Path) -> dict[str, Any]:
+    """Read an RTZ 1.x route: ``{"name", "waypoints": [{"id", "name", "lat", "lon",
+    "leg": {...attributes} or None}]}``; raises MapError on a file that is not RTZ."""
+    import xml.etree.ElementTree as ET
+
+    try:
+        root = ET.parse(path).getroot()
+    except (ET.ParseError, OSError) as exc:
+        raise MapError(f"{path}: not a readable RTZ file ({exc})") from None
+    ns_uri = root.tag[1:].split("}")[0] if root.tag.startswith("{") else ""
+    if not root.tag.endswith("route") or not ns_uri.startswith("http://www.cirm.org/RTZ/"):
+        raise MapError(f"{path}: not an RTZ route (root {root.tag!r})")
+    ns = {"r": ns_uri}
+    info = root.find("r:routeInfo", ns)
+    wps = []
+    for wp in root.findall("r:waypoints/r:waypoint", ns):
+        pos = wp.find("r:position", ns)
+        if pos is None:
+            raise MapError(f"{path}: waypoint {wp.get('id')} has no position")
+        leg = wp.find("r:leg", ns)
+        wps.append({"id": int(wp.get("id", "0")), "name": wp.get("name"),
+                    "lat": float(pos.get("lat", "nan")), "lon": float(pos.get("lon", "nan")),
+                    "leg": dict(leg.attrib) if leg is not None else None})
+    return {"name": info.get("routeName") if info is not None else None, "waypoints": wps}
+
+
+def _geojson_crs(doc: dict[str, Any], path: Path) -> CRS:
+    member = doc.get("crs")
+    if not member:
+        return WGS84
+    try:
+        name = member["properties"]["name"]
+    except (KeyError, TypeError):
+        raise MapError(f"{path}: unreadable 'crs' member") from None
+    try:
+        crs = CRS.from_user_input(name)
+    except Exception:
+        raise MapError(f"{path}: unknown CRS {name!r}") from None
+    return WGS84 if crs.is_geographic else crs
+
+
+def _geojson_features(doc: dict[str, Any]) -> list[dict[str, Any]]:
+    kind = doc.get("type")
+    if kind == "FeatureCollection":
+        return [f for f in doc.get("features") or [] if isinstance(f, dict)]
+    if kind == "Feature":
+        return [doc]
+    return [{"geometry": doc, "properties": {}}]
+
+
+def _check_lonlat(geoms: list[Any], path: Path) -> None:
+    if not geoms:
+        return
+    xmin, ymin, xmax, ymax = shapely.total_bounds(geoms)
+    if xmin < -180 or xmax > 180 or ymin < -90 or ymax > 90:
+        raise MapError(
+            f"{path}: coordinates are not lon/lat (RFC 7946); add a 'crs' member naming the "
+            "projected CRS"
+        )
