@@ -22,7 +22,7 @@ import gc
 import itertools
 import math
 from collections.abc import Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 import pyvoronoi
@@ -67,6 +67,29 @@ class Samples:
 
 
 @dataclass(frozen=True)
+class EdgeGeometry:
+    """Closed-form geometry of every axis edge, in grid units: straight from ``p0`` to
+    ``p1``, or (``curved``) a parabola with focus ``point`` and directrix through ``foot``
+    along ``t_dir`` (``n_dir`` towards the focus, ``hs`` the focus's height, ``u0``/``u1``
+    the end points' positions along the directrix); ``sa`` a point of the segment site,
+    ``has_pt`` whether a point site exists, ``span`` (m) an upper bound of the length."""
+
+    p0: np.ndarray
+    p1: np.ndarray
+    curved: np.ndarray
+    foot: np.ndarray
+    t_dir: np.ndarray
+    n_dir: np.ndarray
+    hs: np.ndarray
+    u0: np.ndarray
+    u1: np.ndarray
+    point: np.ndarray
+    sa: np.ndarray
+    has_pt: np.ndarray
+    span: np.ndarray
+
+
+@dataclass(frozen=True)
 class MedialAxis:
     """Interior primary Voronoi edges of the boundary, with their closed-form geometry.
 
@@ -84,8 +107,10 @@ class MedialAxis:
     ds: float
     grid_m: float
     n_segments: int
-    _geom: dict[str, np.ndarray]
-    _origin: np.ndarray
+    #: every edge's closed-form geometry (grid units)
+    geometry: EdgeGeometry
+    #: the grid's origin (m): local = grid units * grid_m + origin
+    origin: np.ndarray
 
     @property
     def n_edges(self) -> int:
@@ -99,8 +124,8 @@ class MedialAxis:
         ``skip_first``, without the sample at the vertex it starts from."""
         step = self.ds if ds is None else float(ds)
         ids = np.arange(self.n_edges) if edges is None else np.asarray(edges, dtype=np.int64)
-        g = self._geom
-        pieces = np.maximum(1, np.ceil(g["span"][ids] / step - 1e-9)).astype(np.int64)
+        g = self.geometry
+        pieces = np.maximum(1, np.ceil(g.span[ids] / step - 1e-9)).astype(np.int64)
         skip = np.zeros(len(ids), np.int64) if skip_first is None else skip_first.astype(np.int64)
         counts = pieces + 1 - skip
         offset = np.zeros(len(ids) + 1, dtype=np.int64)
@@ -113,7 +138,7 @@ class MedialAxis:
         x = np.empty(n)
         y = np.empty(n)
         r = np.empty(n)
-        curved, has_pt = g["curved"][ids], g["has_pt"][ids]
+        curved, has_pt = g.curved[ids], g.has_pt[ids]
         # Per kind of edge, per-edge values repeated over its samples (cheaper than gathers).
         groups = (("lines", ~curved & ~has_pt), ("points", ~curved & has_pt),
                   ("parabola", curved))
@@ -129,34 +154,34 @@ class MedialAxis:
                 return np.repeat(col[e], c)
 
             if name == "parabola":
-                u0 = g["u0"]
-                uu = rep(u0) + f * rep(g["u1"] - u0)
-                hh = rep(g["hs"])
+                u0 = g.u0
+                uu = rep(u0) + f * rep(g.u1 - u0)
+                hh = rep(g.hs)
                 ww = (uu * uu + hh * hh) / (2.0 * hh)  # = distance to focus and directrix
-                x[rows] = rep(g["foot"][:, 0]) + uu * rep(g["t_dir"][:, 0]) + ww * rep(
-                    g["n_dir"][:, 0])
-                y[rows] = rep(g["foot"][:, 1]) + uu * rep(g["t_dir"][:, 1]) + ww * rep(
-                    g["n_dir"][:, 1])
+                x[rows] = rep(g.foot[:, 0]) + uu * rep(g.t_dir[:, 0]) + ww * rep(
+                    g.n_dir[:, 0])
+                y[rows] = rep(g.foot[:, 1]) + uu * rep(g.t_dir[:, 1]) + ww * rep(
+                    g.n_dir[:, 1])
                 r[rows] = ww
                 # exact end vertices, clearance from them
-                for end, key in ((0.0, "p0"), (1.0, "p1")):
+                for end, pend in ((0.0, g.p0), (1.0, g.p1)):
                     at = rows[f == end]
                     ee = np.repeat(e, c)[f == end]
-                    x[at], y[at] = g[key][ee, 0], g[key][ee, 1]
-                    r[at] = np.hypot(x[at] - g["point"][ee, 0], y[at] - g["point"][ee, 1])
+                    x[at], y[at] = pend[ee, 0], pend[ee, 1]
+                    r[at] = np.hypot(x[at] - g.point[ee, 0], y[at] - g.point[ee, 1])
                 continue
-            p0, p1 = g["p0"], g["p1"]
+            p0, p1 = g.p0, g.p1
             x[rows] = rep(p0[:, 0]) + f * rep(p1[:, 0] - p0[:, 0])
             y[rows] = rep(p0[:, 1]) + f * rep(p1[:, 1] - p0[:, 1])
             if name == "points":  # between two points: the distance to either
-                r[rows] = np.hypot(x[rows] - rep(g["point"][:, 0]),
-                                   y[rows] - rep(g["point"][:, 1]))
+                r[rows] = np.hypot(x[rows] - rep(g.point[:, 0]),
+                                   y[rows] - rep(g.point[:, 1]))
             else:  # between two lines: the distance to either is affine along the edge
                 ends = np.r_[e, e]
                 r_end = _clearance(np.r_[p0[e], p1[e]], ends, g).reshape(2, -1)
                 r[rows] = np.repeat(r_end[0], c) + f * np.repeat(r_end[1] - r_end[0], c)
         xy = np.column_stack([x, y])
-        return Samples(ids, offset, xy * self.grid_m + self._origin, r * self.grid_m)
+        return Samples(ids, offset, xy * self.grid_m + self.origin, r * self.grid_m)
 
     def bounds(self) -> np.ndarray:
         """(n, 4) boxes (xmin, ymin, xmax, ymax) in m that contain each edge.
@@ -164,14 +189,14 @@ class MedialAxis:
         A parabolic arc lies in the triangle of its end points and the meeting point of its
         end tangents, ``u = (u0 + u1) / 2``, ``w = (u0 u1 + h**2) / (2 h)``.
         """
-        g = self._geom
-        um = 0.5 * (g["u0"] + g["u1"])
-        wm = (g["u0"] * g["u1"] + g["hs"] ** 2) / (2.0 * g["hs"])
-        apex = g["foot"] + um[:, None] * g["t_dir"] + wm[:, None] * g["n_dir"]
-        apex = np.where(g["curved"][:, None], apex, g["p0"])
-        pts = np.stack([g["p0"], g["p1"], apex], axis=0)
+        g = self.geometry
+        um = 0.5 * (g.u0 + g.u1)
+        wm = (g.u0 * g.u1 + g.hs ** 2) / (2.0 * g.hs)
+        apex = g.foot + um[:, None] * g.t_dir + wm[:, None] * g.n_dir
+        apex = np.where(g.curved[:, None], apex, g.p0)
+        pts = np.stack([g.p0, g.p1, apex], axis=0)
         lo, hi = pts.min(axis=0), pts.max(axis=0)
-        return np.c_[lo, hi] * self.grid_m + np.r_[self._origin, self._origin]
+        return np.c_[lo, hi] * self.grid_m + np.r_[self.origin, self.origin]
 
     def edge_samples(self, e: int) -> tuple[np.ndarray, np.ndarray]:
         """Samples (k, 2) and clearances (k,) of edge ``e`` from its first to its last vertex."""
@@ -197,7 +222,10 @@ def medial_axis(
     """Exact medial axis of ``water`` (local metres), to be sampled every ``ds`` m at most.
 
     ``grid_m`` is the integer grid of the Voronoi construction (m); it is coarsened
-    automatically for maps too large for 32-bit coordinates at that grid.
+    automatically for maps too large for 32-bit coordinates at that grid. Four steps: the
+    boundary on the integer grid (:func:`_grid_boundary`), the primary edges of its segment
+    Voronoi diagram (:func:`_primary_edges`), those in water (:func:`_in_water`), and their
+    closed-form geometry (:func:`_edge_geometry`).
     """
     if not (ds > 0.0 and math.isfinite(ds)):
         raise ParameterError(f"ds must be a positive number of metres, got {ds}")
@@ -206,6 +234,53 @@ def medial_axis(
                             f"{type(water).__name__}")
     if water.is_empty or water.area <= 0.0:
         raise GeometryError("the water has zero area")
+    bnd = _grid_boundary(water, grid_m)
+    edges = _primary_edges(bnd)
+    sel = np.flatnonzero(_in_water(bnd, edges))
+    if sel.size == 0:
+        raise GeometryError("the water has no medial axis (degenerate geometry)")
+    edges = edges.subset(sel)
+    geom, length = _edge_geometry(edges, bnd.grid)
+    # Renumber the vertices used by kept edges; clearance at a vertex from its edge's site.
+    u, v = edges.u, edges.v
+    verts, inv = np.unique(np.r_[u, v], return_inverse=True)
+    uv = inv.reshape(2, -1).T
+    ends = np.r_[geom.p0, geom.p1]
+    r_end = _clearance(ends, np.r_[np.arange(len(u)), np.arange(len(u))], geom) * bnd.grid
+    vr = np.empty(len(verts))
+    vr[uv.T.ravel()] = r_end
+    v_xy = np.empty((len(verts), 2))
+    v_xy[uv.T.ravel()] = ends * bnd.grid + bnd.origin
+    return MedialAxis(
+        vertex_xy=v_xy,
+        vertex_r=vr,
+        edge_uv=uv,
+        edge_length=length,
+        edge_curved=geom.curved,
+        ds=float(ds),
+        grid_m=float(bnd.grid),
+        n_segments=int(len(bnd.segs)),
+        geometry=geom,
+        origin=bnd.origin,
+    )
+
+
+@dataclass(frozen=True)
+class _GridBoundary:
+    """The water's boundary on the Voronoi's integer grid: water-left rings shifted by
+    ``origin`` (m) and scaled by ``grid`` (m per unit); ``segs`` (n, 2, 2) integer segments,
+    ``nxt``/``prv`` each segment's neighbours along its ring, ``key`` one integer per end."""
+
+    origin: np.ndarray
+    grid: float
+    water: Polygon | MultiPolygon
+    segs: np.ndarray
+    nxt: np.ndarray
+    prv: np.ndarray
+    key: np.ndarray
+
+
+def _grid_boundary(water: Polygon | MultiPolygon, grid_m: float) -> _GridBoundary:
     xmin, ymin, xmax, ymax = water.bounds
     extent = max(xmax - xmin, ymax - ymin, 1.0)
     grid = max(grid_m, extent / _MAX_INT_EXTENT)
@@ -224,15 +299,41 @@ def medial_axis(
                     axis=1)
     segs = np.rint(feats.segments[seg_ok] / grid).astype(np.int64)
     nxt, prv = _ring_neighbours(feats.ring[seg_ok])
+    key = segs[:, :, 0] * (1 << 31) + segs[:, :, 1]  # (n, 2): start and end of every segment
+    return _GridBoundary(origin, float(grid), shifted, segs, nxt, prv, key)
 
+
+@dataclass(frozen=True)
+class _Edges:
+    """Finite primary Voronoi edges (grid units): end vertices ``u``, ``v`` at ``p0``, ``p1``;
+    per edge the point site (``point``, segment index ``pt_site`` and end ``pt_cat``), if any,
+    and the segment site ``sa -> sb``; ``curved`` for a point and a segment (a parabola)."""
+
+    u: np.ndarray
+    v: np.ndarray
+    p0: np.ndarray
+    p1: np.ndarray
+    point: np.ndarray
+    pt_site: np.ndarray
+    pt_cat: np.ndarray
+    sa: np.ndarray
+    sb: np.ndarray
+    has_pt: np.ndarray
+    both_pt: np.ndarray
+    curved: np.ndarray
+
+    def subset(self, i: np.ndarray) -> _Edges:
+        return _Edges(*(getattr(self, f.name)[i] for f in fields(self)))
+
+
+def _primary_edges(bnd: _GridBoundary) -> _Edges:
+    segs, key = bnd.segs, bnd.key
     pv = pyvoronoi.Pyvoronoi(1)
     for seg in segs.tolist():
         pv.AddSegment(seg)
     pv.Construct()
-
     vxy, site, cat, start, end, cell = _read_diagram(pv)
     del pv
-
     # Sites of both cells of every half-edge 2k (its twin is 2k + 1).
     ea = np.arange(0, len(cell), 2)
     ca, cb = cell[ea], cell[ea + 1]
@@ -241,7 +342,6 @@ def medial_axis(
     b_is_pt = (cat_b == _CAT_START_POINT) | (cat_b == _CAT_END_POINT)
     # Secondary edges join a segment to one of its own end points (Boost's definition);
     # points compared by one integer key each.
-    key = segs[:, :, 0] * (1 << 31) + segs[:, :, 1]  # (n, 2): start and end of every segment
     pt_a = key[site_a, np.where(cat_a == _CAT_END_POINT, 1, 0)]
     pt_b = key[site_b, np.where(cat_b == _CAT_END_POINT, 1, 0)]
     secondary = (a_is_pt & ~b_is_pt & ((pt_a == key[site_b, 0]) | (pt_a == key[site_b, 1]))) | (
@@ -251,51 +351,53 @@ def medial_axis(
     u, v = start[e_keep], end[e_keep]
     site_a, cat_a, site_b, cat_b = site_a[keep], cat_a[keep], site_b[keep], cat_b[keep]
     a_is_pt, b_is_pt = a_is_pt[keep], b_is_pt[keep]
-    curved = a_is_pt ^ b_is_pt  # a point and a segment that does not end there: a parabola
     del start, end, cell, ea, ca, cb, pt_a, pt_b, secondary
-
     segf = segs.astype(float)
-    p0, p1 = vxy[u], vxy[v]
-
     # Per edge: a point site (if any) and a segment site, in grid units.
     pt_site = np.where(a_is_pt, site_a, site_b)
     pt_cat = np.where(a_is_pt, cat_a, cat_b)
     point = segf[pt_site, np.where(pt_cat == _CAT_START_POINT, 0, 1)]
     seg_site = np.where(a_is_pt, site_b, site_a)
-    sa, sb = segf[seg_site, 0], segf[seg_site, 1]
-    has_pt = a_is_pt | b_is_pt
-    both_pt = a_is_pt & b_is_pt
+    return _Edges(u, v, vxy[u], vxy[v], point, pt_site, pt_cat, segf[seg_site, 0],
+                  segf[seg_site, 1], a_is_pt | b_is_pt, a_is_pt & b_is_pt,
+                  a_is_pt ^ b_is_pt)
 
-    # In water or on land, by the side of its sites an edge lies on. Every point of a Voronoi
-    # edge is nearer its two sites than any other boundary point, so the straight line to its
-    # nearest point on a segment site crosses no boundary: the edge is in water iff it lies
-    # on the segment's left (the water's side). It cannot cross its segment's line inside the
-    # segment's cell, so the sum of its end points' sides tells (one end may lie on the line,
-    # at a corner). An edge between two point sites is straight, and in water iff its middle
-    # leaves the corner into the water's wedge there. Corners shared by more than two
-    # segments (rings touching at a point) are tested against the polygon.
-    inside = np.empty(len(u), bool)
-    one = ~both_pt
-    d = sb[one] - sa[one]
-    inside[one] = _cross(d, p0[one] - sa[one]) + _cross(d, p1[one] - sa[one]) > 0.0
-    i2 = np.flatnonzero(both_pt)
+
+def _in_water(bnd: _GridBoundary, e: _Edges) -> np.ndarray:
+    """Which edges lie in water, by the side of their sites they lie on.
+
+    Every point of a Voronoi edge is nearer its two sites than any other boundary point, so
+    the straight line to its nearest point on a segment site crosses no boundary: the edge is
+    in water iff it lies on the segment's left (the water's side). It cannot cross its
+    segment's line inside the segment's cell, so the sum of its end points' sides tells (one
+    end may lie on the line, at a corner). An edge between two point sites is straight, and in
+    water iff its middle leaves the corner into the water's wedge there. Corners shared by
+    more than two segments (rings touching at a point) are tested against the polygon.
+    """
+    segf = bnd.segs.astype(float)
+    inside = np.empty(len(e.u), bool)
+    one = ~e.both_pt
+    d = e.sb[one] - e.sa[one]
+    inside[one] = _cross(d, e.p0[one] - e.sa[one]) + _cross(d, e.p1[one] - e.sa[one]) > 0.0
+    i2 = np.flatnonzero(e.both_pt)
     if i2.size:
-        mid = 0.5 * (p0[i2] + p1[i2])
-        s_out = np.where(pt_cat[i2] == _CAT_START_POINT, pt_site[i2], nxt[pt_site[i2]])
-        s_in = np.where(pt_cat[i2] == _CAT_START_POINT, prv[pt_site[i2]], pt_site[i2])
-        corner = point[i2]
+        mid = 0.5 * (e.p0[i2] + e.p1[i2])
+        ps, pc = e.pt_site[i2], e.pt_cat[i2]
+        s_out = np.where(pc == _CAT_START_POINT, ps, bnd.nxt[ps])
+        s_in = np.where(pc == _CAT_START_POINT, bnd.prv[ps], ps)
+        corner = e.point[i2]
         inside[i2] = _in_wedge(segf[s_out, 1] - corner, segf[s_in, 0] - corner, mid - corner)
-        shared = _shared_corners(key, nxt)
-        pinch = shared[pt_site[i2], np.where(pt_cat[i2] == _CAT_START_POINT, 0, 1)]
+        shared = _shared_corners(bnd.key, bnd.nxt)
+        pinch = shared[ps, np.where(pc == _CAT_START_POINT, 0, 1)]
         if pinch.any():
-            grid_water = shapely.transform(shifted, lambda xy: np.rint(xy / grid))
+            grid_water = shapely.transform(bnd.water, lambda xy: np.rint(xy / bnd.grid))
             inside[i2[pinch]] = shapely.contains_xy(grid_water, mid[pinch, 0], mid[pinch, 1])
-    sel = np.flatnonzero(inside)
-    if sel.size == 0:
-        raise GeometryError("the water has no medial axis (degenerate geometry)")
-    u, v, p0, p1, point, sa, sb = u[sel], v[sel], p0[sel], p1[sel], point[sel], sa[sel], sb[sel]
-    curved, has_pt = curved[sel], has_pt[sel]
+    return inside
 
+
+def _edge_geometry(e: _Edges, grid: float) -> tuple[EdgeGeometry, np.ndarray]:
+    """The closed-form geometry of every edge (grid units) and its exact length (m)."""
+    p0, p1, point, sa, sb, curved = e.p0, e.p1, e.point, e.sa, e.sb, e.curved
     # Parabola frame for curved edges (focus = point site, directrix = segment line).
     t_dir = sb - sa
     t_dir /= np.linalg.norm(t_dir, axis=1, keepdims=True)
@@ -316,31 +418,8 @@ def medial_axis(
     length = np.where(curved, np.abs(_arc(u1) - _arc(u0)), chord) * grid
     slope = np.sqrt(1.0 + (np.maximum(np.abs(u0), np.abs(u1)) / hs) ** 2)
     span = np.where(curved, np.abs(u1 - u0) * slope, chord) * grid
-    geom = {"p0": p0, "p1": p1, "curved": curved, "foot": foot, "t_dir": t_dir,
-            "n_dir": n_dir, "hs": hs, "u0": u0, "u1": u1, "point": point, "sa": sa,
-            "has_pt": has_pt, "span": span}
-
-    # Renumber the vertices used by kept edges; clearance at a vertex from its edge's site.
-    verts, inv = np.unique(np.r_[u, v], return_inverse=True)
-    uv = inv.reshape(2, -1).T
-    ends = np.r_[geom["p0"], geom["p1"]]
-    r_end = _clearance(ends, np.r_[np.arange(len(u)), np.arange(len(u))], geom) * grid
-    vr = np.empty(len(verts))
-    vr[uv.T.ravel()] = r_end
-    v_xy = np.empty((len(verts), 2))
-    v_xy[uv.T.ravel()] = ends * grid + origin
-    return MedialAxis(
-        vertex_xy=v_xy,
-        vertex_r=vr,
-        edge_uv=uv,
-        edge_length=length,
-        edge_curved=curved,
-        ds=float(ds),
-        grid_m=float(grid),
-        n_segments=int(len(segs)),
-        _geom=geom,
-        _origin=origin,
-    )
+    return EdgeGeometry(p0, p1, curved, foot, t_dir, n_dir, hs, u0, u1, point, sa, e.has_pt,
+                        span), length
 
 
 def _read_diagram(pv: pyvoronoi.Pyvoronoi) -> tuple[np.ndarray, ...]:
@@ -383,18 +462,18 @@ def _read_diagram(pv: pyvoronoi.Pyvoronoi) -> tuple[np.ndarray, ...]:
     return vxy, site, cat, start, end, cell
 
 
-def _clearance(xy: np.ndarray, which: np.ndarray, g: dict[str, np.ndarray]) -> np.ndarray:
+def _clearance(xy: np.ndarray, which: np.ndarray, g: EdgeGeometry) -> np.ndarray:
     """Distance (grid units) from points on edges ``which`` to the edges' sites: to the point
     site where there is one, else to the segment site's line (the point lies in its slab)."""
     out = np.empty(len(which))
-    has_pt = g["has_pt"][which]
+    has_pt = g.has_pt[which]
     i = np.flatnonzero(has_pt)
-    d = xy[i] - g["point"][which[i]]
+    d = xy[i] - g.point[which[i]]
     out[i] = np.hypot(d[:, 0], d[:, 1])
     i = np.flatnonzero(~has_pt)
     e = which[i]
-    rel = xy[i] - g["sa"][e]
-    ta = g["t_dir"][e]
+    rel = xy[i] - g.sa[e]
+    ta = g.t_dir[e]
     out[i] = np.abs(rel[:, 0] * ta[:, 1] - rel[:, 1] * ta[:, 0])
     return out
 
