@@ -34,6 +34,30 @@ from .errors import GarsaError, ParameterError
 from .polyline import segment_lengths
 from .waterway import boundary_features
 
+# The march's tuning, in steps of the virtual ship (``step = v dt`` m) where it is a distance:
+#: a branch is at a known node when it comes within this many steps of it
+NODE_SNAP_STEPS = 1.5
+#: a branch leaving a node is already covered when it is within this angle (deg) of one
+COVERED_ANGLE_DEG = 25.0
+#: three nearest elements within this many steps of each other make a junction (II-D)
+JUNCTION_BAND_STEPS = 2.0
+#: a branch must have moved this many steps before it can end at a junction ...
+MIN_TRAVEL_STEPS = 2
+#: ... and this many before the junction it left may count as a new one
+LEAVE_NODE_STEPS = 6
+#: ... and this many before it may snap back onto the node it left
+RETURN_NODE_STEPS = 4
+#: Newton's iterations for the exact junction, and how far (steps) it may move from the guess
+NEWTON_ITERATIONS = 30
+NEWTON_REACH_STEPS = 3.0
+#: a branch ends where its clearance drops below this many steps (a dead end), or where it
+#: would turn back (cosine of the turn below this)
+DEAD_END_STEPS = 0.5
+TURN_BACK_COS = -0.2
+#: the step budget: this many steps per perimeter step, plus a floor
+STEPS_PER_PERIMETER = 20
+STEP_FLOOR = 100_000
+
 
 class MarchStallError(GarsaError):
     """The virtual ship made no progress within its step budget."""
@@ -152,7 +176,7 @@ def march_axis(
     el = _Elements.of(water)
     step = v * dt
     perimeter = float(water.length)
-    budget = max_steps or int(20 * perimeter / step) + 100_000
+    budget = max_steps or int(STEPS_PER_PERIMETER * perimeter / step) + STEP_FLOOR
     m = _March(el, step, budget)
     for part in getattr(water, "geoms", [water]):
         m.explore_from(np.asarray(part.representative_point().coords[0]))
@@ -193,10 +217,11 @@ class _March:
         if exclude is not None:
             d[exclude] = np.inf
         j = int(np.argmin(d))
-        return j if d[j] < 1.5 * self.step else None
+        return j if d[j] < NODE_SNAP_STEPS * self.step else None
 
     def _is_covered(self, node: int, u: np.ndarray) -> bool:
-        return any(float(c @ u) > math.cos(math.radians(25)) for c in self.covered[node])
+        cos = math.cos(math.radians(COVERED_ANGLE_DEG))
+        return any(float(c @ u) > cos for c in self.covered[node])
 
     # -- exploration ---------------------------------------------------------------------
     def explore_from(self, seed: np.ndarray) -> None:
@@ -245,9 +270,9 @@ class _March:
             if not np.isfinite(d2):
                 break
             # Section II-D: three or more nearest elements -> a node.
-            if travelled > 2 * step and d3 - d1 < 2.0 * step:
+            if travelled > MIN_TRAVEL_STEPS * step and d3 - d1 < JUNCTION_BAND_STEPS * step:
                 junction = self._junction(p, (i1, i2, i3))
-                if junction is not None and travelled < 6 * step and float(
+                if junction is not None and travelled < LEAVE_NODE_STEPS * step and float(
                         np.hypot(*(junction[0] - origin))) < 1e-6 * max(1.0, ws[0]) + 1e-9:
                     junction = None  # the node this branch leaves from, not a new one
                 if junction is not None:
@@ -261,7 +286,7 @@ class _March:
                     self.covered[known].append(_unit(pts[-2] - x))
                     self._edge(node, known, pts, ws)
                     return
-            near = self._near_node(p, node if travelled < 4 * step else None)
+            near = self._near_node(p, node if travelled < RETURN_NODE_STEPS * step else None)
             if near is not None:
                 pts.append(self.node_xy[near])
                 ws.append(self.node_r[near])
@@ -280,7 +305,7 @@ class _March:
                 if nd > 1e-12:
                     u_new = _unit(u_new + min(1.0, (d2 - d1) / step) * diff / nd)
             w = float(min(d1, d2))
-            if w < 0.5 * step or float(u_new @ u_prev) < -0.2:
+            if w < DEAD_END_STEPS * step or float(u_new @ u_prev) < TURN_BACK_COS:
                 break
             pts.append(p.copy())
             ws.append(w)
@@ -311,7 +336,7 @@ class _March:
                                                                            float] | None:
         """The exact point equidistant to three elements near ``p`` (Newton), if it is one."""
         x = p.copy()
-        for _ in range(30):
+        for _ in range(NEWTON_ITERATIONS):
             d = [self.el.distance_of(i, x) for i in ids]
             f = np.array([d[0][0] - d[1][0], d[0][0] - d[2][0]])
             jac = np.array([d[0][1] - d[1][1], d[0][1] - d[2][1]])
@@ -321,7 +346,7 @@ class _March:
             x = x + dx
             if float(np.hypot(*dx)) < 1e-9:
                 break
-        if float(np.hypot(*(x - p))) > 3.0 * self.step:
+        if float(np.hypot(*(x - p))) > NEWTON_REACH_STEPS * self.step:
             return None
         dist, _ = self.el.distances(x)
         r = self.el.distance_of(ids[0], x)[0]

@@ -21,6 +21,16 @@ from ..polyline import arc_length
 from ..ship import ShipProfile
 from .ruckig_profile import TimedTrajectory
 
+#: seconds to reach the full turn rate from rest (the turn-rate acceleration is r_max / this)
+TURN_RATE_RISE_S = 10.0
+#: clearance (multiples of the ship's need) beyond which the clearance term is full
+CLEARANCE_SATURATION = 4.0
+#: a ship slower than this share of v_max for STALL_S seconds has stalled
+STALL_SPEED_SHARE = 0.05
+STALL_S = 60.0
+#: minimum goal tolerance (m); otherwise half the waypoint spacing
+MIN_GOAL_TOLERANCE_M = 10.0
+
 
 @dataclass(frozen=True)
 class DwaResult:
@@ -46,11 +56,12 @@ def dwa_follow(route_xy: np.ndarray, field: WidthField, ship: ShipProfile,
     n_wp = max(2, int(line.length / spacing) + 1)
     wps = shapely.get_coordinates(shapely.line_interpolate_point(
         line, np.linspace(0, line.length, n_wp)))[1:]
-    tol = goal_tolerance if goal_tolerance is not None else max(10.0, 0.5 * spacing)
+    tol = goal_tolerance if goal_tolerance is not None else max(MIN_GOAL_TOLERANCE_M,
+                                                                 0.5 * spacing)
     x, y = float(route_xy[0][0]), float(route_xy[0][1])
     d0 = np.asarray(route_xy[1]) - np.asarray(route_xy[0])
     hd, v, w = math.atan2(d0[1], d0[0]), 0.0, 0.0
-    ang_acc = ship.r_max / 10.0  # reach full turn rate in 10 s
+    ang_acc = ship.r_max / TURN_RATE_RISE_S
     steps = max_steps or int(8 * line.length / (ship.v_max * dt)) + 200
     rows = [(0.0, x, y, hd, v, 0.0, w)]
     need = ship.min_clearance + field.error_m
@@ -77,8 +88,8 @@ def dwa_follow(route_xy: np.ndarray, field: WidthField, ship: ShipProfile,
                     continue
                 err = abs((math.atan2(target[1] - py, target[0] - px) - ph + math.pi)
                           % (2 * math.pi) - math.pi)
-                score = (a1 * (1 - err / math.pi) + a2 * min(clear / (4 * need), 1.0)
-                         + a3 * vc / ship.v_max)
+                room = min(clear / (CLEARANCE_SATURATION * need), 1.0)
+                score = a1 * (1 - err / math.pi) + a2 * room + a3 * vc / ship.v_max
                 if score > best_score:
                     best, best_score = (vc, wc), score
         if best is None:  # nothing in the window is safe: brake hard, keep heading
@@ -99,8 +110,8 @@ def dwa_follow(route_xy: np.ndarray, field: WidthField, ship: ShipProfile,
                 status = "reached"
                 break
             k += 1
-        stall = stall + 1 if v < 0.05 * ship.v_max else 0
-        if stall > 60 / dt:
+        stall = stall + 1 if v < STALL_SPEED_SHARE * ship.v_max else 0
+        if stall > STALL_S / dt:
             status = "stalled"
             break
     arr = np.array(rows)
