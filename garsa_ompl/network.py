@@ -175,13 +175,27 @@ def build_network(
     prune_min_m: float = DEFAULT_PRUNE_MIN_M,
     method: str = "exact",
 ) -> RouteNetwork:
-    """Build the route network of a waterway; ``ds`` sample spacing (m), ``tolerance`` the
-    largest amount (m) by which a reported width may understate the original water's
-    clearance (the boundary is simplified by about half of it), ``prune_ratio`` and
-    ``prune_min_m`` the pruning rule.
+    """Build the route network of a waterway (see the module doc).
 
-    ``method="exact"`` uses the segment Voronoi (:mod:`garsa_ompl.dwc`); ``"march"`` the
-    paper's virtual ship (:mod:`garsa_ompl.march`) with v = 1 m/s and dt = ``ds`` s.
+    Parameters
+    ----------
+    waterway : the navigable water, in its local metric frame.
+    ds : float
+        Largest spacing (m) of the W(s) samples along the ridge.
+    tolerance : float
+        Largest amount (m) by which a reported width may understate the original water's
+        clearance; the boundary is simplified by about half of it.
+    prune_ratio, prune_min_m : float
+        The pruning rule: a dead-end branch stays when its leaf disc reaches more than
+        ``max(prune_ratio * r_junction, prune_min_m)`` (m) beyond its junction's disc.
+    method : {"exact", "march"}
+        The segment Voronoi (:mod:`garsa_ompl.dwc`), or the paper's virtual ship
+        (:mod:`garsa_ompl.march`) with v = 1 m/s and dt = ``ds`` s.
+
+    Returns
+    -------
+    RouteNetwork
+        Junctions, dead ends and pathways carrying W(s) in m, every width a lower bound.
     """
     for name, val, least in (("ds", ds, 0.0), ("tolerance", tolerance, None),
                              ("prune_ratio", prune_ratio, 0.0), ("prune_min_m", prune_min_m,

@@ -155,9 +155,25 @@ def assess(
     max_routes: int = DEFAULT_MAX_ROUTES,
     all_variants: bool = False,
 ) -> Assessment:
-    """Every candidate route from ``start`` to ``goal`` (local m), ranked by SPI; one per
-    family (see the module doc) unless ``all_variants``. ``max_routes`` caps the enumerated
-    routes, shortest first."""
+    """Every candidate route from ``start`` to ``goal``, ranked by SPI (see the module doc).
+
+    Parameters
+    ----------
+    network : the route network.
+    start, goal : (x, y) in local metres, in the same water body.
+    xi : float
+        The SPI's DWC threshold (m).
+    max_routes : int
+        Cap on the enumerated routes, shortest first.
+    all_variants : bool
+        Report every route, not one per family.
+
+    Returns
+    -------
+    Assessment
+        The routes (length, W(s), min/mean DWC in m, SPI) best first, with their dominated
+        marks and family sizes; ``truncated`` when more routes exist than ``max_routes``.
+    """
     check_xi(xi)
     if not isinstance(network, RouteNetwork):
         raise ParameterError(f"network must be a RouteNetwork, got {type(network).__name__}")

@@ -25,10 +25,20 @@ def narrowness_penalty(width: np.ndarray, xi: float = DEFAULT_XI_M) -> np.ndarra
 
 
 def spi(width: np.ndarray, xi: float = DEFAULT_XI_M) -> float:
-    """SPI of DWC samples ``width`` (m) taken at equal arc-length steps along a route.
+    """The Safety Performance Index of a route (eq. 9).
 
-    ``mean(W) / sum(-log10(W_i / xi) for W_i < xi)``; ``inf`` when no sample is narrower than
-    ``xi``, 0 when the route touches the shore.
+    Parameters
+    ----------
+    width : array of float
+        DWC samples W_i (m) at equal arc-length steps along the route.
+    xi : float
+        The DWC threshold (m).
+
+    Returns
+    -------
+    float
+        ``mean(W) / sum(-log10(W_i / xi) for W_i < xi)``; ``inf`` when no sample is narrower
+        than ``xi``, 0 when the route touches the shore.
     """
     try:
         w = np.asarray(width, dtype=float)
