@@ -24,7 +24,10 @@ from .errors import GarsaError, MapError, ParameterError
 from .export import (
     assessment_json,
     feature_collection,
+    leg_speeds_kn,
     network_features,
+    path_record,
+    plan_features,
     route_features,
     route_record,
     waypoints,
@@ -32,10 +35,9 @@ from .export import (
 from .io import Outputs, read_map, write_gpx, write_json, write_rtz, write_trajectory
 from .maps import bundled_map
 from .network import DEFAULT_PRUNE_MIN_M, DEFAULT_PRUNE_RATIO, RouteNetwork, build_network
-from .polyline import arc_length
 from .routes import DEFAULT_MAX_ROUTES, Assessment, assess
 from .ship import ShipProfile
-from .spi import DEFAULT_XI_M, check_xi, spi_json, spi_text
+from .spi import DEFAULT_XI_M, check_xi, spi_text
 from .waterway import DEFAULT_TOLERANCE_M, Waterway
 
 PROG = "garsa-ompl"
@@ -396,17 +398,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
           f"in {res.solve_time_s:.2f} s ({res.vertices} vertices"
           + ("; the route's own polyline cost less and is returned" if res.from_route else "")
           + ")")
-    geo = waterway.map_crs.is_geographic
-    path_rec = {"planner": res.planner,
-                "geometry": np.round(waterway.to_map(res.xy), 7 if geo else 3).tolist(),
-                "length_m": round(m.length_m, 3), "min_clearance_m": round(m.min_clearance_m, 3),
-                "p5_clearance_m": round(m.p5_clearance_m, 3),
-                "clearance_spi": spi_json(m.clearance_spi),
-                "offered_clearance_m": round(res.c_offer, 3),
-                "required_clearance_m": round(res.required_clearance, 3),
-                "from_route": res.from_route,
-                "min_dwc_m": round(m.min_dwc_m, 3), "spi": spi_json(m.spi),
-                "solve_time_s": round(res.solve_time_s, 4)}
+    path_rec = path_record(waterway, res)
     traj = None
     if args.trajectory:
         with stages("trajectory"):
@@ -420,28 +412,13 @@ def _cmd_plan(args: argparse.Namespace) -> int:
             write_json(args.json, {"route": route_record(waterway, res.route, 1),
                                    "path": path_rec})
         if args.geojson:
-            route_rec = route_record(waterway, res.route, 1)
-            feats = [{"type": "Feature", "properties": {"feature": "route", **{
-                          k: v for k, v in route_rec.items() if k != "geometry"}},
-                      "geometry": {"type": "LineString", "coordinates": route_rec["geometry"]}},
-                     {"type": "Feature", "properties": {"feature": "path", **{
-                         k: v for k, v in path_rec.items() if k != "geometry"}},
-                      "geometry": {"type": "LineString", "coordinates": path_rec["geometry"]}}]
-            write_json(args.geojson, feature_collection(waterway, feats))
+            write_json(args.geojson, feature_collection(waterway, plan_features(
+                waterway, res, path_rec)))
         if args.gpx:  # with --trajectory, the timed track goes in too
             track = (traj.xy, traj.t) if traj is not None else None
             write_gpx(args.gpx, waterway, res.xy, name=f"{waterway.name} path", track=track)
         if args.rtz:  # leg speeds from the trajectory where there is one, else v_max
-            legs = len(res.xy) - 1
-            speed = np.full(legs, ship.v_max)
-            if traj is not None:
-                at = arc_length(res.xy)
-                which = np.clip(np.searchsorted(at, traj.s, side="right") - 1, 0, legs - 1)
-                for k in range(legs):
-                    on_leg = traj.speed[which == k]
-                    if on_leg.size:
-                        speed[k] = max(float(on_leg.max()), 0.1)
-            write_rtz(args.rtz, waterway, res.xy, speed * 3600 / 1852,
+            write_rtz(args.rtz, waterway, res.xy, leg_speeds_kn(res.xy, traj, ship.v_max),
                       name=f"{waterway.name} path", half_beam=0.5 * ship.beam)
     if args.verbose:
         print(stages.line())

@@ -10,10 +10,13 @@ from typing import Any
 import numpy as np
 
 from .network import RouteNetwork
+from .polyline import arc_length
 from .routes import Assessment, Route
 from .spi import spi_json
 from .waterway import Waterway
 
+#: Metres per nautical mile.
+M_PER_NM = 1852.0
 
 def _round(xy: np.ndarray, geographic: bool) -> list[list[float]]:
     return np.round(xy, 7 if geographic else 3).tolist()
@@ -167,3 +170,49 @@ def _vertex_index(xy: np.ndarray, subset: np.ndarray) -> np.ndarray:
         out.append(j)
     out[-1] = len(xy) - 1
     return np.asarray(out)
+
+
+def path_record(waterway: Waterway, result: Any) -> dict[str, Any]:
+    """A planned path (a ``PlanResult``) as a JSON-able record: geometry in map coordinates,
+    length and clearances (m), clearance SPI, offered and required clearance (m), whether the
+    route's own polyline won, the DWC and SPI it passes, solve time (s)."""
+    m = result.metrics
+    geo = waterway.map_crs.is_geographic
+    return {"planner": result.planner,
+            "geometry": np.round(waterway.to_map(result.xy), 7 if geo else 3).tolist(),
+            "length_m": round(m.length_m, 3), "min_clearance_m": round(m.min_clearance_m, 3),
+            "p5_clearance_m": round(m.p5_clearance_m, 3),
+            "clearance_spi": spi_json(m.clearance_spi),
+            "offered_clearance_m": round(result.c_offer, 3),
+            "required_clearance_m": round(result.required_clearance, 3),
+            "from_route": result.from_route,
+            "min_dwc_m": round(m.min_dwc_m, 3), "spi": spi_json(m.spi),
+            "solve_time_s": round(result.solve_time_s, 4)}
+
+
+def plan_features(waterway: Waterway, result: Any,
+                  path_rec: dict[str, Any] | None = None) -> list[dict[str, Any]]:
+    """GeoJSON features of a plan: its route and its path, each with its record's fields."""
+    path_rec = path_rec if path_rec is not None else path_record(waterway, result)
+    feats = []
+    for kind, rec in (("route", route_record(waterway, result.route, 1)), ("path", path_rec)):
+        feats.append({"type": "Feature",
+                      "properties": {"feature": kind,
+                                     **{k: v for k, v in rec.items() if k != "geometry"}},
+                      "geometry": {"type": "LineString", "coordinates": rec["geometry"]}})
+    return feats
+
+
+def leg_speeds_kn(xy: np.ndarray, trajectory: Any, v_max: float) -> np.ndarray:
+    """Speed (kn) of each leg of polyline ``xy`` (m): the fastest trajectory sample on it
+    (at least 0.1 m/s), or ``v_max`` (m/s) everywhere without a trajectory."""
+    legs = len(xy) - 1
+    speed = np.full(legs, float(v_max))
+    if trajectory is not None:
+        at = arc_length(xy)
+        which = np.clip(np.searchsorted(at, trajectory.s, side="right") - 1, 0, legs - 1)
+        for k in range(legs):
+            on_leg = trajectory.speed[which == k]
+            if on_leg.size:
+                speed[k] = max(float(on_leg.max()), 0.1)
+    return speed * 3600.0 / M_PER_NM

@@ -10,13 +10,12 @@ from typing import Any
 
 import numpy as np
 
-from ..export import leg_xtd
+from ..export import M_PER_NM, leg_xtd
 from ..waterway import Waterway
 from .atomic import write_text
 
 RTZ_NS = "http://www.cirm.org/RTZ/1/0"
 GPX_NS = "http://www.topografix.com/GPX/1/1"
-_M_PER_NM = 1852.0
 
 
 def write_json(path: str | Path, doc: dict[str, Any]) -> Path:
@@ -85,7 +84,7 @@ def write_rtz(path: str | Path, waterway: Waterway, wps: np.ndarray,
     for i, (lon, lat) in enumerate(ll):
         body = f'<position lat="{lat:.8f}" lon="{lon:.8f}"/>'
         if i > 0:
-            xp, xs = port[i - 1] / _M_PER_NM, starboard[i - 1] / _M_PER_NM
+            xp, xs = port[i - 1] / M_PER_NM, starboard[i - 1] / M_PER_NM
             body += (f'<leg portsideXTD="{_floor4(xp):.4f}" starboardXTD="{_floor4(xs):.4f}" '
                      f'geometryType="Loxodrome" speedMax="{speeds[i - 1]:.2f}"/>')
         lines.append(f'    <waypoint id="{i + 1}" name="WP{i + 1:03d}">{body}</waypoint>')
