@@ -21,10 +21,9 @@ from typing import Any
 
 import numpy as np
 import shapely
-from pyproj import Transformer
 
 from .errors import GeometryError, MapError, ParameterError
-from .waterway import WGS84, Waterway, _local_frame, polygonal_part
+from .waterway import WGS84, Waterway, local_frame, polygonal_part
 
 DEFAULT_UKC_M = 1.0
 DEFAULT_HAZARD_BUFFER_M = 20.0
@@ -186,7 +185,7 @@ def read_enc(
 
     # One local UTM frame for all cells.
     all_depth = shapely.union_all([g for r in raw for g in r[2]])
-    local_crs, to_local = _local_frame(WGS84, all_depth)
+    local_crs, to_local = local_frame(WGS84, all_depth)
     assert to_local is not None
 
     def loc(geoms: list[Any]) -> list[Any]:
@@ -304,10 +303,3 @@ def path_list(paths: str | Path | Sequence[str | Path]) -> list[Path]:
                                                        for p in paths):
         raise MapError(f"maps must be a file name or a list of them, got {paths!r}")
     return [Path(p) for p in paths]
-
-
-def to_lonlat(waterway: Waterway, xy: np.ndarray) -> np.ndarray:
-    """Local metres -> lon/lat (WGS84), whatever the map's own CRS."""
-    t = Transformer.from_crs(waterway.crs, WGS84, always_xy=True)
-    xy = np.asarray(xy, float).reshape(-1, 2)
-    return np.column_stack(t.transform(xy[:, 0], xy[:, 1]))

@@ -327,7 +327,7 @@ def _cmd_assess(args: argparse.Namespace) -> int:
                     all_variants=args.all_variants)
     _print_table(waterway, net, result, xi)
     if args.json:
-        write_json(args.json, assessment_json(net, result, xi))
+        write_json(args.json, assessment_json(net, result))
     if args.geojson:
         write_json(args.geojson, feature_collection(
             waterway, network_features(net) + route_features(net, result)))

@@ -31,7 +31,7 @@ from shapely.geometry import MultiPolygon, Polygon
 from shapely.geometry.polygon import orient
 
 from .errors import GeometryError, ParameterError
-from .waterway import _ring_count, boundary_features
+from .waterway import boundary_features, ring_count
 
 # Boost.Polygon's input coordinates are 32-bit integers: keep |coordinate| below 2**30
 # (they are >= 0 here, so (x << 31) + y is a unique int64 key of a point).
@@ -290,7 +290,7 @@ def _grid_boundary(water: Polygon | MultiPolygon, grid_m: float) -> _GridBoundar
     # rounding breaks validity, or rings touch (valid, but a corner may then lie inside
     # another ring's segment), let GEOS snap-round and node (slower) instead.
     snapped = shapely.set_precision(shifted, grid, mode="pointwise")
-    if (not shapely.is_valid(snapped) or _ring_count(snapped) != _ring_count(shifted)
+    if (not shapely.is_valid(snapped) or ring_count(snapped) != ring_count(shifted)
             or _rings_touch(snapped)):
         snapped = shapely.set_precision(shifted, grid, mode="valid_output")
     shifted = _water_on_the_left(snapped)

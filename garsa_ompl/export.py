@@ -34,12 +34,12 @@ def route_record(waterway: Waterway, route: Route, rank: int) -> dict[str, Any]:
     }
 
 
-def assessment_json(network: RouteNetwork, assessment: Assessment, xi: float) -> dict[str, Any]:
-    """The ``assess --json`` document."""
+def assessment_json(network: RouteNetwork, assessment: Assessment) -> dict[str, Any]:
+    """The ``assess --json`` document (xi in m is the assessment's own)."""
     ww = network.waterway
     return {
         "crs": ww.epsg,
-        "xi_m": xi,
+        "xi_m": assessment.xi,
         "ds_m": network.ds,
         "network": network.summary(),
         "routes": [{**route_record(ww, r, i + 1),

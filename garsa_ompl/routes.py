@@ -97,6 +97,8 @@ class Assessment:
     dominated: tuple[bool, ...] = ()
     #: per reported route: variants in its family (1 with ``all_variants``)
     variants: tuple[int, ...] = ()
+    #: the SPI's DWC threshold (m) the routes were ranked with
+    xi: float = DEFAULT_XI_M
 
 
 def rank_key(route: Route) -> tuple[int, float, float]:
@@ -229,7 +231,7 @@ def assess(
     routes = [best[f] for f in order]
     variants = [count[f] for f in order]
     return Assessment(routes, truncated, a_start, a_goal, max_routes,
-                      tuple(bool(d) for d in dominated(routes)), tuple(variants))
+                      tuple(bool(d) for d in dominated(routes)), tuple(variants), float(xi))
 
 
 def _enumerate(g: nx.MultiGraph, source: Any, target: Any, limit: int

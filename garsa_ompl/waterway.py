@@ -118,7 +118,7 @@ class Waterway:
         if not fixed:
             raise GeometryError(f"{name}: the water polygons are empty")
         merged = shapely.union_all(fixed)
-        local_crs, to_local = _local_frame(map_crs, merged)
+        local_crs, to_local = local_frame(map_crs, merged)
         if to_local is not None:
             merged = shapely.transform(merged, lambda xy: np.column_stack(to_local.transform(
                 xy[:, 0], xy[:, 1])))
@@ -213,7 +213,7 @@ class Waterway:
         # Plain Douglas-Peucker is fast; keep it when it leaves a valid polygon with the same
         # parts and islands, else use the (slower) topology-preserving variant.
         fast = shapely.simplify(self.water, tolerance, preserve_topology=False)
-        if fast.is_valid and _ring_count(fast) == _ring_count(self.water) and not fast.is_empty:
+        if fast.is_valid and ring_count(fast) == ring_count(self.water) and not fast.is_empty:
             return polygonal_part(fast)
         simple = shapely.simplify(self.water, tolerance, preserve_topology=True)
         return polygonal_part(simple if simple.is_valid else shapely.make_valid(simple))
@@ -223,7 +223,15 @@ class Waterway:
         return boundary_features(self.simplified(tolerance))
 
 
-def _ring_count(geom: Polygon | MultiPolygon) -> tuple[int, int]:
+def to_lonlat(waterway: Waterway, xy: np.ndarray) -> np.ndarray:
+    """Local metres -> lon/lat (WGS84), whatever the map's own CRS."""
+    t = Transformer.from_crs(waterway.crs, WGS84, always_xy=True)
+    xy = np.asarray(xy, float).reshape(-1, 2)
+    return np.column_stack(t.transform(xy[:, 0], xy[:, 1]))
+
+
+def ring_count(geom: Polygon | MultiPolygon) -> tuple[int, int]:
+    """(number of polygons, number of holes) of a polygonal geometry."""
     parts = getattr(geom, "geoms", [geom])
     return len(parts), sum(len(p.interiors) for p in parts)
 
@@ -296,7 +304,7 @@ def _is_metric(crs: CRS) -> bool:
         return False
 
 
-def _local_frame(map_crs: CRS, geom: Any) -> tuple[CRS, Transformer | None]:
+def local_frame(map_crs: CRS, geom: Any) -> tuple[CRS, Transformer | None]:
     """The local metric CRS for a map and the transform into it (None when they coincide)."""
     if not map_crs.is_geographic and _is_metric(map_crs):
         return map_crs, None

@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from ..export import M_PER_NM, leg_xtd
-from ..waterway import Waterway
+from ..waterway import Waterway, to_lonlat
 from .atomic import write_text
 
 RTZ_NS = "http://www.cirm.org/RTZ/1/0"
@@ -26,19 +26,13 @@ def write_json(path: str | Path, doc: dict[str, Any]) -> Path:
 # -- waypoints, GPX and RTZ ------------------------------------------------------------------
 
 
-def _lonlat(waterway: Waterway, xy: np.ndarray) -> np.ndarray:
-    from ..charts import to_lonlat
-
-    return to_lonlat(waterway, xy)
-
-
 def write_gpx(path: str | Path, waterway: Waterway, wps: np.ndarray, name: str = "route",
               track: tuple[np.ndarray, np.ndarray] | None = None) -> Path:
     """A GPX 1.1 route (named waypoints WP001...) and optionally a timed track
     ``(xy (n, 2) local m, t (n,) s from 2000-01-01T00:00:00Z)``; positions in WGS84."""
     from xml.sax.saxutils import escape
 
-    ll = _lonlat(waterway, wps)
+    ll = to_lonlat(waterway, wps)
     lines = ['<?xml version="1.0" encoding="UTF-8"?>',
              f'<gpx version="1.1" creator="garsa-ompl" xmlns="{GPX_NS}">',
              f"  <rte><name>{escape(name)}</name>"]
@@ -52,7 +46,7 @@ def write_gpx(path: str | Path, waterway: Waterway, wps: np.ndarray, name: str =
         txy, tt = track
         t0 = dt.datetime(2000, 1, 1, tzinfo=dt.timezone.utc)
         lines.append(f"  <trk><name>{escape(name)}</name><trkseg>")
-        for (lon, lat), t in zip(_lonlat(waterway, txy), tt, strict=True):
+        for (lon, lat), t in zip(to_lonlat(waterway, txy), tt, strict=True):
             stamp = (t0 + dt.timedelta(seconds=float(t))).strftime("%Y-%m-%dT%H:%M:%S.%fZ")
             lines.append(f'    <trkpt lat="{lat:.8f}" lon="{lon:.8f}"><time>{stamp}</time>'
                          "</trkpt>")
@@ -72,7 +66,7 @@ def write_rtz(path: str | Path, waterway: Waterway, wps: np.ndarray,
     from xml.sax.saxutils import quoteattr
 
     port, starboard = leg_xtd(waterway, wps, half_beam)
-    ll = _lonlat(waterway, wps)
+    ll = to_lonlat(waterway, wps)
     speeds = np.broadcast_to(np.asarray(leg_speed_kn, float), (max(len(wps) - 1, 0),))
     lines = ['<?xml version="1.0" encoding="UTF-8"?>',
              f'<route xmlns="{RTZ_NS}" version="1.0">',
