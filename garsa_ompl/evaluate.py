@@ -57,7 +57,27 @@ def resample(xy: np.ndarray, ds: float) -> tuple[np.ndarray, np.ndarray]:
 
 def evaluate_path(network: RouteNetwork, xy: np.ndarray, xi: float = DEFAULT_XI_M,
                   ds: float = 1.0, turn_threshold: float = math.radians(1.0)) -> PathMetrics:
-    """Score a polyline (n, 2) in local metres."""
+    """Score any path, by any method, the same way.
+
+    Parameters
+    ----------
+    network : the route network whose water and medial axis the path is measured against.
+    xy : array (n, 2)
+        The path's vertices, local metres.
+    xi : float
+        The SPI's DWC threshold (m).
+    ds : float
+        Spacing (m) of the samples the clearance, DWC and SPI are taken at.
+    turn_threshold : float
+        Turns (rad) above this count as heading changes.
+
+    Returns
+    -------
+    PathMetrics
+        Length (m), min / mean / 5th-percentile clearance to the original shore (m, negative
+        on land), min / mean DWC passed (m), SPI and clearance SPI, max curvature (1/m),
+        heading changes, and whether the path lies in water.
+    """
     of_type(network, RouteNetwork, "network")
     xy = polyline(xy, "path")
     water = network.waterway.water

@@ -200,14 +200,29 @@ class WidthField:
                      corridor: CorridorDiscs | None = None,
                      max_nodes: int = MAX_NODES,
                      saturation: float = math.inf) -> WidthField:
-        """Grids for a network's waterway.
+        """The clearance and DWC grids of a network's waterway.
 
-        With ``corridor``, only the tiles its discs (grown by a band of a few cells) touch are
-        stored, and the DWC is painted from its discs; otherwise the tiles of ``window``
-        (xmin, ymin, xmax, ymax, m; default the water's bounds) that meet the water, with the
-        DWC of the whole medial axis. ``res`` (m) defaults to a value from the window's area
-        (between 1 and 5 m). A grid of more than ``max_nodes`` nodes is refused with a
-        :class:`~garsa_ompl.errors.ResourceError`.
+        Parameters
+        ----------
+        network : the route network.
+        res : float, optional
+            Node spacing (m); default from the window's area (1-5 m). The field's error
+            bound is its resolution.
+        window : (xmin, ymin, xmax, ymax), optional
+            Metres; default the water's bounds. Only tiles that meet the water are stored,
+            with the DWC of the whole medial axis.
+        corridor : CorridorDiscs, optional
+            Store only the tiles its discs (grown by a band of a few cells) touch, with the
+            DWC painted from its discs.
+        max_nodes : int
+            A grid of more nodes is refused with a :class:`~garsa_ompl.errors.ResourceError`.
+        saturation : float
+            Clearances (m) above this are stored as this.
+
+        Returns
+        -------
+        WidthField
+            O(1) ``clearance(x, y)`` and ``dwc(x, y)`` (m), vectorised ``*_many``.
         """
         from .network import RouteNetwork
 

@@ -84,12 +84,27 @@ class Waterway:
         default_start: tuple[float, float] | None = None,
         default_goal: tuple[float, float] | None = None,
     ) -> Waterway:
-        """Build a waterway from shapely polygon(s) given in ``crs`` (None: local metres).
+        """Build a waterway from shapely polygon(s).
 
-        Geographic CRSs (lon/lat) are projected to the local UTM zone; projected CRSs in metres
-        are kept. Invalid polygons raise :class:`GeometryError` unless ``repair`` is set, in
-        which case they are repaired with ``shapely.make_valid``. Overlapping polygons are
-        unioned.
+        Parameters
+        ----------
+        geometry : Polygon, MultiPolygon or a list of them
+            The navigable water, islands as holes; overlapping polygons are unioned.
+        crs : CRS or str, optional
+            The geometry's CRS. None: already local metres. Geographic CRSs (lon/lat) are
+            projected to the local UTM zone; projected CRSs in metres are kept.
+        repair : bool
+            Repair invalid polygons with ``shapely.make_valid`` instead of raising
+            :class:`GeometryError`.
+        name : str
+            A name for messages and outputs.
+        default_start, default_goal : (x, y), optional
+            The map's default end points, in ``crs``.
+
+        Returns
+        -------
+        Waterway
+            Water in its local metric frame (m), with the transforms to and from ``crs``.
         """
         map_crs = _as_crs(crs)
         polygons = collect_polygons(geometry)

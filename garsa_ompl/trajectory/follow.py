@@ -20,9 +20,26 @@ CLEARANCE_GIVE_M = 1.0
 def follow_path(network: RouteNetwork, xy: np.ndarray, ship: ShipProfile,
                 xi: float = DEFAULT_XI_M, dt: float = 1.0) -> tuple[SmoothPath,
                                                                     TimedTrajectory]:
-    """Smooth a planned path (local m) keeping its own minimum clearance less
-    ``CLEARANCE_GIVE_M`` (never below ``ship.min_clearance``), then time-parameterise it with
-    ruckig under the DWC along it (sample step ``dt`` s)."""
+    """The one path -> trajectory chain: smoothing, then a jerk-limited ruckig profile.
+
+    Parameters
+    ----------
+    network : the route network (its water and DWC).
+    xy : array (n, 2)
+        The planned path, local metres.
+    ship : the ship's speed (m/s), acceleration (m/s^2), jerk (m/s^3), turn-rate (rad/s) and
+        lateral-acceleration limits, and its minimum clearance (m).
+    xi : float
+        DWC threshold (m) of the width speed limit.
+    dt : float
+        Sample step (s) of the trajectory.
+
+    Returns
+    -------
+    (SmoothPath, TimedTrajectory)
+        The smoothed path, which keeps the path's own minimum clearance less
+        ``CLEARANCE_GIVE_M`` (never below ``ship.min_clearance``), and its time samples.
+    """
     ww = network.waterway
     xy = polyline(xy, "path")
     line = shapely.LineString(xy)
