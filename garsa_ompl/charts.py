@@ -277,6 +277,35 @@ class _Explainer:
         self._coverage = shapely.union_all(coverage) if coverage else None
         self._draft, self._ukc = draft, ukc
 
+    def refused_areas(self, water: Any, simplify_m: float = 2.0) -> list[tuple[Any, str]]:
+        """The charted areas that are not navigable water for this ship, each with its reason
+        (local m, simplified by ``simplify_m`` for display): water too shallow (per charted
+        depth), charted land, and hazard or structure safety buffers."""
+        polys = np.asarray(self._tree.geometries, dtype=object)
+        need = self._draft + self._ukc
+        out: list[tuple[Any, str]] = []
+        shallow = ~(self._depth >= need)
+        for d in np.unique(self._depth[shallow & np.isfinite(self._depth)]):
+            area = shapely.union_all(polys[shallow & (self._depth == d)]).difference(water)
+            if not area.is_empty:
+                out.append((area, f"charted {d:g} m deep: draft {self._draft:g} m + UKC "
+                                  f"{self._ukc:g} m need {need:g} m"))
+        unknown = shallow & ~np.isfinite(self._depth)
+        if unknown.any():
+            area = shapely.union_all(polys[unknown]).difference(water)
+            if not area.is_empty:
+                out.append((area, "depth not charted"))
+        deep = shapely.union_all(polys[~shallow]) if (~shallow).any() else None
+        if deep is not None:
+            area = deep.difference(water)
+            if not area.is_empty:
+                out.append((area, "inside a hazard's or structure's safety buffer"))
+        if self._coverage is not None and len(polys):
+            area = self._coverage.difference(shapely.union_all(polys))
+            if not area.is_empty:
+                out.append((area, "charted land"))
+        return [(shapely.simplify(a, simplify_m), why) for a, why in out]
+
     def __call__(self, x: float, y: float) -> str | None:
         p = shapely.Point(x, y)
         hits = self._tree.query(p, predicate="intersects")

@@ -1,92 +1,273 @@
-"""A self-contained offline HTML report: pictures embedded, no external URL, no script.
+"""``garsa-ompl report``: one self-contained, offline, interactive HTML page.
 
-It holds the network heat map with the ranked routes and their W(s), the Table-I-like ranking,
-a comparison of GARSA's planned path with grid A* and plain RRT* (path length), all scored by
-the one evaluator, and the speed and turn-rate profile of the ruckig trajectory.
+The page (``report_page.js`` and ``report_page.css``, written for this project, inlined; no
+library, nothing fetched at view time, works from ``file://``) shows the water and the route
+network coloured by DWC with pan, zoom and a scale bar; every candidate route with its SPI,
+min/mean DWC, length and Pareto mark, the selected one's W(s) profile linked to the map; the
+planned path (GARSA + RRT* + ruckig) beside grid A* and plain RRT*, all scored by the one
+evaluator, and the trajectory's speed profile; for charts, the ship's draft and UKC and the
+refused areas with their reasons as a layer. The data behind it is embedded as JSON
+(``<script id="garsa-data">``); its ``assessment`` member is the ``assess --json`` document.
 """
 
 from __future__ import annotations
 
-import base64
 import html
-import tempfile
+import json
+import math
+from importlib import resources
 from pathlib import Path
+from typing import Any
+
+import numpy as np
+import shapely
 
 from .baselines import astar, rasterise
-from .evaluate import PathMetrics, evaluate_path
+from .errors import GarsaError
+from .evaluate import evaluate_path
+from .export import assessment_json
 from .geometric import plan
 from .io import write_text
 from .network import RouteNetwork
-from .routes import assess
+from .routes import Assessment, assess
 from .ship import ShipProfile
 from .spi import DEFAULT_XI_M, spi_text
 from .trajectory import follow_path, verify
 
+#: Most ridge samples put on the page (spacing grows beyond it; the hover reads the nearest).
+PAGE_RIDGE_SAMPLES = 60_000
+#: Most points of a route's polyline, and bins of its W(s) profile (each bin keeps its minimum).
+ROUTE_POINTS = 4_000
+PROFILE_BINS = 1_500
+PATH_COLOURS = {"GARSA + RRT* + ruckig": "#7b2cbf", "RRT* (length)": "#c2185b",
+                "A* (grid)": "#5d4037"}
 
-def _img(path: Path) -> str:
-    data = base64.b64encode(path.read_bytes()).decode("ascii")
-    return f'<img alt="{html.escape(path.stem)}" src="data:image/png;base64,{data}">'
+
+def _r(a: Any, digits: int = 1) -> list[float]:
+    return [float(v) for v in np.round(np.asarray(a, float), digits)]
+
+
+def _thin(n: int, most: int, keep: list[int]) -> np.ndarray:
+    """Indices 0 .. n-1 thinned to about ``most``, always with the ends and ``keep``."""
+    step = max(1, math.ceil(n / most))
+    idx = set(range(0, n, step)) | {0, n - 1} | {k for k in keep if 0 <= k < n}
+    return np.array(sorted(idx), dtype=np.int64)
+
+
+def _ridge(network: RouteNetwork) -> dict[str, Any]:
+    total = network.length_m
+    spacing = max(network.ds, total / PAGE_RIDGE_SAMPLES)
+    xs, ys, ws, brk = [], [], [], []
+    n = 0
+    for _, _, pw in network.graph.edges(data="pathway"):
+        s = pw.s
+        keep = [0, len(s) - 1, int(np.argmin(pw.width))]
+        idx = _thin(len(s), max(2, int(s[-1] / spacing) + 1), keep)
+        brk.append(n)
+        xs += _r(pw.xy[idx, 0])
+        ys += _r(pw.xy[idx, 1])
+        ws += _r(pw.width[idx], 2)
+        n += len(idx)
+    return {"x": xs, "y": ys, "w": ws, "brk": brk, "spacing_m": round(spacing, 3)}
+
+
+def _route(route: Any, rank: int, dominated: bool, variants: int) -> dict[str, Any]:
+    s = route.s
+    idx = _thin(len(s), ROUTE_POINTS, [int(np.argmin(route.width))])
+    ps, pw = route.profile()
+    bins = np.array_split(np.arange(len(ps)), min(PROFILE_BINS, len(ps)))
+    return {"rank": rank, "spi": spi_text(route.spi), "min": round(route.min_dwc, 2),
+            "mean": round(route.mean_dwc, 2), "length": round(route.length, 1),
+            "dominated": dominated, "variants": variants,
+            "x": _r(route.xy[idx, 0]), "y": _r(route.xy[idx, 1]), "s": _r(s[idx]),
+            "w": _r(route.width[idx], 2),
+            "ps": _r([float(ps[b].mean()) for b in bins]),
+            "pw": _r([float(pw[b].min()) for b in bins], 2)}
+
+
+def _frame(network: RouteNetwork) -> dict[str, Any]:
+    """How the page turns local metres into the map's coordinates: an affine fit to lon/lat
+    for geographic maps (with its largest error in m), else km of the map's own metres."""
+    ww = network.waterway
+    xmin, ymin, xmax, ymax = ww.water.bounds
+    gx, gy = np.meshgrid(np.linspace(xmin, xmax, 7), np.linspace(ymin, ymax, 7))
+    local = np.column_stack([gx.ravel(), gy.ravel()])
+    mapped = ww.to_map(local)
+    design = np.column_stack([np.ones(len(local)), local])
+    if ww.map_crs.is_geographic:
+        coef, *_ = np.linalg.lstsq(design, mapped, rcond=None)
+        err = design @ coef - mapped
+        lat = math.radians(float(mapped[:, 1].mean()))
+        err_m = float(np.hypot(err[:, 0] * 111_320 * math.cos(lat), err[:, 1] * 110_540).max())
+        return {"lonlat": coef.T.tolist(), "offset": [0.0, 0.0], "fit_error_m": round(err_m, 2)}
+    offset = (mapped - local).mean(axis=0)
+    return {"lonlat": None, "offset": [float(offset[0]), float(offset[1])],
+            "fit_error_m": round(float(np.abs(mapped - local - offset).max()), 2)}
+
+
+def page_data(network: RouteNetwork, assessment: Assessment, start: tuple[float, float],
+              goal: tuple[float, float], paths: dict[str, tuple[np.ndarray, Any]] | None = None,
+              trajectory: Any = None, ship: ShipProfile | None = None) -> dict[str, Any]:
+    """Everything the page draws (local metres), with the ``assess --json`` document.
+
+    ``paths`` maps a name to (xy in m, its :class:`~garsa_ompl.evaluate.PathMetrics`)."""
+    ww = network.waterway
+    water = []
+    for part in ww.parts():
+        rings = [part.exterior, *part.interiors]
+        water.append([[v for xy in np.round(np.asarray(r.coords), 1) for v in map(float, xy)]
+                      for r in rings])
+    routes = [_route(r, i + 1, bool(assessment.dominated[i]) if assessment.dominated else False,
+                     int(assessment.variants[i]) if assessment.variants else 1)
+              for i, r in enumerate(assessment.routes)]
+    page_paths = []
+    for name, (xy, m) in (paths or {}).items():
+        # the clearance along the path every ~2 m, each of at most PROFILE_BINS bins its min
+        line = shapely.LineString(xy)
+        at = np.linspace(0.0, line.length, max(2, int(line.length / 2.0) + 1))
+        pts = shapely.get_coordinates(shapely.line_interpolate_point(line, at))
+        c = ww.clearance(pts[:, 0], pts[:, 1])
+        bins = np.array_split(np.arange(len(at)), min(PROFILE_BINS, len(at)))
+        page_paths.append({"name": name, "colour": PATH_COLOURS.get(name, "#333"),
+                           "x": _r(xy[:, 0]), "y": _r(xy[:, 1]),
+                           "cs": _r([float(at[b].mean()) for b in bins]),
+                           "cc": _r([float(c[b].min()) for b in bins], 2),
+                           "length": round(m.length_m, 1),
+                           "min_clearance": round(m.min_clearance_m, 2),
+                           "min_dwc": round(m.min_dwc_m, 2), "spi": spi_text(m.spi),
+                           "clearance_spi": spi_text(m.clearance_spi)})
+    traj = None
+    if trajectory is not None:
+        t = np.asarray(trajectory.t)
+        idx = _thin(len(t), 3000, [])
+        traj = {"t": _r(t[idx]), "v": _r(np.asarray(trajectory.speed)[idx], 3),
+                "duration": round(float(trajectory.duration), 1)}
+    refused = []
+    if ww.explain is not None and hasattr(ww.explain, "refused_areas"):
+        for area, why in ww.explain.refused_areas(ww.water):
+            for poly in shapely.get_parts(area):
+                if poly.geom_type != "Polygon" or poly.area < 1.0:
+                    continue
+                refused.append({"why": why, "rings": [
+                    [v for xy in np.round(np.asarray(r.coords), 1) for v in map(float, xy)]
+                    for r in [poly.exterior, *poly.interiors]]})
+    doc = assessment_json(network, assessment)
+    return {"title": ww.name, "crs": ww.epsg, "xi": assessment.xi,
+            "bounds": [float(v) for v in ww.water.bounds],
+            **_frame(network), "water": water, "ridge": _ridge(network), "routes": routes,
+            "paths": page_paths, "trajectory": traj, "refused": refused,
+            "start": [float(start[0]), float(start[1])], "goal": [float(goal[0]), float(goal[1])],
+            "ship": None if ship is None else {"beam": ship.beam, "margin": ship.margin,
+                                               "draft": ship.draft, "ukc": ship.ukc},
+            "chart": ww.explain is not None, "assessment": doc}
+
+
+def _asset(name: str) -> str:
+    return (resources.files("garsa_ompl") / name).read_text(encoding="utf-8")
+
+
+def render_page(data: dict[str, Any]) -> str:
+    """The page's HTML: template, inlined style and script, and the embedded data."""
+    payload = json.dumps(data, separators=(",", ":")).replace("</", "<\\/")
+    rows = "".join(
+        f'<tr><td><button type="button" aria-pressed="false">Route {r["rank"]}'
+        f'{" *" if r["dominated"] else ""}</button></td><td>{r["spi"]}</td>'
+        f'<td>{r["min"]:.1f}</td><td>{r["mean"]:.0f}</td><td>{r["length"] / 1000:.2f}</td></tr>'
+        for r in data["routes"])
+    paths = "".join(
+        f'<tr><td><span style="color:{p["colour"]}">&#9632;</span> {html.escape(p["name"])}'
+        f'</td><td>{p["length"] / 1000:.2f}</td><td>{p["min_clearance"]:.1f}</td>'
+        f'<td>{p["min_dwc"]:.1f}</td><td>{p["clearance_spi"]}</td></tr>' for p in data["paths"])
+    paths += "".join(
+        f'<tr><td>{html.escape(name)}</td><td colspan="4">no path: {html.escape(why)}</td></tr>'
+        for name, why in data.get("missing", {}).items())
+    ship = data["ship"] or {}
+    chart = ""
+    if data["chart"]:
+        chart = (f" Chart: draft {ship.get('draft')} m, UKC {ship.get('ukc')} m; "
+                 f"{len(data['refused'])} refused areas (layer).")
+    refused_box = ('<label><input type="checkbox" id="layer-refused"> refused areas</label>'
+                   if data["refused"] else "")
+    fit = (f"coordinates from an affine fit, within {data['fit_error_m']:g} m"
+           if data["lonlat"] else "map coordinates in km")
+    speed = ('<h2>Speed along the trajectory (m/s against time)</h2><canvas id="speed"></canvas>'
+             if data["trajectory"] else "")
+    if data["paths"]:
+        speed = ('<h2>Clearance along the paths (m against distance)</h2>'
+                 '<canvas id="clearance" aria-label="clearance along the paths"></canvas>' + speed)
+    return f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8">
+<meta name="viewport" content="width=device-width, initial-scale=1">
+<title>GARSA routes: {html.escape(data['title'])}</title>
+<style>{_asset('report_page.css')}</style></head><body>
+<header><h1>GARSA route assessment: {html.escape(data['title'])}</h1>
+<p>{html.escape(data['crs'])}; xi = {data['xi']:g} m; ship beam {ship.get('beam', '-')} m,
+margin {ship.get('margin', '-')} m.{html.escape(chart)} Not for navigation.</p></header>
+<main>
+<section id="mapbox" aria-label="map">
+<div class="tools"><button type="button" id="zoom-in" aria-label="zoom in">+</button>
+<button type="button" id="zoom-out" aria-label="zoom out">&minus;</button>
+<button type="button" id="zoom-reset">reset</button>
+<label><input type="checkbox" id="layer-water" checked> water</label>
+<label><input type="checkbox" id="layer-ridge" checked> network</label>
+<label><input type="checkbox" id="layer-routes" checked> routes</label>
+<label><input type="checkbox" id="layer-paths" checked> paths</label>{refused_box}
+<span id="legend">DWC 0 <canvas id="legend-bar"></canvas> &ge; {data['xi']:g} m</span></div>
+<canvas id="map" tabindex="0" aria-label="map: drag or arrow keys to pan, wheel or +/- to zoom">
+</canvas><div id="tip" role="status"></div>
+<p class="note">Cursor: <span id="cursor">-</span> ({fit}). Widths are lower bounds
+(within the network's tolerance of the truth).</p>
+<h2 id="profile-title">W(s)</h2><canvas id="profile" aria-label="W(s) profile"></canvas>
+<p class="note" id="profile-read">Hover the profile to find the place on the map.</p>
+{speed}
+</section>
+<section aria-label="routes">
+<h2>Candidate routes (best first; * dominated)</h2>
+<table id="routes"><thead><tr><th>route</th><th>SPI</th><th>min DWC (m)</th>
+<th>mean DWC (m)</th><th>km</th></tr></thead><tbody>{rows}</tbody></table>
+<h2 style="margin-top:1em">Paths (one evaluator)</h2>
+<table id="paths"><thead><tr><th>method</th><th>km</th><th>min clear. (m)</th>
+<th>min DWC (m)</th><th>clear. SPI</th></tr></thead><tbody>{paths}</tbody></table>
+</section></main>
+<script type="application/json" id="garsa-data">{payload}</script>
+<script>{_asset('report_page.js')}</script>
+</body></html>
+"""
 
 
 def write_report(network: RouteNetwork, start: tuple[float, float], goal: tuple[float, float],
                  out_dir: str | Path, ship: ShipProfile | None = None, xi: float = DEFAULT_XI_M,
                  iterations: int = 1500) -> Path:
-    """Write ``index.html`` (and the PNGs it embeds) to ``out_dir``; returns the HTML path."""
-    from .plot import plot_assessment, plot_comparison, plot_trajectory
-
+    """Assess, plan (GARSA + RRT* + ruckig, plain RRT*, grid A*) and write ``index.html`` to
+    ``out_dir`` (start and goal in local m, xi in m); returns the page's path."""
     ship = ship or ShipProfile()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     ww = network.waterway
     result = assess(network, start, goal, xi=xi)
     planned = plan(network, start, goal, ship=ship, iterations=iterations, xi=xi)
-    plain = plan(network, start, goal, ship=ship, iterations=iterations, xi=xi,
-                 objective="length", corridor=False)
-    grid = rasterise(ww, 5.0, min_clearance=ship.min_clearance)
-    a_star = astar(grid, start, goal)
     _, traj = follow_path(network, planned.xy, ship, xi=xi)
-    problems = verify(traj, ship, ww)
-    paths = {"A* (grid)": a_star, "RRT* (length)": plain.xy, "GARSA + RRT* + ruckig": traj.xy}
-    with tempfile.TemporaryDirectory(dir=out) as tmp:
-        pics = [plot_assessment(network, result, Path(tmp) / "network.png"),
-                plot_comparison(network, paths, Path(tmp) / "compare.png"),
-                plot_trajectory(traj, Path(tmp) / "trajectory.png")]
-        imgs = [_img(p) for p in pics]
-    ranking = "".join(
-        f"<tr><td>{i + 1}</td><td>{r.mean_dwc:.0f}</td><td>{r.min_dwc:.0f}</td>"
-        f"<td>{r.length:.0f}</td><td>{spi_text(r.spi)}</td></tr>"
-        for i, r in enumerate(result.routes))
-    scored: dict[str, PathMetrics] = {name: evaluate_path(network, xy, xi=xi, ds=network.ds)
-                                      for name, xy in paths.items()}
-    compare = "".join(
-        f"<tr><td>{html.escape(n)}</td><td>{m.length_m:.0f}</td><td>{m.min_clearance_m:.1f}</td>"
-        f"<td>{m.min_dwc_m:.1f}</td><td>{m.mean_dwc_m:.0f}</td><td>{spi_text(m.spi)}</td>"
-        f"<td>{m.heading_changes}</td></tr>" for n, m in scored.items())
-    doc = f"""<!DOCTYPE html>
-<html lang="en"><head><meta charset="utf-8">
-<title>GARSA report: {html.escape(ww.name)}</title>
-<style>
-body {{ font-family: sans-serif; margin: 2em auto; max-width: 1200px; color: #222; }}
-table {{ border-collapse: collapse; margin: 1em 0; }}
-td, th {{ border: 1px solid #bbb; padding: 4px 10px; text-align: right; }}
-th {{ background: #eef3f8; }} img {{ max-width: 100%; }}
-</style></head><body>
-<h1>GARSA route assessment: {html.escape(ww.name)}</h1>
-<p>Map CRS {html.escape(ww.epsg)}; xi = {xi:g} m; ship beam {ship.beam:g} m, minimum clearance
-{ship.min_clearance:g} m. Network: {network.count('junction')} junctions,
-{network.count('dead_end')} dead ends, {network.graph.number_of_edges()} pathways.
-Not for navigation.</p>
-<h2>Route network and candidate routes</h2>{imgs[0]}
-<h2>Ranking (Table I)</h2>
-<table><tr><th>route</th><th>mean DWC (m)</th><th>min DWC (m)</th><th>length (m)</th>
-<th>SPI</th></tr>{ranking}</table>
-<h2>Paths compared (one evaluator)</h2>{imgs[1]}
-<table><tr><th>method</th><th>length (m)</th><th>min clearance (m)</th><th>min DWC (m)</th>
-<th>mean DWC (m)</th><th>SPI</th><th>heading changes</th></tr>{compare}</table>
-<h2>Trajectory (ruckig)</h2>
-<p>Travel time {traj.duration:.0f} s; {len(problems)} limit violations.</p>{imgs[2]}
-</body></html>
-"""
+    verify(traj, ship, ww)
+    paths: dict[str, np.ndarray] = {"GARSA + RRT* + ruckig": traj.xy}
+    missing: dict[str, str] = {}
+    # the baselines are for comparison: one that finds nothing is reported, not fatal
+    try:
+        paths["RRT* (length)"] = plan(network, start, goal, ship=ship, iterations=iterations,
+                                      xi=xi, objective="length", corridor=False).xy
+    except GarsaError as exc:
+        missing["RRT* (length)"] = str(exc)
+    try:
+        grid = rasterise(ww, 5.0, min_clearance=ship.min_clearance)
+        paths["A* (grid)"] = astar(grid, start, goal)
+    except GarsaError as exc:
+        missing["A* (grid)"] = str(exc)
+    scored = {name: (np.asarray(xy, float), evaluate_path(network, xy, xi=xi, ds=network.ds))
+              for name, xy in paths.items()}
+    data = page_data(network, result, start, goal, scored, traj, ship)
+    data["missing"] = missing
     index = out / "index.html"
-    write_text(index, doc)
+    write_text(index, render_page(data))
     return index
+
+
+__all__ = ["page_data", "render_page", "write_report"]

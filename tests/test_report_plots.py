@@ -25,11 +25,13 @@ def test_plots_render_headless(tmp_path, harbour, harbour_net):
 def test_report_is_self_contained(tmp_path, capsys):
     assert main(["report", "--out", str(tmp_path / "rep"), "--iterations", "2000"]) == 0
     page = (tmp_path / "rep" / "index.html").read_text()
-    assert page.count("data:image/png;base64,") == 3
-    text = re.sub(r"data:image/png;base64,[A-Za-z0-9+/=]+", "", page)
-    assert not re.search(r"https?:|//[a-z0-9]|url\(", text, flags=re.I)
-    assert "<script" not in page.lower()
-    assert "Ranking" in page and "Paths compared" in page and "limit violations" in page
+    body = page.split('<script type="application/json" id="garsa-data">')
+    assert len(body) == 2
+    # no URL anywhere outside the embedded data (whose strings are names and numbers)
+    code = body[0] + body[1].split("</script>", 1)[1]
+    assert not re.search(r"https?:|//[a-z0-9.-]+/|url\(|<link|src=", code, flags=re.I)
+    assert "Candidate routes" in page and "Paths (one evaluator)" in page
+    assert sorted(p.name for p in (tmp_path / "rep").iterdir()) == ["index.html"]
 
 
 def test_plotting_leaves_the_process_matplotlib_state_alone(tmp_path):
