@@ -33,6 +33,86 @@ _DEPTH_LAYERS = ("DEPARE", "DRGARE")
 _LAND_LAYERS = ("LNDARE",)
 _STRUCTURE_LAYERS = ("SLCONS", "PONTON", "HULKES")
 _HAZARD_LAYERS = ("OBSTRN", "WRECKS", "UWTROC")
+#: Overhead structures a ship passes under (S-57 object classes).
+_OVERHEAD_LAYERS = ("BRIDGE", "CBLOHD", "PIPOHD", "CONVYR")
+#: CATBRG values of opening bridges: opening, swing, lifting, bascule, draw, transporter.
+_OPENING_BRIDGES = {2, 3, 4, 5, 7, 8}
+DEFAULT_AIR_MARGIN_M = 1.0
+#: Width (m) of the cut an overhead line (a cable, a bridge drawn as a line) makes in the water.
+OVERHEAD_LINE_CUT_M = 2.0
+
+
+@dataclass(frozen=True)
+class Overhead:
+    """A charted overhead structure (local m): its vertical clearance (m above the chart's
+    vertical datum for heights; NaN where not charted) as it applies to this passage (an
+    opening bridge's closed clearance VERCCL, its open one VERCOP with bridge openings, a
+    cable's safe clearance VERCSA where charted, else VERCLR), and whether it stops the ship."""
+
+    geometry: Any
+    kind: str
+    name: str | None
+    clearance: float
+    blocks: bool
+    opening: bool
+    #: an opening bridge's clearance when open (VERCOP, m; NaN where not charted)
+    open_clearance: float = math.nan
+
+    def describe(self, air_draft: float, margin: float) -> str:
+        """"'Hylebos Bridge East 11th Street' (bridge): 6.4 m clear, air draft 10 m + 1 m"."""
+        label = f"'{self.name}' ({self.kind})" if self.name else f"a {self.kind}"
+        clear = (f"{self.clearance:g} m clear" if math.isfinite(self.clearance)
+                 else "vertical clearance not charted")
+        text = f"{label}: {clear}, air draft {air_draft:g} m + {margin:g} m"
+        if self.opening and self.open_clearance > self.clearance:
+            text += (f" (it opens to {self.open_clearance:g} m: --bridge-openings)"
+                     if self.open_clearance >= air_draft + margin else "")
+        return text
+
+
+def _read_overheads(path: Path) -> list[dict[str, Any]]:
+    """Every overhead structure of a cell (lon/lat) with its name, clearances and category."""
+    pyogrio = _pyogrio()
+    out = []
+    for layer in _OVERHEAD_LAYERS:
+        try:
+            meta, _, wkb, fields = pyogrio.raw.read(path, layer=layer)
+        except Exception:  # layer absent from this cell
+            continue
+        names = list(meta["fields"])
+
+        def col(c: str, names: list[str] = names, fields: Any = fields,
+                n: int = len(wkb)) -> list[Any]:
+            return list(fields[names.index(c)]) if c in names else [None] * n
+
+        def num(v: Any) -> float:
+            try:
+                return float(v) if v is not None else math.nan
+            except (TypeError, ValueError):
+                return math.nan
+
+        cats = col("CATBRG")
+        for k, g in enumerate(shapely.from_wkb(wkb)):
+            if g is None or g.is_empty:
+                continue
+            cat = cats[k]
+            cat_set = {int(c) for c in (cat if isinstance(cat, (list, tuple, np.ndarray))
+                                        else [cat]) if c is not None and str(c).isdigit()}
+            out.append({"geometry": g, "layer": layer, "name": col("OBJNAM")[k],
+                        "VERCLR": num(col("VERCLR")[k]), "VERCCL": num(col("VERCCL")[k]),
+                        "VERCOP": num(col("VERCOP")[k]), "VERCSA": num(col("VERCSA")[k]),
+                        "opening": bool(cat_set & _OPENING_BRIDGES)})
+    return out
+
+
+def _overhead_clearance(o: dict[str, Any], bridge_openings: bool) -> float:
+    if o["opening"]:
+        if bridge_openings and math.isfinite(o["VERCOP"]):
+            return float(o["VERCOP"])
+        return float(o["VERCCL"] if math.isfinite(o["VERCCL"]) else o["VERCLR"])
+    if math.isfinite(o["VERCSA"]):
+        return float(o["VERCSA"])
+    return float(o["VERCLR"])
 
 
 def _pyogrio() -> Any:
@@ -138,13 +218,28 @@ def read_enc(
     ukc: float = DEFAULT_UKC_M,
     hazard_buffer: float = DEFAULT_HAZARD_BUFFER_M,
     structure_buffer: float = DEFAULT_STRUCTURE_BUFFER_M,
+    air_draft: float | None = None,
+    air_margin: float = DEFAULT_AIR_MARGIN_M,
+    bridge_openings: bool = False,
 ) -> Waterway:
-    """Navigable water for a ship of ``draft`` (m) with under-keel clearance ``ukc`` (m)."""
+    """Navigable water for a ship of ``draft`` (m) with under-keel clearance ``ukc`` (m).
+
+    With ``air_draft`` (m, above the waterline), water under a bridge, overhead cable,
+    pipeline or conveyor whose vertical clearance is below ``air_draft + air_margin`` (or is
+    not charted) is not navigable; an opening bridge counts with its closed clearance, or with
+    its open one (VERCOP) when ``bridge_openings``. Vertical clearances are heights above the
+    chart's vertical datum for heights (on US charts, mean high water), not above the water
+    at the time of passage.
+    """
     for name, val, positive in (("draft", draft, True), ("ukc", ukc, False),
                                 ("hazard_buffer", hazard_buffer, False),
                                 ("structure_buffer", structure_buffer, False)):
         if not math.isfinite(val) or val < 0 or (positive and val == 0):
             raise ParameterError(f"{name} must be {'> 0' if positive else '>= 0'} m, got {val}")
+    if air_draft is not None and not (math.isfinite(air_draft) and air_draft > 0):
+        raise ParameterError(f"air draft must be > 0 m, got {air_draft}")
+    if not (math.isfinite(air_margin) and air_margin >= 0):
+        raise ParameterError(f"air margin must be >= 0 m, got {air_margin}")
     cells = find_cells(path_list(paths))
     need = draft + ukc
     raw = []
@@ -181,7 +276,7 @@ def read_enc(
         coverage = [g for g, c in zip(cov_g, cov_f["CATCOV"], strict=True)
                     if g is not None and c == 1]
         raw.append((cell, band, depth_geoms, depth_ok, (areas, lines), hazards, coverage,
-                    depth_val))
+                    depth_val, _read_overheads(cell.path)))
 
     # One local UTM frame for all cells.
     all_depth = shapely.union_all([g for r in raw for g in r[2]])
@@ -198,7 +293,8 @@ def read_enc(
     waters = []
     higher: list[Any] = []
     deep_before_buffers = False
-    for _cell, _band, depth_geoms, depth_ok, blocked, hazards, coverage, _ in sorted(
+    overheads: list[Overhead] = []
+    for _cell, _band, depth_geoms, depth_ok, blocked, hazards, coverage, _, over in sorted(
             raw, key=lambda r: -r[1]):
         ok = [g for g, k in zip(loc(depth_geoms), depth_ok, strict=True) if k]
         cov = shapely.union_all(loc(coverage)) if coverage else shapely.union_all(
@@ -215,6 +311,19 @@ def read_enc(
                                        quad_segs=4))
         stop.extend(shapely.buffer(np.asarray(loc(hazards), dtype=object), hazard_buffer,
                                    quad_segs=4) if hazard_buffer > 0 else loc(hazards))
+        for o, g in zip(over, loc([o["geometry"] for o in over]), strict=True):
+            if higher and shapely.union_all(higher).contains(g):
+                continue  # a larger-scale cell charts this place
+            clearance = _overhead_clearance(o, bridge_openings)
+            blocks = air_draft is not None and not clearance >= air_draft + air_margin
+            if g.geom_type not in ("Polygon", "MultiPolygon"):
+                g = g.buffer(OVERHEAD_LINE_CUT_M / 2.0, quad_segs=2)
+            kind = {"BRIDGE": "bridge", "CBLOHD": "overhead cable", "PIPOHD": "overhead pipeline",
+                    "CONVYR": "conveyor"}[o["layer"]]
+            overheads.append(Overhead(g, kind, o["name"], clearance, blocks, o["opening"],
+                                      o["VERCOP"]))
+            if blocks:
+                stop.append(g)
         if stop:
             water = water.difference(shapely.union_all(stop))
         water = water.intersection(cov)
@@ -237,9 +346,12 @@ def read_enc(
     depth_polys = loc([g for r in raw for g in r[2]])
     depth_vals = np.array([d for r in raw for d in r[7]], dtype=float)
     depth_bands = np.array([r[1] for r in raw for _ in r[2]], dtype=float)
+    air = None if air_draft is None else (air_draft, air_margin)
     return Waterway(merged, local_crs, WGS84, name,
                     explain=_Explainer(depth_polys, depth_vals, depth_bands, higher, draft,
-                                       ukc))
+                                       ukc, overheads, air),
+                    overheads=tuple(o for o in overheads if o.geometry.intersects(merged)
+                                    or o.blocks))
 
 
 #: Gaps narrower than twice this (m) along a coverage seam between cells are closed.
@@ -271,11 +383,24 @@ class _Explainer:
     """Why a local point is not navigable on the chart: depth, hazard/structure, or land."""
 
     def __init__(self, polys: list[Any], depth: np.ndarray, band: np.ndarray,
-                 coverage: list[Any], draft: float, ukc: float) -> None:
+                 coverage: list[Any], draft: float, ukc: float,
+                 overheads: list[Overhead] | None = None,
+                 air: tuple[float, float] | None = None) -> None:
         self._tree = shapely.STRtree(polys)
         self._depth, self._band = depth, band
         self._coverage = shapely.union_all(coverage) if coverage else None
         self._draft, self._ukc = draft, ukc
+        self._blocking = [o for o in overheads or [] if o.blocks]
+        self._air = air
+
+    def blocking(self) -> list[Overhead]:
+        """The overhead structures too low for the ship (cut out of the water)."""
+        return list(self._blocking)
+
+    def describe(self, o: Overhead) -> str:
+        """Why an overhead structure stops the ship, in one phrase."""
+        assert self._air is not None
+        return o.describe(*self._air)
 
     def refused_areas(self, water: Any, simplify_m: float = 2.0) -> list[tuple[Any, str]]:
         """The charted areas that are not navigable water for this ship, each with its reason
@@ -295,9 +420,16 @@ class _Explainer:
             area = shapely.union_all(polys[unknown]).difference(water)
             if not area.is_empty:
                 out.append((area, "depth not charted"))
+        overhead = None
+        for o in self._blocking:
+            out.append((o.geometry, "under " + self.describe(o)))
+        if self._blocking:
+            overhead = shapely.union_all([o.geometry for o in self._blocking])
         deep = shapely.union_all(polys[~shallow]) if (~shallow).any() else None
         if deep is not None:
             area = deep.difference(water)
+            if overhead is not None:
+                area = area.difference(overhead)
             if not area.is_empty:
                 out.append((area, "inside a hazard's or structure's safety buffer"))
         if self._coverage is not None and len(polys):
@@ -308,6 +440,9 @@ class _Explainer:
 
     def __call__(self, x: float, y: float) -> str | None:
         p = shapely.Point(x, y)
+        for o in self._blocking:
+            if o.geometry.intersects(p):
+                return "under " + self.describe(o)
         hits = self._tree.query(p, predicate="intersects")
         if hits.size == 0:
             if self._coverage is not None and self._coverage.intersects(p):

@@ -19,13 +19,19 @@ from typing import Any, NoReturn
 
 import numpy as np
 
-from .charts import DEFAULT_HAZARD_BUFFER_M, DEFAULT_STRUCTURE_BUFFER_M, DEFAULT_UKC_M
+from .charts import (
+    DEFAULT_AIR_MARGIN_M,
+    DEFAULT_HAZARD_BUFFER_M,
+    DEFAULT_STRUCTURE_BUFFER_M,
+    DEFAULT_UKC_M,
+)
 from .errors import GarsaError, MapError, ParameterError
 from .export import (
     assessment_json,
     feature_collection,
     leg_speeds_kn,
     network_features,
+    overhead_clearance,
     path_record,
     plan_features,
     route_features,
@@ -133,6 +139,14 @@ def _parser() -> argparse.ArgumentParser:
         sp.add_argument("--draft", type=float, help="ENC: the ship's draft (m)")
         sp.add_argument("--ukc", type=float, default=DEFAULT_UKC_M,
                         help="ENC: under-keel clearance (m, default %(default)s)")
+        sp.add_argument("--air-draft", type=float, help="ENC: the ship's air draft (m above "
+                        "the waterline); water under lower bridges, cables, pipelines and "
+                        "conveyors (or where their clearance is not charted) is refused")
+        sp.add_argument("--air-margin", type=float, default=DEFAULT_AIR_MARGIN_M,
+                        help="ENC: clearance kept under overhead structures beyond the air "
+                        "draft (m, default %(default)s)")
+        sp.add_argument("--bridge-openings", action="store_true", help="ENC: opening bridges "
+                        "open for the ship (their open clearance VERCOP counts)")
         sp.add_argument("--hazard-buffer", type=float, default=DEFAULT_HAZARD_BUFFER_M,
                         help="ENC: safety radius round shallow hazards (m, default %(default)s)")
         sp.add_argument("--structure-buffer", type=float, default=DEFAULT_STRUCTURE_BUFFER_M,
@@ -236,7 +250,8 @@ def _load(args: argparse.Namespace, stages: Stages | None = None) -> tuple[Water
     with stages("read"):
         waterway = read_map(paths, ship=_ship(args), repair=args.repair, layer=args.layer,
                             where=args.where, hazard_buffer=args.hazard_buffer,
-                            structure_buffer=args.structure_buffer)
+                            structure_buffer=args.structure_buffer,
+                            bridge_openings=args.bridge_openings)
     with stages("network"):
         net = build_network(waterway, ds=args.ds, tolerance=args.tolerance,
                             prune_ratio=args.prune_ratio, prune_min_m=args.prune_min,
@@ -246,16 +261,17 @@ def _load(args: argparse.Namespace, stages: Stages | None = None) -> tuple[Water
 
 def _ship(args: argparse.Namespace) -> ShipProfile:
     """The one ShipProfile of a run, from --beam, --margin, --draft and --ukc."""
-    for name in ("beam", "margin", "draft", "ukc"):
+    for name in ("beam", "margin", "draft", "ukc", "air_draft", "air_margin"):
         val = getattr(args, name, None)
         if val is not None and not math.isfinite(val):
             raise ParameterError(f"--{name} must be a finite number, got {val}")
     try:
         return ShipProfile(beam=getattr(args, "beam", ShipProfile.beam),
                            margin=getattr(args, "margin", ShipProfile.margin),
-                           draft=args.draft, ukc=args.ukc)
+                           draft=args.draft, ukc=args.ukc, air_draft=args.air_draft,
+                           air_margin=args.air_margin)
     except ParameterError as exc:  # name the option, not the field
-        raise ParameterError(str(exc).replace("ship ", "--", 1)) from None
+        raise ParameterError(str(exc).replace("ship ", "--", 1).replace("_", "-")) from None
 
 
 def _xi(args: argparse.Namespace) -> float:
@@ -496,14 +512,24 @@ def _print_table(waterway: Waterway, net: RouteNetwork, result: Assessment, xi: 
         f" (one per family of {sum(result.variants)} variants round islets under 1 ha)")
     print(f"{len(result.routes)} candidate routes{more}{fam}, best first "
           "(* dominated: another is at least as safe and shorter):")
+    lows = [overhead_clearance(waterway, r.xy) for r in result.routes]
+    under = any(low is not None for low in lows)
     print(f"{'route':>5}  {'mean DWC (m)':>12}  {'min DWC (m)':>11}  {'length (m)':>10}  "
-          f"{'SPI':>9}  {'variants':>8}")
+          f"{'SPI':>9}  {'variants':>8}" + (f"  {'under (m)':>9}" if under else ""))
     for i, r in enumerate(result.routes):
         spi = spi_text(r.spi)
         mark = "*" if result.dominated and result.dominated[i] else " "
         n = result.variants[i] if result.variants else 1
+        extra = ""
+        if under:
+            low = lows[i]
+            extra = "  " + ("-" if low is None else "n/c" if not math.isfinite(low[0])
+                            else f"{low[0]:.1f}").rjust(9)
         print(f"{i + 1:>5}  {r.mean_dwc:>12.0f}  {r.min_dwc:>11.0f}  {r.length:>10.0f}  "
-              f"{spi:>9}{mark} {n:>8}")
+              f"{spi:>9}{mark} {n:>8}{extra}")
+    if under:
+        print("under: the lowest charted vertical clearance the route passes under (m above "
+              "the chart's vertical datum; n/c: not charted)")
 
 
 def _join_negative_points(argv: Sequence[str]) -> list[str]:

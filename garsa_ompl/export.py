@@ -5,6 +5,7 @@ themselves are written by :mod:`garsa_ompl.io.writers`.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -30,6 +31,7 @@ def route_record(waterway: Waterway, route: Route, rank: int) -> dict[str, Any]:
         "mean_dwc_m": round(route.mean_dwc, 3),
         "min_dwc_m": round(route.min_dwc, 3),
         "spi": spi_json(route.spi),
+        **_overhead_field(waterway, route),
         "geometry": _round(waterway.to_map(route.xy), waterway.map_crs.is_geographic),
     }
 
@@ -216,3 +218,27 @@ def leg_speeds_kn(xy: np.ndarray, trajectory: Any, v_max: float) -> np.ndarray:
             if on_leg.size:
                 speed[k] = max(float(on_leg.max()), 0.1)
     return speed * 3600.0 / M_PER_NM
+
+
+def overhead_clearance(waterway: Waterway, xy: np.ndarray) -> tuple[float, str | None] | None:
+    """The lowest charted overhead structure a polyline ``xy`` (m) passes under: (vertical
+    clearance in m, NaN where not charted; its name), or None when it passes under none."""
+    if not waterway.overheads:
+        return None
+    import shapely
+
+    line = shapely.LineString(xy)
+    under = [o for o in waterway.overheads if not o.blocks and o.geometry.intersects(line)]
+    if not under:
+        return None
+    low = min(under, key=lambda o: (math.isfinite(o.clearance), o.clearance))
+    return low.clearance, low.name
+
+
+def _overhead_field(waterway: Waterway, route: Route) -> dict[str, Any]:
+    low = overhead_clearance(waterway, route.xy)
+    if low is None:
+        return {}
+    clearance, name = low
+    return {"overhead_clearance_m": round(clearance, 2) if math.isfinite(clearance) else None,
+            "overhead": name}

@@ -189,7 +189,8 @@ def assess(
                              "there is no passage to assess")
     a_start, a_goal = network.anchor(start), network.anchor(goal)
     if ww.part_index(a_start.point) != ww.part_index(a_goal.point):
-        raise NoRouteError("start and goal lie in waters that are not connected")
+        raise NoRouteError("start and goal lie in waters that are not connected"
+                           + _closed_off(ww, a_start.point, a_goal.point))
     g = attach(network, [(START, a_start), (GOAL, a_goal)])
     names, edge_keys, found = _enumerate(g, START, GOAL, max_routes + 1)
     if not found:
@@ -261,3 +262,21 @@ def _enumerate(g: nx.MultiGraph, source: Any, target: Any, limit: int
                                   [index[b] for _, b, _ in keys], lengths,
                                   index[source], index[target])
     return names, keys, [(nodes, edges) for _, nodes, edges in itertools.islice(paths, limit)]
+
+
+def _closed_off(ww: Any, start: tuple[float, float], goal: tuple[float, float]) -> str:
+    """What closes the goal's (else the start's) water off, where a chart's overhead
+    structure does: "; the goal's water is closed off by 'X' (bridge): 6.4 m clear, ..."."""
+    explain = ww.explain
+    if explain is None or not hasattr(explain, "blocking"):
+        return ""
+    parts = ww.parts()
+    for name, p in (("goal", goal), ("start", start)):
+        part = parts[ww.part_index(p)]
+        near = [o for o in explain.blocking() if o.geometry.distance(part) < 1.0]
+        # charted clearances first, one line per structure
+        near.sort(key=lambda o: (not math.isfinite(o.clearance), o.clearance))
+        texts = list(dict.fromkeys(explain.describe(o) for o in near))
+        if texts:
+            return f"; the {name}'s water is closed off by " + "; ".join(texts[:3])
+    return ""

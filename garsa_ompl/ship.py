@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .charts import DEFAULT_UKC_M
+from .charts import DEFAULT_AIR_MARGIN_M, DEFAULT_UKC_M
 from .errors import ParameterError, is_number
 
 #: PIANC WG 121 (2014) concept design, basic manoeuvring lane W_BM as a multiple of the beam B.
@@ -31,6 +31,10 @@ class ShipProfile:
     length: float = 80.0
     draft: float | None = None
     ukc: float = DEFAULT_UKC_M
+    #: height (m) of the ship's highest point above the waterline; None: not given
+    air_draft: float | None = None
+    #: clearance (m) kept below overhead structures beyond the air draft
+    air_margin: float = DEFAULT_AIR_MARGIN_M
     v_max: float = 4.0
     r_max: float = math.radians(3.0)
     a_max: float = 0.1
@@ -40,13 +44,14 @@ class ShipProfile:
     manoeuvrability: str = "moderate"
 
     def __post_init__(self) -> None:
-        for name in ("beam", "length", "draft", "v_max", "r_max", "a_max", "j_max"):
+        for name in ("beam", "length", "draft", "air_draft", "v_max", "r_max", "a_max",
+                     "j_max"):
             val = getattr(self, name)
-            if val is None and name == "draft":
+            if val is None and name in ("draft", "air_draft"):
                 continue
             if not (is_number(val) and math.isfinite(val) and val > 0):
                 raise ParameterError(f"ship {name} must be a positive number, got {val!r}")
-        for name in ("margin", "ukc"):
+        for name in ("margin", "ukc", "air_margin"):
             val = getattr(self, name)
             if not (is_number(val) and math.isfinite(val) and val >= 0):
                 raise ParameterError(f"ship {name} must be >= 0 m, got {val!r}")

@@ -68,6 +68,9 @@ class Waterway:
     default_goal: tuple[float, float] | None = None
     #: Optional: why a local point (m) is not navigable, e.g. "too shallow" on a chart.
     explain: Callable[[float, float], str | None] | None = None
+    #: Charted overhead structures over the water (bridges, cables, pipelines, conveyors):
+    #: the ones too low for the ship are already cut out of ``water``; see ``charts.Overhead``.
+    overheads: tuple[Any, ...] = ()
 
     def __post_init__(self) -> None:
         shapely.prepare(self.water)

@@ -12,6 +12,7 @@ from pyproj import Transformer
 from garsa_ompl import MapError, ParameterError, PointError, assess, build_network, charts
 from garsa_ompl.charts import find_cells, is_s57, read_enc
 from garsa_ompl.cli import main
+from garsa_ompl.errors import GarsaError
 from garsa_ompl.io import read_gis, read_map, read_rtz
 
 pytest.importorskip("pyogrio")
@@ -246,3 +247,49 @@ def test_refusals_on_merged_cells_say_what_the_chart_says(capsys):
     assert main([*base, "--start", "-151.414,59.605", "--hazard-buffer", "1e6"]) == 2
     err = capsys.readouterr().err
     assert "no water is left" in err and "hazard-buffer" in err
+
+
+# -- air draft (issue 15): bridges, overhead cables, pipelines and conveyors ------------------
+
+THEA_FOSS = (-122.4325, 47.2480)  # Thea Foss Waterway, south of the 11th Street Bridge
+HYLEBOS_BRIDGE = (-122.39451, 47.2776)  # under the bascule span, 6.4 m closed (VERCCL)
+
+
+def test_a_route_under_a_bridge_follows_the_air_draft(tacoma_dir):
+    from garsa_ompl.export import overhead_clearance
+    from garsa_ompl.ship import ShipProfile
+
+    def routes(air_draft, openings=False):
+        ww = read_map(tacoma_dir, ship=ShipProfile(draft=4.0, air_draft=air_draft),
+                      bridge_openings=openings)
+        net = build_network(ww)
+        return ww, assess(net, _local(ww, TACOMA_BAY), _local(ww, THEA_FOSS), max_routes=20)
+
+    # a small ship passes under the closed lifting span (19.5 m, VERCCL)
+    ww, low = routes(5.0)
+    assert overhead_clearance(ww, low.routes[0].xy)[0] == pytest.approx(19.5)
+    # a tall one is refused, naming the bridge, its clearance and the way through
+    with pytest.raises(GarsaError) as exc:
+        routes(25.0)
+    text = str(exc.value)
+    assert "'11th Street Bridge' (bridge): 19.5 m clear, air draft 25 m + 1 m" in text
+    assert "--bridge-openings" in text
+    # with the bridge opened it passes, under its open clearance (42.3 m, VERCOP)
+    ww, opened = routes(25.0, openings=True)
+    assert overhead_clearance(ww, opened.routes[0].xy)[0] == pytest.approx(42.3)
+    # and the routes never run under a structure lower than air draft + margin
+    for r in opened.routes:
+        assert overhead_clearance(ww, r.xy)[0] >= 26.0
+
+
+def test_a_point_under_a_low_bridge_is_refused_with_its_name(tacoma_dir, capsys):
+    start = f"{TACOMA_BAY[0]},{TACOMA_BAY[1]}"
+    goal = f"{HYLEBOS_BRIDGE[0]},{HYLEBOS_BRIDGE[1]}"
+    code = main(["assess", str(tacoma_dir), "--draft", "4", "--air-draft", "10",
+                 "--start", start, "--goal", goal])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1
+    assert ("under 'Hylebos Bridge East 11th Street' (bridge): 6.4 m clear, air draft 10 m "
+            "+ 1 m") in err
+    assert main(["assess", str(tacoma_dir), "--draft", "4", "--air-draft", "-3"]) == 2
+    assert "--air-draft must be a positive number" in capsys.readouterr().err

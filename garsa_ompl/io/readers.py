@@ -36,18 +36,22 @@ def read_map(
     hazard_buffer: float = DEFAULT_HAZARD_BUFFER_M,
     structure_buffer: float = DEFAULT_STRUCTURE_BUFFER_M,
     ship: Any = None,
+    bridge_openings: bool = False,
 ) -> Waterway:
     """Any supported map, told apart by content: S-57 cells or ENC folders (need
     ``draft``), GeoJSON, or another OGR vector file (``layer``/``where`` select the water
     polygons); depths in m.
 
     ``ship`` (a :class:`~garsa_ompl.ship.ShipProfile`) supplies ``draft`` and ``ukc`` (m)
-    instead of the keywords."""
+    instead of the keywords, and its ``air_draft`` and ``air_margin`` (m) for the charts'
+    overhead structures; ``bridge_openings`` lets opening bridges count as open."""
+    air_draft, air_margin = None, 1.0
     from_ship = ship is not None
     if ship is not None:
         if draft is not None or ukc != DEFAULT_UKC_M:
             raise ParameterError("give the ship or draft/ukc, not both")
         draft, ukc = ship.draft, ship.ukc
+        air_draft, air_margin = ship.air_draft, ship.air_margin
     plist = charts.path_list(paths)
     for p in plist:
         if not p.exists():
@@ -60,7 +64,8 @@ def read_map(
             what = "is a folder; an ENC folder" if plist[0].is_dir() else "is an ENC cell; it"
             raise ParameterError(f"{plist[0]}: {what} needs the ship's draft (--draft M)")
         return read_enc(plist, draft, ukc=ukc, hazard_buffer=hazard_buffer,
-                        structure_buffer=structure_buffer)
+                        structure_buffer=structure_buffer, air_draft=air_draft,
+                        air_margin=air_margin, bridge_openings=bridge_openings)
     if draft is not None and not from_ship:  # a ship's own draft is simply not needed
         raise ParameterError(f"{plist[0]}: --draft applies to S-57 charts only")
     if len(plist) != 1:
