@@ -221,6 +221,7 @@ def read_enc(
     air_draft: float | None = None,
     air_margin: float = DEFAULT_AIR_MARGIN_M,
     bridge_openings: bool = False,
+    tide: float = 0.0,
 ) -> Waterway:
     """Navigable water for a ship of ``draft`` (m) with under-keel clearance ``ukc`` (m).
 
@@ -229,7 +230,8 @@ def read_enc(
     not charted) is not navigable; an opening bridge counts with its closed clearance, or with
     its open one (VERCOP) when ``bridge_openings``. Vertical clearances are heights above the
     chart's vertical datum for heights (on US charts, mean high water), not above the water
-    at the time of passage.
+    at the time of passage. ``tide`` (m, the height of tide at passage) is added to every
+    charted depth.
     """
     for name, val, positive in (("draft", draft, True), ("ukc", ukc, False),
                                 ("hazard_buffer", hazard_buffer, False),
@@ -240,8 +242,10 @@ def read_enc(
         raise ParameterError(f"air draft must be > 0 m, got {air_draft}")
     if not (math.isfinite(air_margin) and air_margin >= 0):
         raise ParameterError(f"air margin must be >= 0 m, got {air_margin}")
+    if not math.isfinite(tide):
+        raise ParameterError(f"tide must be a finite height in m, got {tide}")
     cells = find_cells(path_list(paths))
-    need = draft + ukc
+    need = draft + ukc - tide
     raw = []
     for cell in cells:
         dsid = _dsid(cell.path)
@@ -349,7 +353,7 @@ def read_enc(
     air = None if air_draft is None else (air_draft, air_margin)
     return Waterway(merged, local_crs, WGS84, name,
                     explain=_Explainer(depth_polys, depth_vals, depth_bands, higher, draft,
-                                       ukc, overheads, air),
+                                       ukc, overheads, air, tide),
                     overheads=tuple(o for o in overheads if o.geometry.intersects(merged)
                                     or o.blocks))
 
@@ -385,13 +389,32 @@ class _Explainer:
     def __init__(self, polys: list[Any], depth: np.ndarray, band: np.ndarray,
                  coverage: list[Any], draft: float, ukc: float,
                  overheads: list[Overhead] | None = None,
-                 air: tuple[float, float] | None = None) -> None:
+                 air: tuple[float, float] | None = None, tide: float = 0.0) -> None:
         self._tree = shapely.STRtree(polys)
         self._depth, self._band = depth, band
         self._coverage = shapely.union_all(coverage) if coverage else None
         self._draft, self._ukc = draft, ukc
         self._blocking = [o for o in overheads or [] if o.blocks]
         self._air = air
+        self._tide = tide
+
+    def depth_at(self, xy: np.ndarray) -> np.ndarray:
+        """Charted minimum depth (m, DRVAL1 plus the tide; the larger-scale cell winning)
+        at local points ``xy`` (n, 2); NaN where no depth area is charted."""
+        xy = np.asarray(xy, float).reshape(-1, 2)
+        out = np.full(len(xy), np.nan)
+        pts, polys = self._tree.query(shapely.points(xy), predicate="intersects")
+        if len(pts) == 0:
+            return out
+        band = self._band[polys]
+        top = np.full(len(xy), -np.inf)
+        np.maximum.at(top, pts, band)
+        keep = band == top[pts]
+        depth = np.where(np.isfinite(self._depth[polys]), self._depth[polys], np.inf)
+        low = np.full(len(xy), np.inf)
+        np.minimum.at(low, pts[keep], depth[keep])
+        out = np.where(np.isfinite(low), low + self._tide, np.nan)
+        return out
 
     def blocking(self) -> list[Overhead]:
         """The overhead structures too low for the ship (cut out of the water)."""
@@ -409,7 +432,7 @@ class _Explainer:
         polys = np.asarray(self._tree.geometries, dtype=object)
         need = self._draft + self._ukc
         out: list[tuple[Any, str]] = []
-        shallow = ~(self._depth >= need)
+        shallow = ~(self._depth + self._tide >= need)
         for d in np.unique(self._depth[shallow & np.isfinite(self._depth)]):
             area = shapely.union_all(polys[shallow & (self._depth == d)]).difference(water)
             if not area.is_empty:
@@ -451,10 +474,12 @@ class _Explainer:
         # the larger-scale cell's depth, as in the merged water
         hits = hits[self._band[hits] == self._band[hits].max()]
         vals = self._depth[hits]
-        d = float(np.nanmin(vals)) if np.isfinite(vals).any() else math.nan
+        d = float(np.nanmin(vals)) + self._tide if np.isfinite(vals).any() else math.nan
         need = self._draft + self._ukc
         if not d >= need:
-            return (f"in water charted {d:g} m deep, too shallow for draft {self._draft:g} m + "
+            where = f"charted {d - self._tide:g} m deep" + (
+                f" ({d:g} m with the tide)" if self._tide else "")
+            return (f"in water {where}, too shallow for draft {self._draft:g} m + "
                     f"UKC {self._ukc:g} m")
         return "too close to a charted hazard or structure (inside its safety buffer)"
 

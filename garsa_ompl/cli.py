@@ -145,6 +145,8 @@ def _parser() -> argparse.ArgumentParser:
         sp.add_argument("--air-margin", type=float, default=DEFAULT_AIR_MARGIN_M,
                         help="ENC: clearance kept under overhead structures beyond the air "
                         "draft (m, default %(default)s)")
+        sp.add_argument("--tide", type=float, default=0.0, help="ENC: height of tide at "
+                        "passage, added to every charted depth (m, default 0)")
         sp.add_argument("--bridge-openings", action="store_true", help="ENC: opening bridges "
                         "open for the ship (their open clearance VERCOP counts)")
         sp.add_argument("--hazard-buffer", type=float, default=DEFAULT_HAZARD_BUFFER_M,
@@ -251,7 +253,7 @@ def _load(args: argparse.Namespace, stages: Stages | None = None) -> tuple[Water
         waterway = read_map(paths, ship=_ship(args), repair=args.repair, layer=args.layer,
                             where=args.where, hazard_buffer=args.hazard_buffer,
                             structure_buffer=args.structure_buffer,
-                            bridge_openings=args.bridge_openings)
+                            bridge_openings=args.bridge_openings, tide=args.tide)
     with stages("network"):
         net = build_network(waterway, ds=args.ds, tolerance=args.tolerance,
                             prune_ratio=args.prune_ratio, prune_min_m=args.prune_min,
@@ -458,6 +460,13 @@ def _trajectory(args: argparse.Namespace, waterway: Waterway, net: RouteNetwork,
     print(f"trajectory ({args.follower}, {status}): {traj.duration:.0f} s, max speed "
           f"{traj.speed.max():.2f} m/s, min clearance {clear:.1f} m, {len(problems)} limit "
           "violations" + (f": {problems[0]}" if problems else ""))
+    stretches = traj.stretches() if hasattr(traj, "stretches") else []
+    if stretches:
+        total: dict[str, float] = {}
+        for s0, s1, limit in stretches:
+            total[limit] = total.get(limit, 0.0) + (s1 - s0)
+        print("binding speed limit, by distance: " + ", ".join(
+            f"{k} {v / 1000:.2f} km" for k, v in sorted(total.items(), key=lambda kv: -kv[1])))
     return traj, {"status": status, "violations": problems, "min_clearance_m": clear}
 
 
@@ -514,19 +523,25 @@ def _print_table(waterway: Waterway, net: RouteNetwork, result: Assessment, xi: 
           "(* dominated: another is at least as safe and shorter):")
     lows = [overhead_clearance(waterway, r.xy) for r in result.routes]
     under = any(low is not None for low in lows)
+    charted = getattr(waterway.explain, "depth_at", None) is not None
+    depths = [float(np.nanmin(waterway.depth_at(r.xy))) if charted else math.nan
+              for r in result.routes]
     print(f"{'route':>5}  {'mean DWC (m)':>12}  {'min DWC (m)':>11}  {'length (m)':>10}  "
-          f"{'SPI':>9}  {'variants':>8}" + (f"  {'under (m)':>9}" if under else ""))
+          f"{'SPI':>9}  {'variants':>8}" + (f"  {'depth (m)':>9}" if charted else "")
+          + (f"  {'under (m)':>9}" if under else ""))
     for i, r in enumerate(result.routes):
         spi = spi_text(r.spi)
         mark = "*" if result.dominated and result.dominated[i] else " "
         n = result.variants[i] if result.variants else 1
-        extra = ""
+        extra = f"  {depths[i]:>9.1f}" if charted else ""
         if under:
             low = lows[i]
-            extra = "  " + ("-" if low is None else "n/c" if not math.isfinite(low[0])
+            extra += "  " + ("-" if low is None else "n/c" if not math.isfinite(low[0])
                             else f"{low[0]:.1f}").rjust(9)
         print(f"{i + 1:>5}  {r.mean_dwc:>12.0f}  {r.min_dwc:>11.0f}  {r.length:>10.0f}  "
               f"{spi:>9}{mark} {n:>8}{extra}")
+    if charted:
+        print("depth: the least charted depth under the route (DRVAL1, plus --tide)")
     if under:
         print("under: the lowest charted vertical clearance the route passes under (m above "
               "the chart's vertical datum; n/c: not charted)")

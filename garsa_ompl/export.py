@@ -32,6 +32,7 @@ def route_record(waterway: Waterway, route: Route, rank: int) -> dict[str, Any]:
         "min_dwc_m": round(route.min_dwc, 3),
         "spi": spi_json(route.spi),
         **_overhead_field(waterway, route),
+        **_depth_field(waterway, route),
         "geometry": _round(waterway.to_map(route.xy), waterway.map_crs.is_geographic),
     }
 
@@ -242,3 +243,11 @@ def _overhead_field(waterway: Waterway, route: Route) -> dict[str, Any]:
     clearance, name = low
     return {"overhead_clearance_m": round(clearance, 2) if math.isfinite(clearance) else None,
             "overhead": name}
+
+
+def _depth_field(waterway: Waterway, route: Route) -> dict[str, Any]:
+    """The charted minimum depth (m, plus tide) under a route, on charts."""
+    if getattr(waterway.explain, "depth_at", None) is None:
+        return {}
+    d = waterway.depth_at(route.xy)
+    return {"min_depth_m": round(float(np.nanmin(d)), 2) if np.isfinite(d).any() else None}

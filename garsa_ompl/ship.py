@@ -35,6 +35,8 @@ class ShipProfile:
     air_draft: float | None = None
     #: clearance (m) kept below overhead structures beyond the air draft
     air_margin: float = DEFAULT_AIR_MARGIN_M
+    #: block coefficient C_B (underwater volume / (L B T)), for squat (trajectory.squat)
+    block_coefficient: float = 0.75
     v_max: float = 4.0
     r_max: float = math.radians(3.0)
     a_max: float = 0.1
@@ -57,6 +59,9 @@ class ShipProfile:
                 raise ParameterError(f"ship {name} must be >= 0 m, got {val!r}")
         if self.a_lat_max is not None and not (self.a_lat_max > 0):
             raise ParameterError(f"ship a_lat_max must be positive, got {self.a_lat_max!r}")
+        if not (is_number(self.block_coefficient) and 0.3 <= self.block_coefficient <= 1.0):
+            raise ParameterError("ship block_coefficient must be in [0.3, 1], got "
+                                 f"{self.block_coefficient!r}")
         if self.manoeuvrability not in PIANC_MANOEUVRING:
             raise ParameterError(f"manoeuvrability must be one of {sorted(PIANC_MANOEUVRING)}")
 

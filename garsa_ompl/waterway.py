@@ -153,6 +153,13 @@ class Waterway:
 
         return read_geojson(path, repair=repair)
 
+    def depth_at(self, xy: np.ndarray) -> np.ndarray:
+        """Charted minimum depth (m, plus the tide) at local points ``xy`` (n, 2); NaN where
+        the map charts none (every map that is not a nautical chart)."""
+        xy = np.asarray(xy, float).reshape(-1, 2)
+        depth_at = getattr(self.explain, "depth_at", None)
+        return depth_at(xy) if depth_at is not None else np.full(len(xy), np.nan)
+
     # -- coordinates ---------------------------------------------------------------------------
     @property
     def epsg(self) -> str:

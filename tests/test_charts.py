@@ -293,3 +293,38 @@ def test_a_point_under_a_low_bridge_is_refused_with_its_name(tacoma_dir, capsys)
             "+ 1 m") in err
     assert main(["assess", str(tacoma_dir), "--draft", "4", "--air-draft", "-3"]) == 2
     assert "--air-draft must be a positive number" in capsys.readouterr().err
+
+
+# -- depth along the route and squat (issue 15) ----------------------------------------------
+
+HYLEBOS = (-122.38154, 47.27396)  # Hylebos Waterway, dredged to 8.5 m (DRGARE)
+
+
+def test_squat_limits_the_speed_in_the_shallow_dredged_channel_not_in_the_bay(tacoma_dir):
+    from garsa_ompl import plan
+    from garsa_ompl.field import ridge_dwc
+    from garsa_ompl.ship import ShipProfile
+    from garsa_ompl.trajectory import follow_path
+
+    ship = ShipProfile(draft=7.0, ukc=1.0, v_max=5.0)  # 9.1 m in the bay, 8.5 m dredged
+    ww = read_map(tacoma_dir, ship=ship)
+    net = build_network(ww)
+    s, g = _local(ww, TACOMA_BAY), _local(ww, HYLEBOS)
+    res = plan(net, s, g, ship=ship, iterations=3000, seed=1)
+    _, tr = follow_path(net, res.xy, ship, xi=ship.pianc_xi())
+    assert tr.depth is not None and np.isfinite(tr.depth).all()
+    assert np.allclose(tr.depth, ww.depth_at(tr.xy))
+    # independent recomputation of Barrass's squat at every sample
+    w = ridge_dwc(net, tr.xy, ww.boundary_distance(tr.x, tr.y))
+    block = ship.beam * ship.draft / (2.0 * w * tr.depth)
+    k = np.where(block >= 0.1, 50.0, 100.0)
+    squat = ship.block_coefficient * (tr.speed * 3600.0 / 1852.0) ** 2 / k
+    assert np.all(ship.draft + squat + ship.ukc <= tr.depth + 1e-6)
+    names = np.array([r["limit"] for r in tr.as_rows()])
+    channel = tr.depth <= 8.5 + 1e-9
+    assert channel.sum() > 100 and (names[channel] == "squat").mean() > 0.5
+    assert not (names[tr.depth >= 9.1] == "squat").any()
+    # and the CLI reports the binding limits by distance, with the tide lifting the depths
+    assert min(r["depth"] for r in tr.as_rows()) == pytest.approx(8.5)
+    high = read_map(tacoma_dir, ship=ship, tide=2.0)
+    assert high.depth_at(np.array([s]))[0] == pytest.approx(ww.depth_at(np.array([s]))[0] + 2)

@@ -98,3 +98,17 @@ def test_dwa_reaches_the_goal_in_water(harbour, harbour_net, harbour_plan):
     assert np.hypot(*(traj.xy[-1] - xy[-1])) < 40.0
     problems = verify(traj, SHIP, harbour)
     assert all("jerk" in p for p in problems)  # DWA is not jerk-limited; nothing else breaks
+
+
+def test_barrass_squat_in_closed_form():
+    from garsa_ompl.trajectory.squat import KNOT_MS, max_squat, squat_speed_limit
+
+    v = 10.0 * KNOT_MS
+    assert float(max_squat(np.array([v]), 0.8, np.array([0.05]))[0]) == pytest.approx(0.8)
+    assert float(max_squat(np.array([v]), 0.8, np.array([0.2]))[0]) == pytest.approx(1.6)
+    # the limit is the speed whose squat uses up the spare depth exactly
+    depth, width = np.array([12.0, 12.0, np.nan]), np.array([500.0, 40.0, 40.0])
+    lim = squat_speed_limit(depth, width, beam=20.0, draft=10.0, ukc=0.5, block_coefficient=0.8)
+    sq = max_squat(lim[:2], 0.8, 20.0 * 10.0 / (width[:2] * depth[:2]))
+    assert sq == pytest.approx([1.5, 1.5])
+    assert lim[0] > lim[1] and np.isinf(lim[2])  # open water allows more; no depth, no limit

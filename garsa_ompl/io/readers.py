@@ -37,6 +37,7 @@ def read_map(
     structure_buffer: float = DEFAULT_STRUCTURE_BUFFER_M,
     ship: Any = None,
     bridge_openings: bool = False,
+    tide: float = 0.0,
 ) -> Waterway:
     """Any supported map, told apart by content: S-57 cells or ENC folders (need
     ``draft``), GeoJSON, or another OGR vector file (``layer``/``where`` select the water
@@ -44,7 +45,8 @@ def read_map(
 
     ``ship`` (a :class:`~garsa_ompl.ship.ShipProfile`) supplies ``draft`` and ``ukc`` (m)
     instead of the keywords, and its ``air_draft`` and ``air_margin`` (m) for the charts'
-    overhead structures; ``bridge_openings`` lets opening bridges count as open."""
+    overhead structures; ``bridge_openings`` lets opening bridges count as open; ``tide`` (m,
+    the height of tide at passage) is added to every charted depth."""
     air_draft, air_margin = None, 1.0
     from_ship = ship is not None
     if ship is not None:
@@ -65,7 +67,7 @@ def read_map(
             raise ParameterError(f"{plist[0]}: {what} needs the ship's draft (--draft M)")
         return read_enc(plist, draft, ukc=ukc, hazard_buffer=hazard_buffer,
                         structure_buffer=structure_buffer, air_draft=air_draft,
-                        air_margin=air_margin, bridge_openings=bridge_openings)
+                        air_margin=air_margin, bridge_openings=bridge_openings, tide=tide)
     if draft is not None and not from_ship:  # a ship's own draft is simply not needed
         raise ParameterError(f"{plist[0]}: --draft applies to S-57 charts only")
     if len(plist) != 1:

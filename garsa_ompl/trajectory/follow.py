@@ -49,5 +49,7 @@ def follow_path(network: RouteNetwork, xy: np.ndarray, ship: ShipProfile,
     keep = max(ship.min_clearance, path_min - CLEARANCE_GIVE_M)
     smooth = smooth_path(ww, xy, keep)
     own = ww.boundary_distance(smooth.xy[:, 0], smooth.xy[:, 1])
-    traj = time_parameterise(smooth, ridge_dwc(network, smooth.xy, own), ship, xi=xi, dt=dt)
+    depth = ww.depth_at(smooth.xy) if ship.draft is not None else None
+    traj = time_parameterise(smooth, ridge_dwc(network, smooth.xy, own), ship, xi=xi, dt=dt,
+                             depth=depth)
     return smooth, traj

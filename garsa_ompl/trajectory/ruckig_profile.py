@@ -2,11 +2,14 @@
 
 The speed limit along the smoothed path is
 
-``v_lim(s) = min(v_max, r_max / |k(s)|, sqrt(a_lat_max / |k(s)|), v_width(W(s)))``
+``v_lim(s) = min(v_max, r_max / |k(s)|, sqrt(a_lat_max / |k(s)|), v_width(W(s)), v_squat(s))``
 
 with ``k`` the curvature, ``W`` the DWC and the width-dependent limit
 ``v_width = v_max * clip(W / xi, width_floor, 1)`` (default floor 0.3): full speed where the
 waterway is at least xi wide, proportionally slower in narrower sections, never below 30 %.
+``v_squat`` is the speed at which the ship's squat (:mod:`garsa_ompl.trajectory.squat`) still
+leaves its UKC over the charted depth (no limit where no depth is charted); every sample
+records which limit binds there (``LIMITS``).
 
 The limit is made piecewise constant (steps of 5 % of v_max, runs shorter than ``min_run`` m
 merged into their neighbour with the lower limit). Boundary speeds between runs are chosen by a
@@ -21,6 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from ruckig import InputParameter, Result, Ruckig, Trajectory
@@ -29,8 +33,11 @@ from ..errors import ParameterError
 from ..ship import ShipProfile
 from ..spi import DEFAULT_XI_M
 from .smoothing import SmoothPath
+from .squat import squat_speed_limit
 
 WIDTH_FLOOR = 0.3
+#: The limits on the speed, as recorded per sample in ``TimedTrajectory.binding``.
+LIMITS = ("v_max", "turn rate", "lateral acceleration", "width", "squat")
 
 
 @dataclass(frozen=True)
@@ -48,6 +55,10 @@ class TimedTrajectory:
     jerk: np.ndarray
     turn_rate: np.ndarray
     v_lim: np.ndarray
+    #: per sample: index into ``LIMITS`` of the limit that binds there
+    binding: np.ndarray | None = None
+    #: per sample: charted depth (m, plus tide; NaN where not charted)
+    depth: np.ndarray | None = None
 
     @property
     def duration(self) -> float:
@@ -57,23 +68,61 @@ class TimedTrajectory:
     def xy(self) -> np.ndarray:
         return np.column_stack([self.x, self.y])
 
-    def as_rows(self) -> list[dict[str, float]]:
-        cols = ("t", "s", "x", "y", "heading", "speed", "acceleration", "jerk", "turn_rate")
+    def as_rows(self) -> list[dict[str, Any]]:
+        cols = ("t", "s", "x", "y", "heading", "speed", "acceleration", "jerk", "turn_rate",
+                "v_lim")
         arrays = [getattr(self, c) for c in cols]
-        return [dict(zip(cols, (float(a[i]) for a in arrays), strict=True))
-                for i in range(len(self.t))]
+        rows: list[dict[str, Any]] = [dict(zip(cols, (float(a[i]) for a in arrays), strict=True))
+                                      for i in range(len(self.t))]
+        for i, row in enumerate(rows):
+            if self.depth is not None:
+                row["depth"] = float(self.depth[i]) if math.isfinite(self.depth[i]) else None
+            if self.binding is not None:
+                row["limit"] = LIMITS[int(self.binding[i])]
+        return rows
+
+    def stretches(self) -> list[tuple[float, float, str]]:
+        """(from s, to s in m, binding limit) along the trajectory, merged where equal."""
+        if self.binding is None or len(self.s) == 0:
+            return []
+        out: list[tuple[float, float, str]] = []
+        start = 0
+        for i in range(1, len(self.s) + 1):
+            if i == len(self.s) or self.binding[i] != self.binding[start]:
+                out.append((float(self.s[start]), float(self.s[i - 1]),
+                            LIMITS[int(self.binding[start])]))
+                start = i
+        return out
 
 
 def speed_limit(path: SmoothPath, width: np.ndarray, ship: ShipProfile,
-                xi: float = DEFAULT_XI_M, width_floor: float = WIDTH_FLOOR) -> np.ndarray:
-    """v_lim (m/s) at every sample of ``path`` given the DWC ``width`` (m) there."""
+                xi: float = DEFAULT_XI_M, width_floor: float = WIDTH_FLOOR,
+                depth: np.ndarray | None = None) -> np.ndarray:
+    """v_lim (m/s) at every sample of ``path`` given the DWC ``width`` (m) there (and the
+    charted ``depth``, m, for the squat limit)."""
+    return speed_limits(path, width, ship, xi, width_floor, depth)[0]
+
+
+def speed_limits(path: SmoothPath, width: np.ndarray, ship: ShipProfile,
+                 xi: float = DEFAULT_XI_M, width_floor: float = WIDTH_FLOOR,
+                 depth: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """v_lim (m/s) at every sample of ``path`` and the index into ``LIMITS`` of the limit
+    that binds there; the squat limit applies where ``depth`` (m) is charted and the ship's
+    draft is known."""
     k = np.abs(path.curvature)
+    n = len(path.s)
     with np.errstate(divide="ignore"):
-        lim = np.minimum(ship.v_max, ship.r_max / k)
-        if ship.a_lat_max is not None:
-            lim = np.minimum(lim, np.sqrt(ship.a_lat_max / k))
-    v_width = ship.v_max * np.clip(np.asarray(width, float) / xi, width_floor, 1.0)
-    return np.minimum(lim, v_width)
+        each = [np.full(n, ship.v_max), ship.r_max / k,
+                np.sqrt(ship.a_lat_max / k) if ship.a_lat_max is not None else np.full(n, np.inf),
+                ship.v_max * np.clip(np.asarray(width, float) / xi, width_floor, 1.0)]
+    if depth is not None and ship.draft is not None:
+        each.append(squat_speed_limit(np.asarray(depth, float), 2.0 * np.asarray(width, float),
+                                      ship.beam, ship.draft, ship.ukc, ship.block_coefficient))
+    else:
+        each.append(np.full(n, np.inf))
+    stack = np.vstack(each)
+    binding = np.argmin(stack, axis=0)
+    return stack[binding, np.arange(n)], binding
 
 
 def _change_distance(v1: float, v2: float, a: float, j: float) -> float:
@@ -128,11 +177,13 @@ def _runs(s: np.ndarray, lim: np.ndarray, v_max: float, min_run: float) -> list[
 
 def time_parameterise(path: SmoothPath, width: np.ndarray, ship: ShipProfile,
                       xi: float = DEFAULT_XI_M, dt: float = 0.5, v_start: float = 0.0,
-                      v_end: float = 0.0, min_run: float = 20.0) -> TimedTrajectory:
-    """Jerk-limited trajectory along ``path`` (see module docstring), sampled every ``dt`` s."""
+                      v_end: float = 0.0, min_run: float = 20.0,
+                      depth: np.ndarray | None = None) -> TimedTrajectory:
+    """Jerk-limited trajectory along ``path`` (see module docstring), sampled every ``dt`` s;
+    ``depth`` (m) at the path's samples adds the squat limit."""
     if not (dt > 0 and math.isfinite(dt)):
         raise ParameterError(f"dt must be positive, got {dt}")
-    lim = speed_limit(path, width, ship, xi)
+    lim, bind = speed_limits(path, width, ship, xi, depth=depth)
     if v_start > lim[0] + 1e-9 or v_end > lim[-1] + 1e-9 or v_start < 0 or v_end < 0:
         raise ParameterError("start/end speed outside [0, v_lim] at the path's ends")
     runs = _runs(path.s, lim, ship.v_max, min_run)
@@ -172,5 +223,7 @@ def time_parameterise(path: SmoothPath, width: np.ndarray, ship: ShipProfile,
     y = np.interp(s_out, path.s, path.xy[:, 1])
     heading = np.interp(s_out, path.s, path.heading)
     kappa = np.interp(s_out, path.s, path.curvature)
+    near = np.clip(np.searchsorted(path.s, s_out), 0, len(path.s) - 1)
     return TimedTrajectory(t, s_out, x, y, heading, v_out, a_out, jerk, kappa * v_out,
-                           np.interp(s_out, path.s, lim))
+                           np.interp(s_out, path.s, lim), bind[near],
+                           None if depth is None else np.asarray(depth, float)[near])
