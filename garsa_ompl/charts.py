@@ -403,7 +403,22 @@ class _Explainer:
         at local points ``xy`` (n, 2); NaN where no depth area is charted."""
         xy = np.asarray(xy, float).reshape(-1, 2)
         out = np.full(len(xy), np.nan)
-        pts, polys = self._tree.query(shapely.points(xy), predicate="intersects")
+        # bounding boxes from the R-tree, then each candidate polygon (prepared) tests its
+        # points at once: far faster than a predicate query of complex polygons point by point
+        pts, polys = self._tree.query(shapely.points(xy))
+        if len(pts) == 0:
+            return out
+        hit = np.zeros(len(pts), bool)
+        geoms = self._tree.geometries
+        order = np.argsort(polys, kind="stable")
+        pts, polys = pts[order], polys[order]
+        starts = np.flatnonzero(np.r_[True, polys[1:] != polys[:-1]])
+        for a, b in zip(starts, np.r_[starts[1:], len(polys)], strict=True):
+            poly = geoms[polys[a]]
+            shapely.prepare(poly)
+            sel = pts[a:b]
+            hit[a:b] = shapely.intersects_xy(poly, xy[sel, 0], xy[sel, 1])
+        pts, polys = pts[hit], polys[hit]
         if len(pts) == 0:
             return out
         band = self._band[polys]
@@ -413,8 +428,7 @@ class _Explainer:
         depth = np.where(np.isfinite(self._depth[polys]), self._depth[polys], np.inf)
         low = np.full(len(xy), np.inf)
         np.minimum.at(low, pts[keep], depth[keep])
-        out = np.where(np.isfinite(low), low + self._tide, np.nan)
-        return out
+        return np.where(np.isfinite(low), low + self._tide, np.nan)
 
     def blocking(self) -> list[Overhead]:
         """The overhead structures too low for the ship (cut out of the water)."""

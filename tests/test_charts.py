@@ -328,3 +328,25 @@ def test_squat_limits_the_speed_in_the_shallow_dredged_channel_not_in_the_bay(ta
     assert min(r["depth"] for r in tr.as_rows()) == pytest.approx(8.5)
     high = read_map(tacoma_dir, ship=ship, tide=2.0)
     assert high.depth_at(np.array([s]))[0] == pytest.approx(ww.depth_at(np.array([s]))[0] + 2)
+
+
+def test_charted_depth_at_points_is_the_larger_scale_cells_least_depth(tacoma_dir):
+    """depth_at against a point-by-point brute force over the depth areas."""
+    from garsa_ompl.ship import ShipProfile
+
+    ww = read_map(tacoma_dir, ship=ShipProfile(draft=4.0))
+    ex = ww.explain
+    xmin, ymin, xmax, ymax = ww.water.bounds
+    rng = np.random.default_rng(5)
+    xy = np.column_stack([rng.uniform(xmin, xmax, 300), rng.uniform(ymin, ymax, 300)])
+    got = ww.depth_at(xy)
+    polys = ex._tree.geometries
+    for (x, y), d in zip(xy, got, strict=True):
+        inside = [k for k, p in enumerate(polys) if p.intersects(shapely.Point(x, y))]
+        if not inside:
+            assert np.isnan(d)
+            continue
+        top = max(ex._band[k] for k in inside)
+        vals = [ex._depth[k] for k in inside if ex._band[k] == top]
+        assert d == pytest.approx(min(vals))
+    assert np.isfinite(got).sum() > 30
