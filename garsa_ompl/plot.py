@@ -147,12 +147,29 @@ def plot_comparison(network: RouteNetwork, paths: dict[str, np.ndarray],
 
 
 def plot_trajectory(traj: Any, out: str | Path, v_lim: bool = True) -> Path:
-    """Speed (with v_lim) and turn-rate profiles of a trajectory; PNG to ``out``."""
+    """Speed (with v_lim, shaded by the limit that binds) and turn-rate profiles of a
+    trajectory; PNG to ``out``."""
+    from .trajectory.ruckig_profile import LIMITS
+
     fig = _figure(figsize=(10, 5), dpi=110)
     a1, a2 = fig.subplots(2, 1, sharex=True)
     a1.plot(traj.t, traj.speed, lw=1.4, label="speed")
     if v_lim:
         a1.plot(traj.t, traj.v_lim, lw=1, ls="--", color="k", label="v_lim(s)")
+    binding = getattr(traj, "binding", None)
+    if binding is not None and len(binding):
+        shades = {"turn rate": "#fdd0a2", "lateral acceleration": "#fdae6b", "width": "#c6dbef",
+                  "squat": "#c7e9c0"}
+        seen: set[str] = set()
+        start = 0
+        for i in range(1, len(binding) + 1):
+            if i == len(binding) or binding[i] != binding[start]:
+                name = LIMITS[int(binding[start])]
+                if name in shades:
+                    a1.axvspan(traj.t[start], traj.t[i - 1], color=shades[name], lw=0,
+                               label=None if name in seen else f"{name} binds")
+                    seen.add(name)
+                start = i
     a1.set_ylabel("speed (m/s)")
     a1.legend(fontsize=8)
     a1.grid(alpha=0.3)
