@@ -219,13 +219,27 @@ def paused_gc() -> Iterator[None]:
 def medial_axis(
     water: Polygon | MultiPolygon, ds: float = 1.0, grid_m: float = 1e-4
 ) -> MedialAxis:
-    """Exact medial axis of ``water`` (local metres), to be sampled every ``ds`` m at most.
+    """Exact medial axis of the water: every point's clearance is the DWC there.
 
-    ``grid_m`` is the integer grid of the Voronoi construction (m); it is coarsened
-    automatically for maps too large for 32-bit coordinates at that grid. Four steps: the
-    boundary on the integer grid (:func:`_grid_boundary`), the primary edges of its segment
-    Voronoi diagram (:func:`_primary_edges`), those in water (:func:`_in_water`), and their
-    closed-form geometry (:func:`_edge_geometry`).
+    Parameters
+    ----------
+    water : Polygon or MultiPolygon
+        Local metres, islands as holes.
+    ds : float
+        Largest spacing (m) of the samples :meth:`MedialAxis.sample` gives.
+    grid_m : float
+        The integer grid of the Voronoi construction (m); coarsened automatically for maps
+        too large for 32-bit coordinates at that grid.
+
+    Returns
+    -------
+    MedialAxis
+        Vertices with their exact clearance (m), edges with exact length (m) and closed-form
+        geometry (straight bisectors and parabolic arcs).
+
+    Four steps: the boundary on the integer grid (:func:`_grid_boundary`), the primary edges of
+    its segment Voronoi diagram (:func:`_primary_edges`), those in water (:func:`_in_water`),
+    and their closed-form geometry (:func:`_edge_geometry`).
     """
     if not (ds > 0.0 and math.isfinite(ds)):
         raise ParameterError(f"ds must be a positive number of metres, got {ds}")

@@ -315,11 +315,11 @@ class WidthField:
     # -- scalar queries (OMPL callbacks) ------------------------------------------------------
     def clearance(self, x: float, y: float) -> float:
         """Interpolated signed clearance (m) at local point (x, y); -inf off the grid."""
-        return float(self._kernels.value_at(self._tables["clearance"], x, y, -math.inf))
+        return float(self._kernels.fast.value_at(self._tables["clearance"], x, y, -math.inf))
 
     def dwc(self, x: float, y: float) -> float:
         """Interpolated DWC (m) at local point (x, y); 0 off the grid."""
-        return float(self._kernels.value_at(self._tables["dwc"], x, y, 0.0))
+        return float(self._kernels.fast.value_at(self._tables["dwc"], x, y, 0.0))
 
     # -- vectorised queries ----------------------------------------------------------------------
     def clearance_many(self, xy: np.ndarray) -> np.ndarray:

@@ -178,39 +178,37 @@ def integrate_straight(table: Any, x1: float, y1: float, x2: float, y2: float) -
     return total
 
 
-# Pure-Python versions, always available (tests compare the compiled ones against them):
-# bound to a snapshot of this module's names, so that they keep calling each other, not the
-# compiled pieces that replace the module's names below.
-_PURE = dict(globals())
+#: The kernels by name.
+NAMES = ("locate", "value_at", "margin_at", "trace_step", "trace_fraction", "trace_straight",
+         "integrand_step", "integrate_straight")
+#: The pure-Python kernels (this module's own functions, which call each other), always
+#: available; the tests compare the compiled ones against them.
+PYTHON: dict[str, Any] = {name: globals()[name] for name in NAMES}
 
 
-def _python(f: Any) -> Any:
-    return types.FunctionType(f.__code__, _PURE, f.__name__, f.__defaults__)
-
-
-PYTHON = {f.__name__: _python(f) for f in (locate, value_at, margin_at, trace_step,
-                                            trace_fraction, trace_straight, integrand_step,
-                                            integrate_straight)}
-_PURE.update(PYTHON)  # the pure versions call each other, never the compiled ones
-
-COMPILED = False
-if os.environ.get("GARSA_OMPL_NO_NUMBA", "") in ("", "0"):
+def _compiled() -> dict[str, Any] | None:
+    """numba-compiled copies of the kernels, bound to a namespace of their own in which every
+    kernel name leads to its compiled copy (so that they call each other compiled), leaving
+    this module's names as they are; None without numba (or with GARSA_OMPL_NO_NUMBA=1)."""
+    if os.environ.get("GARSA_OMPL_NO_NUMBA", "") not in ("", "0"):
+        return None
     try:
         import numba
     except ImportError:  # the `fast` extra is not installed: plain Python
-        pass
-    else:
-        _jit = numba.njit(cache=True, nogil=True)
-        # the module's own functions, whose names now lead to the compiled pieces
-        locate = _jit(locate)
-        value_at = _jit(value_at)
-        margin_at = _jit(margin_at)
-        trace_step = _jit(trace_step)
-        integrand_step = _jit(integrand_step)
-        trace_fraction = _jit(trace_fraction)
-        trace_straight = _jit(trace_straight)
-        integrate_straight = _jit(integrate_straight)
-        COMPILED = True
+        return None
+    jit = numba.njit(cache=True, nogil=True)
+    namespace = dict(globals())
+    for name in NAMES:
+        f = PYTHON[name]
+        namespace[name] = jit(types.FunctionType(f.__code__, namespace, name, f.__defaults__))
+    return {name: namespace[name] for name in NAMES}
+
+
+_FAST = _compiled()
+COMPILED = _FAST is not None
+#: The kernels to call: compiled where numba is installed, else the pure ones
+#: (``kernels.fast.trace_straight(table, x1, y1, x2, y2)``).
+fast = types.SimpleNamespace(**(_FAST if _FAST is not None else PYTHON))
 
 
 def make_table(tile_index: np.ndarray, values: np.ndarray, x0: float, y0: float, res: float,
@@ -260,8 +258,8 @@ def _warm() -> None:
     index = np.zeros((1, 1))
     one = make_table(index, np.ones((1, 3, 3)), 0.0, 0.0, 1.0, (0.1, 10.0, 2.2))
     two = make_table(index, np.ones((1, 3, 3, 2)), 0.0, 0.0, 1.0, (0.1, 10.0, 1.0, 0.0))
-    trace_straight(one, 0.1, 0.1, 1.5, 1.5)
-    trace_fraction(one, 0.1, 0.1, 1.5, 1.5)
-    value_at(one, 0.5, 0.5, 0.0)
-    integrate_straight(two, 0.1, 0.1, 1.5, 1.5)
+    fast.trace_straight(one, 0.1, 0.1, 1.5, 1.5)
+    fast.trace_fraction(one, 0.1, 0.1, 1.5, 1.5)
+    fast.value_at(one, 0.5, 0.5, 0.0)
+    fast.integrate_straight(two, 0.1, 0.1, 1.5, 1.5)
     _WARM = True

@@ -64,13 +64,13 @@ def test_compiled_kernels_compute_what_the_python_ones_do(harbour_si, harbour_fi
     py = kernels.PYTHON
     segs = _segments(harbour_field, 3000, 1)
     for seg in segs.tolist():
-        assert kernels.integrate_straight(f_table, *seg) == pytest.approx(
+        assert kernels.fast.integrate_straight(f_table, *seg) == pytest.approx(
             py["integrate_straight"](f_list, *seg), rel=1e-12, abs=1e-9)
-        assert kernels.trace_straight(m_table, *seg) is py["trace_straight"](m_list, *seg)
-        assert kernels.trace_fraction(m_table, *seg) == pytest.approx(
+        assert kernels.fast.trace_straight(m_table, *seg) is py["trace_straight"](m_list, *seg)
+        assert kernels.fast.trace_fraction(m_table, *seg) == pytest.approx(
             py["trace_fraction"](m_list, *seg), rel=1e-12, abs=1e-12)
     # both answers occur, so the comparison means something
-    valid = [kernels.trace_straight(m_table, *seg) for seg in segs]
+    valid = [kernels.fast.trace_straight(m_table, *seg) for seg in segs]
     assert any(valid) and not all(valid)
 
 
@@ -121,7 +121,7 @@ def test_jumps_skip_only_water_with_a_flat_integrand(harbour_si, harbour_field):
     for m in rng.uniform([x0, y0], [x1, y1], (4000, 2)):
         if field.clearance(*m) < 2.0 * field.res:
             continue
-        free = kernels.value_at(zone, *m, -math.inf) - obj.zone_slack
+        free = kernels.fast.value_at(zone, *m, -math.inf) - obj.zone_slack
         if free <= 0:
             continue
         # points on circles up to the reach, including its rim
@@ -130,7 +130,7 @@ def test_jumps_skip_only_water_with_a_flat_integrand(harbour_si, harbour_field):
         ang = rng.uniform(0, 2 * math.pi, 64)
         q = m + np.column_stack([r * np.cos(ang), r * np.sin(ang)])
         for x, y in q:
-            assert kernels.value_at(f, x, y, math.inf) == pytest.approx(obj.length_weight,
+            assert kernels.fast.value_at(f, x, y, math.inf) == pytest.approx(obj.length_weight,
                                                                         abs=1e-12)
             checked += 1
     assert checked > 2000

@@ -18,7 +18,7 @@ Reeds-Shepp) otherwise; ``motionCostHeuristic`` is ``length_weight`` times the s
 distance, a lower bound. Where the field's clearance exceeds xi by more than the reach of a
 step (plus the field's interpolation slack), the integrand is exactly ``length_weight`` all
 round and the integral jumps ahead, so a motion through open water costs a few lookups however
-long it is. Straight motions run through ``kernels.integrate_straight`` (compiled with numba
+long it is. Straight motions run through ``kernels.fast.integrate_straight`` (compiled with numba
 when the ``fast`` extra is installed).
 """
 
@@ -114,7 +114,7 @@ class DynamicWidthObjective(ob.OptimizationObjective):
         if self._straight:
             x1, y1 = self._xy(s1)
             x2, y2 = self._xy(s2)
-            return ob.Cost(kernels.integrate_straight(self._table, x1, y1, x2, y2))
+            return ob.Cost(kernels.fast.integrate_straight(self._table, x1, y1, x2, y2))
         return ob.Cost(self._curve_cost(s1, s2))
 
     def _curve_cost(self, s1: Any, s2: Any) -> float:
@@ -123,7 +123,7 @@ class DynamicWidthObjective(ob.OptimizationObjective):
         if length == 0.0:
             return 0.0
         table, step, inv_len = self._table, self.step / self.unit, 1.0 / length
-        step_at = kernels.integrand_step
+        step_at = kernels.fast.integrand_step
         total = 0.0
         s = 0.0
         while s < length:
@@ -160,7 +160,7 @@ class DynamicWidthObjective(ob.OptimizationObjective):
 
 def _straight_motion_cost(table: Any) -> Any:
     """``motionCost`` for RealVector states over ``table``, closed over its data."""
-    integrate = kernels.integrate_straight
+    integrate = kernels.fast.integrate_straight
     cost = ob.Cost
 
     def motion_cost(s1: Any, s2: Any) -> Any:

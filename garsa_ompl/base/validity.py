@@ -88,7 +88,7 @@ class WidthValidityChecker(ob.StateValidityChecker):
         self.margin_table = self.field.cached(
             ("margin table", id(tiles), self.unit),
             lambda: self.field.table(tiles / self.unit, unit=self.unit))
-        table, at = self.margin_table, kernels.margin_at
+        table, at = self.margin_table, kernels.fast.margin_at
         if type(self).isValid is WidthValidityChecker.isValid:
             # OMPL finds the instance's attribute before the class's: the same check as
             # isValid below, without its attribute look-ups
@@ -97,17 +97,17 @@ class WidthValidityChecker(ob.StateValidityChecker):
 
     def isValid(self, state: Any) -> bool:  # noqa: N802 (OMPL's name)
         x, y = self._xy(state)
-        return bool(kernels.margin_at(self.margin_table, x, y) >= 0.0)
+        return bool(kernels.fast.margin_at(self.margin_table, x, y) >= 0.0)
 
     def clearance(self, state: Any) -> float:
         """Distance (m, conservative) from the state to the nearest invalid state."""
         x, y = self._xy(state)
-        return float(kernels.margin_at(self.margin_table, x, y)) * self.unit
+        return float(kernels.fast.margin_at(self.margin_table, x, y)) * self.unit
 
     def margin_at(self, x: float, y: float) -> float:
         """Margin (m) above the validity threshold at local point (x, y) m; < 0 invalid."""
         u = self.unit
-        return float(kernels.margin_at(self.margin_table, x / u, y / u)) * u
+        return float(kernels.fast.margin_at(self.margin_table, x / u, y / u)) * u
 
     def margin_many(self, xy: np.ndarray) -> np.ndarray:
         """Margins (m) at (n, 2) points, vectorised; -inf off the grid."""
@@ -152,8 +152,8 @@ class ClearanceMotionValidator(ob.MotionValidator):
         x1, y1 = self._xy(s1)
         x2, y2 = self._xy(s2)
         if self._straight:
-            return bool(kernels.trace_straight(self._table, x1, y1, x2, y2))
-        if kernels.margin_at(self._table, x2, y2) < 0.0:
+            return bool(kernels.fast.trace_straight(self._table, x1, y1, x2, y2))
+        if kernels.fast.margin_at(self._table, x2, y2) < 0.0:
             return False
         return self._curve_fraction(s1, s2) >= 1.0
 
@@ -163,7 +163,7 @@ class ClearanceMotionValidator(ob.MotionValidator):
         if self._straight:
             x1, y1 = self._xy(s1)
             x2, y2 = self._xy(s2)
-            frac = float(kernels.trace_fraction(self._table, x1, y1, x2, y2))
+            frac = float(kernels.fast.trace_fraction(self._table, x1, y1, x2, y2))
         else:
             frac = self._curve_fraction(s1, s2)
         if frac >= 1.0:
@@ -174,18 +174,18 @@ class ClearanceMotionValidator(ob.MotionValidator):
     def _curve_fraction(self, s1: Any, s2: Any) -> float:
         """Along the space's own curve: the same steps as ``trace_fraction``."""
         table = self._table
-        end_ok = kernels.margin_at(table, *self._xy(s2)) >= 0.0
+        end_ok = kernels.fast.margin_at(table, *self._xy(s2)) >= 0.0
         length = self._space.distance(s1, s2)
         t = last = 0.0
         x, y = self._xy(s1)
         while True:
-            m = kernels.margin_at(table, x, y)
+            m = kernels.fast.margin_at(table, x, y)
             if not (m >= 0.0):
                 return last
             last = t
             if length == 0.0:
                 return 1.0 if end_ok else 0.0
-            t += kernels.trace_step(table, m) / length
+            t += kernels.fast.trace_step(table, m) / length
             if t >= 1.0:
                 return 1.0 if end_ok else last
             self._space.interpolate(s1, s2, t, self._scratch)
@@ -211,8 +211,8 @@ def _fill_last_valid(space: Any, s1: Any, s2: Any, frac: float, out: Any) -> Non
 
 def _straight_check(table: Any, space: Any) -> Any:
     """``checkMotion`` for RealVector states over ``table``, closed over its data."""
-    trace = kernels.trace_straight
-    fraction = kernels.trace_fraction
+    trace = kernels.fast.trace_straight
+    fraction = kernels.fast.trace_fraction
 
     def check_motion(s1: Any, s2: Any, *last_valid: Any) -> bool:
         if last_valid:

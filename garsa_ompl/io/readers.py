@@ -39,9 +39,25 @@ def read_map(
     bridge_openings: bool = False,
     tide: float = 0.0,
 ) -> Waterway:
-    """Any supported map, told apart by content: S-57 cells or ENC folders (need
-    ``draft``), GeoJSON, or another OGR vector file (``layer``/``where`` select the water
-    polygons); depths in m.
+    """Read any supported map, told apart by content.
+
+    Parameters
+    ----------
+    paths : path or list of paths
+        S-57 cells or ENC folders (need ``draft``), a GeoJSON file, or another OGR vector
+        file (``layer`` and ``where``, an OGR SQL filter, select the water polygons).
+    draft, ukc : float
+        Charts: the ship's draft and under-keel clearance (m); water shallower than their sum
+        (after ``tide``) is not navigable.
+    repair : bool
+        Repair invalid polygons instead of refusing them.
+    hazard_buffer, structure_buffer : float
+        Charts: safety radius (m) round shallow hazards and round piers and pontoons.
+
+    Returns
+    -------
+    Waterway
+        The navigable water in its local metric frame (m).
 
     ``ship`` (a :class:`~garsa_ompl.ship.ShipProfile`) supplies ``draft`` and ``ukc`` (m)
     instead of the keywords, and its ``air_draft`` and ``air_margin`` (m) for the charts'
