@@ -38,6 +38,12 @@ _OVERHEAD_LAYERS = ("BRIDGE", "CBLOHD", "PIPOHD", "CONVYR")
 #: CATBRG values of opening bridges: opening, swing, lifting, bascule, draw, transporter.
 _OPENING_BRIDGES = {2, 3, 4, 5, 7, 8}
 DEFAULT_AIR_MARGIN_M = 1.0
+#: Fairways (areas) and recommended tracks and navigation lines (lines), S-57 classes.
+_FAIRWAY_LAYERS = ("FAIRWY",)
+_TRACK_LAYERS = ("RECTRC", "NAVLNE")
+#: Half-width (m) of the band along a recommended track or navigation line that counts as
+#: "along" it.
+TRACK_BAND_M = 50.0
 #: Width (m) of the cut an overhead line (a cable, a bridge drawn as a line) makes in the water.
 OVERHEAD_LINE_CUT_M = 2.0
 
@@ -279,8 +285,12 @@ def read_enc(
         cov_g, cov_f = _read_layer(cell.path, "M_COVR", ["CATCOV"])
         coverage = [g for g, c in zip(cov_g, cov_f["CATCOV"], strict=True)
                     if g is not None and c == 1]
+        lanes = [g for layer in _FAIRWAY_LAYERS
+                 for g in _read_layer(cell.path, layer, [])[0] if g is not None]
+        lanes += [g for layer in _TRACK_LAYERS
+                  for g in _read_layer(cell.path, layer, [])[0] if g is not None]
         raw.append((cell, band, depth_geoms, depth_ok, (areas, lines), hazards, coverage,
-                    depth_val, _read_overheads(cell.path)))
+                    depth_val, _read_overheads(cell.path), lanes))
 
     # One local UTM frame for all cells.
     all_depth = shapely.union_all([g for r in raw for g in r[2]])
@@ -298,8 +308,12 @@ def read_enc(
     higher: list[Any] = []
     deep_before_buffers = False
     overheads: list[Overhead] = []
-    for _cell, _band, depth_geoms, depth_ok, blocked, hazards, coverage, _, over in sorted(
+    fairway_parts: list[Any] = []
+    for _cell, _band, depth_geoms, depth_ok, blocked, hazards, coverage, _, over, lanes in sorted(
             raw, key=lambda r: -r[1]):
+        for g in loc(lanes):
+            fairway_parts.append(g if g.geom_type in ("Polygon", "MultiPolygon")
+                                 else g.buffer(TRACK_BAND_M, quad_segs=4))
         ok = [g for g, k in zip(loc(depth_geoms), depth_ok, strict=True) if k]
         cov = shapely.union_all(loc(coverage)) if coverage else shapely.union_all(
             loc(depth_geoms))
@@ -355,7 +369,9 @@ def read_enc(
                     explain=_Explainer(depth_polys, depth_vals, depth_bands, higher, draft,
                                        ukc, overheads, air, tide),
                     overheads=tuple(o for o in overheads if o.geometry.intersects(merged)
-                                    or o.blocks))
+                                    or o.blocks),
+                    fairways=(polygonal_part(shapely.union_all(fairway_parts))
+                              if fairway_parts else None))
 
 
 #: Gaps narrower than twice this (m) along a coverage seam between cells are closed.

@@ -28,6 +28,7 @@ from .charts import (
 from .errors import GarsaError, MapError, ParameterError
 from .export import (
     assessment_json,
+    fairway_share,
     feature_collection,
     leg_speeds_kn,
     network_features,
@@ -213,6 +214,8 @@ def _parser() -> argparse.ArgumentParser:
                     "route offers that every point of the path keeps (default %(default)s)")
     pl.add_argument("--verbose", action="store_true", help="print the time of each stage")
     pl.add_argument("--seed", type=int, help="OMPL random seed")
+    pl.add_argument("--prefer-fairways", action="store_true", help="ENC: water in fairways "
+                    "and along recommended tracks costs less (the planner leans towards them)")
     pl.add_argument("--objective", choices=tuple(_objectives()), default="dwc",
                     help="optimisation objective: dwc (clearance and DWC, default) or length "
                     "(OMPL's path length, the plain baseline; with --no-corridor)")
@@ -402,6 +405,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         res = plan(net, tuple(s_local), tuple(g_local), ship=ship, planner=args.planner,
                    time_limit=args.time, iterations=args.iterations, seed=args.seed,
                    xi=xi, objective=args.objective, corridor=not args.no_corridor,
+                   prefer_fairways=args.prefer_fairways,
                    start_heading=start_heading,
                    goal_heading=goal_heading, keep=args.keep)
     stages.times.pop("plan")
@@ -524,11 +528,13 @@ def _print_table(waterway: Waterway, net: RouteNetwork, result: Assessment, xi: 
     lows = [overhead_clearance(waterway, r.xy) for r in result.routes]
     under = any(low is not None for low in lows)
     charted = getattr(waterway.explain, "depth_at", None) is not None
+    shares = [fairway_share(waterway, r.xy) for r in result.routes]
+    lanes = any(v is not None for v in shares)
     depths = [float(np.nanmin(waterway.depth_at(r.xy))) if charted else math.nan
               for r in result.routes]
     print(f"{'route':>5}  {'mean DWC (m)':>12}  {'min DWC (m)':>11}  {'length (m)':>10}  "
           f"{'SPI':>9}  {'variants':>8}" + (f"  {'depth (m)':>9}" if charted else "")
-          + (f"  {'under (m)':>9}" if under else ""))
+          + (f"  {'under (m)':>9}" if under else "") + (f"  {'fairway':>7}" if lanes else ""))
     for i, r in enumerate(result.routes):
         spi = spi_text(r.spi)
         mark = "*" if result.dominated and result.dominated[i] else " "
@@ -539,9 +545,12 @@ def _print_table(waterway: Waterway, net: RouteNetwork, result: Assessment, xi: 
             extra += "  " + ("-" if low is None else "n/c" if not math.isfinite(low[0])
                             else f"{low[0]:.1f}").rjust(9)
         print(f"{i + 1:>5}  {r.mean_dwc:>12.0f}  {r.min_dwc:>11.0f}  {r.length:>10.0f}  "
-              f"{spi:>9}{mark} {n:>8}{extra}")
+              f"{spi:>9}{mark} {n:>8}{extra}"
+              + (f"  {100 * (shares[i] or 0.0):>6.0f}%" if lanes else ""))
     if charted:
         print("depth: the least charted depth under the route (DRVAL1, plus --tide)")
+    if lanes:
+        print("fairway: share of the route in charted fairways or along recommended tracks")
     if under:
         print("under: the lowest charted vertical clearance the route passes under (m above "
               "the chart's vertical datum; n/c: not charted)")

@@ -33,6 +33,8 @@ def route_record(waterway: Waterway, route: Route, rank: int) -> dict[str, Any]:
         "spi": spi_json(route.spi),
         **_overhead_field(waterway, route),
         **_depth_field(waterway, route),
+        **({} if (share := fairway_share(waterway, route.xy)) is None
+           else {"fairway_share": round(share, 4)}),
         "geometry": _round(waterway.to_map(route.xy), waterway.map_crs.is_geographic),
     }
 
@@ -251,3 +253,14 @@ def _depth_field(waterway: Waterway, route: Route) -> dict[str, Any]:
         return {}
     d = waterway.depth_at(route.xy)
     return {"min_depth_m": round(float(np.nanmin(d)), 2) if np.isfinite(d).any() else None}
+
+
+def fairway_share(waterway: Waterway, xy: np.ndarray) -> float | None:
+    """Share (0-1) of a polyline's length (m) inside the chart's fairways and along its
+    recommended tracks; None on maps without them."""
+    if waterway.fairways is None:
+        return None
+    import shapely
+
+    line = shapely.LineString(xy)
+    return float(line.intersection(waterway.fairways).length / max(line.length, 1e-9))

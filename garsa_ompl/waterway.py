@@ -71,6 +71,9 @@ class Waterway:
     #: Charted overhead structures over the water (bridges, cables, pipelines, conveyors):
     #: the ones too low for the ship are already cut out of ``water``; see ``charts.Overhead``.
     overheads: tuple[Any, ...] = ()
+    #: Charted fairways and the bands along recommended tracks and navigation lines (local m),
+    #: or None.
+    fairways: Any = None
 
     def __post_init__(self) -> None:
         shapely.prepare(self.water)

@@ -350,3 +350,17 @@ def test_charted_depth_at_points_is_the_larger_scale_cells_least_depth(tacoma_di
         vals = [ex._depth[k] for k in inside if ex._band[k] == top]
         assert d == pytest.approx(min(vals))
     assert np.isfinite(got).sum() > 30
+
+
+def test_routes_report_their_share_in_fairways(tacoma_dir):
+    from garsa_ompl.export import fairway_share, route_record
+    from garsa_ompl.ship import ShipProfile
+
+    ww = read_map(tacoma_dir, ship=ShipProfile(draft=8.0))
+    assert ww.fairways is not None and ww.fairways.area > 1e5  # Blair, Hylebos, tracks
+    net = build_network(ww)
+    route = assess(net, _local(ww, TACOMA_BAY), _local(ww, TACOMA_CHANNEL)).routes[0]
+    share = fairway_share(ww, route.xy)
+    inside = shapely.LineString(route.xy).intersection(ww.fairways).length
+    assert share == pytest.approx(inside / route.length) and 0.3 < share < 1.0
+    assert route_record(ww, route, 1)["fairway_share"] == pytest.approx(share, abs=1e-4)

@@ -337,3 +337,34 @@ def test_motion_validator_reports_the_last_valid_point(shortcut_net):
     b[0], b[1] = 500.0, 200.0  # a valid motion leaves the pair alone
     last = [space.allocState(), -1.0]
     assert validator.checkMotion(a, b, last) is True and last[1] == -1.0
+
+
+def test_the_fairway_discount_lowers_the_cost_there_and_stops_the_jumps(harbour_net):
+    """--prefer-fairways: inside the fairway the integrand is FAIRWAY_DISCOUNT of the plain
+    one, the integral never jumps there, and the heuristic stays a lower bound."""
+    from shapely.geometry import box
+
+    from garsa_ompl.base.objectives import FAIRWAY_DISCOUNT, fairway_discount
+    from garsa_ompl.field import WidthField
+
+    field = WidthField.from_network(harbour_net, res=4.0)
+    xmin, ymin, xmax, ymax = harbour_net.waterway.water.bounds
+    lane = box(xmin, ymin, 0.5 * (xmin + xmax), ymax)
+    disc = fairway_discount(field, lane)
+    assert set(np.unique(disc)) == {FAIRWAY_DISCOUNT, 1.0}
+    space = bounded(ob.RealVectorStateSpace(2), field)
+    si = ob.SpaceInformation(space)
+    si.setup()
+    plain = DynamicWidthObjective(si, field, xi=70.0)
+    cheap = DynamicWidthObjective(si, field, xi=70.0, discount=disc)
+    gx, gy = field.node_xy()
+    wet = (field.clearance_tiles > 5.0) & (disc < 1.0)
+    pts = np.column_stack([gx[wet], gy[wet]])[:500]
+    assert np.allclose(cheap.integrand_many(pts), FAIRWAY_DISCOUNT * plain.integrand_many(pts))
+    assert np.all(cheap.zone_tiles[disc < 1.0] < -1e8)  # no jump ahead in the fairway
+    # a motion in the fairway costs the discounted integral, and at least the heuristic
+    s1, s2 = space.allocState(), space.allocState()
+    a, b = pts[0], pts[min(40, len(pts) - 1)]
+    s1[0], s1[1], s2[0], s2[1] = float(a[0]), float(a[1]), float(b[0]), float(b[1])
+    assert cheap.motionCost(s1, s2).value() <= plain.motionCost(s1, s2).value() + 1e-9
+    assert cheap.motionCostHeuristic(s1, s2).value() <= cheap.motionCost(s1, s2).value() + 1e-9

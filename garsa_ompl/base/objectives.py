@@ -59,7 +59,10 @@ class DynamicWidthObjective(ob.OptimizationObjective):
 
     def __init__(self, si: Any, field: WidthField, xi: float = DEFAULT_XI_M,
                  length_weight: float = DEFAULT_LENGTH_WEIGHT, step: float | None = None,
-                 unit: float = 1.0) -> None:
+                 unit: float = 1.0, discount: np.ndarray | None = None) -> None:
+        """``discount``: per field node, a factor in (0, 1] on the integrand (e.g.
+        ``FAIRWAY_DISCOUNT`` inside charted fairways, 1 elsewhere); where it is below 1 the
+        integral never jumps ahead, and the heuristic is scaled by its minimum."""
         super().__init__(si)
         if not (isinstance(unit, (int, float)) and unit > 0 and math.isfinite(unit)):
             raise ParameterError(f"unit must be a positive number of metres, got {unit!r}")
@@ -74,9 +77,15 @@ class DynamicWidthObjective(ob.OptimizationObjective):
         self.xi = float(xi)
         self.length_weight = float(length_weight)
         self.step = float(step if step is not None else 2.0 * field.res)
+        self.discount = discount
+        tag = None if discount is None else id(discount)
+        self._h_scale = 1.0 if discount is None else float(np.min(discount, initial=1.0))
+        if not (0.0 < self._h_scale <= 1.0):
+            raise ParameterError("discount factors must be in (0, 1]")
         self.integrand_tiles = field.cached(
-            ("integrand", self.xi, self.length_weight),
-            lambda: clearance_integrand(field.clearance_tiles, self.xi, self.length_weight))
+            ("integrand", self.xi, self.length_weight, tag),
+            lambda: clearance_integrand(field.clearance_tiles, self.xi, self.length_weight)
+            * (1.0 if discount is None else discount))
         space = si.getStateSpace()
         self._space = space
         self._straight = isinstance(space, ob.RealVectorStateSpace)
@@ -86,12 +95,15 @@ class DynamicWidthObjective(ob.OptimizationObjective):
         # Free zone: a point whose interpolated clearance exceeds xi by z is at least z - slack
         # from every point whose cell has a node with clearance below xi (field error res,
         # node error res / 4, a cell diagonal sqrt(2) res): there the integrand is flat.
-        self.zone_tiles = field.cached(("zone", self.xi), lambda: field.clearance_tiles - self.xi)
+        self.zone_tiles = field.cached(
+            ("zone", self.xi, tag), lambda: np.where(
+                discount < 1.0, -1e9, field.clearance_tiles - self.xi)
+            if discount is not None else field.clearance_tiles - self.xi)
         self.zone_slack = (1.25 + math.sqrt(2.0)) * field.res
         self._outside = self.length_weight + LAND_PENALTY
         # in state units: integrand per unit, lengths in units (the cost is the same number)
         self._table = field.cached(
-            ("integrand table", self.xi, self.length_weight, self.step, u),
+            ("integrand table", self.xi, self.length_weight, self.step, u, tag),
             lambda: field.table(
                 np.stack([self.integrand_tiles * u, self.zone_tiles / u], axis=-1),
                 (self.length_weight * u, self._outside * u, self.step / u,
@@ -138,7 +150,8 @@ class DynamicWidthObjective(ob.OptimizationObjective):
     def motionCostHeuristic(self, s1: Any, s2: Any) -> Any:  # noqa: N802
         x1, y1 = self._xy(s1)
         x2, y2 = self._xy(s2)
-        return ob.Cost(self.length_weight * self.unit * math.hypot(x2 - x1, y2 - y1))
+        return ob.Cost(self._h_scale * self.length_weight * self.unit
+                       * math.hypot(x2 - x1, y2 - y1))
 
     def integrand_many(self, xy: np.ndarray) -> np.ndarray:
         """The integrand (per metre) at (n, 2) points, vectorised."""
@@ -169,13 +182,27 @@ def _straight_motion_cost(table: Any) -> Any:
     return motion_cost
 
 
+#: Integrand factor inside charted fairways and along recommended tracks (``--prefer-fairways``).
+FAIRWAY_DISCOUNT = 0.7
+
+
+def fairway_discount(field: WidthField, fairways: Any) -> np.ndarray:
+    """Per field node: ``FAIRWAY_DISCOUNT`` inside ``fairways`` (local m), 1 elsewhere."""
+    import shapely
+
+    gx, gy = field.node_xy()
+    inside = shapely.contains_xy(fairways, gx, gy)
+    return np.where(inside, FAIRWAY_DISCOUNT, 1.0)
+
+
 def _width_objective(si: Any, field: WidthField, xi: float, length_weight: float,
-                     unit: float) -> Any:
-    return DynamicWidthObjective(si, field, xi=xi, length_weight=length_weight, unit=unit)
+                     unit: float, **extra: Any) -> Any:
+    return DynamicWidthObjective(si, field, xi=xi, length_weight=length_weight, unit=unit,
+                                 discount=extra.get("discount"))
 
 
 def _length_objective(si: Any, field: WidthField, xi: float, length_weight: float,
-                      unit: float) -> Any:
+                      unit: float, **extra: Any) -> Any:
     return ob.PathLengthOptimizationObjective(si)
 
 
@@ -183,17 +210,19 @@ def _length_objective(si: Any, field: WidthField, xi: float, length_weight: floa
 #: ``(si, field, xi m, length_weight per m, unit m) -> ob.OptimizationObjective``. To add one,
 #: write its class and register a factory here. Objectives with a ``path_cost(xy)`` method
 #: (costs in local metres) also judge the route's own polyline and the leg joins in plan().
-OBJECTIVES: dict[str, Callable[[Any, WidthField, float, float, float], Any]] = {
+OBJECTIVES: dict[str, Callable[..., Any]] = {
     "dwc": _width_objective,      # DynamicWidthObjective: clearance and DWC (the default)
     "length": _length_objective,  # OMPL's path length (the plain baseline)
 }
 
 
 def make_objective(name: str, si: Any, field: WidthField, xi: float = DEFAULT_XI_M,
-                   length_weight: float = DEFAULT_LENGTH_WEIGHT, unit: float = 1.0) -> Any:
+                   length_weight: float = DEFAULT_LENGTH_WEIGHT, unit: float = 1.0,
+                   **extra: Any) -> Any:
     """The registered objective ``name`` (see :data:`OBJECTIVES`) for space information
-    ``si`` over ``field``; ``xi`` in m, ``unit`` metres per state coordinate."""
+    ``si`` over ``field``; ``xi`` in m, ``unit`` metres per state coordinate; ``extra``
+    (e.g. ``discount``) goes to the factory, which may ignore it."""
     if not isinstance(name, str) or name not in OBJECTIVES:
         raise ParameterError(f"unknown objective {name!r}; choose one of "
                              f"{', '.join(OBJECTIVES)}")
-    return OBJECTIVES[name](si, field, xi, length_weight, unit)
+    return OBJECTIVES[name](si, field, xi, length_weight, unit, **extra)

@@ -43,7 +43,12 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from ..base.corridor import CorridorValidityChecker
-from ..base.objectives import DEFAULT_LENGTH_WEIGHT, OBJECTIVES, make_objective
+from ..base.objectives import (
+    DEFAULT_LENGTH_WEIGHT,
+    OBJECTIVES,
+    fairway_discount,
+    make_objective,
+)
 from ..base.validity import ClearanceMotionValidator, WidthValidityChecker, bounded
 from ..errors import (
     GarsaError,
@@ -164,6 +169,7 @@ class PlanRequest:
     start_heading: float | None = None
     goal_heading: float | None = None
     keep: float = KEEP_FRACTION
+    prefer_fairways: bool = False
 
     def __post_init__(self) -> None:
         put = object.__setattr__
@@ -262,7 +268,8 @@ def plan(
         plain baseline, best with ``corridor=False``), ``start_heading``/``goal_heading``
         (rad, counter-clockwise from +x, wrapped; plan in a Dubins space whose turning radius
         is ``ship.v_max / ship.r_max``), ``keep`` (0-1, the share of the offered clearance
-        every state keeps).
+        every state keeps), ``prefer_fairways`` (charts: water in fairways and along
+        recommended tracks costs ``base.objectives.FAIRWAY_DISCOUNT`` of elsewhere).
 
     Returns
     -------
@@ -392,7 +399,7 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
         from_route = from_route or own
     xy = np.concatenate(xy_parts)
     if len(spans) > 1 and request.corridor:
-        xy, _ = _join_legs(field, xy, request, required)
+        xy, _ = _join_legs(network, field, xy, request, required)
     timings["legs"] = float(len(spans))
     t0 = clock()
     metrics = evaluate_path(network, xy, xi=xi, ds=network.ds)
@@ -472,7 +479,8 @@ def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, request: 
     pdef = ob.ProblemDefinition(si)
     pdef.setStartAndGoalStates(s_state, g_state, 1e-9)  # copies the states
     objective = make_objective(request.objective, si, field, xi=request.xi,
-                               length_weight=request.length_weight, unit=u)
+                               length_weight=request.length_weight, unit=u,
+                               **_extra(network, field, request))
     pdef.setOptimizationObjective(objective)
     if leg.seed is not None and ou.RNG.getSeed() != int(leg.seed):
         ou.RNG.setSeed(int(leg.seed))  # effective once per process, before any sampling
@@ -495,6 +503,7 @@ def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, request: 
         xy, vertices = fewer * u, len(fewer)
     else:
         refine = use_corridor and hasattr(objective, "path_cost") and headings is None
+        started = clock()
         try:
             xy, solve_time, vertices = _ompl_solve(si, pdef, objective, request, leg, field,
                                                    timings)
@@ -502,7 +511,8 @@ def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, request: 
         except PlanningError:
             if not refine:
                 raise
-            xy, solve_time, vertices = None, leg.time_limit, 0  # type: ignore[assignment]
+            # the time it took, not its budget (an iteration-bounded leg ends long before)
+            xy, solve_time, vertices = None, clock() - started, 0  # type: ignore[assignment]
         if refine:
             # the route itself, simplified as far as the motion checks allow, is a candidate
             # (and the answer where the planner found no path within its budget)
@@ -521,14 +531,24 @@ def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, request: 
     return xy, solve_time, vertices, from_route
 
 
-def _join_legs(field: WidthField, xy: np.ndarray, request: PlanRequest,
+def _extra(network: RouteNetwork, field: WidthField, request: PlanRequest) -> dict[str, Any]:
+    """The objective's extra inputs: the fairway discount with ``prefer_fairways``."""
+    fairways = network.waterway.fairways
+    if not request.prefer_fairways or fairways is None:
+        return {}
+    return {"discount": field.cached(("fairway discount",),
+                                     lambda: fairway_discount(field, fairways))}
+
+
+def _join_legs(network: RouteNetwork, field: WidthField, xy: np.ndarray, request: PlanRequest,
                required: float) -> tuple[np.ndarray, bool]:
     """Smooth the joins of a path planned leg by leg: the whole path's fewest-vertex valid
     simplification, kept where it does not cost more under the objective (objectives without
     a ``path_cost`` keep the joins)."""
     space, si, checker, validator = _problem(field, None, request.ship, required, True, None)
     objective = make_objective(request.objective, si, field, xi=request.xi,
-                               length_weight=request.length_weight, unit=UNIT)
+                               length_weight=request.length_weight, unit=UNIT,
+                               **_extra(network, field, request))
     out, better = xy, False
     if hasattr(objective, "path_cost"):
         fewer = valid_simplification(si, xy / UNIT, tolerance=field.res / UNIT)
