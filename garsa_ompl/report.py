@@ -158,7 +158,9 @@ def page_data(network: RouteNetwork, assessment: Assessment, start: tuple[float,
             "paths": page_paths, "trajectory": traj, "refused": refused,
             "start": [float(start[0]), float(start[1])], "goal": [float(goal[0]), float(goal[1])],
             "ship": None if ship is None else {"beam": ship.beam, "margin": ship.margin,
-                                               "draft": ship.draft, "ukc": ship.ukc},
+                                               "draft": ship.draft, "ukc": ship.ukc,
+                                               "air_draft": ship.air_draft,
+                                               "air_margin": ship.air_margin},
             "chart": ww.explain is not None, "assessment": doc}
 
 
@@ -184,7 +186,10 @@ def render_page(data: dict[str, Any]) -> str:
     ship = data["ship"] or {}
     chart = ""
     if data["chart"]:
-        chart = (f" Chart: draft {ship.get('draft')} m, UKC {ship.get('ukc')} m; "
+        air = ship.get("air_draft")
+        air_text = (f", air draft {air} m + {ship.get('air_margin')} m" if air is not None
+                    else ", no air draft given (overhead structures not checked)")
+        chart = (f" Chart: draft {ship.get('draft')} m, UKC {ship.get('ukc')} m{air_text}; "
                  f"{len(data['refused'])} refused areas (layer).")
     refused_box = ('<label><input type="checkbox" id="layer-refused"> refused areas</label>'
                    if data["refused"] else "")

@@ -214,7 +214,7 @@ def test_a_chart_page_has_its_refused_areas_with_reasons():
     if not cell.exists():
         pytest.skip(f"{cell} is not present (see ../shared/data/README.md)")
     pytest.importorskip("pyogrio")
-    ship = ShipProfile(draft=8.0)
+    ship = ShipProfile(draft=8.0, air_draft=30.0)
     ww = read_map(cell, ship=ship)
     net = build_network(ww)
     s, g = ww.to_local(np.array([(-122.45066, 47.28790), (-122.37887, 47.25658)]))
@@ -230,6 +230,8 @@ def test_a_chart_page_has_its_refused_areas_with_reasons():
     assert data["chart"] and data["lonlat"] is not None and data["fit_error_m"] < 5.0
     page = render_page(data)
     assert 'id="layer-refused"' in page and "draft 8.0 m" in page
+    assert "air draft 30.0 m + 1.0 m" in page
+    assert any(w.startswith("under ") for w in reasons)  # the structures too low for her
 
 
 def test_the_page_works_when_served(report, browser):
