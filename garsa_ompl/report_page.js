@@ -64,6 +64,18 @@
     ctx.stroke();
   }
 
+  function polygon(ctx, rings) {  // flat [x0, y0, x1, y1, ...] rings, filled even-odd
+    ctx.beginPath();
+    for (const ring of rings) {
+      for (let i = 0; i < ring.length; i += 2) {
+        const p = toScreen(ring[i], ring[i + 1]);
+        if (i === 0) ctx.moveTo(p[0], p[1]); else ctx.lineTo(p[0], p[1]);
+      }
+      ctx.closePath();
+    }
+    ctx.fill("evenodd"); ctx.stroke();
+  }
+
   function scaleBar(ctx, w, h) {
     const target = 120 / view.scale;  // metres in ~120 px
     const p = Math.pow(10, Math.floor(Math.log10(target)));
@@ -82,32 +94,12 @@
     ctx.clearRect(0, 0, w, h);
     if (state.layers.water) {
       ctx.fillStyle = "#dcebf7"; ctx.strokeStyle = "#4a6378"; ctx.lineWidth = 0.8;
-      for (const part of data.water) {
-        ctx.beginPath();
-        for (const ring of part) {
-          for (let i = 0; i < ring.length; i += 2) {
-            const p = toScreen(ring[i], ring[i + 1]);
-            if (i === 0) ctx.moveTo(p[0], p[1]); else ctx.lineTo(p[0], p[1]);
-          }
-          ctx.closePath();
-        }
-        ctx.fill("evenodd"); ctx.stroke();
-      }
+      for (const part of data.water) polygon(ctx, part);
     }
     if (state.layers.refused) {
       ctx.fillStyle = "rgba(215,48,39,0.35)"; ctx.strokeStyle = "rgba(150,20,20,0.8)";
       ctx.lineWidth = 0.6;
-      for (const area of data.refused) {
-        ctx.beginPath();
-        for (const ring of area.rings) {
-          for (let i = 0; i < ring.length; i += 2) {
-            const p = toScreen(ring[i], ring[i + 1]);
-            if (i === 0) ctx.moveTo(p[0], p[1]); else ctx.lineTo(p[0], p[1]);
-          }
-          ctx.closePath();
-        }
-        ctx.fill("evenodd"); ctx.stroke();
-      }
+      for (const area of data.refused) polygon(ctx, area.rings);
     }
     if (state.layers.ridge) {
       const r = data.ridge, brk = new Set(r.brk);
