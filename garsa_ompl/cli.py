@@ -464,7 +464,7 @@ def _trajectory(args: argparse.Namespace, waterway: Waterway, net: RouteNetwork,
     print(f"trajectory ({args.follower}, {status}): {traj.duration:.0f} s, max speed "
           f"{traj.speed.max():.2f} m/s, min clearance {clear:.1f} m, {len(problems)} limit "
           "violations" + (f": {problems[0]}" if problems else ""))
-    stretches = traj.stretches() if hasattr(traj, "stretches") else []
+    stretches = traj.stretches()
     if stretches:
         total: dict[str, float] = {}
         for s0, s1, limit in stretches:
@@ -527,7 +527,7 @@ def _print_table(waterway: Waterway, net: RouteNetwork, result: Assessment, xi: 
           "(* dominated: another is at least as safe and shorter):")
     lows = [overhead_clearance(waterway, r.xy) for r in result.routes]
     under = any(low is not None for low in lows)
-    charted = getattr(waterway.explain, "depth_at", None) is not None
+    charted = waterway.has_depths
     shares = [fairway_share(waterway, r.xy) for r in result.routes]
     lanes = any(v is not None for v in shares)
     depths = [float(np.nanmin(waterway.depth_at(r.xy))) if charted else math.nan

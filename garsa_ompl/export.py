@@ -249,7 +249,7 @@ def _overhead_field(waterway: Waterway, route: Route) -> dict[str, Any]:
 
 def _depth_field(waterway: Waterway, route: Route) -> dict[str, Any]:
     """The charted minimum depth (m, plus tide) under a route, on charts."""
-    if getattr(waterway.explain, "depth_at", None) is None:
+    if not waterway.has_depths:
         return {}
     d = waterway.depth_at(route.xy)
     return {"min_depth_m": round(float(np.nanmin(d)), 2) if np.isfinite(d).any() else None}

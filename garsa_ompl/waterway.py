@@ -156,6 +156,11 @@ class Waterway:
 
         return read_geojson(path, repair=repair)
 
+    @property
+    def has_depths(self) -> bool:
+        """Whether the map charts depths (a nautical chart)."""
+        return getattr(self.explain, "depth_at", None) is not None
+
     def depth_at(self, xy: np.ndarray) -> np.ndarray:
         """Charted minimum depth (m, plus the tide) at local points ``xy`` (n, 2); NaN where
         the map charts none (every map that is not a nautical chart)."""

@@ -15,6 +15,7 @@ from shapely.geometry import shape
 
 from .. import charts
 from ..charts import (
+    DEFAULT_AIR_MARGIN_M,
     DEFAULT_HAZARD_BUFFER_M,
     DEFAULT_STRUCTURE_BUFFER_M,
     DEFAULT_UKC_M,
@@ -63,7 +64,7 @@ def read_map(
     instead of the keywords, and its ``air_draft`` and ``air_margin`` (m) for the charts'
     overhead structures; ``bridge_openings`` lets opening bridges count as open; ``tide`` (m,
     the height of tide at passage) is added to every charted depth."""
-    air_draft, air_margin = None, 1.0
+    air_draft, air_margin = None, DEFAULT_AIR_MARGIN_M
     from_ship = ship is not None
     if ship is not None:
         if draft is not None or ukc != DEFAULT_UKC_M:
