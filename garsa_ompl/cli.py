@@ -120,13 +120,15 @@ def _pose(text: str) -> tuple[float, ...]:
         raise argparse.ArgumentTypeError(f"expected X,Y[,HEADING], got {text!r}") from None
 
 
-def _objectives() -> list[str]:
-    """The registered objectives' names (base.OBJECTIVES; ["dwc", "length"] without ompl)."""
+def _plan_choices() -> tuple[list[str], list[str]]:
+    """The registered objectives' names (base.OBJECTIVES) and the lane disciplines
+    (base.lane.LANES); the built-in ones without ompl."""
     try:
+        from .base.lane import LANES
         from .base.objectives import OBJECTIVES
     except ImportError:
-        return ["dwc", "length"]
-    return list(OBJECTIVES)
+        return ["dwc", "length"], ["centre", "starboard"]
+    return list(OBJECTIVES), list(LANES)
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -216,7 +218,11 @@ def _parser() -> argparse.ArgumentParser:
     pl.add_argument("--seed", type=int, help="OMPL random seed")
     pl.add_argument("--prefer-fairways", action="store_true", help="ENC: water in fairways "
                     "and along recommended tracks costs less (the planner leans towards them)")
-    pl.add_argument("--objective", choices=tuple(_objectives()), default="dwc",
+    objectives, lanes = _plan_choices()
+    pl.add_argument("--lane", choices=lanes, default="centre", help="centre (the paper's, "
+                    "default) or starboard: keep to the starboard half where the channel is "
+                    "narrower than 2 xi (COLREG Rule 9)")
+    pl.add_argument("--objective", choices=objectives, default="dwc",
                     help="optimisation objective: dwc (clearance and DWC, default) or length "
                     "(OMPL's path length, the plain baseline; with --no-corridor)")
     pl.add_argument("--no-corridor", action="store_true", help="plan in the whole waterway")
@@ -405,7 +411,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         res = plan(net, tuple(s_local), tuple(g_local), ship=ship, planner=args.planner,
                    time_limit=args.time, iterations=args.iterations, seed=args.seed,
                    xi=xi, objective=args.objective, corridor=not args.no_corridor,
-                   prefer_fairways=args.prefer_fairways,
+                   prefer_fairways=args.prefer_fairways, lane=args.lane,
                    start_heading=start_heading,
                    goal_heading=goal_heading, keep=args.keep)
     stages.times.pop("plan")
@@ -420,6 +426,13 @@ def _cmd_plan(args: argparse.Namespace) -> int:
           f"in {res.solve_time_s:.2f} s ({res.vertices} vertices"
           + ("; the route's own polyline cost less and is returned" if res.from_route else "")
           + ")")
+    if res.starboard_share is not None:
+        share = res.starboard_share
+        print("starboard keeping: " + (
+            "the route is nowhere narrower than 2 xi" if math.isnan(share) else
+            f"{100 * share:.0f}% of the path where the channel is narrower than 2 xi "
+            f"({2 * xi:g} m) lies on its starboard half (the route offers it "
+            f"{res.c_offer:.1f} m)"))
     path_rec = path_record(waterway, res)
     traj = None
     if args.trajectory:

@@ -192,7 +192,11 @@ def path_record(waterway: Waterway, result: Any) -> dict[str, Any]:
             "required_clearance_m": round(result.required_clearance, 3),
             "from_route": result.from_route,
             "min_dwc_m": round(m.min_dwc_m, 3), "spi": spi_json(m.spi),
-            "solve_time_s": round(result.solve_time_s, 4)}
+            "solve_time_s": round(result.solve_time_s, 4),
+            **({} if result.starboard_share is None else {
+                "lane": "starboard", "starboard_share": (
+                    None if math.isnan(result.starboard_share)
+                    else round(result.starboard_share, 4))})}
 
 
 def plan_features(waterway: Waterway, result: Any,

@@ -4,6 +4,8 @@ A fictional river harbour, 5 km x 2.6 km, in UTM zone 32N (EPSG:32632): a curvin
 a northern side arm round two islands split by a cross-cut, three dock basins off the south
 bank, a marina with a small island, and a 30 m wide canal linking the two eastern docks
 (the narrow shortcut).
+Also ``shortcut.geojson`` (two basins, a detour and a narrow shortcut) and
+``channel.geojson`` (two basins joined by an 80 m two-way channel with an S bend).
 Coordinates are metres; ``--check`` prints the network summary of the written map.
 """
 
@@ -51,6 +53,15 @@ def shortcut() -> shapely.Geometry:
     return shapely.transform(water, lambda xy: xy + (E0, N0))
 
 
+def channel() -> shapely.Geometry:
+    """Two 400 m basins joined by a two-way channel 80 m wide and 3 km long with an S bend:
+    narrower than 2 xi (default xi 70 m), where ``--lane starboard`` applies."""
+    axis = LineString([(400, 300), (1400, 300), (1900, 700), (2400, 700), (3400, 700)])
+    water = shapely.union_all([box(0, 100, 400, 500), box(3400, 500, 3800, 900),
+                               axis.buffer(40, quad_segs=16, cap_style="flat")])
+    return shapely.set_precision(shapely.transform(water, lambda xy: xy + (E0, N0)), 0.01)
+
+
 def _write(out: Path, water: shapely.Geometry, start: tuple[float, float],
            goal: tuple[float, float], name: str) -> None:
     doc = {
@@ -72,6 +83,8 @@ def main() -> None:
     here = Path(__file__).parent
     _write(here / "shortcut.geojson", shortcut(), (300.0, 200.0), (1400.0, 200.0),
            "garsa shortcut basins")
+    _write(here / "channel.geojson", channel(), (200.0, 300.0), (3600.0, 700.0),
+           "garsa two-way channel")
     out = here / "harbour.geojson"
     _write(out, harbour(), START, GOAL, "garsa default harbour")
     if "--check" in sys.argv:

@@ -59,10 +59,14 @@ class DynamicWidthObjective(ob.OptimizationObjective):
 
     def __init__(self, si: Any, field: WidthField, xi: float = DEFAULT_XI_M,
                  length_weight: float = DEFAULT_LENGTH_WEIGHT, step: float | None = None,
-                 unit: float = 1.0, discount: np.ndarray | None = None) -> None:
+                 unit: float = 1.0, discount: np.ndarray | None = None,
+                 clearance: np.ndarray | None = None) -> None:
         """``discount``: per field node, a factor in (0, 1] on the integrand (e.g.
         ``FAIRWAY_DISCOUNT`` inside charted fairways, 1 elsewhere); where it is below 1 the
-        integral never jumps ahead, and the heuristic is scaled by its minimum."""
+        integral never jumps ahead, and the heuristic is scaled by its minimum.
+        ``clearance``: per field node, the clearance (m) the penalty is taken of instead of
+        the field's (e.g. :func:`~garsa_ompl.base.lane.starboard_clearance`); it may differ
+        from the field's only where that is below ``xi`` (the free zones stay valid)."""
         super().__init__(si)
         if not (isinstance(unit, (int, float)) and unit > 0 and math.isfinite(unit)):
             raise ParameterError(f"unit must be a positive number of metres, got {unit!r}")
@@ -78,13 +82,17 @@ class DynamicWidthObjective(ob.OptimizationObjective):
         self.length_weight = float(length_weight)
         self.step = float(step if step is not None else 2.0 * field.res)
         self.discount = discount
-        tag = None if discount is None else id(discount)
+        if clearance is not None and np.shape(clearance) != field.clearance_tiles.shape:
+            raise ParameterError("clearance must be shaped like the field's clearance tiles")
+        seen = field.clearance_tiles if clearance is None else clearance
+        tag = (None if discount is None else id(discount),
+               None if clearance is None else id(clearance))
         self._h_scale = 1.0 if discount is None else float(np.min(discount, initial=1.0))
         if not (0.0 < self._h_scale <= 1.0):
             raise ParameterError("discount factors must be in (0, 1]")
         self.integrand_tiles = field.cached(
             ("integrand", self.xi, self.length_weight, tag),
-            lambda: clearance_integrand(field.clearance_tiles, self.xi, self.length_weight)
+            lambda: clearance_integrand(seen, self.xi, self.length_weight)
             * (1.0 if discount is None else discount))
         space = si.getStateSpace()
         self._space = space
@@ -198,7 +206,8 @@ def fairway_discount(field: WidthField, fairways: Any) -> np.ndarray:
 def _width_objective(si: Any, field: WidthField, xi: float, length_weight: float,
                      unit: float, **extra: Any) -> Any:
     return DynamicWidthObjective(si, field, xi=xi, length_weight=length_weight, unit=unit,
-                                 discount=extra.get("discount"))
+                                 discount=extra.get("discount"),
+                                 clearance=extra.get("clearance"))
 
 
 def _length_objective(si: Any, field: WidthField, xi: float, length_weight: float,
@@ -207,9 +216,11 @@ def _length_objective(si: Any, field: WidthField, xi: float, length_weight: floa
 
 
 #: The objectives ``plan()`` and ``--objective`` know, by name: a factory
-#: ``(si, field, xi m, length_weight per m, unit m) -> ob.OptimizationObjective``. To add one,
-#: write its class and register a factory here. Objectives with a ``path_cost(xy)`` method
-#: (costs in local metres) also judge the route's own polyline and the leg joins in plan().
+#: ``(si, field, xi m, length_weight per m, unit m, **extra) -> ob.OptimizationObjective``
+#: (``extra``: ``discount`` and ``clearance`` per field node, which a factory may ignore).
+#: To add one, write its class and register a factory here. Objectives with a
+#: ``path_cost(xy)`` method (costs in local metres) also judge the route's own polyline and
+#: the leg joins in plan().
 OBJECTIVES: dict[str, Callable[..., Any]] = {
     "dwc": _width_objective,      # DynamicWidthObjective: clearance and DWC (the default)
     "length": _length_objective,  # OMPL's path length (the plain baseline)

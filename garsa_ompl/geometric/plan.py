@@ -43,6 +43,13 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from ..base.corridor import CorridorValidityChecker
+from ..base.lane import (
+    check_lane,
+    starboard_clearance,
+    starboard_line,
+    starboard_offer,
+    starboard_share,
+)
 from ..base.objectives import (
     DEFAULT_LENGTH_WEIGHT,
     OBJECTIVES,
@@ -119,6 +126,9 @@ class PlanResult:
     timings: dict[str, float] | None = None
     #: what was asked for
     request: PlanRequest | None = None
+    #: with ``lane="starboard"``: the share (0-1) of the path, 2 xi from its ends, on the
+    #: starboard half where the route is narrower than 2 xi (NaN: nowhere that narrow)
+    starboard_share: float | None = None
 
 
 def _make_planner(name: str, si: Any) -> Any:
@@ -170,6 +180,7 @@ class PlanRequest:
     goal_heading: float | None = None
     keep: float = KEEP_FRACTION
     prefer_fairways: bool = False
+    lane: str = "centre"
 
     def __post_init__(self) -> None:
         put = object.__setattr__
@@ -207,6 +218,10 @@ class PlanRequest:
         if not isinstance(self.objective, str) or self.objective not in OBJECTIVES:
             raise ParameterError(f"unknown objective {self.objective!r}; choose one of "
                                  f"{', '.join(OBJECTIVES)}")
+        check_lane(self.lane)
+        if self.lane != "centre" and (self.objective == "length" or not self.corridor):
+            raise ParameterError(f"lane {self.lane} needs the dwc objective in the route's "
+                                 "corridor (it steers by the clearance the objective sees)")
         if (self.start_heading is None) != (self.goal_heading is None):
             raise ParameterError("give both headings or neither")
         for name in ("start_heading", "goal_heading"):
@@ -269,7 +284,9 @@ def plan(
         (rad, counter-clockwise from +x, wrapped; plan in a Dubins space whose turning radius
         is ``ship.v_max / ship.r_max``), ``keep`` (0-1, the share of the offered clearance
         every state keeps), ``prefer_fairways`` (charts: water in fairways and along
-        recommended tracks costs ``base.objectives.FAIRWAY_DISCOUNT`` of elsewhere).
+        recommended tracks costs ``base.objectives.FAIRWAY_DISCOUNT`` of elsewhere),
+        ``lane`` ("centre", the paper's, or "starboard": keep to the starboard half where
+        the cross-section is narrower than 2 xi, COLREG Rule 9; see ``base.lane``).
 
     Returns
     -------
@@ -356,7 +373,10 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
     t0 = clock()
     ww, ship, xi = network.waterway, request.ship, request.xi
     c_start, c_goal = (float(ww.clearance(*p)) for p in (request.start, request.goal))
-    c_offer = min(xi, route.min_dwc, c_start, c_goal)
+    # with starboard keeping the route offers its starboard half where it is narrow
+    offer = route.min_dwc if request.lane == "centre" else float(
+        starboard_offer(route.width, xi).min())
+    c_offer = min(xi, offer, c_start, c_goal)
     # the floor keeps what the route offers; planning outside a corridor (the plain
     # baselines) answers to the ship's own minimum alone
     required = max(ship.min_clearance, request.keep * c_offer if request.corridor else 0.0)
@@ -375,6 +395,9 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
     else:
         spans = discs.legs()
     route_s = route.s
+    guide = route.xy  # the line the legs' ends lie on and the route's own candidate
+    if request.lane == "starboard":
+        guide = starboard_line(route.xy, route.width, xi, keep_clear=required + 2 * field.res)
     xy_parts, solve_time, vertices, from_route = [], 0.0, 0, False
     timings["setup"] = timings["solve"] = timings["simplify"] = 0.0
     for k, (s0, s1) in enumerate(spans):
@@ -382,16 +405,15 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
         share = (s1 - s0) / max(route.length, 1e-9)
         its = request.iterations
         leg = _Leg(
-            start=np.asarray(request.start, float) if k == 0 else point_at(route.xy, route_s,
-                                                                            s0),
-            goal=np.asarray(request.goal, float) if last else point_at(route.xy, route_s, s1),
+            start=np.asarray(request.start, float) if k == 0 else point_at(guide, route_s, s0),
+            goal=np.asarray(request.goal, float) if last else point_at(guide, route_s, s1),
             time_limit=request.solve_limit * share,
             iterations=None if its is None else max(1, int(round(its * share))),
             seed=request.seed if k == 0 else None,
             window=None if len(spans) == 1 or discs is None
             else discs.window(4 * field.res, s0, s1),
             first=k == 0, last=last)
-        xy, dt, n, own = _solve_leg(network, field, route, request, leg, required,
+        xy, dt, n, own = _solve_leg(network, field, route, guide, request, leg, required,
                                     (c_start, c_goal), timings)
         xy_parts.append(xy if k == 0 else xy[1:])
         solve_time += dt
@@ -399,7 +421,7 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
         from_route = from_route or own
     xy = np.concatenate(xy_parts)
     if len(spans) > 1 and request.corridor:
-        xy, _ = _join_legs(network, field, xy, request, required)
+        xy, _ = _join_legs(network, field, route, xy, request, required)
     timings["legs"] = float(len(spans))
     t0 = clock()
     metrics = evaluate_path(network, xy, xi=xi, ds=network.ds)
@@ -408,9 +430,12 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
         raise PlanningError(  # the conservative checks make this unreachable; never hide it
             f"internal check failed: path clearance {metrics.min_clearance_m:.2f} m < "
             f"{required:.2f} m")
+    on_starboard = None if request.lane == "centre" else starboard_share(
+        route.xy, route.width, xi, xy, skip_m=2 * xi)
     return PlanResult(route, xy, request.planner, metrics, solve_time, vertices, discs,
                       c_offer=c_offer, required_clearance=required, from_route=from_route,
-                      field=field, timings=timings, request=request)
+                      field=field, timings=timings, request=request,
+                      starboard_share=on_starboard)
 
 
 def _problem(field: WidthField, window: tuple[float, float, float, float] | None,
@@ -444,11 +469,12 @@ def _problem(field: WidthField, window: tuple[float, float, float, float] | None
     return space, si, checker, validator
 
 
-def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, request: PlanRequest,
-               leg: _Leg, required: float, c_ends: tuple[float, float],
+def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, guide: np.ndarray,
+               request: PlanRequest, leg: _Leg, required: float, c_ends: tuple[float, float],
                timings: dict[str, float]) -> tuple[np.ndarray, float, int, bool]:
     """Plan one leg of the route (the whole route when it is one leg): path (m), solve time,
-    tree size, and whether the route's own polyline won."""
+    tree size, and whether the route's own candidate (``guide``: its polyline, or with a
+    lane the lane's line, vertex for vertex) won."""
     clock = time.perf_counter
     t0 = clock()
     u = UNIT
@@ -480,19 +506,19 @@ def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, request: 
     pdef.setStartAndGoalStates(s_state, g_state, 1e-9)  # copies the states
     objective = make_objective(request.objective, si, field, xi=request.xi,
                                length_weight=request.length_weight, unit=u,
-                               **_extra(network, field, request))
+                               **_extra(network, field, route, request))
     pdef.setOptimizationObjective(objective)
     if leg.seed is not None and ou.RNG.getSeed() != int(leg.seed):
         ou.RNG.setSeed(int(leg.seed))  # effective once per process, before any sampling
     timings["setup"] += clock() - t0
     from_route = False
-    leg_route = route.xy
+    leg_route = guide
     if window is not None:  # the route's own stretch of this leg
         s = route.s
-        a_s = float(s[np.argmin(np.hypot(*(route.xy - start).T))])
-        b_s = float(s[np.argmin(np.hypot(*(route.xy - goal).T))])
+        a_s = float(s[np.argmin(np.hypot(*(guide - start).T))])
+        b_s = float(s[np.argmin(np.hypot(*(guide - goal).T))])
         inner = (s > a_s) & (s < b_s)
-        leg_route = np.vstack([start, route.xy[inner], goal])
+        leg_route = np.vstack([start, guide[inner], goal])
     if planner_name == "GARSA":
         t0 = clock()
         fewer = valid_simplification(si, leg_route / u, tolerance=20.0 / u)
@@ -531,24 +557,31 @@ def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, request: 
     return xy, solve_time, vertices, from_route
 
 
-def _extra(network: RouteNetwork, field: WidthField, request: PlanRequest) -> dict[str, Any]:
-    """The objective's extra inputs: the fairway discount with ``prefer_fairways``."""
+def _extra(network: RouteNetwork, field: WidthField, route: Route,
+           request: PlanRequest) -> dict[str, Any]:
+    """The objective's extra inputs: the fairway discount with ``prefer_fairways``, the
+    starboard half's clearance with ``lane="starboard"``."""
+    out: dict[str, Any] = {}
     fairways = network.waterway.fairways
-    if not request.prefer_fairways or fairways is None:
-        return {}
-    return {"discount": field.cached(("fairway discount",),
-                                     lambda: fairway_discount(field, fairways))}
+    if request.prefer_fairways and fairways is not None:
+        out["discount"] = field.cached(("fairway discount",),
+                                       lambda: fairway_discount(field, fairways))
+    if request.lane == "starboard":
+        out["clearance"] = field.cached(
+            ("starboard clearance", request.xi),
+            lambda: starboard_clearance(field, route.xy, route.width, request.xi))
+    return out
 
 
-def _join_legs(network: RouteNetwork, field: WidthField, xy: np.ndarray, request: PlanRequest,
-               required: float) -> tuple[np.ndarray, bool]:
+def _join_legs(network: RouteNetwork, field: WidthField, route: Route, xy: np.ndarray,
+               request: PlanRequest, required: float) -> tuple[np.ndarray, bool]:
     """Smooth the joins of a path planned leg by leg: the whole path's fewest-vertex valid
     simplification, kept where it does not cost more under the objective (objectives without
     a ``path_cost`` keep the joins)."""
     space, si, checker, validator = _problem(field, None, request.ship, required, True, None)
     objective = make_objective(request.objective, si, field, xi=request.xi,
                                length_weight=request.length_weight, unit=UNIT,
-                               **_extra(network, field, request))
+                               **_extra(network, field, route, request))
     out, better = xy, False
     if hasattr(objective, "path_cost"):
         fewer = valid_simplification(si, xy / UNIT, tolerance=field.res / UNIT)
