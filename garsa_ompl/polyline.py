@@ -18,6 +18,20 @@ def segment_lengths(xy: np.ndarray) -> np.ndarray:
     return np.hypot(d[:, 0], d[:, 1])
 
 
+def densify(xy: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:
+    """A polyline ``xy`` (n, 2) m with vertices added so that no segment is longer than
+    ``step`` m (every original vertex kept), and the arc positions (m) of its vertices."""
+    xy = np.asarray(xy, float)
+    if len(xy) < 2:
+        return xy.copy(), np.zeros(len(xy))
+    d = np.diff(xy, axis=0)
+    n = np.maximum(1, np.ceil(np.hypot(d[:, 0], d[:, 1]) / step).astype(np.int64))
+    which = np.repeat(np.arange(len(d)), n)
+    frac = (np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)) / n[which]
+    out = np.vstack([xy[:-1][which] + frac[:, None] * d[which], xy[-1:]])
+    return out, arc_length(out)
+
+
 def point_at(xy: np.ndarray, s: np.ndarray, at: float) -> np.ndarray:
     """The point (m) at arc position ``at`` (m) of a polyline ``xy`` whose vertices have arc
     positions ``s`` (m; from :func:`arc_length`)."""

@@ -70,7 +70,7 @@ from ..errors import (
 from ..evaluate import PathMetrics, evaluate_path
 from ..field import CORRIDOR_CAP_XI, RES_MAX, RES_MIN, CorridorDiscs, WidthField
 from ..network import RouteNetwork
-from ..polyline import point_at
+from ..polyline import densify, point_at
 from ..routes import Route, assess
 from ..ship import ShipProfile
 from ..spi import DEFAULT_XI_M, check_xi
@@ -349,13 +349,18 @@ def _plan_field(network: RouteNetwork, route: Route, ship: ShipProfile, xi: floa
     the node limit is retried at coarser resolutions while the resolution stays within a
     quarter of the clearance the route offers (and RES_MAX), then refused."""
     limit = res if fixed else max(res, min(RES_MAX, c_offer / 4.0))
-    own = network.waterway.clearance(route.xy[:, 0], route.xy[:, 1]) if use_corridor else None
+    # the discs sit on the route's vertices: long straight stretches (a start's or goal's
+    # attachment to the ridge) get vertices every ds (as the ridge has), their exact
+    # clearance capping the widths interpolated along them, so the corridor has no gaps
+    xy, s = densify(route.xy, max(RES_MIN, network.ds))
+    width = np.interp(s, route.s, route.width)
+    own = network.waterway.clearance(xy[:, 0], xy[:, 1]) if use_corridor else None
     while True:
         discs = None
         saturation = max(xi, required) + SATURATION_CELLS * res
         try:
             if use_corridor:
-                discs = CorridorDiscs.of_route(route.xy, route.width, 0.5 * ship.beam,
+                discs = CorridorDiscs.of_route(xy, width, 0.5 * ship.beam,
                                                CORRIDOR_CAP_XI * xi, res,
                                                clearance=own)
                 return WidthField.from_network(network, res=res, corridor=discs,
