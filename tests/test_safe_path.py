@@ -71,3 +71,17 @@ def test_trajectory_keeps_the_path_clearance(dog_leg):
     smooth = smooth_path(ww, res.xy, need)
     c = ww.clearance(smooth.xy[:, 0], smooth.xy[:, 1])
     assert c.min() >= res.metrics.min_clearance_m - 1.0 - 1e-6
+
+
+def test_a_goal_far_off_the_ridge_is_inside_the_corridor():
+    """A goal 600 m off the ridge of a wide strait: the corridor covers its whole straight
+    attachment (its discs once sat on the route's vertices only, leaving a gap there that no
+    planner could cross)."""
+    ww = Waterway.from_geometry(shapely.box(0, 0, 4000, 1400))
+    net = build_network(ww)
+    res = plan(net, (300.0, 700.0), (2000.0, 1300.0), iterations=2000, seed=4)
+    assert res.corridor is not None
+    gap = shapely.LineString([res.route.xy[-2], res.route.xy[-1]])
+    assert res.route.xy[-2][1] < 800 and gap.length > 450  # the straight attachment
+    assert res.corridor.polygon().buffer(1e-6).contains(gap)
+    assert res.metrics.min_clearance_m >= res.required_clearance
