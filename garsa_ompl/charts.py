@@ -7,7 +7,9 @@ constructions, pontoons and hulks (SLCONS, PONTON, HULKES; lines and points buff
 shallower than ``draft + ukc`` or unknown, buffered by ``hazard_buffer``. GDAL's S-57 driver
 applies the update files (.001, .002, ...) beside each base cell; their sequence is checked
 first. Several cells merge into one waterway; where cells overlap, the cell of the larger
-intended usage (harbour over approach) is used within its coverage (M_COVR).
+intended usage (harbour over approach) is used within its coverage (M_COVR). Traffic
+separation scheme lane parts (TSSLPT, with ORIENT) and separation zones (TSEZNE) become the
+waterway's traffic rules (:mod:`garsa_ompl.traffic`).
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ import numpy as np
 import shapely
 
 from .errors import GeometryError, MapError, ParameterError
+from .traffic import LANE, ZONE, TrafficArea, bearing_direction, zone_direction
 from .waterway import WGS84, Waterway, local_frame, polygonal_part
 
 DEFAULT_UKC_M = 1.0
@@ -108,6 +111,34 @@ def _read_overheads(path: Path) -> list[dict[str, Any]]:
                         "VERCLR": num(col("VERCLR")[k]), "VERCCL": num(col("VERCCL")[k]),
                         "VERCOP": num(col("VERCOP")[k]), "VERCSA": num(col("VERCSA")[k]),
                         "opening": bool(cat_set & _OPENING_BRIDGES)})
+    return out
+
+
+def _read_traffic(path: Path) -> list[dict[str, Any]]:
+    """A cell's traffic separation scheme lane parts (TSSLPT, with ORIENT) and separation
+    zones (TSEZNE), lon/lat, with their names (OBJNAM, else INFORM)."""
+    pyogrio = _pyogrio()
+    out = []
+    for layer, kind in (("TSSLPT", LANE), ("TSEZNE", ZONE)):
+        try:
+            meta, _, wkb, fields = pyogrio.raw.read(path, layer=layer)
+        except Exception:  # layer absent from this cell
+            continue
+        names = list(meta["fields"])
+
+        def col(c: str, names: list[str] = names, fields: Any = fields,
+                n: int = len(wkb)) -> list[Any]:
+            return list(fields[names.index(c)]) if c in names else [None] * n
+
+        orient, objnam, inform = col("ORIENT"), col("OBJNAM"), col("INFORM")
+        for k, g in enumerate(shapely.from_wkb(wkb)):
+            if g is None or g.is_empty or g.geom_type not in ("Polygon", "MultiPolygon"):
+                continue
+            o = orient[k]
+            if kind == LANE and (o is None or not math.isfinite(float(o))):
+                continue  # a lane part without a charted direction sets no rule
+            out.append({"geometry": g, "kind": kind, "orient": None if kind == ZONE else
+                        float(o), "name": objnam[k] or inform[k] or None})
     return out
 
 
@@ -290,7 +321,7 @@ def read_enc(
         lanes += [g for layer in _TRACK_LAYERS
                   for g in _read_layer(cell.path, layer, [])[0] if g is not None]
         raw.append((cell, band, depth_geoms, depth_ok, (areas, lines), hazards, coverage,
-                    depth_val, _read_overheads(cell.path), lanes))
+                    depth_val, _read_overheads(cell.path), lanes, _read_traffic(cell.path)))
 
     # One local UTM frame for all cells.
     all_depth = shapely.union_all([g for r in raw for g in r[2]])
@@ -309,8 +340,16 @@ def read_enc(
     deep_before_buffers = False
     overheads: list[Overhead] = []
     fairway_parts: list[Any] = []
-    for _cell, _band, depth_geoms, depth_ok, blocked, hazards, coverage, _, over, lanes in sorted(
-            raw, key=lambda r: -r[1]):
+    traffic: list[TrafficArea] = []
+    for (_cell, _band, depth_geoms, depth_ok, blocked, hazards, coverage, _, over, lanes,
+         tss) in sorted(raw, key=lambda r: -r[1]):
+        for a, g in zip(tss, loc([a["geometry"] for a in tss]), strict=True):
+            if higher and shapely.union_all(higher).contains(g):
+                continue  # a larger-scale cell charts this place
+            c = g.centroid
+            direction = (zone_direction(g) if a["kind"] == ZONE else
+                         bearing_direction(local_crs, c.x, c.y, a["orient"]))
+            traffic.append(TrafficArea(g, a["kind"], direction, a["name"], a["orient"]))
         for g in loc(lanes):
             fairway_parts.append(g if g.geom_type in ("Polygon", "MultiPolygon")
                                  else g.buffer(TRACK_BAND_M, quad_segs=4))
@@ -371,7 +410,8 @@ def read_enc(
                     overheads=tuple(o for o in overheads if o.geometry.intersects(merged)
                                     or o.blocks),
                     fairways=(polygonal_part(shapely.union_all(fairway_parts))
-                              if fairway_parts else None))
+                              if fairway_parts else None),
+                    traffic=tuple(a for a in traffic if a.geometry.intersects(merged)))
 
 
 #: Gaps narrower than twice this (m) along a coverage seam between cells are closed.

@@ -433,6 +433,11 @@ def _cmd_plan(args: argparse.Namespace) -> int:
             f"{100 * share:.0f}% of the path where the channel is narrower than 2 xi "
             f"({2 * xi:g} m) lies on its starboard half (the route offers it "
             f"{res.c_offer:.1f} m)"))
+    if waterway.traffic:
+        rules = waterway.traffic_rules
+        for area, dev in rules.passages(res.xy):
+            print(f"traffic: {area.label()}: {rules.rule_of(area)}; the path's largest "
+                  f"deviation {math.degrees(dev):.0f} deg")
     path_rec = path_record(waterway, res)
     traj = None
     if args.trajectory:

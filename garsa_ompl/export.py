@@ -193,10 +193,20 @@ def path_record(waterway: Waterway, result: Any) -> dict[str, Any]:
             "from_route": result.from_route,
             "min_dwc_m": round(m.min_dwc_m, 3), "spi": spi_json(m.spi),
             "solve_time_s": round(result.solve_time_s, 4),
+            **({} if not waterway.traffic else {"traffic": traffic_passages(waterway,
+                                                                              result.xy)}),
             **({} if result.starboard_share is None else {
                 "lane": "starboard", "starboard_share": (
                     None if math.isnan(result.starboard_share)
                     else round(result.starboard_share, 4))})}
+
+
+def traffic_passages(waterway: Waterway, xy: np.ndarray) -> list[dict[str, Any]]:
+    """The traffic areas a path (local m) runs inside: name, kind, charted ORIENT (deg) and
+    the largest deviation (deg) of its legs from the area's rule direction."""
+    return [{"name": a.name, "kind": a.kind, "orient_deg": a.orient_deg,
+             "max_deviation_deg": round(math.degrees(dev), 2)}
+            for a, dev in waterway.traffic_rules.passages(xy)]
 
 
 def plan_features(waterway: Waterway, result: Any,

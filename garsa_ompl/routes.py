@@ -30,8 +30,9 @@ from .attach import Anchor, attach
 from .errors import NoRouteError, ParameterError, is_int, point
 from .network import Pathway, RouteNetwork
 from .polyline import arc_length
-from .simple_paths import shortest_simple_paths
+from .simple_paths import BACKWARD, FORWARD, shortest_simple_paths
 from .spi import DEFAULT_XI_M, check_xi, spi
+from .traffic import TrafficRules
 
 DEFAULT_MAX_ROUTES = 1000
 #: Islands smaller than this (m2, 1 ha: a rock or wreck cluster under the default 20 m hazard
@@ -192,7 +193,16 @@ def assess(
         raise NoRouteError("start and goal lie in waters that are not connected"
                            + _closed_off(ww, a_start.point, a_goal.point))
     g = attach(network, [(START, a_start), (GOAL, a_goal)])
-    names, edge_keys, found = _enumerate(g, START, GOAL, max_routes + 1)
+    rules = ww.traffic_rules if ww.traffic else None
+    names, edge_keys, found = _enumerate(g, START, GOAL, max_routes + 1, rules)
+    if not found and rules:
+        plain_names, plain_keys, plain = _enumerate(g, START, GOAL, 1)
+        if plain:
+            xy = _route_xy(g, plain_names, plain_keys, *plain[0])
+            raise NoRouteError(
+                "every route from start to goal runs against a traffic lane or along a "
+                "separation zone (COLREG Rule 10); the shortest passes "
+                + "; ".join(rules.describe(xy)))
     if not found:
         raise NoRouteError("start and goal lie in waters that are not connected")
     truncated = len(found) > max_routes
@@ -235,13 +245,41 @@ def assess(
                       tuple(bool(d) for d in dominated(routes)), tuple(variants), float(xi))
 
 
-def _enumerate(g: nx.MultiGraph, source: Any, target: Any, limit: int
+def _route_xy(g: nx.MultiGraph, names: list[Any], keys: list[tuple[Any, Any, int]],
+              path_nodes: list[int], path_edges: list[int]) -> np.ndarray:
+    """The polyline (m) of an enumerated path, from its first node to its last."""
+    parts = []
+    for a, e in zip(path_nodes[:-1], path_edges, strict=True):
+        data = g.edges[keys[e]]
+        xy = data["pathway"].xy
+        parts.append(xy if data["tail"] == names[a] else xy[::-1])
+    return np.concatenate([parts[0]] + [p[1:] for p in parts[1:]])
+
+
+def _directions(g: nx.MultiGraph, keys: list[tuple[Any, Any, int]],
+                rules: TrafficRules | None) -> list[int] | None:
+    """Per edge key ``(a, b, k)``: the way it may be taken under the traffic rules, as seen
+    from ``a`` to ``b`` (see :meth:`~garsa_ompl.traffic.TrafficRules.pathway_direction`);
+    None without rules."""
+    if not rules:
+        return None
+    out = []
+    for a, b, k in keys:
+        data = g.edges[(a, b, k)]
+        d = rules.pathway_direction(data["pathway"].xy)
+        out.append(-d if d in (FORWARD, BACKWARD) and data["tail"] != a else d)
+    return out
+
+
+def _enumerate(g: nx.MultiGraph, source: Any, target: Any, limit: int,
+               rules: TrafficRules | None = None
                ) -> tuple[list[Any], list[tuple[Any, Any, int]],
                           list[tuple[list[int], list[int]]]]:
     """The ``limit`` shortest simple paths from ``source`` to ``target`` as (node ids, edge
-    ids), with the node names and multigraph edge keys the ids stand for. Branches no simple
-    path between the two can use (nodes with fewer than two distinct neighbours) are dropped
-    first, so that the spur searches never explore them."""
+    ids), with the node names and multigraph edge keys the ids stand for; pathways through
+    traffic lanes one-way under ``rules``. Branches no simple path between the two can use
+    (nodes with fewer than two distinct neighbours) are dropped first, so that the spur
+    searches never explore them."""
     nbrs = {n: {m for m in g.neighbors(n) if m != n} for n in g.nodes}
     leaves = [n for n, m in nbrs.items() if len(m) <= 1 and n not in (source, target)]
     while leaves:
@@ -260,7 +298,8 @@ def _enumerate(g: nx.MultiGraph, source: Any, target: Any, limit: int
     lengths = [g.edges[key]["pathway"].length for key in keys]
     paths = shortest_simple_paths(len(names), [index[a] for a, _, _ in keys],
                                   [index[b] for _, b, _ in keys], lengths,
-                                  index[source], index[target])
+                                  index[source], index[target],
+                                  direction=_directions(g, keys, rules))
     return names, keys, [(nodes, edges) for _, nodes, edges in itertools.islice(paths, limit)]
 
 

@@ -1,4 +1,5 @@
-"""Shortest-first enumeration of the simple paths of an undirected multigraph (Yen's algorithm).
+"""Shortest-first enumeration of the simple paths of a multigraph (Yen's algorithm), whose
+edges are two-way unless marked one-way.
 
 Yen (1971) with Lawler's rule (a candidate only spurs from its own deviation index on), on
 integer node and edge ids so that parallel pathways between two junctions are distinct routes.
@@ -20,21 +21,34 @@ import numpy as np
 __all__ = ["shortest_simple_paths"]
 
 
-def _adjacency(n_nodes: int, u: np.ndarray, v: np.ndarray,
-               length: np.ndarray) -> list[list[tuple[int, int, float]]]:
-    """Per node: (neighbour, edge id, edge length) of every edge but self-loops."""
-    adj: list[list[tuple[int, int, float]]] = [[] for _ in range(n_nodes)]
-    for e, (a, b, w) in enumerate(zip(u.tolist(), v.tolist(), length.tolist(), strict=True)):
-        if a == b:
+#: Edge directions: both ways, u to v only, v to u only, neither (the edge is closed).
+BOTH, FORWARD, BACKWARD, NEITHER = 0, 1, -1, 2
+
+Adjacency = list[list[tuple[int, int, float]]]
+
+
+def _adjacency(n_nodes: int, u: np.ndarray, v: np.ndarray, length: np.ndarray,
+               direction: np.ndarray) -> tuple[Adjacency, Adjacency]:
+    """Per node: (neighbour, edge id, edge length) of every arc out of it and of every arc
+    into it (self-loops left out)."""
+    out: Adjacency = [[] for _ in range(n_nodes)]
+    into: Adjacency = [[] for _ in range(n_nodes)]
+    for e, (a, b, w, d) in enumerate(zip(u.tolist(), v.tolist(), length.tolist(),
+                                         direction.tolist(), strict=True)):
+        if a == b or d == NEITHER:
             continue
-        adj[a].append((b, e, w))
-        adj[b].append((a, e, w))
-    return adj
+        if d in (BOTH, FORWARD):
+            out[a].append((b, e, w))
+            into[b].append((a, e, w))
+        if d in (BOTH, BACKWARD):
+            out[b].append((a, e, w))
+            into[a].append((b, e, w))
+    return out, into
 
 
-def _to_target(adj: list[list[tuple[int, int, float]]],
-               target: int) -> tuple[list[float], list[int], list[int]]:
-    """Dijkstra from ``target``: distance (m), next node and next edge towards it per node."""
+def _to_target(adj: Adjacency, target: int) -> tuple[list[float], list[int], list[int]]:
+    """Dijkstra from ``target`` over the arcs into each node (``adj``): distance (m), next
+    node and next edge towards the target per node."""
     n = len(adj)
     dist = [math.inf] * n
     nxt, via = [-1] * n, [-1] * n
@@ -59,15 +73,18 @@ def shortest_simple_paths(
     length: Sequence[float] | np.ndarray,
     source: int,
     target: int,
+    direction: Sequence[int] | np.ndarray | None = None,
 ) -> Iterator[tuple[float, list[int], list[int]]]:
     """The simple paths from ``source`` to ``target``, shortest first, lazily.
 
     Parameters
     ----------
     n_nodes : number of nodes (ids 0 .. n_nodes - 1).
-    u, v : end nodes of each edge (undirected; parallel edges and self-loops allowed).
+    u, v : end nodes of each edge (parallel edges and self-loops allowed).
     length : each edge's length (m, >= 0).
     source, target : the end nodes (distinct).
+    direction : per edge, BOTH (the default), FORWARD (u to v only), BACKWARD (v to u only)
+        or NEITHER (closed): one-way pathways, e.g. through a traffic lane.
 
     Yields
     ------
@@ -76,8 +93,10 @@ def shortest_simple_paths(
     """
     uu, vv = np.asarray(u, np.int64), np.asarray(v, np.int64)
     ww = np.asarray(length, float)
-    adj = _adjacency(int(n_nodes), uu, vv, ww)
-    h, nxt, via = _to_target(adj, target)
+    dd = (np.zeros(len(uu), np.int64) if direction is None
+          else np.asarray(direction, np.int64))
+    adj, into = _adjacency(int(n_nodes), uu, vv, ww, dd)
+    h, nxt, via = _to_target(into, target)
     if math.isinf(h[source]):
         return
 

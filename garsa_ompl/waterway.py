@@ -8,6 +8,7 @@ simplified rings) and point features (their vertices), as in section II-A of the
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -22,6 +23,7 @@ from pyproj.database import query_utm_crs_info
 from shapely.geometry import MultiPolygon, Polygon
 
 from .errors import GeometryError, MapError, ParameterError, PointError
+from .traffic import TrafficRules
 
 WGS84 = CRS.from_epsg(4326)
 
@@ -74,9 +76,16 @@ class Waterway:
     #: Charted fairways and the bands along recommended tracks and navigation lines (local m),
     #: or None.
     fairways: Any = None
+    #: Traffic separation scheme lanes and separation zones (``traffic.TrafficArea``, local m).
+    traffic: tuple[Any, ...] = ()
 
     def __post_init__(self) -> None:
         shapely.prepare(self.water)
+
+    @functools.cached_property
+    def traffic_rules(self) -> TrafficRules:
+        """The traffic areas prepared for motion checks (see :mod:`garsa_ompl.traffic`)."""
+        return TrafficRules(self.traffic)
 
     # -- construction ------------------------------------------------------------------------
     @classmethod

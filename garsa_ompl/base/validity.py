@@ -11,7 +11,9 @@ field), so the validator steps by that much, never less than ``min_step``. No re
 cut a corner between two checked states, unlike OMPL's fixed-resolution discrete checks.
 Works on RealVector(2) (straight motions) and SE2, Dubins and Reeds-Shepp spaces (the space's
 own interpolation, its curves). ``checkMotion(s1, s2, last_valid)`` also reports how far a
-motion is valid: OMPL's ``(state, fraction)`` pair is filled with the last valid point.
+motion is valid: OMPL's ``(state, fraction)`` pair is filled with the last valid point. Given
+the waterway's traffic rules, the validator also refuses motions against a traffic lane or
+along a separation zone (exactly, on the areas' polygons; :mod:`garsa_ompl.traffic`).
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ from ompl import base as ob
 from .. import kernels
 from ..errors import ParameterError
 from ..field import WidthField
+from ..traffic import TRAFFIC_CHORD_M, TrafficRules
 
 #: Upper bound on the slope of the bilinearly interpolated clearance (1-Lipschitz data,
 #: node error <= res / 4): sqrt(2) * 1.5.
@@ -118,10 +121,15 @@ class ClearanceMotionValidator(ob.MotionValidator):
     """Checks a motion by stepping along it by the clearance margin (sphere tracing)."""
 
     def __init__(self, si: Any, checker: WidthValidityChecker,
-                 min_step: float | None = None, max_step: float = math.inf) -> None:
+                 min_step: float | None = None, max_step: float = math.inf,
+                 traffic: TrafficRules | None = None) -> None:
+        """``traffic``: the waterway's traffic rules (lanes one-way, separation zones
+        crossed at right angles; :mod:`garsa_ompl.traffic`), checked on every motion that
+        comes near their areas."""
         super().__init__(si)
         kernels.warm_up()
         self.checker = checker
+        self.traffic = traffic if traffic else None
         self.min_step = float(min_step if min_step is not None else checker.field.res / 8)
         unit = checker.unit
         self.max_step = float(max_step)
@@ -140,7 +148,8 @@ class ClearanceMotionValidator(ob.MotionValidator):
         if self._straight and type(self).checkMotion is ClearanceMotionValidator.checkMotion:
             # OMPL finds the instance's attribute before the class's: the same check as
             # checkMotion below without its attribute look-ups. Subclasses keep theirs.
-            self.checkMotion = _straight_check(self._table, space)  # type: ignore[method-assign]
+            self.checkMotion = _straight_check(  # type: ignore[method-assign]
+                self._table, space, self.traffic, unit)
 
     def release(self) -> None:
         """Drop the scratch state (Python owns it) before the space goes."""
@@ -152,7 +161,9 @@ class ClearanceMotionValidator(ob.MotionValidator):
         x1, y1 = self._xy(s1)
         x2, y2 = self._xy(s2)
         if self._straight:
-            return bool(kernels.fast.trace_straight(self._table, x1, y1, x2, y2))
+            u = self.checker.unit
+            return bool(kernels.fast.trace_straight(self._table, x1, y1, x2, y2)) and (
+                self.traffic is None or self.traffic.allows(x1 * u, y1 * u, x2 * u, y2 * u))
         if kernels.fast.margin_at(self._table, x2, y2) < 0.0:
             return False
         return self._curve_fraction(s1, s2) >= 1.0
@@ -164,6 +175,9 @@ class ClearanceMotionValidator(ob.MotionValidator):
             x1, y1 = self._xy(s1)
             x2, y2 = self._xy(s2)
             frac = float(kernels.fast.trace_fraction(self._table, x1, y1, x2, y2))
+            if self.traffic is not None:
+                u = self.checker.unit
+                frac = min(frac, self.traffic.entry_fraction(x1 * u, y1 * u, x2 * u, y2 * u))
         else:
             frac = self._curve_fraction(s1, s2)
         if frac >= 1.0:
@@ -172,6 +186,34 @@ class ClearanceMotionValidator(ob.MotionValidator):
         return False
 
     def _curve_fraction(self, s1: Any, s2: Any) -> float:
+        """Along the space's own curve: the same steps as ``trace_fraction`` (and, near
+        traffic areas, the traffic rules on chords of ``TRAFFIC_CHORD_M``)."""
+        frac = self._curve_fraction_shore(s1, s2)
+        if self.traffic is None or frac <= 0.0:
+            return frac
+        return min(frac, self._curve_traffic_fraction(s1, s2))
+
+    def _curve_traffic_fraction(self, s1: Any, s2: Any) -> float:
+        """The fraction of a curved motion before its first chord that breaks a traffic
+        rule (1.0: none does)."""
+        assert self.traffic is not None
+        u = self.checker.unit
+        length = self._space.distance(s1, s2)
+        (x1, y1), (x2, y2) = self._xy(s1), self._xy(s2)
+        if not self.traffic.near(x1 * u, y1 * u, x2 * u, y2 * u, pad=length * u):
+            return 1.0
+        n = max(1, math.ceil(length * u / TRAFFIC_CHORD_M))
+        px, py = x1, y1
+        for i in range(1, n + 1):
+            t = i / n
+            self._space.interpolate(s1, s2, t, self._scratch)
+            x, y = self._xy(self._scratch)
+            if not self.traffic.allows(px * u, py * u, x * u, y * u):
+                return (i - 1) / n
+            px, py = x, y
+        return 1.0
+
+    def _curve_fraction_shore(self, s1: Any, s2: Any) -> float:
         """Along the space's own curve: the same steps as ``trace_fraction``."""
         table = self._table
         end_ok = kernels.fast.margin_at(table, *self._xy(s2)) >= 0.0
@@ -209,10 +251,27 @@ def _fill_last_valid(space: Any, s1: Any, s2: Any, frac: float, out: Any) -> Non
             out.second = frac
 
 
-def _straight_check(table: Any, space: Any) -> Any:
-    """``checkMotion`` for RealVector states over ``table``, closed over its data."""
+def _straight_check(table: Any, space: Any, traffic: TrafficRules | None = None,
+                    unit: float = 1.0) -> Any:
+    """``checkMotion`` for RealVector states over ``table``, closed over its data (and the
+    traffic rules, states in units of ``unit`` metres)."""
     trace = kernels.fast.trace_straight
     fraction = kernels.fast.trace_fraction
+    if traffic is not None:
+        allows, entry, u = traffic.allows, traffic.entry_fraction, unit
+
+        def check_motion_traffic(s1: Any, s2: Any, *last_valid: Any) -> bool:
+            x1, y1, x2, y2 = s1[0], s1[1], s2[0], s2[1]
+            if last_valid:
+                frac = min(fraction(table, x1, y1, x2, y2),
+                           entry(x1 * u, y1 * u, x2 * u, y2 * u))
+                if frac >= 1.0:
+                    return True
+                _fill_last_valid(space, s1, s2, frac, last_valid[0])
+                return False
+            return trace(table, x1, y1, x2, y2) and allows(x1 * u, y1 * u, x2 * u, y2 * u)
+
+        return check_motion_traffic
 
     def check_motion(s1: Any, s2: Any, *last_valid: Any) -> bool:
         if last_valid:

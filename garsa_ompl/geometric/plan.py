@@ -74,6 +74,7 @@ from ..polyline import densify, point_at
 from ..routes import Route, assess
 from ..ship import ShipProfile
 from ..spi import DEFAULT_XI_M, check_xi
+from ..traffic import TrafficRules
 from .garsa_planner import valid_simplification
 
 #: Planners that work with a Python objective (each tested) and the GARSA planner itself.
@@ -435,6 +436,12 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
         raise PlanningError(  # the conservative checks make this unreachable; never hide it
             f"internal check failed: path clearance {metrics.min_clearance_m:.2f} m < "
             f"{required:.2f} m")
+    rules = _traffic(network)
+    broken = rules.violations(xy) if rules is not None else []
+    if broken:
+        raise PlanningError(  # the motion validator refuses these: never hide one
+            f"internal check failed: leg {broken[0][0]} of the path runs against "
+            f"{broken[0][1].label()}")
     on_starboard = None if request.lane == "centre" else starboard_share(
         route.xy, route.width, xi, xy, skip_m=2 * xi)
     return PlanResult(route, xy, request.planner, metrics, solve_time, vertices, discs,
@@ -445,7 +452,8 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
 
 def _problem(field: WidthField, window: tuple[float, float, float, float] | None,
              ship: ShipProfile, required: float, use_corridor: bool,
-             headings: tuple[float, float] | None) -> tuple[Any, Any, Any, Any]:
+             headings: tuple[float, float] | None,
+             traffic: TrafficRules | None = None) -> tuple[Any, Any, Any, Any]:
     """Space (km), space information, checker and validator of one planning problem."""
     u = UNIT
     space: Any
@@ -468,7 +476,7 @@ def _problem(field: WidthField, window: tuple[float, float, float, float] | None
     else:
         checker = WidthValidityChecker(si, field, required, unit=u)
     si.setStateValidityChecker(checker)
-    validator = ClearanceMotionValidator(si, checker)
+    validator = ClearanceMotionValidator(si, checker, traffic=traffic)
     si.setMotionValidator(validator)
     si.setup()
     return space, si, checker, validator
@@ -489,7 +497,7 @@ def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, guide: np
     if planner_name == "GARSA" and headings is not None:
         raise ParameterError("the GARSA planner returns polylines: plan without headings")
     space, si, checker, validator = _problem(field, window, request.ship, required,
-                                             use_corridor, headings)
+                                             use_corridor, headings, _traffic(network, field))
     for name, p, c, end in (("start", start, c_ends[0], leg.first),
                             ("goal", goal, c_ends[1], leg.last)):
         if end and checker.margin_at(*p) < 0:
@@ -562,6 +570,18 @@ def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, guide: np
     return xy, solve_time, vertices, from_route
 
 
+def _traffic(network: RouteNetwork, field: WidthField | None = None) -> TrafficRules | None:
+    """The waterway's traffic rules, or None where it has no traffic areas (within the
+    field's bounds, which bound every state, when ``field`` is given)."""
+    ww = network.waterway
+    if not ww.traffic:
+        return None
+    rules = ww.traffic_rules
+    if field is not None and not rules.near(*field.bounds):
+        return None
+    return rules
+
+
 def _extra(network: RouteNetwork, field: WidthField, route: Route,
            request: PlanRequest) -> dict[str, Any]:
     """The objective's extra inputs: the fairway discount with ``prefer_fairways``, the
@@ -583,7 +603,8 @@ def _join_legs(network: RouteNetwork, field: WidthField, route: Route, xy: np.nd
     """Smooth the joins of a path planned leg by leg: the whole path's fewest-vertex valid
     simplification, kept where it does not cost more under the objective (objectives without
     a ``path_cost`` keep the joins)."""
-    space, si, checker, validator = _problem(field, None, request.ship, required, True, None)
+    space, si, checker, validator = _problem(field, None, request.ship, required, True, None,
+                                             _traffic(network, field))
     objective = make_objective(request.objective, si, field, xi=request.xi,
                                length_weight=request.length_weight, unit=UNIT,
                                **_extra(network, field, route, request))

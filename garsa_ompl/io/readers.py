@@ -4,7 +4,9 @@ or :class:`~garsa_ompl.errors.ParameterError` naming the file."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
+import math
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -22,7 +24,8 @@ from ..charts import (
     is_s57,
     read_enc,
 )
-from ..errors import MapError, ParameterError
+from ..errors import MapError, ParameterError, is_number
+from ..traffic import LANE, ZONE, TrafficArea, bearing_direction, zone_direction
 from ..waterway import WGS84, Waterway, collect_polygons
 
 
@@ -99,7 +102,9 @@ def read_geojson(path: str | Path, *, repair: bool = False) -> Waterway:
     """Read a GeoJSON file: RFC 7946 lon/lat, or a legacy ``crs`` member naming a CRS.
 
     Point features with ``"role": "start"`` or ``"goal"`` give the map's default start and
-    goal (map coordinates).
+    goal (map coordinates); polygon features with ``"rule": "traffic lane"`` (and
+    ``"orient"``, degrees true) or ``"separation zone"`` give traffic rules
+    (:mod:`garsa_ompl.traffic`).
     """
     if not isinstance(path, (str, Path)):
         raise MapError(f"path must be a file name (str or Path), got {type(path).__name__}")
@@ -118,6 +123,7 @@ def read_geojson(path: str | Path, *, repair: bool = False) -> Waterway:
         raise MapError(f"{path}: not a GeoJSON object")
     crs = _geojson_crs(doc, path)
     geoms: list[Any] = []
+    rules: list[dict[str, Any]] = []
     start = goal = None
     for feat in _geojson_features(doc):
         geom_doc = feat.get("geometry")
@@ -128,16 +134,48 @@ def read_geojson(path: str | Path, *, repair: bool = False) -> Waterway:
         except Exception as exc:  # shapely raises several types for malformed input
             raise MapError(f"{path}: malformed geometry ({exc})") from None
         props = feat.get("properties")
-        role = props.get("role") if isinstance(props, dict) else None
+        props = props if isinstance(props, dict) else {}
+        role = props.get("role")
         if geom.geom_type == "Point" and role in ("start", "goal"):
             xy = (float(geom.x), float(geom.y))
             start, goal = (xy, goal) if role == "start" else (start, xy)
             continue
+        if props.get("rule") is not None:
+            rules.append(_traffic_feature(geom, props, path))
+            continue
         geoms.append(geom)
     if crs.is_geographic:
         _check_lonlat(geoms, path)
-    return Waterway.from_geometry(geoms, crs, repair=repair, name=path.name,
-                             default_start=start, default_goal=goal)
+    ww = Waterway.from_geometry(geoms, crs, repair=repair, name=path.name,
+                                default_start=start, default_goal=goal)
+    return _with_traffic(ww, rules) if rules else ww
+
+
+def _traffic_feature(geom: Any, props: dict[str, Any], path: Path) -> dict[str, Any]:
+    """A GeoJSON traffic feature: ``"rule": "traffic lane"`` (with ``"orient"``, degrees true)
+    or ``"separation zone"``, a polygon, optionally ``"name"``."""
+    rule = props.get("rule")
+    if rule not in (LANE, ZONE):
+        raise MapError(f"{path}: unknown rule {rule!r} (use {LANE!r} or {ZONE!r})")
+    if geom.geom_type not in ("Polygon", "MultiPolygon") or not geom.is_valid:
+        raise MapError(f"{path}: a {rule} must be a valid polygon")
+    orient: Any = props.get("orient")
+    if rule == LANE and not (is_number(orient) and math.isfinite(orient)):
+        raise MapError(f"{path}: a {rule} needs its direction: \"orient\" in degrees true")
+    return {"geometry": geom, "kind": rule, "name": props.get("name"),
+            "orient": float(orient) % 360.0 if rule == LANE else None}
+
+
+def _with_traffic(ww: Waterway, rules: list[dict[str, Any]]) -> Waterway:
+    """The waterway with its traffic areas, moved into its local frame."""
+    areas = []
+    for a in rules:
+        g = shapely.transform(a["geometry"], lambda xy: ww.to_local(xy))
+        c = g.centroid
+        direction = (zone_direction(g) if a["kind"] == ZONE else
+                     bearing_direction(ww.crs, c.x, c.y, a["orient"]))
+        areas.append(TrafficArea(g, a["kind"], direction, a["name"], a["orient"]))
+    return dataclasses.replace(ww, traffic=tuple(areas))
 
 
 def read_gis(path: str | Path, layer: str | int | None = None, where: str | None = None,

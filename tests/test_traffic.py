@@ -1,0 +1,218 @@
+"""Traffic separation schemes (issue 15, part 3; COLREG Rule 10): one-way lanes, separation
+zones crossed at right angles, on a two-lane scheme of our own and on the Tacoma chart."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+import shapely
+from shapely.geometry import box, mapping
+
+from garsa_ompl.base import ClearanceMotionValidator, WidthValidityChecker
+from garsa_ompl.errors import MapError, NoRouteError
+from garsa_ompl.field import WidthField
+from garsa_ompl.geometric import plan
+from garsa_ompl.io import read_map
+from garsa_ompl.network import build_network
+from garsa_ompl.routes import assess
+from garsa_ompl.simple_paths import BACKWARD, BOTH, FORWARD, NEITHER
+from garsa_ompl.traffic import LANE, ZONE, TrafficArea, TrafficRules
+
+from .conftest import SHARED_DATA
+
+E0, N0 = 500_000.0, 5_000_000.0
+START, GOAL = (300.0, 200.0), (3700.0, 200.0)
+
+
+def _scheme(tmp_path, lanes=True):
+    """A 4 km strait with a long island: the southern passage (the direct one between START
+    and GOAL) is a westbound lane, the northern one an eastbound lane."""
+    water = box(0, 0, 4000, 1400).difference(box(800, 300, 3200, 1000))
+    feats = [{"type": "Feature", "properties": {},
+              "geometry": mapping(shapely.transform(water, lambda xy: xy + (E0, N0)))}]
+    if lanes:
+        for b, orient, name in ((box(900, 0, 3100, 300), 270, "westbound"),
+                                (box(900, 1000, 3100, 1400), 90, "eastbound")):
+            feats.append({"type": "Feature",
+                          "properties": {"rule": "traffic lane", "orient": orient,
+                                         "name": name},
+                          "geometry": mapping(shapely.transform(b, lambda xy: xy + (E0, N0)))})
+    for role, p in (("start", START), ("goal", GOAL)):
+        feats.append({"type": "Feature", "properties": {"role": role},
+                      "geometry": {"type": "Point", "coordinates": [E0 + p[0], N0 + p[1]]}})
+    path = tmp_path / ("scheme.geojson" if lanes else "plain.geojson")
+    path.write_text(json.dumps({"type": "FeatureCollection", "features": feats, "crs": {
+        "type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32633"}}}))
+    return path
+
+
+def _north(xy):
+    return bool((np.asarray(xy)[:, 1] - N0 > 1000).any())
+
+
+def test_lanes_make_the_passages_one_way(tmp_path):
+    plain = read_map(_scheme(tmp_path, lanes=False))
+    ww = read_map(_scheme(tmp_path))
+    assert {a.name for a in ww.traffic} == {"westbound", "eastbound"}
+    east = next(a for a in ww.traffic if a.name == "eastbound")
+    assert east.direction == pytest.approx(0.0, abs=math.radians(1.0))  # grid ~ true north
+    s, g = ww.default_start, ww.default_goal
+    free = assess(build_network(plain), s, g)
+    assert not _north(free.routes[0].xy)  # without the scheme: the direct southern passage
+    net = build_network(ww)
+    eastward = assess(net, s, g)
+    assert eastward.routes and all(_north(r.xy) for r in eastward.routes)
+    westward = assess(net, g, s)
+    assert westward.routes and all(not _north(r.xy) for r in westward.routes)
+    # the SPI of one route does not depend on the direction it is assessed in
+    back = next(r for r in assess(build_network(plain), g, s).routes if _north(r.xy))
+    assert back.spi == pytest.approx(eastward.routes[0].spi)
+
+
+def test_a_plan_keeps_to_its_lane(tmp_path):
+    ww = read_map(_scheme(tmp_path))
+    net = build_network(ww)
+    rules = ww.traffic_rules
+    for a, b, lane in ((ww.default_start, ww.default_goal, "eastbound"),
+                       (ww.default_goal, ww.default_start, "westbound")):
+        res = plan(net, a, b, iterations=3000, seed=3)
+        assert rules.violations(res.xy) == []
+        passed = {area.name: dev for area, dev in rules.passages(res.xy)}
+        assert set(passed) == {lane}
+        assert passed[lane] <= math.radians(90.0) + 1e-6
+
+
+def test_against_a_lane_is_refused_naming_it(tmp_path):
+    water = box(0, 0, 3000, 400)
+    lane = box(1000, 0, 2000, 400)
+    doc = {"type": "FeatureCollection", "features": [
+        {"type": "Feature", "properties": {},
+         "geometry": mapping(shapely.transform(water, lambda xy: xy + (E0, N0)))},
+        {"type": "Feature", "properties": {"rule": "traffic lane", "orient": 90,
+                                           "name": "Eastbound Lane"},
+         "geometry": mapping(shapely.transform(lane, lambda xy: xy + (E0, N0)))}],
+        "crs": {"type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32633"}}}
+    p = tmp_path / "one_lane.geojson"
+    p.write_text(json.dumps(doc))
+    ww = read_map(p)
+    net = build_network(ww)
+    east, west = (E0 + 200, N0 + 200), (E0 + 2800, N0 + 200)
+    assert assess(net, east, west).routes
+    with pytest.raises(NoRouteError, match="'Eastbound Lane' \\(traffic lane, 090 deg\\)"):
+        assess(net, west, east)
+
+
+def _areas():
+    lane = TrafficArea(box(0, 0, 1000, 200), LANE, 0.0, "L", 90.0)  # eastbound
+    zone = TrafficArea(box(0, 300, 1000, 350), ZONE, 0.0, "Z")
+    return TrafficRules([lane, zone])
+
+
+def test_motion_rules_in_lanes_and_zones():
+    r = _areas()
+    assert r.allows(100, 100, 300, 150)  # with the traffic
+    assert r.allows(500, -50, 500, 250)  # crossing at right angles
+    assert not r.allows(300, 100, 100, 100)  # against
+    assert not r.allows(300, 100, 100, 180) and not r.allows(300, 20, 299, 180)  # > 90 deg off
+    assert r.allows(300, 200.2, 100, 200.2)  # along the lane's edge, outside it
+    assert r.allows(500, 250, 510, 400)  # the zone crossed within 15 deg of a right angle
+    assert not r.allows(500, 250, 600, 400)  # obliquely
+    assert not r.allows(100, 320, 900, 330)  # along it
+    assert r.allows(-100, 100, -300, 100)  # far from every area
+    frac = r.entry_fraction(1200, 100, 200, 100)  # westward, entering the lane at x = 999.5
+    assert frac == pytest.approx(200.5 / 1000, abs=1e-3)
+    assert r.entry_fraction(100, 100, 300, 100) == 1.0
+
+
+def test_pathway_directions():
+    r = _areas()
+    along = np.column_stack([np.linspace(-100, 1100, 50), np.full(50, 100.0)])
+    assert r.pathway_direction(along) == FORWARD
+    assert r.pathway_direction(along[::-1]) == BACKWARD
+    across = np.array([[500, -100], [505, 250]])
+    assert r.pathway_direction(across) == BOTH
+    assert r.pathway_direction(np.array([[-100, 325], [1100, 325]])) == NEITHER
+    assert r.pathway_direction(np.array([[-100, 500], [1100, 500]])) == BOTH
+
+
+def test_the_motion_validator_refuses_motions_against_a_lane(tmp_path):
+    from ompl import base as ob
+
+    ww = read_map(_scheme(tmp_path))
+    net = build_network(ww)
+    field = WidthField.from_network(net, res=5.0)
+    space = ob.RealVectorStateSpace(2)
+    from garsa_ompl.base import bounded
+
+    bounded(space, field)
+    si = ob.SpaceInformation(space)
+    checker = WidthValidityChecker(si, field, 10.0)
+    si.setStateValidityChecker(checker)
+    validator = ClearanceMotionValidator(si, checker, traffic=ww.traffic_rules)
+    si.setMotionValidator(validator)
+    si.setup()
+    a, b = space.allocState(), space.allocState()
+    y = N0 + 150
+    a[0], a[1], b[0], b[1] = E0 + 3500, y, E0 + 500, y  # westward in the westbound lane
+    assert validator.checkMotion(a, b)
+    assert not validator.checkMotion(b, a)  # eastward in it
+    last = [space.allocState(), 0.0]
+    assert not validator.checkMotion(b, a, last)
+    assert last[1] == pytest.approx((900.5 - 500) / 3000, abs=1e-3)  # stops at the lane
+    plain = ClearanceMotionValidator(si, checker)
+    assert plain.checkMotion(b, a)
+
+
+def test_geojson_traffic_features_are_checked(tmp_path):
+    for props, needle in (({"rule": "traffic lane"}, "needs its direction"),
+                          ({"rule": "speed limit"}, "unknown rule")):
+        doc = {"type": "FeatureCollection", "features": [
+            {"type": "Feature", "properties": {}, "geometry": mapping(box(0, 0, 0.01, 0.01))},
+            {"type": "Feature", "properties": props,
+             "geometry": mapping(box(0, 0, 0.005, 0.005))}]}
+        p = tmp_path / "bad.geojson"
+        p.write_text(json.dumps(doc))
+        with pytest.raises(MapError, match=needle):
+            read_map(p)
+
+
+# -- the real chart ------------------------------------------------------------------------
+
+TACOMA = SHARED_DATA / "noaa_us5wa22m_tacoma/ENC_ROOT/US5WA22M"
+BELOW_LANE = (-122.4642, 47.30772)  # open water south-west of the lane
+IN_LANE = (-122.44267, 47.31994)  # in the Northbound Puget Sound Traffic Lane
+
+
+@pytest.fixture(scope="module")
+def tacoma():
+    pytest.importorskip("pyogrio")
+    if not TACOMA.is_dir():
+        pytest.skip(f"NOAA cell US5WA22M not present at {TACOMA}")
+    ww = read_map(TACOMA, draft=8.0)
+    return ww, build_network(ww)
+
+
+def test_tacoma_lane_is_read_with_its_direction(tacoma):
+    ww, _ = tacoma
+    (lane,) = ww.traffic
+    assert lane.kind == LANE and lane.orient_deg == 50.0
+    assert lane.name == "Northbound Puget Sound Traffic Lane"
+    # a true bearing of 050 is 40 deg counter-clockwise from east, less the UTM grid's
+    # convergence (under 2 deg here)
+    assert math.degrees(lane.direction) == pytest.approx(40.0, abs=2.0)
+
+
+def test_tacoma_path_through_the_lane_follows_orient(tacoma):
+    ww, net = tacoma
+    start, goal = (ww.to_local(np.array([p]))[0] for p in (BELOW_LANE, IN_LANE))
+    (lane,) = ww.traffic
+    res = plan(net, tuple(start), tuple(goal), iterations=3000, seed=5)
+    rules = ww.traffic_rules
+    assert rules.violations(res.xy) == []
+    ((area, dev),) = rules.passages(res.xy)
+    assert area is lane and dev <= math.radians(45.0)  # well within the lane's 90 deg
+    with pytest.raises(NoRouteError, match="Northbound Puget Sound Traffic Lane"):
+        plan(net, tuple(goal), tuple(start), iterations=3000, seed=5)
