@@ -6,6 +6,7 @@ Every failure on bad input prints one line ``garsa-ompl: error: ...`` on stderr 
 from __future__ import annotations
 
 import argparse
+import gc
 import math
 import os
 import sys
@@ -393,7 +394,9 @@ def _cmd_plan(args: argparse.Namespace) -> int:
         raise ParameterError("--trajectory must end in .csv, .json or .geojson")
     from . import kernels
 
-    kernels.warm_up_in_background()  # overlaps reading the map and building the network
+    # overlaps reading the map and building the network: the field's k-d tree module, numba
+    # and the compiled kernels
+    kernels.warm_up_in_background(preload=("scipy.spatial",))
     stages = Stages(show=True if args.verbose else None)
     waterway, net = _load(args, stages)
     start: tuple[float, ...] | None = args.start or waterway.default_start
@@ -618,7 +621,10 @@ def main(argv: Sequence[str] | None = None) -> int:
 def run() -> None:
     """The ``garsa-ompl`` command: :func:`main`, then exit without tearing the interpreter
     down. Every output is written, closed and moved into place inside ``main``; unloading
-    numba, OMPL and scipy module by module would add 0.2-0.3 s to every run for nothing."""
+    numba, OMPL and scipy module by module would add 0.2-0.3 s to every run for nothing.
+    The objects the imports made are frozen out of the garbage collector first: they live to
+    the end, and every full collection (plan() runs one after planning) skips them."""
+    gc.freeze()
     code = main()
     for stream in (sys.stdout, sys.stderr):
         try:

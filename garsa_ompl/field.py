@@ -32,7 +32,6 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import shapely
-from scipy.spatial import cKDTree
 
 from . import kernels
 from .errors import ParameterError, ResourceError, of_type, polyline
@@ -534,6 +533,8 @@ def _boundary_distance(segments: np.ndarray, pts: np.ndarray, h: float, k: int =
     """Distance (m) from ``pts`` to the nearest of ``segments``, via a k-d tree of points
     every ``h`` m along them (exact when the nearest segment has a sample among the k
     nearest; otherwise within h / 2), saturated at ``upper`` m."""
+    from scipy.spatial import cKDTree  # here, not at import: 0.2 s that plan() preloads
+
     a, b = segments[:, 0], segments[:, 1]
     seg_len = np.linalg.norm(b - a, axis=1)
     n = np.maximum(1, np.ceil(seg_len / h)).astype(np.int64)

@@ -22,6 +22,8 @@ nodes are bilinear.
 
 from __future__ import annotations
 
+import importlib
+import importlib.util
 import math
 import os
 import threading
@@ -204,11 +206,28 @@ def _compiled() -> dict[str, Any] | None:
     return {name: namespace[name] for name in NAMES}
 
 
-_FAST = _compiled()
-COMPILED = _FAST is not None
+def _numba_wanted() -> bool:
+    """Whether numba is installed and not switched off (GARSA_OMPL_NO_NUMBA=1), without
+    importing it."""
+    if os.environ.get("GARSA_OMPL_NO_NUMBA", "") not in ("", "0"):
+        return False
+    return importlib.util.find_spec("numba") is not None
+
+
+#: Whether the kernels run compiled (numba installed and not switched off).
+COMPILED = _numba_wanted()
 #: The kernels to call: compiled where numba is installed, else the pure ones
-#: (``kernels.fast.trace_straight(table, x1, y1, x2, y2)``).
-fast = types.SimpleNamespace(**(_FAST if _FAST is not None else PYTHON))
+#: (``kernels.fast.trace_straight(table, x1, y1, x2, y2)``). Bound on first use (or by
+#: :func:`warm_up`): importing numba and loading the compiled copies from its cache takes
+#: ~0.5 s, which :func:`warm_up_in_background` overlaps with reading the map.
+fast: types.SimpleNamespace
+
+
+def __getattr__(name: str) -> Any:
+    if name == "fast":
+        warm_up()
+        return globals()["fast"]
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def make_table(tile_index: np.ndarray, values: np.ndarray, x0: float, y0: float, res: float,
@@ -233,13 +252,20 @@ _WARM = False
 _WARMING: threading.Thread | None = None
 
 
-def warm_up_in_background() -> None:
-    """Start :func:`warm_up` on a daemon thread (loading the kernels from numba's cache takes
-    ~0.4 s, which can overlap reading the map); :func:`warm_up` then waits for it."""
+def warm_up_in_background(preload: tuple[str, ...] = ()) -> None:
+    """Start :func:`warm_up` on a daemon thread (importing numba and loading the kernels from
+    its cache takes ~0.5 s, which can overlap reading the map); :func:`warm_up` then waits for
+    it. The modules named in ``preload`` are imported on that thread first."""
     global _WARMING
-    if _WARM or not COMPILED or _WARMING is not None:
+    if _WARM or _WARMING is not None:
         return
-    _WARMING = threading.Thread(target=_warm, name="garsa-kernels", daemon=True)
+
+    def work() -> None:
+        for name in preload:
+            importlib.import_module(name)
+        _warm()
+
+    _WARMING = threading.Thread(target=work, name="garsa-kernels", daemon=True)
     _WARMING.start()
 
 
@@ -252,14 +278,22 @@ def warm_up() -> None:
 
 
 def _warm() -> None:
-    global _WARM
-    if _WARM or not COMPILED:
+    global _WARM, COMPILED, fast
+    if _WARM:
         return
+    compiled = _compiled() if COMPILED else None
+    if compiled is None:  # no numba, or it failed to import: the pure kernels
+        COMPILED = False
+        fast = types.SimpleNamespace(**PYTHON)
+        _WARM = True
+        return
+    ready = types.SimpleNamespace(**compiled)
     index = np.zeros((1, 1))
     one = make_table(index, np.ones((1, 3, 3)), 0.0, 0.0, 1.0, (0.1, 10.0, 2.2))
     two = make_table(index, np.ones((1, 3, 3, 2)), 0.0, 0.0, 1.0, (0.1, 10.0, 1.0, 0.0))
-    fast.trace_straight(one, 0.1, 0.1, 1.5, 1.5)
-    fast.trace_fraction(one, 0.1, 0.1, 1.5, 1.5)
-    fast.value_at(one, 0.5, 0.5, 0.0)
-    fast.integrate_straight(two, 0.1, 0.1, 1.5, 1.5)
+    ready.trace_straight(one, 0.1, 0.1, 1.5, 1.5)
+    ready.trace_fraction(one, 0.1, 0.1, 1.5, 1.5)
+    ready.value_at(one, 0.5, 0.5, 0.0)
+    ready.integrate_straight(two, 0.1, 0.1, 1.5, 1.5)
+    fast = ready  # bound only once every kernel is loaded: a reader never sees it half-warm
     _WARM = True

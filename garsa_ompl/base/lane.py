@@ -24,7 +24,6 @@ minimum clearance the ship keeps that minimum and stays as far to starboard as i
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from ..errors import ParameterError
 from ..field import WidthField
@@ -60,6 +59,8 @@ def starboard_distance(route_xy: np.ndarray, route_width: np.ndarray, xi: float,
     _, normal = _frames(route_xy)
     if len(xy) == 0:
         return np.empty(0)
+    from scipy.spatial import cKDTree
+
     _, k = cKDTree(route_xy).query(xy)
     d = np.einsum("ij,ij->i", xy - route_xy[k], normal[k])
     return np.where(np.asarray(route_width, float)[k] < xi, d, np.inf)
