@@ -432,7 +432,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     if res.starboard_share is not None:
         share = res.starboard_share
         print("starboard keeping: " + (
-            "the route is nowhere narrower than 2 xi" if math.isnan(share) else
+            f"the path meets no stretch narrower than 2 xi ({2 * xi:g} m) more than "
+            f"{2 * xi:g} m from its ends" if math.isnan(share) else
             f"{100 * share:.0f}% of the path where the channel is narrower than 2 xi "
             f"({2 * xi:g} m) lies on its starboard half (the route offers it "
             f"{res.c_offer:.1f} m)"))
