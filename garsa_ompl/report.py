@@ -6,7 +6,8 @@ network coloured by DWC with pan, zoom and a scale bar; every candidate route wi
 min/mean DWC, length and Pareto mark, the selected one's W(s) profile linked to the map; the
 planned path (GARSA + RRT* + ruckig) beside grid A* and plain RRT*, all scored by the one
 evaluator, and the trajectory's speed profile; for charts, the ship's draft and UKC and the
-refused areas with their reasons as a layer. The data behind it is embedded as JSON
+refused areas with their reasons as a layer; traffic lanes (with their direction) and
+separation zones as another, each hover naming its rule. The data behind it is embedded as JSON
 (``<script id="garsa-data">``); its ``assessment`` member is the ``assess --json`` document.
 """
 
@@ -32,6 +33,7 @@ from .network import RouteNetwork
 from .routes import Assessment, assess
 from .ship import ShipProfile
 from .spi import DEFAULT_XI_M, spi_text
+from .traffic import LANE
 from .trajectory import follow_path, verify
 
 #: Most ridge samples put on the page (spacing grows beyond it; the hover reads the nearest).
@@ -151,11 +153,21 @@ def page_data(network: RouteNetwork, assessment: Assessment, start: tuple[float,
                 refused.append({"why": why, "rings": [
                     [v for xy in np.round(np.asarray(r.coords), 1) for v in map(float, xy)]
                     for r in [poly.exterior, *poly.interiors]]})
+    traffic = []
+    for area in ww.traffic_rules.areas:
+        c = area.geometry.representative_point()  # where its direction arrow goes
+        for poly in shapely.get_parts(area.geometry):
+            traffic.append({"why": f"{area.label()}: {ww.traffic_rules.rule_of(area)}",
+                            "lane": area.kind == LANE, "d": round(area.direction, 4),
+                            "c": [round(c.x, 1), round(c.y, 1)], "rings": [
+                                [v for xy in np.round(np.asarray(r.coords), 1)
+                                 for v in map(float, xy)]
+                                for r in [poly.exterior, *poly.interiors]]})
     doc = assessment_json(network, assessment)
     return {"title": ww.name, "crs": ww.epsg, "xi": assessment.xi,
             "bounds": [float(v) for v in ww.water.bounds],
             **_frame(network), "water": water, "ridge": _ridge(network), "routes": routes,
-            "paths": page_paths, "trajectory": traj, "refused": refused,
+            "paths": page_paths, "trajectory": traj, "refused": refused, "traffic": traffic,
             "start": [float(start[0]), float(start[1])], "goal": [float(goal[0]), float(goal[1])],
             "ship": None if ship is None else {"beam": ship.beam, "margin": ship.margin,
                                                "draft": ship.draft, "ukc": ship.ukc,
@@ -193,6 +205,9 @@ def render_page(data: dict[str, Any]) -> str:
                  f"{len(data['refused'])} refused areas (layer).")
     refused_box = ('<label><input type="checkbox" id="layer-refused"> refused areas</label>'
                    if data["refused"] else "")
+    if data.get("traffic"):
+        refused_box += ('<label><input type="checkbox" id="layer-traffic" checked> traffic '
+                        'lanes</label>')
     fit = (f"coordinates from an affine fit, within {data['fit_error_m']:g} m"
            if data["lonlat"] else "map coordinates in km")
     speed = ('<h2>Speed along the trajectory (m/s against time)</h2><canvas id="speed"></canvas>'

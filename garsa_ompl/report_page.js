@@ -8,7 +8,7 @@
   const map = $("map"), tip = $("tip"), profile = $("profile"), speed = $("speed");
   const view = { cx: 0, cy: 0, scale: 1 };  // centre (m) and pixels per metre
   const state = { selected: 0, marker: null, layers: { water: true, ridge: true, routes: true,
-                  paths: true, refused: false } };
+                  paths: true, refused: false, traffic: true } };
   const PALETTE = [[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]];
   const wmax = data.xi > 0 ? data.xi : 1;  // colours saturate at xi
 
@@ -64,6 +64,16 @@
     ctx.stroke();
   }
 
+  function arrow(ctx, at, dir) {  // a lane's traffic direction (radians from +x) at a point
+    const p = toScreen(at[0], at[1]), ux = Math.cos(dir), uy = -Math.sin(dir), L = 22;
+    ctx.beginPath();
+    ctx.moveTo(p[0] - ux * L, p[1] - uy * L); ctx.lineTo(p[0] + ux * L, p[1] + uy * L);
+    ctx.moveTo(p[0] + ux * L, p[1] + uy * L);
+    ctx.lineTo(p[0] + ux * (L - 9) - uy * 7, p[1] + uy * (L - 9) + ux * 7);
+    ctx.moveTo(p[0] + ux * L, p[1] + uy * L);
+    ctx.lineTo(p[0] + ux * (L - 9) + uy * 7, p[1] + uy * (L - 9) - ux * 7);
+    ctx.stroke();
+  }
   function polygon(ctx, rings) {  // flat [x0, y0, x1, y1, ...] rings, filled even-odd
     ctx.beginPath();
     for (const ring of rings) {
@@ -101,6 +111,11 @@
       ctx.lineWidth = 0.6;
       for (const area of data.refused) polygon(ctx, area.rings);
     }
+    if (state.layers.traffic && data.traffic) {
+      ctx.fillStyle = "rgba(77,146,33,0.22)"; ctx.strokeStyle = "rgba(39,100,25,0.9)";
+      ctx.lineWidth = 0.8;
+      for (const area of data.traffic) polygon(ctx, area.rings);
+    }
     if (state.layers.ridge) {
       const r = data.ridge, brk = new Set(r.brk);
       ctx.lineWidth = 2.5; ctx.lineCap = "round";
@@ -136,6 +151,10 @@
       const s = toScreen(state.marker[0], state.marker[1]);
       ctx.strokeStyle = "#000"; ctx.lineWidth = 2;
       ctx.beginPath(); ctx.arc(s[0], s[1], 8, 0, 2 * Math.PI); ctx.stroke();
+    }
+    if (state.layers.traffic && data.traffic) {  // lane directions, over the routes
+      ctx.strokeStyle = "rgba(39,100,25,0.95)"; ctx.lineWidth = 2.5; ctx.lineCap = "round";
+      for (const area of data.traffic) if (area.lane) arrow(ctx, area.c, area.d);
     }
     scaleBar(ctx, w, h);
   }
@@ -253,6 +272,11 @@
     if (!hit && state.layers.ridge) {
       const r = data.ridge, [i, d] = nearest(r.x, r.y, px, py);
       if (i >= 0 && d <= 8) hit = ["DWC " + r.w[i].toFixed(1) + " m", r.x[i], r.y[i]];
+    }
+    if (!hit && state.layers.traffic && data.traffic) {
+      const p = fromScreen(px, py);
+      const area = data.traffic.find((a) => inside(a.rings, p[0], p[1]));
+      if (area) hit = [area.why, p[0], p[1]];
     }
     if (!hit && state.layers.refused) {
       const p = fromScreen(px, py);

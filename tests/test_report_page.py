@@ -268,3 +268,34 @@ def test_the_clearance_along_the_paths_is_the_truth(report, harbour_net):
     # each bin keeps its minimum: the curve's minimum is the path's min clearance
     assert min(garsa["cc"]) == pytest.approx(garsa["min_clearance"], abs=0.6)
     assert min(garsa["cc"]) >= 0.8 * 70.0 - 1.0  # the path keeps what its route offers
+
+
+def test_traffic_lanes_are_a_layer_that_names_their_rule(tmp_path, browser):
+    """A two-lane scheme of our own: each lane drawn with its direction, and hovering one
+    names it with its rule."""
+    from garsa_ompl import assess, build_network
+    from garsa_ompl.io import read_map, write_text
+    from garsa_ompl.report import page_data, render_page
+
+    from .test_traffic import _scheme
+
+    ww = read_map(_scheme(tmp_path))
+    net = build_network(ww)
+    s, g = ww.default_start, ww.default_goal
+    data = page_data(net, assess(net, s, g), s, g)
+    assert sorted(a["why"].split("'")[1] for a in data["traffic"]) == ["eastbound",
+                                                                       "westbound"]
+    index = write_text(tmp_path / "index.html", render_page(data))
+    page, errors, _ = _open(browser, index)
+    assert page.locator("#layer-traffic").is_checked()
+    east = next(a for a in data["traffic"] if "eastbound" in a["why"])
+    ring = np.asarray(east["rings"][0]).reshape(-1, 2)
+    x, y = ring[:, 0].mean(), ring[:, 1].min() + 60.0  # inside the lane, off the network
+    px, py = page.evaluate(f"garsa.toScreen({x}, {y})")
+    box = page.locator("#map").bounding_box()
+    page.mouse.move(box["x"] + px, box["y"] + py)
+    tip = page.locator("#tip")
+    assert tip.is_visible()
+    assert "'eastbound' (traffic lane, 090 deg): one way" in tip.inner_text()
+    assert errors == []
+    page.close()
