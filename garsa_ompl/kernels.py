@@ -3,8 +3,9 @@
 OMPL calls a motion validator and an objective hundreds of thousands of times per second of
 planning, one motion at a time, so the loop along a motion is what a planner's tree size
 depends on. Both loops are written once, over flat *tables*; with numba installed (the
-``fast`` extra) they are compiled, otherwise they run as plain Python over lists. Both versions
-compute the same numbers.
+``fast`` extra) they are compiled (ahead of time into a cached extension module,
+:mod:`garsa_ompl.aot`, else by numba's JIT), otherwise they run as plain Python over lists.
+Every version computes the same numbers.
 
 A table is a tiled node grid (the layout of :class:`~garsa_ompl.field.WidthField`): square
 tiles of ``T`` cells (``T + 1`` nodes a side, neighbours sharing their edge nodes) are stored
@@ -28,6 +29,7 @@ import math
 import os
 import threading
 import types
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -189,15 +191,29 @@ PYTHON: dict[str, Any] = {name: globals()[name] for name in NAMES}
 
 
 def _compiled() -> dict[str, Any] | None:
-    """numba-compiled copies of the kernels, bound to a namespace of their own in which every
-    kernel name leads to its compiled copy (so that they call each other compiled), leaving
-    this module's names as they are; None without numba (or with GARSA_OMPL_NO_NUMBA=1)."""
+    """Compiled copies of the kernels: the ahead-of-time extension module
+    (:mod:`garsa_ompl.aot`, built on first use), else numba's JIT copies bound to a namespace
+    of their own in which every kernel name leads to its compiled copy (so that they call
+    each other compiled), leaving this module's names as they are; None without numba (or
+    with GARSA_OMPL_NO_NUMBA=1)."""
+    global ENGINE
     if os.environ.get("GARSA_OMPL_NO_NUMBA", "") not in ("", "0"):
         return None
+    from . import aot
+
+    try:
+        source = Path(__file__).read_text(encoding="utf-8")
+    except OSError:
+        source = None
+    ahead = aot.load(source) if source is not None else None
+    if ahead is not None:
+        ENGINE = "aot"
+        return ahead
     try:
         import numba
     except ImportError:  # the `fast` extra is not installed: plain Python
         return None
+    ENGINE = "jit"
     jit = numba.njit(cache=True, nogil=True)
     namespace = dict(globals())
     for name in NAMES:
@@ -216,10 +232,14 @@ def _numba_wanted() -> bool:
 
 #: Whether the kernels run compiled (numba installed and not switched off).
 COMPILED = _numba_wanted()
+#: How they run once warmed: "aot" (the ahead-of-time module), "jit" (numba's JIT) or
+#: "python".
+ENGINE = "python"
 #: The kernels to call: compiled where numba is installed, else the pure ones
-#: (``kernels.fast.trace_straight(table, x1, y1, x2, y2)``). Bound on first use (or by
-#: :func:`warm_up`): importing numba and loading the compiled copies from its cache takes
-#: ~0.5 s, which :func:`warm_up_in_background` overlaps with reading the map.
+#: (``kernels.fast.trace_straight(table, x1, y1, x2, y2)``; tables from :func:`make_table`
+#: only). Bound on first use (or by :func:`warm_up`): the ahead-of-time module loads in a
+#: millisecond; numba's JIT takes ~0.6 s (import, LLVM, its cache), which
+#: :func:`warm_up_in_background` overlaps with reading the map.
 fast: types.SimpleNamespace
 
 

@@ -239,4 +239,7 @@ def test_first_plan_on_a_fresh_numba_cache_succeeds_within_the_default_budget(tm
     assert proc.returncode == 0, proc.stderr
     path = json.loads(out.read_text())["path"]
     assert not path["from_route"] and path["solve_time_s"] <= 1.5
-    assert any((tmp_path / "numba").rglob("*.nbi"))  # it really compiled into the empty cache
+    # it really compiled into the empty cache: the ahead-of-time module, or numba's JIT
+    # cache where no C compiler could build that
+    cache = tmp_path / "numba"
+    assert any(cache.rglob("_garsa_kernels_*")) or any(cache.rglob("*.nbi"))

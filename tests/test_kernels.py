@@ -168,3 +168,41 @@ def test_tiles_exist_only_round_the_corridor(harbour_net):
     px, py, node_c = gx.ravel(), gy.ravel(), field.clearance_tiles.ravel()
     far = ~ww.contains(px, py) & (ww.boundary_distance(px, py) > field.error_m)
     assert far.sum() > 50 and (node_c[far] < 0).all()
+
+
+@pytest.mark.skipif(not kernels.COMPILED, reason="numba (the `fast` extra) is not installed")
+def test_ahead_of_time_and_jit_kernels_agree(tmp_path):
+    """The ahead-of-time module (built on first use) and numba's JIT copies give the same
+    numbers on the same tables, each in its own process."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    code = (
+        "import json, sys, numpy as np\n"
+        "from garsa_ompl import kernels\n"
+        "kernels.warm_up()\n"
+        "rng = np.random.default_rng(3)\n"
+        "one = kernels.make_table(np.array([[0, 1], [-1, 2]]), rng.uniform(-5, 20, (3, 33, 33)),"
+        " 0.0, 0.0, 1.0, (0.1, 10.0, 2.2))\n"
+        "two = kernels.make_table(np.array([[0, 1], [-1, 2]]), rng.uniform(0, 3, (3, 33, 33, 2)),"
+        " 0.0, 0.0, 1.0, (0.1, 4.0, 0.7, 0.3))\n"
+        "seg = rng.uniform(-5, 70, (400, 4)).tolist()\n"
+        "out = [[kernels.fast.trace_fraction(one, *s), kernels.fast.trace_straight(one, *s),"
+        " kernels.fast.integrate_straight(two, *s), kernels.fast.value_at(one, s[0], s[1], -1.0)]"
+        " for s in seg]\n"
+        "print(json.dumps({'engine': kernels.ENGINE, 'out': out}))\n")
+    runs = {}
+    for name, extra in (("aot", {}), ("jit", {"GARSA_OMPL_NO_AOT": "1"})):
+        env = {**os.environ, **extra}
+        proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                              timeout=600, env=env)
+        assert proc.returncode == 0, proc.stderr
+        runs[name] = json.loads(proc.stdout)
+    assert runs["jit"]["engine"] == "jit"
+    if runs["aot"]["engine"] != "aot":
+        pytest.skip("the ahead-of-time module could not be built here (no C compiler?)")
+    a, j = np.array(runs["aot"]["out"], float), np.array(runs["jit"]["out"], float)
+    np.testing.assert_allclose(a, j, rtol=1e-12, atol=1e-12)
+    assert 0 < a[:, 1].sum() < len(a)  # valid and invalid motions both occur

@@ -1,0 +1,169 @@
+"""Ahead-of-time compiled kernels: :mod:`garsa_ompl.kernels` built once into an extension module.
+
+numba's just-in-time start-up costs every run about 0.6 s of CPU before the first kernel runs:
+importing numba (0.3 s), starting LLVM and loading the kernels from numba's cache (0.3 s).
+numba's ahead-of-time compiler (``numba.pycc``, with the system's C compiler) builds the same
+kernels into an ordinary extension module instead. It is built once per kernel source, numpy
+version and Python ABI and kept in a cache folder. Later runs import it in under a millisecond
+without importing numba, and each call costs less than a call through numba's dispatcher (0.31
+against 0.54 us for one motion's integral, measured here).
+
+The build (6-7 s) runs in a child process on the first run that needs the kernels. It runs
+outside any planning budget, as the JIT compilation it replaces did. When it cannot be done
+(numba.pycc or a C compiler missing, or a failed build) a marker file
+``_garsa_kernels_*.failed`` in the cache folder records why (delete it to try again), and the
+kernels run through numba's JIT as before.
+
+Cache folder: ``$NUMBA_CACHE_DIR/garsa_ompl`` when set, else ``__pycache__`` beside this file
+when writable, else ``~/.cache/garsa_ompl``. ``GARSA_OMPL_NO_AOT=1`` skips the
+ahead-of-time copies.
+
+The extension's functions trust their arguments: tables must be
+:func:`~garsa_ompl.kernels.make_table`'s float64 arrays. Given anything else they are
+undefined (they may crash the process); the kernels' callers never pass anything else.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.machinery
+import importlib.util
+import os
+import subprocess
+import sys
+import sysconfig
+import tempfile
+from pathlib import Path
+from typing import Any
+
+#: numba signatures of the kernels (``table`` is a contiguous float64 array).
+SIGNATURES = {
+    "locate": "Tuple((i8, f8, f8))(f8[::1], f8, f8)",
+    "value_at": "f8(f8[::1], f8, f8, f8)",
+    "margin_at": "f8(f8[::1], f8, f8)",
+    "trace_step": "f8(f8[::1], f8)",
+    "trace_fraction": "f8(f8[::1], f8, f8, f8, f8)",
+    "trace_straight": "b1(f8[::1], f8, f8, f8, f8)",
+    "integrand_step": "UniTuple(f8, 2)(f8[::1], f8, f8, f8, f8)",
+    "integrate_straight": "f8(f8[::1], f8, f8, f8, f8)",
+}
+#: Longest the child process may take to build the module (s).
+BUILD_TIMEOUT_S = 600.0
+
+
+def wanted() -> bool:
+    """Whether ahead-of-time kernels may be used (not switched off by GARSA_OMPL_NO_AOT)."""
+    return os.environ.get("GARSA_OMPL_NO_AOT", "") in ("", "0")
+
+
+def cache_dir() -> Path:
+    """Where the built module is kept (see the module docstring)."""
+    env = os.environ.get("NUMBA_CACHE_DIR")
+    if env:
+        return Path(env) / "garsa_ompl"
+    here = Path(__file__).resolve().parent / "__pycache__"
+    try:
+        here.mkdir(exist_ok=True)
+        if os.access(here, os.W_OK):
+            return here
+    except OSError:
+        pass
+    return Path.home() / ".cache" / "garsa_ompl"
+
+
+def module_name(source: str) -> str:
+    """The module's name: a digest of the kernels' source, the signatures and numpy's
+    version (the extension is built against numpy's C API)."""
+    import numpy
+
+    key = "\n".join([source, repr(sorted(SIGNATURES.items())), numpy.__version__,
+                     sys.version])
+    return "_garsa_kernels_" + hashlib.sha256(key.encode()).hexdigest()[:20]
+
+
+def _suffix() -> str:
+    return str(sysconfig.get_config_var("EXT_SUFFIX") or ".so")
+
+
+def load(source: str) -> dict[str, Any] | None:
+    """The ahead-of-time kernels for ``source`` (kernels.py's text), built first if need be;
+    None when they cannot be had (then the JIT is used)."""
+    if not wanted():
+        return None
+    name = module_name(source)
+    folder = cache_dir()
+    path = folder / (name + _suffix())
+    failed = folder / (name + ".failed")
+    if not path.is_file():
+        if failed.is_file():
+            return None
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+        except OSError:
+            return None
+        if not _build(name, folder, failed):
+            return None
+    try:
+        loader = importlib.machinery.ExtensionFileLoader(name, str(path))
+        spec = importlib.util.spec_from_file_location(name, str(path), loader=loader)
+        assert spec is not None
+        module = importlib.util.module_from_spec(spec)
+        loader.exec_module(module)
+    except (ImportError, OSError, AssertionError):
+        return None
+    return {k: getattr(module, k) for k in SIGNATURES}
+
+
+def _build(name: str, folder: Path, failed: Path) -> bool:
+    """Build the module in a child process, into a temporary folder, then move it into
+    place (several processes may build at once: the last move wins, each one whole)."""
+    with tempfile.TemporaryDirectory(dir=folder) as tmp:
+        cmd = [sys.executable, "-c", "import sys; from garsa_ompl.aot import build_here; "
+               "build_here(sys.argv[1], sys.argv[2])", name, tmp]
+        try:
+            run = subprocess.run(cmd, capture_output=True, text=True, timeout=BUILD_TIMEOUT_S,
+                                 env={**os.environ, "GARSA_OMPL_NO_AOT": "1"})
+        except (OSError, subprocess.TimeoutExpired) as exc:
+            _mark(failed, f"build did not finish: {exc}")
+            return False
+        built = Path(tmp) / (name + _suffix())
+        if run.returncode != 0 or not built.is_file():
+            _mark(failed, (run.stderr or run.stdout or "no output")[-4000:])
+            return False
+        os.replace(built, folder / built.name)
+    return True
+
+
+def _mark(failed: Path, why: str) -> None:
+    try:
+        failed.write_text(why + "\n", encoding="utf-8")
+    except OSError:
+        pass
+
+
+def build_here(name: str, out_dir: str) -> None:
+    """Build the kernels into extension module ``name`` in ``out_dir`` (in this process;
+    :func:`load` runs it in a child). Needs numba and a C compiler."""
+    import types
+    import warnings
+
+    import numba
+    from numba.pycc import CC
+
+    from . import kernels
+
+    if set(SIGNATURES) != set(kernels.NAMES):
+        raise RuntimeError("aot.SIGNATURES and kernels.NAMES name different kernels")
+    warnings.simplefilter("ignore")  # numba.pycc's pending-deprecation notice
+    cc = CC(name)
+    cc.output_dir = out_dir
+    cc.verbose = False
+    namespace = {k: v for k, v in vars(kernels).items() if not k.startswith("__")}
+    namespace["__builtins__"] = __builtins__
+    plain = {n: types.FunctionType(kernels.PYTHON[n].__code__, namespace, n,
+                                   kernels.PYTHON[n].__defaults__) for n in SIGNATURES}
+    for n, f in plain.items():  # the kernels call each other compiled
+        namespace[n] = numba.njit(f)
+    for n, sig in SIGNATURES.items():
+        cc.export(n, sig)(plain[n])
+    cc.compile()
