@@ -216,3 +216,45 @@ def test_tacoma_path_through_the_lane_follows_orient(tacoma):
     assert area is lane and dev <= math.radians(45.0)  # well within the lane's 90 deg
     with pytest.raises(NoRouteError, match="Northbound Puget Sound Traffic Lane"):
         plan(net, tuple(goal), tuple(start), iterations=3000, seed=5)
+
+
+def test_dubins_plans_keep_to_their_lane_too(tmp_path):
+    """With headings the validator checks the lanes along the space's own curves."""
+    ww = read_map(_scheme(tmp_path))
+    net = build_network(ww)
+    res = plan(net, ww.default_start, ww.default_goal, iterations=2000, seed=2,
+               start_heading=0.0, goal_heading=0.0)
+    rules = ww.traffic_rules
+    assert rules.violations(res.xy) == []
+    assert {a.name for a, _ in rules.passages(res.xy)} == {"eastbound"}
+
+
+def test_curved_motions_are_checked_along_the_curve(tmp_path):
+    from ompl import base as ob
+
+    from garsa_ompl.base import bounded
+
+    ww = read_map(_scheme(tmp_path))
+    field = WidthField.from_network(build_network(ww), res=5.0)
+    space = ob.DubinsStateSpace(50.0)
+    bounded(space, field)
+    si = ob.SpaceInformation(space)
+    checker = WidthValidityChecker(si, field, 10.0)
+    si.setStateValidityChecker(checker)
+    validator = ClearanceMotionValidator(si, checker, traffic=ww.traffic_rules)
+    si.setMotionValidator(validator)
+    si.setup()
+    a, b = space.allocState(), space.allocState()
+    y = N0 + 150  # in the westbound lane
+    a.setXY(E0 + 2500, y)
+    a.setYaw(math.pi)
+    b.setXY(E0 + 1500, y)
+    b.setYaw(math.pi)
+    assert validator.checkMotion(a, b)  # westward: with the traffic
+    a.setYaw(0.0)
+    b.setYaw(0.0)
+    assert not validator.checkMotion(b, a)  # eastward along it
+    plain = ClearanceMotionValidator(si, checker)
+    assert plain.checkMotion(b, a)  # the water alone allows it
+    validator.release()
+    plain.release()
