@@ -79,20 +79,29 @@ class Overhead:
         return text
 
 
+def _layer_columns(path: Path, layer: str) -> tuple[np.ndarray, Any] | None:
+    """A layer's geometries (shapely, lon/lat) and ``col(name)``, a column as a list (None
+    where the layer has no such attribute); None when the cell has no such layer."""
+    try:
+        meta, _, wkb, fields = _pyogrio().raw.read(path, layer=layer)
+    except Exception:  # layer absent from this cell
+        return None
+    names = list(meta["fields"])
+
+    def col(c: str) -> list[Any]:
+        return list(fields[names.index(c)]) if c in names else [None] * len(wkb)
+
+    return shapely.from_wkb(wkb), col
+
+
 def _read_overheads(path: Path) -> list[dict[str, Any]]:
     """Every overhead structure of a cell (lon/lat) with its name, clearances and category."""
-    pyogrio = _pyogrio()
     out = []
     for layer in _OVERHEAD_LAYERS:
-        try:
-            meta, _, wkb, fields = pyogrio.raw.read(path, layer=layer)
-        except Exception:  # layer absent from this cell
+        found = _layer_columns(path, layer)
+        if found is None:
             continue
-        names = list(meta["fields"])
-
-        def col(c: str, names: list[str] = names, fields: Any = fields,
-                n: int = len(wkb)) -> list[Any]:
-            return list(fields[names.index(c)]) if c in names else [None] * n
+        geoms, col = found
 
         def num(v: Any) -> float:
             try:
@@ -101,7 +110,7 @@ def _read_overheads(path: Path) -> list[dict[str, Any]]:
                 return math.nan
 
         cats = col("CATBRG")
-        for k, g in enumerate(shapely.from_wkb(wkb)):
+        for k, g in enumerate(geoms):
             if g is None or g.is_empty:
                 continue
             cat = cats[k]
@@ -117,21 +126,14 @@ def _read_overheads(path: Path) -> list[dict[str, Any]]:
 def _read_traffic(path: Path) -> list[dict[str, Any]]:
     """A cell's traffic separation scheme lane parts (TSSLPT, with ORIENT) and separation
     zones (TSEZNE), lon/lat, with their names (OBJNAM, else INFORM)."""
-    pyogrio = _pyogrio()
     out = []
     for layer, kind in (("TSSLPT", LANE), ("TSEZNE", ZONE)):
-        try:
-            meta, _, wkb, fields = pyogrio.raw.read(path, layer=layer)
-        except Exception:  # layer absent from this cell
+        found = _layer_columns(path, layer)
+        if found is None:
             continue
-        names = list(meta["fields"])
-
-        def col(c: str, names: list[str] = names, fields: Any = fields,
-                n: int = len(wkb)) -> list[Any]:
-            return list(fields[names.index(c)]) if c in names else [None] * n
-
+        geoms, col = found
         orient, objnam, inform = col("ORIENT"), col("OBJNAM"), col("INFORM")
-        for k, g in enumerate(shapely.from_wkb(wkb)):
+        for k, g in enumerate(geoms):
             if g is None or g.is_empty or g.geom_type not in ("Polygon", "MultiPolygon"):
                 continue
             o = orient[k]

@@ -9,6 +9,7 @@ import math
 import numpy as np
 import pytest
 import shapely
+from ompl import base as ob
 from shapely.geometry import box, mapping
 
 from garsa_ompl.base import ClearanceMotionValidator, WidthValidityChecker
@@ -138,15 +139,13 @@ def test_pathway_directions():
     assert r.pathway_direction(np.array([[-100, 500], [1100, 500]])) == BOTH
 
 
-def test_the_motion_validator_refuses_motions_against_a_lane(tmp_path):
-    from ompl import base as ob
-
-    ww = read_map(_scheme(tmp_path))
-    net = build_network(ww)
-    field = WidthField.from_network(net, res=5.0)
-    space = ob.RealVectorStateSpace(2)
+def _validated(tmp_path, space):
+    """Space information on the scheme's field (5 m) for ``space``: its checker (10 m) and a
+    motion validator that keeps the traffic rules."""
     from garsa_ompl.base import bounded
 
+    ww = read_map(_scheme(tmp_path))
+    field = WidthField.from_network(build_network(ww), res=5.0)
     bounded(space, field)
     si = ob.SpaceInformation(space)
     checker = WidthValidityChecker(si, field, 10.0)
@@ -154,6 +153,12 @@ def test_the_motion_validator_refuses_motions_against_a_lane(tmp_path):
     validator = ClearanceMotionValidator(si, checker, traffic=ww.traffic_rules)
     si.setMotionValidator(validator)
     si.setup()
+    return si, checker, validator
+
+
+def test_the_motion_validator_refuses_motions_against_a_lane(tmp_path):
+    space = ob.RealVectorStateSpace(2)
+    si, checker, validator = _validated(tmp_path, space)
     a, b = space.allocState(), space.allocState()
     y = N0 + 150
     a[0], a[1], b[0], b[1] = E0 + 3500, y, E0 + 500, y  # westward in the westbound lane
@@ -230,20 +235,8 @@ def test_dubins_plans_keep_to_their_lane_too(tmp_path):
 
 
 def test_curved_motions_are_checked_along_the_curve(tmp_path):
-    from ompl import base as ob
-
-    from garsa_ompl.base import bounded
-
-    ww = read_map(_scheme(tmp_path))
-    field = WidthField.from_network(build_network(ww), res=5.0)
     space = ob.DubinsStateSpace(50.0)
-    bounded(space, field)
-    si = ob.SpaceInformation(space)
-    checker = WidthValidityChecker(si, field, 10.0)
-    si.setStateValidityChecker(checker)
-    validator = ClearanceMotionValidator(si, checker, traffic=ww.traffic_rules)
-    si.setMotionValidator(validator)
-    si.setup()
+    si, checker, validator = _validated(tmp_path, space)
     a, b = space.allocState(), space.allocState()
     y = N0 + 150  # in the westbound lane
     a.setXY(E0 + 2500, y)
