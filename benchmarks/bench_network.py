@@ -55,10 +55,10 @@ def _run_case(case: str, repeat: int) -> dict:
     import pyvoronoi
 
     from garsa_ompl import Waterway, build_network
-    from garsa_ompl.waterway import boundary_features
+    from garsa_ompl.water.waterway import boundary_features
 
     if case == "chesapeake":
-        from garsa_ompl.charts import read_enc
+        from garsa_ompl.water.charts import read_enc
 
         ww = read_enc(CHESAPEAKE, draft=3.0, ukc=0.0, hazard_buffer=0.0, structure_buffer=0.0)
     else:

@@ -25,7 +25,7 @@ from garsa_ompl.base import (
     bounded,
     kernels,
 )
-from garsa_ompl.field import WidthField
+from garsa_ompl.field.width_field import WidthField
 from garsa_ompl.geometric import plan
 from garsa_ompl.ship import ShipProfile
 

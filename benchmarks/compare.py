@@ -18,7 +18,7 @@ Methods, per map and start/goal pair (PAIRS below) and seed:
   GARSA + RRT*         RRT* with the DWC objective in that route's corridor
   GARSA + RRT* + ruckig   ...then smoothed and time-parameterised (travel time reported)
   GARSA + DWA          the route followed by the paper's DWA baseline
-Every path is scored by garsa_ompl.evaluate.evaluate_path. Writes benchmarks/results/compare.csv
+Every path is scored by garsa_ompl.evaluation.evaluate.evaluate_path. Writes benchmarks/results/compare.csv
 and compare.md, and the network/comparison figures under benchmarks/results/.
 """
 
@@ -36,9 +36,9 @@ import numpy as np
 import shapely
 
 from garsa_ompl import NoRouteError, Waterway, build_network
-from garsa_ompl.baselines import astar, rasterise
-from garsa_ompl.evaluate import evaluate_path
-from garsa_ompl.field import WidthField
+from garsa_ompl.evaluation.baselines import astar, rasterise
+from garsa_ompl.evaluation.evaluate import evaluate_path
+from garsa_ompl.field.width_field import WidthField
 from garsa_ompl.geometric import plan
 from garsa_ompl.ship import ShipProfile
 from garsa_ompl.trajectory import dwa_follow, follow_path, verify
@@ -199,7 +199,7 @@ def _traj_stats(traj, route_xy: np.ndarray, violations: int) -> dict:
 
 def _figures(net, name: str, paths: dict[str, np.ndarray]) -> None:
     try:
-        from garsa_ompl.plot import plot_comparison
+        from garsa_ompl.app.plot import plot_comparison
     except ImportError:  # the plot extra is not installed
         return
     keep = ("A* (grid)", "RRT* (length)", "GARSA + RRT* + ruckig")

@@ -30,10 +30,10 @@ from garsa_ompl.base import (
     DynamicWidthObjective,
     bounded,
 )
-from garsa_ompl.field import CORRIDOR_CAP_XI, CorridorDiscs, WidthField
+from garsa_ompl.field.width_field import CORRIDOR_CAP_XI, CorridorDiscs, WidthField
 from garsa_ompl.geometric import GarsaPlanner
+from garsa_ompl.network.spi import DEFAULT_XI_M
 from garsa_ompl.ship import ShipProfile
-from garsa_ompl.spi import DEFAULT_XI_M
 
 OUT = Path(__file__).resolve().parent / "results"
 

@@ -8,15 +8,15 @@ Pipeline, in the order data flows: :class:`Waterway` (water polygons, local metr
 
 from typing import Any
 
-from .dwc import MedialAxis, medial_axis
 from .errors import GarsaError, GeometryError, MapError, NoRouteError, ParameterError, PointError
-from .field import WidthField
-from .maps import bundled_map
-from .network import Pathway, RouteNetwork, build_network
-from .routes import Assessment, Route, assess
+from .field.width_field import WidthField
+from .io.bundled import bundled_map
+from .network.graph import Pathway, RouteNetwork, build_network
+from .network.routes import Assessment, Route, assess
+from .network.spi import spi
 from .ship import ShipProfile
-from .spi import spi
-from .waterway import BoundaryFeatures, Waterway
+from .water.waterway import BoundaryFeatures, Waterway
+from .width.medial_axis import MedialAxis, medial_axis
 
 
 def __getattr__(name: str) -> Any:

@@ -10,8 +10,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .charts import DEFAULT_AIR_MARGIN_M, DEFAULT_UKC_M
 from .errors import ParameterError, is_number
+from .water.charts import DEFAULT_AIR_MARGIN_M, DEFAULT_UKC_M
 
 #: PIANC WG 121 (2014) concept design, basic manoeuvring lane W_BM as a multiple of the beam B.
 PIANC_MANOEUVRING = {"good": 1.3, "moderate": 1.5, "poor": 1.8}

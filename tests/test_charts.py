@@ -10,10 +10,10 @@ import shapely
 from pyproj import Transformer
 
 from garsa_ompl import MapError, ParameterError, PointError, assess, build_network, charts
-from garsa_ompl.charts import find_cells, is_s57, read_enc
-from garsa_ompl.cli import main
+from garsa_ompl.app.cli import main
 from garsa_ompl.errors import GarsaError
 from garsa_ompl.io import read_gis, read_map, read_rtz
+from garsa_ompl.water.charts import find_cells, is_s57, read_enc
 
 pytest.importorskip("pyogrio")
 
@@ -256,7 +256,7 @@ HYLEBOS_BRIDGE = (-122.39451, 47.2776)  # under the bascule span, 6.4 m closed (
 
 
 def test_a_route_under_a_bridge_follows_the_air_draft(tacoma_dir):
-    from garsa_ompl.export import overhead_clearance
+    from garsa_ompl.io.records import overhead_clearance
     from garsa_ompl.ship import ShipProfile
 
     def routes(air_draft, openings=False):
@@ -302,7 +302,7 @@ HYLEBOS = (-122.38154, 47.27396)  # Hylebos Waterway, dredged to 8.5 m (DRGARE)
 
 def test_squat_limits_the_speed_in_the_shallow_dredged_channel_not_in_the_bay(tacoma_dir):
     from garsa_ompl import plan
-    from garsa_ompl.field import ridge_dwc
+    from garsa_ompl.field.width_field import ridge_dwc
     from garsa_ompl.ship import ShipProfile
     from garsa_ompl.trajectory import follow_path
 
@@ -353,7 +353,7 @@ def test_charted_depth_at_points_is_the_larger_scale_cells_least_depth(tacoma_di
 
 
 def test_routes_report_their_share_in_fairways(tacoma_dir):
-    from garsa_ompl.export import fairway_share, route_record
+    from garsa_ompl.io.records import fairway_share, route_record
     from garsa_ompl.ship import ShipProfile
 
     ww = read_map(tacoma_dir, ship=ShipProfile(draft=8.0))

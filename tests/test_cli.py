@@ -12,7 +12,7 @@ import shapely
 from shapely.geometry import box, mapping
 
 from garsa_ompl import bundled_map
-from garsa_ompl.cli import main
+from garsa_ompl.app.cli import main
 
 
 def test_default_run_prints_a_ranking(capsys):
@@ -121,10 +121,10 @@ def test_disconnected_waters_and_bad_map(tmp_path, capsys):
 
 def test_console_script_runs_without_traceback(tmp_path):
     out = tmp_path / "x.json"
-    ok = subprocess.run([sys.executable, "-m", "garsa_ompl.cli", "assess", "--json", str(out)],
+    ok = subprocess.run([sys.executable, "-m", "garsa_ompl.app.cli", "assess", "--json", str(out)],
                         capture_output=True, text=True, timeout=120)
     assert ok.returncode == 0 and out.exists() and ok.stderr == ""
-    bad = subprocess.run([sys.executable, "-m", "garsa_ompl.cli", "assess", "--start", "1,1"],
+    bad = subprocess.run([sys.executable, "-m", "garsa_ompl.app.cli", "assess", "--start", "1,1"],
                          capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2 and "Traceback" not in bad.stderr
     assert len(bad.stderr.strip().splitlines()) == 1
@@ -137,7 +137,7 @@ def test_nothing_half_written_on_failure(tmp_path):
 
 
 def test_negative_coordinates_need_no_equals_sign():
-    from garsa_ompl.cli import _join_negative_points
+    from garsa_ompl.app.cli import _join_negative_points
 
     assert _join_negative_points(["assess", "--start", "-122.4,47.2", "--goal", "-1,-2"]) == [
         "assess", "--start=-122.4,47.2", "--goal=-1,-2"]
@@ -145,7 +145,7 @@ def test_negative_coordinates_need_no_equals_sign():
 
 def _plan_json(tmp_path, name):
     out = tmp_path / name
-    proc = subprocess.run([sys.executable, "-m", "garsa_ompl.cli", "plan", "--iterations", "300",
+    proc = subprocess.run([sys.executable, "-m", "garsa_ompl.app.cli", "plan", "--iterations", "300",
                            "--seed", "7", "--json", str(out)], capture_output=True, text=True,
                           timeout=300)
     assert proc.returncode == 0, proc.stderr
@@ -217,7 +217,7 @@ def test_plan_exports_gpx_track_and_rtz_leg_speeds(tmp_path):
 
 
 def test_plan_with_bitstar_leaves_the_output_clean():
-    proc = subprocess.run([sys.executable, "-m", "garsa_ompl.cli", "plan", "--planner",
+    proc = subprocess.run([sys.executable, "-m", "garsa_ompl.app.cli", "plan", "--planner",
                            "BITstar", "--iterations", "5000"], capture_output=True, text=True,
                           timeout=300)
     assert proc.returncode == 0, proc.stderr
@@ -233,7 +233,7 @@ def test_first_plan_on_a_fresh_numba_cache_succeeds_within_the_default_budget(tm
 
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba")}
     out = tmp_path / "p.json"
-    proc = subprocess.run([sys.executable, "-m", "garsa_ompl.cli", "plan", "--no-corridor",
+    proc = subprocess.run([sys.executable, "-m", "garsa_ompl.app.cli", "plan", "--no-corridor",
                            "--json", str(out)], capture_output=True, text=True, timeout=300,
                           env=env)
     assert proc.returncode == 0, proc.stderr

@@ -11,8 +11,8 @@ from scipy.sparse.csgraph import dijkstra
 from shapely.geometry import box
 
 from garsa_ompl import ParameterError, Waterway, build_network
-from garsa_ompl.baselines import Grid, astar, rasterise
-from garsa_ompl.evaluate import evaluate_path
+from garsa_ompl.evaluation.baselines import Grid, astar, rasterise
+from garsa_ompl.evaluation.evaluate import evaluate_path
 
 
 def test_evaluator_on_a_straight_channel():

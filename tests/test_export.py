@@ -10,9 +10,9 @@ import shapely
 
 from garsa_ompl import assess
 from garsa_ompl.errors import MapError
-from garsa_ompl.export import leg_xtd, waypoints
 from garsa_ompl.io import read_rtz, write_gpx, write_rtz
-from garsa_ompl.waterway import to_lonlat
+from garsa_ompl.io.records import leg_xtd, waypoints
+from garsa_ompl.water.waterway import to_lonlat
 
 M_PER_NM = 1852.0
 

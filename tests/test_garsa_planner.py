@@ -15,7 +15,7 @@ SCRIPT = textwrap.dedent("""
     from ompl import base as ob, geometric as og, tools as ot, util as ou
     from garsa_ompl import Waterway, assess, build_network, bundled_map
     from garsa_ompl.base import ClearanceMotionValidator, WidthValidityChecker, bounded
-    from garsa_ompl.field import WidthField
+    from garsa_ompl.field.width_field import WidthField
     from garsa_ompl.geometric import GarsaPlanner
     ou.setLogLevel(ou.LogLevel.LOG_NONE)
     ww = Waterway.from_geojson(bundled_map())
@@ -92,7 +92,7 @@ def test_garsa_planner_in_simple_setup_and_benchmark(tmp_path):
     # refine mode: a path of its own (not the route's polyline) inside the route's corridor
     refined = np.asarray(doc["refined"])
     assert not np.array_equal(refined, first)
-    from garsa_ompl.field import CorridorDiscs
+    from garsa_ompl.field.width_field import CorridorDiscs
 
     discs = CorridorDiscs.of_route(np.asarray(doc["route"]), np.asarray(doc["width"]), 6.0,
                                    280.0, 4.0)

@@ -11,14 +11,14 @@ import shapely
 from ompl import base as ob
 from ompl import geometric as og
 
-from garsa_ompl import kernels
+from garsa_ompl.field import kernels
 from garsa_ompl.base import (
     ClearanceMotionValidator,
     DynamicWidthObjective,
     WidthValidityChecker,
     bounded,
 )
-from garsa_ompl.field import WidthField
+from garsa_ompl.field.width_field import WidthField
 
 from .test_ompl import SMALL
 
@@ -140,7 +140,7 @@ def test_tiles_exist_only_round_the_corridor(harbour_net):
     """A corridor field stores the tiles its discs touch, not the window: off them the
     field is off the grid (invalid), and the stored nodes are far fewer than the window's."""
     from garsa_ompl import assess
-    from garsa_ompl.field import TILE, CorridorDiscs
+    from garsa_ompl.field.width_field import TILE, CorridorDiscs
 
     ww = harbour_net.waterway
     s, g = ww.to_local(np.array([ww.default_start, ww.default_goal]))
@@ -181,7 +181,7 @@ def test_ahead_of_time_and_jit_kernels_agree(tmp_path):
 
     code = (
         "import json, sys, numpy as np\n"
-        "from garsa_ompl import kernels\n"
+        "from garsa_ompl.field import kernels\n"
         "kernels.warm_up()\n"
         "rng = np.random.default_rng(3)\n"
         "one = kernels.make_table(np.array([[0, 1], [-1, 2]]), rng.uniform(-5, 20, (3, 33, 33)),"

@@ -9,13 +9,13 @@ import numpy as np
 import pytest
 import shapely
 
-from garsa_ompl.base.lane import starboard_distance, starboard_line
-from garsa_ompl.cli import main
+from garsa_ompl.app.cli import main
 from garsa_ompl.errors import ParameterError
+from garsa_ompl.field.lane import starboard_distance, starboard_line
 from garsa_ompl.geometric import plan
 from garsa_ompl.io import read_map
-from garsa_ompl.maps import bundled_map
-from garsa_ompl.network import build_network
+from garsa_ompl.io.bundled import bundled_map
+from garsa_ompl.network.graph import build_network
 
 E0, N0 = 560_000.0, 5_930_000.0
 #: The channel's own axis (west to east) and half width, as maps/make_harbour.py draws it.
@@ -118,9 +118,9 @@ def test_objective_prefers_the_starboard_half(channel):
     from ompl import base as ob
 
     from garsa_ompl.base import bounded, make_objective
-    from garsa_ompl.base.lane import starboard_clearance
-    from garsa_ompl.field import CorridorDiscs, WidthField
-    from garsa_ompl.routes import assess
+    from garsa_ompl.field.lane import starboard_clearance
+    from garsa_ompl.field.width_field import CorridorDiscs, WidthField
+    from garsa_ompl.network.routes import assess
 
     ww, net = channel
     route = assess(net, ww.default_start, ww.default_goal).routes[0]

@@ -10,8 +10,8 @@ from scipy.spatial import cKDTree
 from shapely.geometry import Point, Polygon, box
 
 from garsa_ompl import ParameterError, Waterway, assess, build_network
-from garsa_ompl.cli import main
-from garsa_ompl.march import MarchStallError, march_axis
+from garsa_ompl.app.cli import main
+from garsa_ompl.width.march import MarchStallError, march_axis
 
 from .conftest import SHORTCUT_GOAL, SHORTCUT_START, island_basin, shortcut_map, y_junction
 

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from shapely.geometry import MultiPolygon, Point, Polygon, box
 
 from garsa_ompl import ParameterError, PointError, Waterway, build_network
-from garsa_ompl.network import prune
+from garsa_ompl.network.graph import prune
 
 from .conftest import island_basin, y_junction
 
@@ -176,7 +176,7 @@ def test_bad_network_parameters():
 def test_walks_cover_every_chain_once_end_to_end():
     """Random multigraphs (self-loops, parallel edges, cycles): each edge is walked once,
     consecutive edges meet, a walk starts and stops where chains end or closes its cycle."""
-    from garsa_ompl.network import _walks
+    from garsa_ompl.network.graph import _walks
 
     rng = np.random.default_rng(7)
     for _ in range(2000):

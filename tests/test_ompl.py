@@ -24,11 +24,11 @@ from garsa_ompl.base import (
     WidthValidityChecker,
     bounded,
 )
-from garsa_ompl.field import WidthField
+from garsa_ompl.field.width_field import WidthField
 from garsa_ompl.geometric import PlanningError, plan
 from garsa_ompl.geometric.plan import exact_clearance
+from garsa_ompl.network.spi import narrowness_penalty
 from garsa_ompl.ship import ShipProfile
-from garsa_ompl.spi import narrowness_penalty
 
 from .conftest import SHORTCUT_GOAL, SHORTCUT_START, shortcut_map
 
@@ -345,7 +345,7 @@ def test_the_fairway_discount_lowers_the_cost_there_and_stops_the_jumps(harbour_
     from shapely.geometry import box
 
     from garsa_ompl.base.objectives import FAIRWAY_DISCOUNT, fairway_discount
-    from garsa_ompl.field import WidthField
+    from garsa_ompl.field.width_field import WidthField
 
     field = WidthField.from_network(harbour_net, res=4.0)
     xmin, ymin, xmax, ymax = harbour_net.waterway.water.bounds

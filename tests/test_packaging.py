@@ -22,5 +22,5 @@ def test_wheel_holds_every_module_and_the_bundled_maps(tmp_path):
     names = set(zipfile.ZipFile(wheel).namelist())
     modules = {p.relative_to(ROOT).as_posix() for p in (ROOT / "garsa_ompl").rglob("*.py")}
     assert modules and not modules - names, f"missing from the wheel: {modules - names}"
-    maps = {f"garsa_ompl/bundled_maps/{p.name}" for p in (ROOT / "maps").glob("*.geojson")}
+    maps = {f"garsa_ompl/io/bundled_maps/{p.name}" for p in (ROOT / "maps").glob("*.geojson")}
     assert maps and not maps - names

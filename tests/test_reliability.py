@@ -13,8 +13,8 @@ import pytest
 from shapely.geometry import box, mapping
 
 from garsa_ompl import ParameterError, Waterway, build_network
-from garsa_ompl import cli as cli_module
-from garsa_ompl.cli import main
+from garsa_ompl.app import cli as cli_module
+from garsa_ompl.app.cli import main
 from garsa_ompl.geometric import plan
 
 
@@ -177,7 +177,7 @@ def test_requests_that_would_exhaust_memory_are_refused_up_front(capsys, tmp_pat
     assert main(["assess", str(world), "--start", "0,0", "--goal", "10,0"]) == 2
     assert "one local metric projection" in _one_line(capsys)
     # --repair on a self-intersecting ring past the vertex limit (limit lowered for the test)
-    import garsa_ompl.waterway as waterway_module
+    import garsa_ompl.water.waterway as waterway_module
 
     monkeypatch.setattr(waterway_module, "REPAIR_MAX_VERTICES", 3)
     bowtie = {"type": "Polygon", "coordinates": [[[0, 0], [1000, 1000], [1000, 0], [500, -10],
@@ -202,7 +202,7 @@ def test_nan_coordinates_give_one_line_and_no_warning(tmp_path):
     path = tmp_path / "nan.geojson"
     path.write_text(json.dumps(doc))
     for extra in ([], ["--repair"]):
-        proc = subprocess.run([sys.executable, "-m", "garsa_ompl.cli", "assess", str(path),
+        proc = subprocess.run([sys.executable, "-m", "garsa_ompl.app.cli", "assess", str(path),
                                "--start", "10,10", "--goal", "900,10", *extra],
                               capture_output=True, text=True, timeout=120)
         assert proc.returncode == 2
@@ -214,8 +214,8 @@ def test_wrong_types_raise_the_projects_errors(harbour, harbour_net, harbour_poi
     """A wrong-type call anywhere in the public API raises a GarsaError, never a raw
     TypeError/AttributeError/numpy error."""
     from garsa_ompl import GarsaError, assess, medial_axis, spi
-    from garsa_ompl.evaluate import evaluate_path
-    from garsa_ompl.field import WidthField, ridge_dwc
+    from garsa_ompl.evaluation.evaluate import evaluate_path
+    from garsa_ompl.field.width_field import WidthField, ridge_dwc
     from garsa_ompl.io import read_map
     from garsa_ompl.ship import ShipProfile
     from garsa_ompl.trajectory import follow_path, smooth_path

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from garsa_ompl.cli import main
+from garsa_ompl.app.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
 CHROMIUM = os.environ.get("GARSA_CHROMIUM") or shutil.which("chromium") or "/usr/bin/chromium"
@@ -204,8 +204,8 @@ def test_a_chart_page_has_its_refused_areas_with_reasons():
     import shapely
 
     from garsa_ompl import assess, build_network
+    from garsa_ompl.app.report import page_data, render_page
     from garsa_ompl.io import read_map
-    from garsa_ompl.report import page_data, render_page
     from garsa_ompl.ship import ShipProfile
 
     from .conftest import SHARED_DATA
@@ -274,8 +274,8 @@ def test_traffic_lanes_are_a_layer_that_names_their_rule(tmp_path, browser):
     """A two-lane scheme of our own: each lane drawn with its direction, and hovering one
     names it with its rule."""
     from garsa_ompl import assess, build_network
+    from garsa_ompl.app.report import page_data, render_page
     from garsa_ompl.io import read_map, write_text
-    from garsa_ompl.report import page_data, render_page
 
     from .test_traffic import _scheme
 

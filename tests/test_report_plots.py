@@ -8,8 +8,8 @@ import matplotlib
 import numpy as np
 
 from garsa_ompl import assess
-from garsa_ompl.cli import main
-from garsa_ompl.plot import plot_assessment, plot_comparison
+from garsa_ompl.app.cli import main
+from garsa_ompl.app.plot import plot_assessment, plot_comparison
 
 
 def test_plots_render_headless(tmp_path, harbour, harbour_net):
@@ -41,7 +41,7 @@ def test_plotting_leaves_the_process_matplotlib_state_alone(tmp_path):
 
     code = ("import sys, matplotlib; matplotlib.use('svg'); "
             "from garsa_ompl import Waterway, build_network; "
-            "from garsa_ompl.maps import bundled_map; from garsa_ompl.plot import plot_assessment; "
+            "from garsa_ompl.io.bundled import bundled_map; from garsa_ompl.app.plot import plot_assessment; "
             "net = build_network(Waterway.from_geojson(bundled_map())); "
             f"plot_assessment(net, None, {str(tmp_path / 'n.png')!r}); "
             "print(matplotlib.get_backend(), 'matplotlib.pyplot' in sys.modules)")

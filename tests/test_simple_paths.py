@@ -8,7 +8,7 @@ import networkx as nx
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from garsa_ompl.simple_paths import BACKWARD, BOTH, FORWARD, NEITHER, shortest_simple_paths
+from garsa_ompl.network.simple_paths import BACKWARD, BOTH, FORWARD, NEITHER, shortest_simple_paths
 
 
 @st.composite

@@ -18,7 +18,7 @@ from garsa_ompl import (
     build_network,
     spi,
 )
-from garsa_ompl.routes import Route, dominated, rank_key
+from garsa_ompl.network.routes import Route, dominated, rank_key
 
 from .conftest import island_basin
 

@@ -13,8 +13,8 @@ pytest.importorskip("ompl")
 from ompl import base as ob  # noqa: E402
 
 from garsa_ompl import PlanRequest, ShipProfile, plan  # noqa: E402
+from garsa_ompl.app.cli import main  # noqa: E402
 from garsa_ompl.base import OBJECTIVES  # noqa: E402
-from garsa_ompl.cli import main  # noqa: E402
 from garsa_ompl.errors import ParameterError  # noqa: E402
 
 
@@ -80,7 +80,7 @@ def test_cli_objective_and_pianc_xi(capsys, tmp_path):
 
 def test_the_ship_supplies_draft_and_ukc_to_chart_loading(tmp_path):
     from garsa_ompl.io import read_map as load_map
-    from garsa_ompl.maps import bundled_map
+    from garsa_ompl.io.bundled import bundled_map
 
     ship = ShipProfile(draft=7.5, ukc=0.5)
     assert load_map(bundled_map(), ship=ship).water.equals(load_map(bundled_map()).water)
@@ -91,8 +91,8 @@ def test_the_ship_supplies_draft_and_ukc_to_chart_loading(tmp_path):
 
 
 def test_one_arc_length_and_one_spi_text():
+    from garsa_ompl.network.spi import spi_json, spi_text
     from garsa_ompl.polyline import arc_length, point_at
-    from garsa_ompl.spi import spi_json, spi_text
 
     xy = np.array([[0.0, 0.0], [3.0, 4.0], [3.0, 10.0]])
     s = arc_length(xy)

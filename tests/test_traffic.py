@@ -14,13 +14,13 @@ from shapely.geometry import box, mapping
 
 from garsa_ompl.base import ClearanceMotionValidator, WidthValidityChecker
 from garsa_ompl.errors import MapError, NoRouteError
-from garsa_ompl.field import WidthField
+from garsa_ompl.field.width_field import WidthField
 from garsa_ompl.geometric import plan
 from garsa_ompl.io import read_map
-from garsa_ompl.network import build_network
-from garsa_ompl.routes import assess
-from garsa_ompl.simple_paths import BACKWARD, BOTH, FORWARD, NEITHER
-from garsa_ompl.traffic import LANE, ZONE, TrafficArea, TrafficRules
+from garsa_ompl.network.graph import build_network
+from garsa_ompl.network.routes import assess
+from garsa_ompl.network.simple_paths import BACKWARD, BOTH, FORWARD, NEITHER
+from garsa_ompl.water.traffic import LANE, ZONE, TrafficArea, TrafficRules
 
 from .conftest import SHARED_DATA
 

@@ -8,7 +8,7 @@ import shapely
 from shapely.geometry import box
 
 from garsa_ompl import Waterway, build_network
-from garsa_ompl.field import WidthField, ridge_dwc
+from garsa_ompl.field.width_field import WidthField, ridge_dwc
 from garsa_ompl.geometric import plan
 from garsa_ompl.ship import ShipProfile
 from garsa_ompl.trajectory import (

@@ -1,6 +1,6 @@
 """OMPL glue mirroring ``ompl.base``: validity, motion validation, objectives, corridor."""
 
-from .. import kernels
+from ..field import kernels
 from .corridor import CorridorValidityChecker
 from .objectives import OBJECTIVES, DynamicWidthObjective, make_objective
 from .validity import ClearanceMotionValidator, WidthValidityChecker, bounded, xy_reader

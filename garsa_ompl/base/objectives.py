@@ -31,10 +31,10 @@ from typing import Any
 import numpy as np
 from ompl import base as ob
 
-from .. import kernels
 from ..errors import ParameterError
-from ..field import WidthField
-from ..spi import DEFAULT_XI_M, narrowness_penalty
+from ..field import kernels
+from ..field.width_field import WidthField
+from ..network.spi import DEFAULT_XI_M, narrowness_penalty
 from .validity import xy_reader
 
 #: Default weight of length against narrowness (per metre): 10 m of extra length cost as much
@@ -65,7 +65,7 @@ class DynamicWidthObjective(ob.OptimizationObjective):
         ``FAIRWAY_DISCOUNT`` inside charted fairways, 1 elsewhere); where it is below 1 the
         integral never jumps ahead, and the heuristic is scaled by its minimum.
         ``clearance``: per field node, the clearance (m) the penalty is taken of instead of
-        the field's (e.g. :func:`~garsa_ompl.base.lane.starboard_clearance`); it may differ
+        the field's (e.g. :func:`~garsa_ompl.field.lane.starboard_clearance`); it may differ
         from the field's only where that is below ``xi`` (the free zones stay valid)."""
         super().__init__(si)
         if not (isinstance(unit, (int, float)) and unit > 0 and math.isfinite(unit)):

@@ -13,7 +13,7 @@ Works on RealVector(2) (straight motions) and SE2, Dubins and Reeds-Shepp spaces
 own interpolation, its curves). ``checkMotion(s1, s2, last_valid)`` also reports how far a
 motion is valid: OMPL's ``(state, fraction)`` pair is filled with the last valid point. Given
 the waterway's traffic rules, the validator also refuses motions against a traffic lane or
-along a separation zone (exactly, on the areas' polygons; :mod:`garsa_ompl.traffic`).
+along a separation zone (exactly, on the areas' polygons; :mod:`garsa_ompl.water.traffic`).
 """
 
 from __future__ import annotations
@@ -25,10 +25,10 @@ from typing import Any
 import numpy as np
 from ompl import base as ob
 
-from .. import kernels
 from ..errors import ParameterError
-from ..field import WidthField
-from ..traffic import TRAFFIC_CHORD_M, TrafficRules
+from ..field import kernels
+from ..field.width_field import WidthField
+from ..water.traffic import TRAFFIC_CHORD_M, TrafficRules
 
 #: Upper bound on the slope of the bilinearly interpolated clearance (1-Lipschitz data,
 #: node error <= res / 4): sqrt(2) * 1.5.
@@ -124,7 +124,7 @@ class ClearanceMotionValidator(ob.MotionValidator):
                  min_step: float | None = None, max_step: float = math.inf,
                  traffic: TrafficRules | None = None) -> None:
         """``traffic``: the waterway's traffic rules (lanes one-way, separation zones
-        crossed at right angles; :mod:`garsa_ompl.traffic`), checked on every motion that
+        crossed at right angles; :mod:`garsa_ompl.water.traffic`), checked on every motion that
         comes near their areas."""
         super().__init__(si)
         kernels.warm_up()

@@ -78,8 +78,8 @@ class GarsaPlanner(ob.Planner):
         self.refine = refine
         self.refine_time = float(refine_time)
         from ..base.validity import xy_reader
+        from ..network.spi import DEFAULT_XI_M
         from ..ship import ShipProfile
-        from ..spi import DEFAULT_XI_M
 
         if not isinstance(si.getStateSpace(), ob.RealVectorStateSpace):
             raise ValueError("GarsaPlanner returns polylines: use a RealVector(2) space")
@@ -97,7 +97,7 @@ class GarsaPlanner(ob.Planner):
 
     def solve(self, ptc: Any) -> Any:  # noqa: D401 - OMPL's name
         from ..errors import GarsaError
-        from ..routes import assess
+        from ..network.routes import assess
 
         si = self.getSpaceInformation()
         inputs = self.getPlannerInputStates()

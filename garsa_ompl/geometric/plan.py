@@ -5,10 +5,10 @@ What the route offers the ship is ``c_offer = min(xi, the route's min DWC, the c
 start, the clearance of the goal)``; every state of the path must keep ``max(min_clearance,
 keep * c_offer)`` from the shore (``keep`` 0.8 by default; in the corridor only: without it,
 the ship's ``min_clearance`` alone), so the path keeps the clearance its route offers. The
-width field covers only the route's corridor (:class:`~garsa_ompl.field.CorridorDiscs`) at a
+width field covers only the route's corridor (:class:`~garsa_ompl.field.width_field.CorridorDiscs`) at a
 resolution chosen from ``c_offer`` (a tenth of it, 0.5-5 m; the field's error bound is its
 resolution), so memory grows with the corridor's area, not with the chart's; a grid past
-:data:`~garsa_ompl.field.MAX_NODES` nodes is refused up front. States are restricted to the corridor
+:data:`~garsa_ompl.field.width_field.MAX_NODES` nodes is refused up front. States are restricted to the corridor
 (:class:`~garsa_ompl.base.CorridorValidityChecker`, unless ``corridor=False``); the objective
 is :class:`~garsa_ompl.base.DynamicWidthObjective`. OMPL works in kilometres (``UNIT``): OMPL
 2.0.1's AORRTC loses its neighbours to float rounding at coordinates of thousands of units.
@@ -43,13 +43,6 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from ..base.corridor import CorridorValidityChecker
-from ..base.lane import (
-    check_lane,
-    starboard_clearance,
-    starboard_line,
-    starboard_offer,
-    starboard_share,
-)
 from ..base.objectives import (
     DEFAULT_LENGTH_WEIGHT,
     OBJECTIVES,
@@ -67,14 +60,21 @@ from ..errors import (
     is_number,
     point,
 )
-from ..evaluate import PathMetrics, evaluate_path
-from ..field import CORRIDOR_CAP_XI, RES_MAX, RES_MIN, CorridorDiscs, WidthField
-from ..network import RouteNetwork
+from ..evaluation.evaluate import PathMetrics, evaluate_path
+from ..field.lane import (
+    check_lane,
+    starboard_clearance,
+    starboard_line,
+    starboard_offer,
+    starboard_share,
+)
+from ..field.width_field import CORRIDOR_CAP_XI, RES_MAX, RES_MIN, CorridorDiscs, WidthField
+from ..network.graph import RouteNetwork
+from ..network.routes import Route, assess
+from ..network.spi import DEFAULT_XI_M, check_xi
 from ..polyline import densify, point_at
-from ..routes import Route, assess
 from ..ship import ShipProfile
-from ..spi import DEFAULT_XI_M, check_xi
-from ..traffic import TrafficRules
+from ..water.traffic import TrafficRules
 from .garsa_planner import valid_simplification
 
 #: Planners that work with a Python objective (each tested) and the GARSA planner itself.

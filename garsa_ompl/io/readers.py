@@ -1,5 +1,5 @@
 """Map and route readers: GeoJSON, any OGR vector file, S-57 ENC cells (by content, through
-:mod:`garsa_ompl.charts`) and RTZ routes; every failure is a :class:`~garsa_ompl.errors.MapError`
+:mod:`garsa_ompl.water.charts`) and RTZ routes; every failure is a :class:`~garsa_ompl.errors.MapError`
 or :class:`~garsa_ompl.errors.ParameterError` naming the file."""
 
 from __future__ import annotations
@@ -15,8 +15,9 @@ import shapely
 from pyproj import CRS
 from shapely.geometry import shape
 
-from .. import charts
-from ..charts import (
+from ..errors import MapError, ParameterError, is_number
+from ..water import charts
+from ..water.charts import (
     DEFAULT_AIR_MARGIN_M,
     DEFAULT_HAZARD_BUFFER_M,
     DEFAULT_STRUCTURE_BUFFER_M,
@@ -24,9 +25,8 @@ from ..charts import (
     is_s57,
     read_enc,
 )
-from ..errors import MapError, ParameterError, is_number
-from ..traffic import LANE, ZONE, TrafficArea, bearing_direction, zone_direction
-from ..waterway import WGS84, Waterway, collect_polygons
+from ..water.traffic import LANE, ZONE, TrafficArea, bearing_direction, zone_direction
+from ..water.waterway import WGS84, Waterway, collect_polygons
 
 
 def read_map(
@@ -104,7 +104,7 @@ def read_geojson(path: str | Path, *, repair: bool = False) -> Waterway:
     Point features with ``"role": "start"`` or ``"goal"`` give the map's default start and
     goal (map coordinates); polygon features with ``"rule": "traffic lane"`` (and
     ``"orient"``, degrees true) or ``"separation zone"`` give traffic rules
-    (:mod:`garsa_ompl.traffic`).
+    (:mod:`garsa_ompl.water.traffic`).
     """
     if not isinstance(path, (str, Path)):
         raise MapError(f"path must be a file name (str or Path), got {type(path).__name__}")

@@ -10,9 +10,9 @@ from typing import Any
 
 import numpy as np
 
-from ..export import M_PER_NM, leg_xtd
-from ..waterway import Waterway, to_lonlat
+from ..water.waterway import Waterway, to_lonlat
 from .atomic import write_text
+from .records import M_PER_NM, leg_xtd
 
 RTZ_NS = "http://www.cirm.org/RTZ/1/0"
 GPX_NS = "http://www.topografix.com/GPX/1/1"
@@ -115,7 +115,7 @@ def write_trajectory(path: str | Path, waterway: Waterway, traj: Any, follower: 
         return write_json(path, {"follower": follower, "status": status,
                                  "min_clearance_m": min_clearance_m,
                                  "violations": violations, "samples": rows})
-    from ..export import feature_collection
+    from .records import feature_collection
 
     feats = [{"type": "Feature", "properties": {k: v for k, v in r.items()
                                                 if k not in ("map_x", "map_y")},

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
-from ..field import WidthField
+from ..field.width_field import WidthField
 from ..polyline import arc_length
 from ..ship import ShipProfile
 from .ruckig_profile import TimedTrajectory

@@ -6,10 +6,10 @@ import numpy as np
 import shapely
 
 from ..errors import polyline
-from ..field import ridge_dwc
-from ..network import RouteNetwork
+from ..field.width_field import ridge_dwc
+from ..network.graph import RouteNetwork
+from ..network.spi import DEFAULT_XI_M
 from ..ship import ShipProfile
-from ..spi import DEFAULT_XI_M
 from .ruckig_profile import TimedTrajectory, time_parameterise
 from .smoothing import SmoothPath, smooth_path
 

@@ -30,8 +30,8 @@ import numpy as np
 from ruckig import InputParameter, Result, Ruckig, Trajectory
 
 from ..errors import ParameterError
+from ..network.spi import DEFAULT_XI_M
 from ..ship import ShipProfile
-from ..spi import DEFAULT_XI_M
 from .smoothing import SmoothPath
 from .squat import squat_speed_limit
 

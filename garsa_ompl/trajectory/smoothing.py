@@ -16,7 +16,7 @@ from scipy.interpolate import splev, splprep
 
 from ..errors import polyline
 from ..polyline import arc_length
-from ..waterway import Waterway
+from ..water.waterway import Waterway
 
 
 @dataclass(frozen=True)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..ship import ShipProfile
-from ..waterway import Waterway
+from ..water.waterway import Waterway
 from .ruckig_profile import TimedTrajectory
 
 #: Relative slack for sampling round-off (the jerk is a finite difference of samples).

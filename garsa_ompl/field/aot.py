@@ -1,4 +1,4 @@
-"""Ahead-of-time compiled kernels: :mod:`garsa_ompl.kernels` built once into an extension module.
+"""Ahead-of-time compiled kernels: :mod:`garsa_ompl.field.kernels` built once into an extension module.
 
 numba's just-in-time start-up costs every run about 0.6 s of CPU before the first kernel runs:
 importing numba (0.3 s), starting LLVM and loading the kernels from numba's cache (0.3 s).
@@ -19,7 +19,7 @@ when writable, else ``~/.cache/garsa_ompl``. ``GARSA_OMPL_NO_AOT=1`` skips the
 ahead-of-time copies.
 
 The extension's functions trust their arguments: tables must be
-:func:`~garsa_ompl.kernels.make_table`'s float64 arrays. Given anything else they are
+:func:`~garsa_ompl.field.kernels.make_table`'s float64 arrays. Given anything else they are
 undefined (they may crash the process); the kernels' callers never pass anything else.
 """
 
@@ -118,7 +118,7 @@ def _build(name: str, folder: Path, failed: Path) -> bool:
     """Build the module in a child process, into a temporary folder, then move it into
     place (several processes may build at once: the last move wins, each one whole)."""
     with tempfile.TemporaryDirectory(dir=folder) as tmp:
-        cmd = [sys.executable, "-c", "import sys; from garsa_ompl.aot import build_here; "
+        cmd = [sys.executable, "-c", "import sys; from garsa_ompl.field.aot import build_here; "
                "build_here(sys.argv[1], sys.argv[2])", name, tmp]
         try:
             run = subprocess.run(cmd, capture_output=True, text=True, timeout=BUILD_TIMEOUT_S,

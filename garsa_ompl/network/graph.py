@@ -1,6 +1,6 @@
 """The route network: junctions and dead ends joined by pathways that carry their W(s) profile.
 
-Built from the exact medial axis (:mod:`garsa_ompl.dwc`) in three vectorised steps:
+Built from the exact medial axis (:mod:`garsa_ompl.width.medial_axis`) in three vectorised steps:
 
 1. **Chains.** Axis edges meeting at vertices of degree 2 are joined into chains; chain ends are
    the vertices of degree 1 (dead ends) and of degree >= 3 (junctions: three or more nearest
@@ -16,7 +16,7 @@ Built from the exact medial axis (:mod:`garsa_ompl.dwc`) in three vectorised ste
    samples; a closed chain without a junction (a basin round an island) gets one ``loop`` node.
 
 Start and goal attach as the paper's virtual ship moves (section II-C): see
-:mod:`garsa_ompl.attach`.
+:mod:`garsa_ompl.network.attach`.
 """
 
 from __future__ import annotations
@@ -32,10 +32,10 @@ import shapely
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import breadth_first_order, connected_components
 
-from .dwc import Samples, medial_axis, paused_gc
-from .errors import ParameterError, ResourceError
-from .polyline import arc_length, segment_lengths
-from .waterway import DEFAULT_TOLERANCE_M, Waterway, polygonal_part
+from ..errors import ParameterError, ResourceError
+from ..polyline import arc_length, segment_lengths
+from ..water.waterway import DEFAULT_TOLERANCE_M, Waterway, polygonal_part
+from ..width.medial_axis import Samples, medial_axis, paused_gc
 
 DEFAULT_PRUNE_RATIO = 0.5
 #: Ridge samples at most (about 24 bytes each in the network, a few times that while built).
@@ -161,7 +161,7 @@ class RouteNetwork:
     # -- attachment --------------------------------------------------------------------------
     def anchor(self, point: tuple[float, float]) -> Any:
         """Attach a local point (m) the way the paper's virtual ship moves: an
-        :class:`~garsa_ompl.attach.Anchor` (see :func:`garsa_ompl.attach.anchor`)."""
+        :class:`~garsa_ompl.network.attach.Anchor` (see :func:`garsa_ompl.network.attach.anchor`)."""
         from .attach import anchor
 
         return anchor(self, point)
@@ -189,8 +189,8 @@ def build_network(
         The pruning rule: a dead-end branch stays when its leaf disc reaches more than
         ``max(prune_ratio * r_junction, prune_min_m)`` (m) beyond its junction's disc.
     method : {"exact", "march"}
-        The segment Voronoi (:mod:`garsa_ompl.dwc`), or the paper's virtual ship
-        (:mod:`garsa_ompl.march`) with v = 1 m/s and dt = ``ds`` s.
+        The segment Voronoi (:mod:`garsa_ompl.width.medial_axis`), or the paper's virtual ship
+        (:mod:`garsa_ompl.width.march`) with v = 1 m/s and dt = ``ds`` s.
 
     Returns
     -------
@@ -231,7 +231,7 @@ def build_network(
         if method == "exact":
             axis = medial_axis(water, ds=ds)
         else:
-            from .march import march_axis
+            from ..width.march import march_axis
 
             axis = march_axis(water, v=1.0, dt=ds)
         kept = prune(axis, prune_ratio, prune_min_m)

@@ -1,7 +1,7 @@
 """One scorer for any path in water, whatever produced it: length, clearance, DWC, SPI, turns.
 
 Clearances are exact (shapely, against the water polygon); the DWC of the cross-sections the
-path passes is the largest ridge disc containing each point (:func:`~garsa_ompl.field.ridge_dwc`);
+path passes is the largest ridge disc containing each point (:func:`~garsa_ompl.field.width_field.ridge_dwc`);
 the SPI uses the same resampling as routes: the midpoints of ``ceil(L / ds)`` equal steps.
 The *clearance SPI* is eq. 9 with ``min(c(s), W(s))`` in place of ``W(s)``: what the ship's
 own clearance makes of the cross-sections it sails through (on the ridge ``c = W`` and it is the
@@ -16,11 +16,11 @@ from dataclasses import asdict, dataclass
 import numpy as np
 import shapely
 
-from .errors import of_type, polyline
-from .field import ridge_dwc
-from .network import RouteNetwork
-from .polyline import arc_length
-from .spi import DEFAULT_XI_M, spi, spi_json
+from ..errors import of_type, polyline
+from ..field.width_field import ridge_dwc
+from ..network.graph import RouteNetwork
+from ..network.spi import DEFAULT_XI_M, spi, spi_json
+from ..polyline import arc_length
 
 
 @dataclass(frozen=True)

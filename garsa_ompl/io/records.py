@@ -10,11 +10,11 @@ from typing import Any
 
 import numpy as np
 
-from .network import RouteNetwork
-from .polyline import arc_length
-from .routes import Assessment, Route
-from .spi import spi_json
-from .waterway import Waterway
+from ..network.graph import RouteNetwork
+from ..network.routes import Assessment, Route
+from ..network.spi import spi_json
+from ..polyline import arc_length
+from ..water.waterway import Waterway
 
 #: Metres per nautical mile.
 M_PER_NM = 1852.0

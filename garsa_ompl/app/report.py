@@ -23,18 +23,18 @@ from typing import Any
 import numpy as np
 import shapely
 
-from .baselines import astar, rasterise
-from .errors import GarsaError
-from .evaluate import evaluate_path
-from .export import assessment_json
-from .geometric import plan
-from .io import write_text
-from .network import RouteNetwork
-from .routes import Assessment, assess
-from .ship import ShipProfile
-from .spi import DEFAULT_XI_M, spi_text
-from .traffic import LANE
-from .trajectory import follow_path, verify
+from ..errors import GarsaError
+from ..evaluation.baselines import astar, rasterise
+from ..evaluation.evaluate import evaluate_path
+from ..geometric import plan
+from ..io import write_text
+from ..io.records import assessment_json
+from ..network.graph import RouteNetwork
+from ..network.routes import Assessment, assess
+from ..network.spi import DEFAULT_XI_M, spi_text
+from ..ship import ShipProfile
+from ..trajectory import follow_path, verify
+from ..water.traffic import LANE
 
 #: Most ridge samples put on the page (spacing grows beyond it; the hover reads the nearest).
 PAGE_RIDGE_SAMPLES = 60_000
@@ -112,7 +112,7 @@ def page_data(network: RouteNetwork, assessment: Assessment, start: tuple[float,
               trajectory: Any = None, ship: ShipProfile | None = None) -> dict[str, Any]:
     """Everything the page draws (local metres), with the ``assess --json`` document.
 
-    ``paths`` maps a name to (xy in m, its :class:`~garsa_ompl.evaluate.PathMetrics`)."""
+    ``paths`` maps a name to (xy in m, its :class:`~garsa_ompl.evaluation.evaluate.PathMetrics`)."""
     ww = network.waterway
     water = []
     for part in ww.parts():
@@ -177,7 +177,7 @@ def page_data(network: RouteNetwork, assessment: Assessment, start: tuple[float,
 
 
 def _asset(name: str) -> str:
-    return (resources.files("garsa_ompl") / name).read_text(encoding="utf-8")
+    return (resources.files("garsa_ompl.app") / name).read_text(encoding="utf-8")
 
 
 def render_page(data: dict[str, Any]) -> str:

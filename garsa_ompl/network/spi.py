@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from .errors import ParameterError, is_number
+from ..errors import ParameterError, is_number
 
 #: The paper's DWC threshold xi (m): cross-sections narrower than this are penalised.
 DEFAULT_XI_M = 70.0

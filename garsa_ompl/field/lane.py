@@ -26,8 +26,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ParameterError
-from ..field import WidthField
 from ..polyline import arc_length
+from .width_field import WidthField
 
 #: The lane disciplines plan() knows: the paper's centre line, or starboard keeping.
 LANES = ("centre", "starboard")

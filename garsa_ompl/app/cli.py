@@ -20,14 +20,10 @@ from typing import Any, NoReturn
 
 import numpy as np
 
-from .charts import (
-    DEFAULT_AIR_MARGIN_M,
-    DEFAULT_HAZARD_BUFFER_M,
-    DEFAULT_STRUCTURE_BUFFER_M,
-    DEFAULT_UKC_M,
-)
-from .errors import GarsaError, MapError, ParameterError
-from .export import (
+from ..errors import GarsaError, MapError, ParameterError
+from ..io import Outputs, read_map, write_gpx, write_json, write_rtz, write_trajectory
+from ..io.bundled import bundled_map
+from ..io.records import (
     assessment_json,
     fairway_share,
     feature_collection,
@@ -40,13 +36,17 @@ from .export import (
     route_record,
     waypoints,
 )
-from .io import Outputs, read_map, write_gpx, write_json, write_rtz, write_trajectory
-from .maps import bundled_map
-from .network import DEFAULT_PRUNE_MIN_M, DEFAULT_PRUNE_RATIO, RouteNetwork, build_network
-from .routes import DEFAULT_MAX_ROUTES, Assessment, assess
-from .ship import ShipProfile
-from .spi import DEFAULT_XI_M, check_xi, spi_text
-from .waterway import DEFAULT_TOLERANCE_M, Waterway
+from ..network.graph import DEFAULT_PRUNE_MIN_M, DEFAULT_PRUNE_RATIO, RouteNetwork, build_network
+from ..network.routes import DEFAULT_MAX_ROUTES, Assessment, assess
+from ..network.spi import DEFAULT_XI_M, check_xi, spi_text
+from ..ship import ShipProfile
+from ..water.charts import (
+    DEFAULT_AIR_MARGIN_M,
+    DEFAULT_HAZARD_BUFFER_M,
+    DEFAULT_STRUCTURE_BUFFER_M,
+    DEFAULT_UKC_M,
+)
+from ..water.waterway import DEFAULT_TOLERANCE_M, Waterway
 
 PROG = "garsa-ompl"
 
@@ -125,8 +125,8 @@ def _plan_choices() -> tuple[list[str], list[str]]:
     """The registered objectives' names (base.OBJECTIVES) and the lane disciplines
     (base.lane.LANES); the built-in ones without ompl."""
     try:
-        from .base.lane import LANES
-        from .base.objectives import OBJECTIVES
+        from ..base.objectives import OBJECTIVES
+        from ..field.lane import LANES
     except ImportError:
         return ["dwc", "length"], ["centre", "starboard"]
     return list(OBJECTIVES), list(LANES)
@@ -374,7 +374,7 @@ def _cmd_assess(args: argparse.Namespace) -> int:
 
 
 def _cmd_plan(args: argparse.Namespace) -> int:
-    from .geometric import plan
+    from ..geometric import plan
 
     ship, xi = _ship(args), _xi(args)
     if args.time is not None and not (math.isfinite(args.time) and args.time > 0):
@@ -392,7 +392,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     if args.trajectory is not None and args.trajectory.suffix.lower() not in (
             ".csv", ".json", ".geojson"):
         raise ParameterError("--trajectory must end in .csv, .json or .geojson")
-    from . import kernels
+    from ..field import kernels
 
     # overlaps reading the map and building the network: the field's k-d tree module, numba
     # and the compiled kernels
@@ -473,7 +473,7 @@ def _trajectory(args: argparse.Namespace, waterway: Waterway, net: RouteNetwork,
                 res: Any, ship: ShipProfile) -> tuple[Any, dict[str, Any]]:
     """Time-parameterise a plan (ruckig along the smoothed path, or the DWA baseline) and
     report it; the smoothing keeps the path's own clearance less 1 m."""
-    from .trajectory import dwa_follow, follow_path, verify
+    from ..trajectory import dwa_follow, follow_path, verify
 
     if args.follower == "ruckig":
         smooth, traj = follow_path(net, res.xy, ship, xi=res.request.xi, dt=args.dt)

@@ -18,11 +18,9 @@ from collections.abc import Iterator, Sequence
 
 import numpy as np
 
-__all__ = ["shortest_simple_paths"]
+from ..water.traffic import BACKWARD, BOTH, FORWARD, NEITHER
 
-
-#: Edge directions: both ways, u to v only, v to u only, neither (the edge is closed).
-BOTH, FORWARD, BACKWARD, NEITHER = 0, 1, -1, 2
+__all__ = ["BACKWARD", "BOTH", "FORWARD", "NEITHER", "shortest_simple_paths"]
 
 Adjacency = list[list[tuple[int, int, float]]]
 

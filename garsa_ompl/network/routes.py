@@ -26,13 +26,13 @@ from typing import Any
 import networkx as nx
 import numpy as np
 
+from ..errors import NoRouteError, ParameterError, is_int, point
+from ..polyline import arc_length
+from ..water.traffic import TrafficRules
 from .attach import Anchor, attach
-from .errors import NoRouteError, ParameterError, is_int, point
-from .network import Pathway, RouteNetwork
-from .polyline import arc_length
+from .graph import Pathway, RouteNetwork
 from .simple_paths import BACKWARD, FORWARD, shortest_simple_paths
 from .spi import DEFAULT_XI_M, check_xi, spi
-from .traffic import TrafficRules
 
 DEFAULT_MAX_ROUTES = 1000
 #: Islands smaller than this (m2, 1 ha: a rock or wreck cluster under the default 20 m hazard
@@ -259,7 +259,7 @@ def _route_xy(g: nx.MultiGraph, names: list[Any], keys: list[tuple[Any, Any, int
 def _directions(g: nx.MultiGraph, keys: list[tuple[Any, Any, int]],
                 rules: TrafficRules | None) -> list[int] | None:
     """Per edge key ``(a, b, k)``: the way it may be taken under the traffic rules, as seen
-    from ``a`` to ``b`` (see :meth:`~garsa_ompl.traffic.TrafficRules.pathway_direction`);
+    from ``a`` to ``b`` (see :meth:`~garsa_ompl.water.traffic.TrafficRules.pathway_direction`);
     None without rules."""
     if not rules:
         return None

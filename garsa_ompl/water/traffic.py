@@ -33,7 +33,6 @@ from typing import Any
 import numpy as np
 import shapely
 
-from .simple_paths import BACKWARD, BOTH, FORWARD, NEITHER
 
 #: Largest deviation (rad) of a motion's heading from a lane's direction (90 degrees).
 TSS_MAX_DEVIATION = math.radians(90.0)
@@ -43,6 +42,11 @@ TSS_CROSS_TOLERANCE = math.radians(15.0)
 TSS_EDGE_M = 0.5
 #: Chords (m) a curved motion (Dubins) is checked along near traffic areas.
 TRAFFIC_CHORD_M = 5.0
+
+#: Directions a pathway may be travelled in, relative to its own orientation (u to v): both
+#: ways, u to v only, v to u only, neither (closed). The route enumeration
+#: (:mod:`garsa_ompl.network.simple_paths`) takes them per edge.
+BOTH, FORWARD, BACKWARD, NEITHER = 0, 1, -1, 2
 
 LANE = "traffic lane"
 ZONE = "separation zone"

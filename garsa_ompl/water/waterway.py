@@ -22,7 +22,7 @@ from pyproj.aoi import AreaOfInterest
 from pyproj.database import query_utm_crs_info
 from shapely.geometry import MultiPolygon, Polygon
 
-from .errors import GeometryError, MapError, ParameterError, PointError
+from ..errors import GeometryError, MapError, ParameterError, PointError
 from .traffic import TrafficRules
 
 WGS84 = CRS.from_epsg(4326)
@@ -84,7 +84,7 @@ class Waterway:
 
     @functools.cached_property
     def traffic_rules(self) -> TrafficRules:
-        """The traffic areas prepared for motion checks (see :mod:`garsa_ompl.traffic`)."""
+        """The traffic areas prepared for motion checks (see :mod:`garsa_ompl.water.traffic`)."""
         return TrafficRules(self.traffic)
 
     # -- construction ------------------------------------------------------------------------
@@ -161,7 +161,7 @@ class Waterway:
     @classmethod
     def from_geojson(cls, path: str | Path, *, repair: bool = False) -> Waterway:
         """Read a GeoJSON file (see :func:`garsa_ompl.io.readers.read_geojson`)."""
-        from .io.readers import read_geojson
+        from ..io.readers import read_geojson
 
         return read_geojson(path, repair=repair)
 

@@ -11,11 +11,11 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .spi import spi_text
+from ..network.spi import spi_text
 
 if TYPE_CHECKING:
-    from .network import RouteNetwork
-    from .routes import Assessment
+    from ..network.graph import RouteNetwork
+    from ..network.routes import Assessment
 
 
 def _figure(**kw: Any) -> Any:
@@ -111,8 +111,8 @@ def plot_comparison(network: RouteNetwork, paths: dict[str, np.ndarray],
     """Paths of several methods over the map, each with its narrowest cross-section marked
     (the paper's Fig. 10), and below it the ship's clearance along each path against the DWC
     of the cross-sections it passes; PNG to ``out``."""
-    from .evaluate import resample
-    from .field import ridge_dwc
+    from ..evaluation.evaluate import resample
+    from ..field.width_field import ridge_dwc
 
     fig = _figure(figsize=(11, 9), dpi=110)
     ax, cax = fig.subplots(2, 1, gridspec_kw={"height_ratios": [3, 1.2]})
@@ -149,7 +149,7 @@ def plot_comparison(network: RouteNetwork, paths: dict[str, np.ndarray],
 def plot_trajectory(traj: Any, out: str | Path, v_lim: bool = True) -> Path:
     """Speed (with v_lim, shaded by the limit that binds) and turn-rate profiles of a
     trajectory; PNG to ``out``."""
-    from .trajectory.ruckig_profile import LIMITS
+    from ..trajectory.ruckig_profile import LIMITS
 
     fig = _figure(figsize=(10, 5), dpi=110)
     a1, a2 = fig.subplots(2, 1, sharex=True)

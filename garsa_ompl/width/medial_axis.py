@@ -30,8 +30,8 @@ import shapely
 from shapely.geometry import MultiPolygon, Polygon
 from shapely.geometry.polygon import orient
 
-from .errors import GeometryError, ParameterError
-from .waterway import boundary_features, ring_count
+from ..errors import GeometryError, ParameterError
+from ..water.waterway import boundary_features, ring_count
 
 # Boost.Polygon's input coordinates are 32-bit integers: keep |coordinate| below 2**30
 # (they are >= 0 here, so (x << 31) + y is a unique int64 key of a point).

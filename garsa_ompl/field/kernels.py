@@ -4,10 +4,10 @@ OMPL calls a motion validator and an objective hundreds of thousands of times pe
 planning, one motion at a time, so the loop along a motion is what a planner's tree size
 depends on. Both loops are written once, over flat *tables*; with numba installed (the
 ``fast`` extra) they are compiled (ahead of time into a cached extension module,
-:mod:`garsa_ompl.aot`, else by numba's JIT), otherwise they run as plain Python over lists.
+:mod:`garsa_ompl.field.aot`, else by numba's JIT), otherwise they run as plain Python over lists.
 Every version computes the same numbers.
 
-A table is a tiled node grid (the layout of :class:`~garsa_ompl.field.WidthField`): square
+A table is a tiled node grid (the layout of :class:`~garsa_ompl.field.width_field.WidthField`): square
 tiles of ``T`` cells (``T + 1`` nodes a side, neighbours sharing their edge nodes) are stored
 only where the field was computed; the others are off the grid. Layout, all float64:
 
@@ -192,7 +192,7 @@ PYTHON: dict[str, Any] = {name: globals()[name] for name in NAMES}
 
 def _compiled() -> dict[str, Any] | None:
     """Compiled copies of the kernels: the ahead-of-time extension module
-    (:mod:`garsa_ompl.aot`, built on first use), else numba's JIT copies bound to a namespace
+    (:mod:`garsa_ompl.field.aot`, built on first use), else numba's JIT copies bound to a namespace
     of their own in which every kernel name leads to its compiled copy (so that they call
     each other compiled), leaving this module's names as they are; None without numba (or
     with GARSA_OMPL_NO_NUMBA=1)."""

@@ -33,13 +33,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import shapely
 
+from ..errors import ParameterError, ResourceError, of_type, polyline
+from ..polyline import arc_length
+from ..water.waterway import boundary_features
 from . import kernels
-from .errors import ParameterError, ResourceError, of_type, polyline
-from .polyline import arc_length
-from .waterway import boundary_features
 
 if TYPE_CHECKING:
-    from .network import RouteNetwork
+    from ..network.graph import RouteNetwork
 
 #: Cells per tile side.
 TILE = 32
@@ -186,7 +186,7 @@ class WidthField:
 
     def table(self, values: np.ndarray, params: tuple[float, ...] = (),
               unit: float = 1.0) -> Any:
-        """A kernel table (:mod:`garsa_ompl.kernels`) of per-node ``values`` shaped like the
+        """A kernel table (:mod:`garsa_ompl.field.kernels`) of per-node ``values`` shaped like the
         tiles (optionally with a last axis of values per node), for coordinates in units of
         ``unit`` metres (1000: states in km)."""
         return self._kernels.make_table(self.tile_index, values, self.x0 / unit,
@@ -223,7 +223,7 @@ class WidthField:
         WidthField
             O(1) ``clearance(x, y)`` and ``dwc(x, y)`` (m), vectorised ``*_many``.
         """
-        from .network import RouteNetwork
+        from ..network.graph import RouteNetwork
 
         of_type(network, RouteNetwork, "network")
         water = network.waterway.water

@@ -20,10 +20,10 @@ import shapely
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
-from .errors import PointError
-from .network import Pathway, RouteNetwork
-from .polyline import arc_length, project
-from .waterway import Waterway
+from ..errors import PointError
+from ..polyline import arc_length, project
+from ..water.waterway import Waterway
+from .graph import Pathway, RouteNetwork
 
 
 @dataclass(frozen=True)

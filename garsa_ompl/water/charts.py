@@ -9,7 +9,7 @@ applies the update files (.001, .002, ...) beside each base cell; their sequence
 first. Several cells merge into one waterway; where cells overlap, the cell of the larger
 intended usage (harbour over approach) is used within its coverage (M_COVR). Traffic
 separation scheme lane parts (TSSLPT, with ORIENT) and separation zones (TSEZNE) become the
-waterway's traffic rules (:mod:`garsa_ompl.traffic`).
+waterway's traffic rules (:mod:`garsa_ompl.water.traffic`).
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 import shapely
 
-from .errors import GeometryError, MapError, ParameterError
+from ..errors import GeometryError, MapError, ParameterError
 from .traffic import LANE, ZONE, TrafficArea, bearing_direction, zone_direction
 from .waterway import WGS84, Waterway, local_frame, polygonal_part
 

@@ -17,10 +17,10 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
-from .errors import NoRouteError, ParameterError, PointError
-from .field import axis_discs
-from .network import RouteNetwork
-from .waterway import Waterway
+from ..errors import NoRouteError, ParameterError, PointError
+from ..field.width_field import axis_discs
+from ..network.graph import RouteNetwork
+from ..water.waterway import Waterway
 
 _MOVES = [(1, 0, 1.0), (-1, 0, 1.0), (0, 1, 1.0), (0, -1, 1.0),
           (1, 1, math.sqrt(2)), (1, -1, math.sqrt(2)), (-1, 1, math.sqrt(2)),

@@ -29,10 +29,10 @@ from dataclasses import dataclass, field
 import numpy as np
 from shapely.geometry import MultiPolygon, Polygon
 
-from .dwc import Samples
-from .errors import GarsaError, ParameterError
-from .polyline import segment_lengths
-from .waterway import boundary_features
+from ..errors import GarsaError, ParameterError
+from ..polyline import segment_lengths
+from ..water.waterway import boundary_features
+from .medial_axis import Samples
 
 # The march's tuning, in steps of the virtual ship (``step = v dt`` m) where it is a distance:
 #: a branch is at a known node when it comes within this many steps of it
@@ -114,7 +114,7 @@ class _Elements:
 
 @dataclass
 class MarchAxis:
-    """The march's ridge graph, with the interface of :class:`~garsa_ompl.dwc.MedialAxis`
+    """The march's ridge graph, with the interface of :class:`~garsa_ompl.width.medial_axis.MedialAxis`
     that the network needs: vertices with clearance, edges with length and stored samples."""
 
     vertex_xy: np.ndarray
