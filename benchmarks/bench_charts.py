@@ -14,7 +14,7 @@ from pathlib import Path
 import shapely
 
 from garsa_ompl import build_network
-from garsa_ompl.water.charts import read_enc
+from garsa_ompl.io.s57 import read_enc
 
 DATA = Path(__file__).resolve().parents[2] / "shared" / "data"
 CELLS = [("Chesapeake US4MD81M", DATA / "noaa_us4md81m_chesapeake" / "US4MD81M.000", 3.0),

@@ -24,6 +24,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bench_network import synthetic_harbour  # noqa: E402
 
 from garsa_ompl import Waterway, build_network, bundled_map  # noqa: E402
+from garsa_ompl.io import read_geojson  # noqa: E402
 
 
 def _time(ww: Waterway, method: str, repeat: int) -> tuple[float, object]:
@@ -49,7 +50,7 @@ def main() -> None:
     args = ap.parse_args()
     meander = LineString([(x, 300 * math.sin(x / 1500)) for x in np.linspace(0, 20000, 200)])
     cases = {
-        "default harbour": Waterway.from_geojson(bundled_map()),
+        "default harbour": read_geojson(bundled_map()),
         "20 km channel (120 m)": Waterway.from_geometry(meander.buffer(60, cap_style="flat")),
         "synthetic harbour (~5k segments)": Waterway.from_geometry(synthetic_harbour(5000)),
     }

@@ -58,7 +58,7 @@ def _run_case(case: str, repeat: int) -> dict:
     from garsa_ompl.water.waterway import boundary_features
 
     if case == "chesapeake":
-        from garsa_ompl.water.charts import read_enc
+        from garsa_ompl.io.s57 import read_enc
 
         ww = read_enc(CHESAPEAKE, draft=3.0, ukc=0.0, hazard_buffer=0.0, structure_buffer=0.0)
     else:

@@ -17,7 +17,7 @@ from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 
-from garsa_ompl import Waterway, assess, build_network, bundled_map
+from garsa_ompl import assess, build_network, bundled_map
 from garsa_ompl.base import (
     ClearanceMotionValidator,
     DynamicWidthObjective,
@@ -27,6 +27,7 @@ from garsa_ompl.base import (
 )
 from garsa_ompl.field.width_field import WidthField
 from garsa_ompl.geometric import plan
+from garsa_ompl.io import read_geojson
 from garsa_ompl.ship import ShipProfile
 
 
@@ -118,7 +119,7 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=3)
     args = ap.parse_args()
     ou.setLogLevel(ou.LogLevel.LOG_ERROR)
-    ww = Waterway.from_geojson(bundled_map())
+    ww = read_geojson(bundled_map())
     net = build_network(ww)
     s, g = (tuple(p) for p in ww.to_local(np.array([ww.default_start, ww.default_goal])))
     field = WidthField.from_network(net)

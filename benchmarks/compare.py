@@ -40,6 +40,7 @@ from garsa_ompl.evaluation.baselines import astar, rasterise
 from garsa_ompl.evaluation.evaluate import evaluate_path
 from garsa_ompl.field.width_field import WidthField
 from garsa_ompl.geometric import plan
+from garsa_ompl.io import read_geojson
 from garsa_ompl.ship import ShipProfile
 from garsa_ompl.trajectory import dwa_follow, follow_path, verify
 
@@ -75,7 +76,7 @@ def run(seeds: int, iterations: int, maps: list[str] | None = None) -> list[dict
             if (m != "amsterdam" or AMSTERDAM.is_file()) and (not maps or m in maps)]
     for (map_name, pair_name, pair) in todo:
         ww = (_amsterdam_window(pair) if map_name == "amsterdam"
-              else Waterway.from_geojson(ROOT / "maps" / map_name))
+              else read_geojson(ROOT / "maps" / map_name))
         t0 = time.perf_counter()
         net = build_network(ww)
         build_s = time.perf_counter() - t0

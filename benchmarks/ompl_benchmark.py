@@ -23,7 +23,7 @@ from ompl import geometric as og
 from ompl import tools as ot
 from ompl import util as ou
 
-from garsa_ompl import Waterway, assess, build_network, bundled_map
+from garsa_ompl import assess, build_network, bundled_map
 from garsa_ompl.base import (
     ClearanceMotionValidator,
     CorridorValidityChecker,
@@ -32,6 +32,7 @@ from garsa_ompl.base import (
 )
 from garsa_ompl.field.width_field import CORRIDOR_CAP_XI, CorridorDiscs, WidthField
 from garsa_ompl.geometric import GarsaPlanner
+from garsa_ompl.io import read_geojson
 from garsa_ompl.network.spi import DEFAULT_XI_M
 from garsa_ompl.ship import ShipProfile
 
@@ -40,7 +41,7 @@ OUT = Path(__file__).resolve().parent / "results"
 
 def run(runs: int, seconds: float) -> Path:
     ou.setLogLevel(ou.LogLevel.LOG_ERROR)
-    ww = Waterway.from_geojson(bundled_map())
+    ww = read_geojson(bundled_map())
     net = build_network(ww)
     s, g = (tuple(p) for p in ww.to_local(np.array([ww.default_start, ww.default_goal])))
     ship = ShipProfile()

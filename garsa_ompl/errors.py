@@ -1,4 +1,6 @@
-"""Typed exceptions: every user-facing failure is one of these, with a one-line message."""
+"""Typed exceptions: every failure the library reports is one of these, with a one-line
+message. The command line prints it and exits with status 2 (bad input or a request that
+cannot be met)."""
 
 from __future__ import annotations
 
@@ -34,6 +36,23 @@ class NoRouteError(GarsaError):
 
 class ResourceError(GarsaError):
     """The request would need more memory or time than the documented limits allow."""
+
+
+class OutputError(GarsaError):
+    """An output cannot be written where it was asked for (no such folder, not writable,
+    not a regular file)."""
+
+
+class PlanningError(GarsaError):
+    """No valid path was found within the budget, or the planner is unusable."""
+
+
+class TrajectoryError(GarsaError):
+    """The path could not be time-parameterised (the profile generator refused it)."""
+
+
+class MarchStallError(GarsaError):
+    """The virtual ship (the paper's Algorithm 1) made no progress within its step budget."""
 
 
 def is_int(value: Any) -> bool:

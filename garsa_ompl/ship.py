@@ -11,7 +11,11 @@ import math
 from dataclasses import dataclass
 
 from .errors import ParameterError, is_number
-from .water.charts import DEFAULT_AIR_MARGIN_M, DEFAULT_UKC_M
+
+#: Under-keel clearance (m) kept below the keel by default over the charted depth.
+DEFAULT_UKC_M = 1.0
+#: Clearance (m) kept below overhead structures beyond the air draft, by default.
+DEFAULT_AIR_MARGIN_M = 1.0
 
 #: PIANC WG 121 (2014) concept design, basic manoeuvring lane W_BM as a multiple of the beam B.
 PIANC_MANOEUVRING = {"good": 1.3, "moderate": 1.5, "poor": 1.8}

@@ -88,10 +88,10 @@ def main() -> None:
     out = here / "harbour.geojson"
     _write(out, harbour(), START, GOAL, "garsa default harbour")
     if "--check" in sys.argv:
+        from garsa_ompl.io import read_geojson
         from garsa_ompl.network.graph import build_network
-        from garsa_ompl.water.waterway import Waterway
 
-        net = build_network(Waterway.from_geojson(out))
+        net = build_network(read_geojson(out))
         print(out, net.summary())
 
 

@@ -9,6 +9,7 @@ import shapely
 from shapely.geometry import LineString, Point, box
 
 from garsa_ompl import Waterway, build_network, bundled_map
+from garsa_ompl.io import read_geojson
 
 SHARED_DATA = Path(__file__).resolve().parents[2] / "shared" / "data"
 
@@ -28,7 +29,7 @@ def island_basin() -> shapely.Geometry:
 
 @pytest.fixture(scope="session")
 def harbour() -> Waterway:
-    return Waterway.from_geojson(bundled_map())
+    return read_geojson(bundled_map())
 
 
 @pytest.fixture(scope="session")

@@ -9,11 +9,12 @@ import pytest
 import shapely
 from pyproj import Transformer
 
-from garsa_ompl import MapError, ParameterError, PointError, assess, build_network, charts
+from garsa_ompl import MapError, ParameterError, PointError, assess, build_network
 from garsa_ompl.app.cli import main
 from garsa_ompl.errors import GarsaError
 from garsa_ompl.io import read_gis, read_map, read_rtz
-from garsa_ompl.water.charts import find_cells, is_s57, read_enc
+from garsa_ompl.io import s57
+from garsa_ompl.io.s57 import find_cells, is_s57, read_enc
 
 pytest.importorskip("pyogrio")
 
@@ -51,15 +52,30 @@ def _local(ww, lonlat):
     return t.transform(*lonlat)
 
 
+def _raw_layer(cell, layer, column):
+    """A layer's geometries and one numeric column, read with pyogrio directly (an
+    independent read: not through the project's chart reader)."""
+    import pyogrio
+
+    try:
+        meta, _, wkb, fields = pyogrio.raw.read(cell, layer=layer)
+    except Exception:  # the cell has no such layer
+        return np.empty(0, dtype=object), np.empty(0)
+    names = list(meta["fields"])
+    vals = (fields[names.index(column)] if column in names else [None] * len(wkb))
+    return shapely.from_wkb(wkb), np.array([np.nan if v is None else float(v) for v in vals])
+
+
 def _depth_layers(cell, crs):
     t = Transformer.from_crs(4326, crs, always_xy=True)
     geoms, depth = [], []
     for layer in ("DEPARE", "DRGARE"):
-        g, f = charts._read_layer(cell, layer, ["DRVAL1"])
-        keep = charts._is_polygonal(g)
+        g, d = _raw_layer(cell, layer, "DRVAL1")
+        keep = np.array([x is not None and x.geom_type in ("Polygon", "MultiPolygon")
+                         for x in g], dtype=bool)
         geoms.extend(shapely.transform(g[keep], lambda xy: np.column_stack(
             t.transform(xy[:, 0], xy[:, 1]))))
-        depth.extend(f["DRVAL1"][keep])
+        depth.extend(d[keep])
     return np.asarray(geoms, dtype=object), np.asarray(depth)
 
 
@@ -67,8 +83,8 @@ def _hazards(cell, crs, need):
     t = Transformer.from_crs(4326, crs, always_xy=True)
     out = []
     for layer in ("OBSTRN", "WRECKS", "UWTROC"):
-        g, f = charts._read_layer(cell, layer, ["VALSOU"])
-        bad = ~(f["VALSOU"] >= need)
+        g, valsou = _raw_layer(cell, layer, "VALSOU")
+        bad = ~(valsou >= need)
         out.extend(shapely.transform(g[bad], lambda xy: np.column_stack(
             t.transform(xy[:, 0], xy[:, 1]))))
     return out
@@ -135,14 +151,14 @@ def test_updates_out_of_sequence_and_bad_cells(tacoma_dir, tmp_path):
 
 
 def test_cell_without_depth_areas_is_refused(tacoma_dir, monkeypatch):
-    real = charts._read_layer
+    real = s57.read_layer
 
-    def no_depth(path, layer, columns):
+    def no_depth(path, layer):
         if layer in ("DEPARE", "DRGARE"):
-            return np.empty(0, dtype=object), {c: np.empty(0) for c in columns}
-        return real(path, layer, columns)
+            return s57.Layer(np.empty(0, dtype=object), {})
+        return real(path, layer)
 
-    monkeypatch.setattr(charts, "_read_layer", no_depth)
+    monkeypatch.setattr(s57, "read_layer", no_depth)
     with pytest.raises(MapError, match="no depth areas"):
         read_enc(tacoma_dir, draft=5.0)
 

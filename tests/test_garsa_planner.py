@@ -13,12 +13,12 @@ SCRIPT = textwrap.dedent("""
     import json, sys
     import numpy as np
     from ompl import base as ob, geometric as og, tools as ot, util as ou
-    from garsa_ompl import Waterway, assess, build_network, bundled_map
+    from garsa_ompl import assess, build_network, bundled_map, read_geojson
     from garsa_ompl.base import ClearanceMotionValidator, WidthValidityChecker, bounded
     from garsa_ompl.field.width_field import WidthField
     from garsa_ompl.geometric import GarsaPlanner
     ou.setLogLevel(ou.LogLevel.LOG_NONE)
-    ww = Waterway.from_geojson(bundled_map())
+    ww = read_geojson(bundled_map())
     net = build_network(ww)
     s, g = ww.to_local(np.array([ww.default_start, ww.default_goal]))
     field = WidthField.from_network(net, res=4.0)

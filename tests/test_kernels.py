@@ -11,13 +11,13 @@ import shapely
 from ompl import base as ob
 from ompl import geometric as og
 
-from garsa_ompl.field import kernels
 from garsa_ompl.base import (
     ClearanceMotionValidator,
     DynamicWidthObjective,
     WidthValidityChecker,
     bounded,
 )
+from garsa_ompl.field import kernels
 from garsa_ompl.field.width_field import WidthField
 
 from .test_ompl import SMALL

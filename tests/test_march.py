@@ -11,7 +11,8 @@ from shapely.geometry import Point, Polygon, box
 
 from garsa_ompl import ParameterError, Waterway, assess, build_network
 from garsa_ompl.app.cli import main
-from garsa_ompl.width.march import MarchStallError, march_axis
+from garsa_ompl.errors import MarchStallError
+from garsa_ompl.width.march import march_axis
 
 from .conftest import SHORTCUT_GOAL, SHORTCUT_START, island_basin, shortcut_map, y_junction
 

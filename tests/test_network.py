@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 from shapely.geometry import MultiPolygon, Point, Polygon, box
 
 from garsa_ompl import ParameterError, PointError, Waterway, build_network
+from garsa_ompl.network.attach import anchor
 from garsa_ompl.network.graph import prune
 
 from .conftest import island_basin, y_junction
@@ -141,14 +142,14 @@ def test_prune_mask_only_removes_leaf_branches(harbour_net):
 
 def test_anchor_moves_away_from_the_nearest_boundary_then_along_the_ridge():
     net = _net(box(0, 0, 2000, 100))
-    a = net.anchor((500.0, 10.0))
+    a = anchor(net, (500.0, 10.0))
     # straight up (away from y = 0) to the centre line, where the DWC is 50 m
     assert np.allclose(a.connector.xy[0], (500, 10))
     assert np.allclose(a.connector.xy[1], (500, 50), atol=1e-6)
     assert np.allclose(a.connector.width, 50.0)
     assert a.s == pytest.approx(450.0, abs=1e-6)
     # in a corner the ship meets the corner bisector first, then climbs it to the ridge
-    c = net.anchor((5.0, 20.0))
+    c = anchor(net, (5.0, 20.0))
     assert np.allclose(c.connector.xy[1], (20, 20), atol=1e-6)
     assert c.connector.width[1] == pytest.approx(20.0, abs=1e-6)
     assert np.allclose(c.connector.xy[-1], (50, 50), atol=1e-6)
@@ -158,11 +159,11 @@ def test_anchor_moves_away_from_the_nearest_boundary_then_along_the_ridge():
 def test_anchor_rejects_land_and_off_map_points():
     net = _net(island_basin())
     with pytest.raises(PointError, match="on land"):
-        net.anchor((1000.0, 500.0))
+        anchor(net, (1000.0, 500.0))
     with pytest.raises(PointError, match="outside the map"):
-        net.anchor((-50.0, 500.0))
+        anchor(net, (-50.0, 500.0))
     with pytest.raises(PointError):
-        net.anchor((float("nan"), 1.0))
+        anchor(net, (float("nan"), 1.0))
 
 
 def test_bad_network_parameters():

@@ -26,7 +26,7 @@ from garsa_ompl.base import (
 )
 from garsa_ompl.field.width_field import WidthField
 from garsa_ompl.geometric import PlanningError, plan
-from garsa_ompl.geometric.plan import exact_clearance
+from tests.oracles import exact_clearance
 from garsa_ompl.network.spi import narrowness_penalty
 from garsa_ompl.ship import ShipProfile
 

@@ -16,6 +16,7 @@ from garsa_ompl import ParameterError, Waterway, build_network
 from garsa_ompl.app import cli as cli_module
 from garsa_ompl.app.cli import main
 from garsa_ompl.geometric import plan
+from garsa_ompl.io import read_geojson
 
 
 @pytest.fixture(scope="module")
@@ -151,7 +152,7 @@ def test_api_entry_points_raise_the_projects_errors_naming_the_parameter(harbour
     from garsa_ompl.errors import PointError
 
     with pytest.raises(GarsaError, match="path"):
-        Waterway.from_geojson(123)
+        read_geojson(123)
     with pytest.raises(ParameterError, match="waterway"):
         build_network(None)
     with pytest.raises(PointError, match="start"):

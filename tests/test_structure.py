@@ -14,7 +14,7 @@ from ompl import base as ob  # noqa: E402
 
 from garsa_ompl import PlanRequest, ShipProfile, plan  # noqa: E402
 from garsa_ompl.app.cli import main  # noqa: E402
-from garsa_ompl.base import OBJECTIVES  # noqa: E402
+from garsa_ompl.base import objective_names, register_objective, unregister_objective  # noqa: E402,E501
 from garsa_ompl.errors import ParameterError  # noqa: E402
 
 
@@ -51,13 +51,17 @@ def test_an_objective_is_one_factory_and_one_registry_entry(harbour_net):
         made.append((xi, unit))
         return ob.PathLengthOptimizationObjective(si)
 
-    OBJECTIVES["straight"] = straight
+    register_objective("straight", straight)
+    assert "straight" in objective_names()
+    with pytest.raises(ParameterError, match="registered already"):
+        register_objective("straight", straight)
     try:
         s, g = _ends(harbour_net.waterway)
         res = plan(harbour_net, s, g, objective="straight", corridor=False, iterations=1500,
                    seed=3, planner="RRTConnect")
     finally:
-        del OBJECTIVES["straight"]
+        unregister_objective("straight")
+    assert "straight" not in objective_names()
     assert made and made[0] == (70.0, 1000.0)
     assert res.request is not None and res.request.objective == "straight"
     assert res.metrics.in_water

@@ -10,6 +10,7 @@ import shapely
 from shapely.geometry import LineString, Polygon, box, mapping
 
 from garsa_ompl import GeometryError, MapError, ParameterError, Waterway, bundled_map
+from garsa_ompl.io import read_geojson
 
 
 def _write(tmp_path, doc, name="map.geojson"):
@@ -31,7 +32,7 @@ def test_rfc7946_lonlat_goes_to_local_utm_and_back(tmp_path):
     # A 0.01 deg x 0.005 deg basin in the port of Hamburg (UTM 32N).
     lon0, lat0 = 9.95, 53.54
     water = box(lon0, lat0, lon0 + 0.01, lat0 + 0.005)
-    ww = Waterway.from_geojson(_write(tmp_path, _fc(water)))
+    ww = read_geojson(_write(tmp_path, _fc(water)))
     assert ww.crs.to_epsg() == 32632 and ww.map_crs.to_epsg() == 4326
     assert ww.epsg == "EPSG:4326"
     assert 600 < ww.water.bounds[2] - ww.water.bounds[0] < 700  # ~660 m of longitude
@@ -40,7 +41,7 @@ def test_rfc7946_lonlat_goes_to_local_utm_and_back(tmp_path):
 
 
 def test_southern_hemisphere_utm(tmp_path):
-    ww = Waterway.from_geojson(_write(tmp_path, _fc(box(151.2, -33.86, 151.21, -33.85))))
+    ww = read_geojson(_write(tmp_path, _fc(box(151.2, -33.86, 151.21, -33.85))))
     assert ww.crs.to_epsg() == 32756  # Sydney
 
 
@@ -54,14 +55,14 @@ def test_projected_crs_is_kept(harbour):
 def test_projected_crs_in_feet_is_reprojected_to_metres(tmp_path):
     # EPSG:2249: Massachusetts Mainland, US survey feet.
     water = box(780000, 2950000, 783000, 2951000)
-    ww = Waterway.from_geojson(_write(tmp_path, _fc(water, crs="EPSG:2249")))
+    ww = read_geojson(_write(tmp_path, _fc(water, crs="EPSG:2249")))
     assert ww.crs.to_epsg() == 32619
     # 3000 ft x 1000 ft; the two projections' scale factors differ by well under 0.5 %
     assert ww.water.area == pytest.approx(3000 * 1000 * 0.3048006**2, rel=5e-3)
 
 
 def test_overlapping_polygons_are_unioned(tmp_path):
-    ww = Waterway.from_geojson(_write(tmp_path, _fc(box(0, 0, 100, 10), box(50, 0, 150, 10),
+    ww = read_geojson(_write(tmp_path, _fc(box(0, 0, 100, 10), box(50, 0, 150, 10),
                                                     crs="EPSG:32632")))
     assert ww.water.geom_type == "Polygon" and ww.water.area == pytest.approx(1500)
 
@@ -70,8 +71,8 @@ def test_self_intersecting_polygon_is_rejected_or_repaired(tmp_path):
     bowtie = Polygon([(0, 0), (100, 100), (100, 0), (0, 100)])
     path = _write(tmp_path, _fc(bowtie, crs="EPSG:32632"))
     with pytest.raises(GeometryError, match="Self-intersection.*--repair"):
-        Waterway.from_geojson(path)
-    ww = Waterway.from_geojson(path, repair=True)
+        read_geojson(path)
+    ww = read_geojson(path, repair=True)
     assert ww.water.is_valid and ww.water.area == pytest.approx(5000)
 
 
@@ -89,16 +90,16 @@ def test_bad_files_raise_map_errors(tmp_path, content, match):
     p = tmp_path / "bad.geojson"
     p.write_text(content)
     with pytest.raises((MapError, GeometryError), match=match):
-        Waterway.from_geojson(p)
+        read_geojson(p)
 
 
 def test_missing_and_unreadable_files(tmp_path):
     with pytest.raises(MapError, match="no such file"):
-        Waterway.from_geojson(tmp_path / "absent.geojson")
+        read_geojson(tmp_path / "absent.geojson")
     p = tmp_path / "binary.geojson"
     p.write_bytes(b"\xff\xfe\x00garbage")
     with pytest.raises(MapError):
-        Waterway.from_geojson(p)
+        read_geojson(p)
 
 
 def test_boundary_features_are_points_and_lines():

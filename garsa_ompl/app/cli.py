@@ -6,6 +6,7 @@ Every failure on bad input prints one line ``garsa-ompl: error: ...`` on stderr 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import gc
 import math
 import os
@@ -20,7 +21,8 @@ from typing import Any, NoReturn
 
 import numpy as np
 
-from ..errors import GarsaError, MapError, ParameterError
+from ..errors import GarsaError, OutputError, ParameterError
+from ..field.lane import LANES
 from ..io import Outputs, read_map, write_gpx, write_json, write_rtz, write_trajectory
 from ..io.bundled import bundled_map
 from ..io.records import (
@@ -39,13 +41,8 @@ from ..io.records import (
 from ..network.graph import DEFAULT_PRUNE_MIN_M, DEFAULT_PRUNE_RATIO, RouteNetwork, build_network
 from ..network.routes import DEFAULT_MAX_ROUTES, Assessment, assess
 from ..network.spi import DEFAULT_XI_M, check_xi, spi_text
-from ..ship import ShipProfile
-from ..water.charts import (
-    DEFAULT_AIR_MARGIN_M,
-    DEFAULT_HAZARD_BUFFER_M,
-    DEFAULT_STRUCTURE_BUFFER_M,
-    DEFAULT_UKC_M,
-)
+from ..ship import DEFAULT_AIR_MARGIN_M, DEFAULT_UKC_M, ShipProfile
+from ..water.charts import DEFAULT_HAZARD_BUFFER_M, DEFAULT_STRUCTURE_BUFFER_M
 from ..water.waterway import DEFAULT_TOLERANCE_M, Waterway
 
 PROG = "garsa-ompl"
@@ -121,73 +118,73 @@ def _pose(text: str) -> tuple[float, ...]:
         raise argparse.ArgumentTypeError(f"expected X,Y[,HEADING], got {text!r}") from None
 
 
-def _plan_choices() -> tuple[list[str], list[str]]:
-    """The registered objectives' names (base.OBJECTIVES) and the lane disciplines
-    (base.lane.LANES); the built-in ones without ompl."""
+def _plan_library() -> tuple[tuple[str, ...], tuple[str, ...], float] | None:
+    """The planners, the registered objectives and the default kept fraction, from the
+    library; None without the 'plan' extra (``plan`` then refuses to run, naming it)."""
     try:
-        from ..base.objectives import OBJECTIVES
-        from ..field.lane import LANES
+        from ..base.objectives import objective_names
+        from ..geometric.request import KEEP_FRACTION, PLANNERS
     except ImportError:
-        return ["dwc", "length"], ["centre", "starboard"]
-    return list(OBJECTIVES), list(LANES)
+        return None
+    return PLANNERS, objective_names(), KEEP_FRACTION
 
 
-def _parser() -> argparse.ArgumentParser:
-    p = _Parser(prog=PROG, description="Safety-first route assessment in restricted waters "
-                "(GARSA: dynamic width characteristic and SPI).")
-    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+def _map_options(sp: argparse.ArgumentParser) -> None:
+    """The map, chart and network options every subcommand has."""
+    sp.add_argument("map", nargs="*", help="water polygons (GeoJSON or any OGR file), or "
+                    "S-57 ENC cells/folders (with --draft); default: the bundled harbour")
+    sp.add_argument("--draft", type=float, help="ENC: the ship's draft (m)")
+    sp.add_argument("--ukc", type=float, default=DEFAULT_UKC_M,
+                    help="ENC: under-keel clearance (m, default %(default)s)")
+    sp.add_argument("--air-draft", type=float, help="ENC: the ship's air draft (m above "
+                    "the waterline); water under lower bridges, cables, pipelines and "
+                    "conveyors (or where their clearance is not charted) is refused")
+    sp.add_argument("--air-margin", type=float, default=DEFAULT_AIR_MARGIN_M,
+                    help="ENC: clearance kept under overhead structures beyond the air "
+                    "draft (m, default %(default)s)")
+    sp.add_argument("--tide", type=float, default=0.0, help="ENC: height of tide at "
+                    "passage, added to every charted depth (m, default 0)")
+    sp.add_argument("--bridge-openings", action="store_true", help="ENC: opening bridges "
+                    "open for the ship (their open clearance VERCOP counts)")
+    sp.add_argument("--hazard-buffer", type=float, default=DEFAULT_HAZARD_BUFFER_M,
+                    help="ENC: safety radius round shallow hazards (m, default %(default)s)")
+    sp.add_argument("--structure-buffer", type=float, default=DEFAULT_STRUCTURE_BUFFER_M,
+                    help="ENC: buffer round piers and pontoons (m, default %(default)s)")
+    sp.add_argument("--layer", help="GIS file: the layer holding the water polygons")
+    sp.add_argument("--where", help="GIS file: OGR SQL filter, e.g. \"natural = 'water'\"")
+    sp.add_argument("--ds", type=float, default=1.0, help="sample spacing along the ridge "
+                    "(m, default 1)")
+    sp.add_argument("--tolerance", type=float, default=DEFAULT_TOLERANCE_M,
+                    help="width tolerance: reported widths understate the truth by at "
+                    "most this (m, default %(default)s; the boundary moves 0.48 of it)")
+    sp.add_argument("--prune-ratio", type=float, default=DEFAULT_PRUNE_RATIO,
+                    help="pruning rule: relative reach beyond the junction disc "
+                    "(default %(default)s)")
+    sp.add_argument("--prune-min", type=float, default=DEFAULT_PRUNE_MIN_M,
+                    help="pruning rule: absolute reach (m, default %(default)s)")
+    sp.add_argument("--method", choices=("exact", "march"), default="exact",
+                    help="DWC engine: exact segment Voronoi (default) or the paper's "
+                    "virtual-ship march (reference, slow)")
+    sp.add_argument("--repair", action="store_true", help="repair invalid polygons "
+                    "instead of rejecting them")
+    sp.add_argument("--geojson", type=Path, help="write features (GeoJSON, map CRS)")
 
-    def common(sp: argparse.ArgumentParser) -> None:
-        sp.add_argument("map", nargs="*", help="water polygons (GeoJSON or any OGR file), or "
-                        "S-57 ENC cells/folders (with --draft); default: the bundled harbour")
-        sp.add_argument("--draft", type=float, help="ENC: the ship's draft (m)")
-        sp.add_argument("--ukc", type=float, default=DEFAULT_UKC_M,
-                        help="ENC: under-keel clearance (m, default %(default)s)")
-        sp.add_argument("--air-draft", type=float, help="ENC: the ship's air draft (m above "
-                        "the waterline); water under lower bridges, cables, pipelines and "
-                        "conveyors (or where their clearance is not charted) is refused")
-        sp.add_argument("--air-margin", type=float, default=DEFAULT_AIR_MARGIN_M,
-                        help="ENC: clearance kept under overhead structures beyond the air "
-                        "draft (m, default %(default)s)")
-        sp.add_argument("--tide", type=float, default=0.0, help="ENC: height of tide at "
-                        "passage, added to every charted depth (m, default 0)")
-        sp.add_argument("--bridge-openings", action="store_true", help="ENC: opening bridges "
-                        "open for the ship (their open clearance VERCOP counts)")
-        sp.add_argument("--hazard-buffer", type=float, default=DEFAULT_HAZARD_BUFFER_M,
-                        help="ENC: safety radius round shallow hazards (m, default %(default)s)")
-        sp.add_argument("--structure-buffer", type=float, default=DEFAULT_STRUCTURE_BUFFER_M,
-                        help="ENC: buffer round piers and pontoons (m, default %(default)s)")
-        sp.add_argument("--layer", help="GIS file: the layer holding the water polygons")
-        sp.add_argument("--where", help="GIS file: OGR SQL filter, e.g. \"natural = 'water'\"")
-        sp.add_argument("--ds", type=float, default=1.0, help="sample spacing along the ridge "
-                        "(m, default 1)")
-        sp.add_argument("--tolerance", type=float, default=DEFAULT_TOLERANCE_M,
-                        help="width tolerance: reported widths understate the truth by at "
-                        "most this (m, default %(default)s; the boundary moves 0.48 of it)")
-        sp.add_argument("--prune-ratio", type=float, default=DEFAULT_PRUNE_RATIO,
-                        help="pruning rule: relative reach beyond the junction disc "
-                        "(default %(default)s)")
-        sp.add_argument("--prune-min", type=float, default=DEFAULT_PRUNE_MIN_M,
-                        help="pruning rule: absolute reach (m, default %(default)s)")
-        sp.add_argument("--method", choices=("exact", "march"), default="exact",
-                        help="DWC engine: exact segment Voronoi (default) or the paper's "
-                        "virtual-ship march (reference, slow)")
-        sp.add_argument("--repair", action="store_true", help="repair invalid polygons "
-                        "instead of rejecting them")
-        sp.add_argument("--geojson", type=Path, help="write features (GeoJSON, map CRS)")
 
-    def ship_options(sp: argparse.ArgumentParser) -> None:
-        sp.add_argument("--beam", type=float, default=ShipProfile.beam,
-                        help="ship beam (m, default %(default)s)")
-        sp.add_argument("--margin", type=float, default=ShipProfile.margin,
-                        help="clearance beyond half the beam (m, default %(default)s)")
-        sp.add_argument("--xi", type=_xi_arg, default=DEFAULT_XI_M,
-                        help="DWC threshold of the SPI (m, default %(default)s, the paper's), "
-                        "or 'pianc': half the ship's PIANC one-way channel width")
+def _ship_options(sp: argparse.ArgumentParser) -> None:
+    """The ship's beam and margin, and the SPI's threshold xi."""
+    sp.add_argument("--beam", type=float, default=ShipProfile.beam,
+                    help="ship beam (m, default %(default)s)")
+    sp.add_argument("--margin", type=float, default=ShipProfile.margin,
+                    help="clearance beyond half the beam (m, default %(default)s)")
+    sp.add_argument("--xi", type=_xi_arg, default=DEFAULT_XI_M,
+                    help="DWC threshold of the SPI (m, default %(default)s, the paper's), "
+                    "or 'pianc': half the ship's PIANC one-way channel width")
 
+
+def _assess_parser(sub: Any) -> None:
     a = sub.add_parser("assess", help="rank every candidate route between start and goal")
-    common(a)
-    ship_options(a)
+    _map_options(a)
+    _ship_options(a)
     a.add_argument("--start", type=_point, help="X,Y in the map's CRS (lon,lat for RFC 7946)")
     a.add_argument("--goal", type=_point, help="X,Y in the map's CRS (lon,lat for RFC 7946)")
     a.add_argument("--max-routes", type=int, default=DEFAULT_MAX_ROUTES,
@@ -201,31 +198,35 @@ def _parser() -> argparse.ArgumentParser:
     a.add_argument("--speed", type=float, default=6.0,
                    help="leg speed written to RTZ (kn, default %(default)s)")
 
+
+def _plan_parser(sub: Any) -> None:
+    library = _plan_library()
+    planners, objectives, keep = library if library is not None else ((), None, None)
     pl = sub.add_parser("plan", help="plan a path along the SPI-best route with OMPL")
-    common(pl)
-    ship_options(pl)
+    _map_options(pl)
+    _ship_options(pl)
     pl.add_argument("--start", type=_pose, help="X,Y[,HEADING] in the map's CRS; heading in "
                     "degrees clockwise from north (plans with Dubins curves)")
     pl.add_argument("--goal", type=_pose, help="X,Y[,HEADING] in the map's CRS")
-    pl.add_argument("--planner", default="RRTstar", help="OMPL planner: RRTstar (default), "
-                    "InformedRRTstar, SORRTstar, BITstar, AORRTC, FMT, RRT, RRTConnect, GARSA")
+    pl.add_argument("--planner", help="OMPL planner, or GARSA (the route itself): "
+                    + ", ".join(planners) + (f" (default {planners[0]})" if planners else ""))
     pl.add_argument("--time", type=float, help="planning time (s, default 1; with "
                     "--iterations, whichever ends first)")
     pl.add_argument("--iterations", type=int, help="planner iterations (reproducible with "
                     "--seed; bounded by --time too, 600 s when --time is not given)")
-    pl.add_argument("--keep", type=float, default=0.8, help="fraction of the clearance the "
-                    "route offers that every point of the path keeps (default %(default)s)")
+    pl.add_argument("--keep", type=float, help="fraction of the clearance the route offers "
+                    f"that every point of the path keeps (default {keep})")
     pl.add_argument("--verbose", action="store_true", help="print the time of each stage")
     pl.add_argument("--seed", type=int, help="OMPL random seed")
     pl.add_argument("--prefer-fairways", action="store_true", help="ENC: water in fairways "
                     "and along recommended tracks costs less (the planner leans towards them)")
-    objectives, lanes = _plan_choices()
-    pl.add_argument("--lane", choices=lanes, default="centre", help="centre (the paper's, "
+    pl.add_argument("--lane", choices=LANES, default=LANES[0], help="centre (the paper's, "
                     "default) or starboard: keep to the starboard half where the channel is "
                     "narrower than 2 xi (COLREG Rule 9)")
     pl.add_argument("--objective", choices=objectives, default="dwc",
                     help="optimisation objective: dwc (clearance and DWC, default) or length "
-                    "(OMPL's path length, the plain baseline; with --no-corridor)")
+                    "(OMPL's path length, the plain baseline; with --no-corridor), or one "
+                    "registered with base.register_objective")
     pl.add_argument("--no-corridor", action="store_true", help="plan in the whole waterway")
     pl.add_argument("--json", type=Path, help="write route and path as JSON")
     pl.add_argument("--gpx", type=Path, help="write the path as GPX")
@@ -236,17 +237,29 @@ def _parser() -> argparse.ArgumentParser:
                     help="ruckig jerk-limited profile (default) or the paper's DWA baseline")
     pl.add_argument("--dt", type=float, default=1.0, help="trajectory sample step (s)")
 
+
+def _report_parser(sub: Any) -> None:
     rp = sub.add_parser("report", help="write a self-contained HTML report")
-    common(rp)
-    ship_options(rp)
+    _map_options(rp)
+    _ship_options(rp)
     rp.add_argument("--start", type=_point, help="X,Y in the map's CRS")
     rp.add_argument("--goal", type=_point, help="X,Y in the map's CRS")
     rp.add_argument("--iterations", type=int, default=1500, help="OMPL iterations")
     rp.add_argument("--out", type=Path, required=True, help="output folder")
 
+
+def _network_parser(sub: Any) -> None:
     n = sub.add_parser("network", help="build the route network of a map")
-    common(n)
+    _map_options(n)
     n.add_argument("--plot", type=Path, help="write a PNG of the network heat map")
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = _Parser(prog=PROG, description="Safety-first route assessment in restricted waters "
+                "(GARSA: dynamic width characteristic and SPI).")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    for build in (_assess_parser, _plan_parser, _report_parser, _network_parser):
+        build(sub)
     return p
 
 
@@ -329,12 +342,12 @@ def _check_outputs(paths: Sequence[Path | None], plot: Path | None = None) -> No
         if out is None:
             continue
         if str(out) in ("", ".") or out.is_dir():
-            raise MapError(f"{out or repr(str(out))}: is a folder, not a file to write")
+            raise OutputError(f"{out or repr(str(out))}: is a folder, not a file to write")
         parent = out.parent if str(out.parent) else Path(".")
         if not parent.is_dir():
-            raise MapError(f"{out}: the output folder does not exist")
+            raise OutputError(f"{out}: the output folder does not exist")
         if not os.access(parent, os.W_OK):
-            raise MapError(f"{out}: the output folder is not writable")
+            raise OutputError(f"{out}: the output folder is not writable")
         if out.resolve() in seen:
             raise ParameterError(f"{out}: named for two outputs")
         seen.add(out.resolve())
@@ -373,19 +386,39 @@ def _cmd_assess(args: argparse.Namespace) -> int:
     return 0
 
 
+#: PlanRequest's fields set from plan's options of other names.
+_PLAN_FIELDS = {"planner": "planner", "time_limit": "time", "iterations": "iterations",
+                "seed": "seed", "keep": "keep", "objective": "objective", "lane": "lane",
+                "prefer_fairways": "prefer_fairways"}
+
+
+def _plan_request(args: argparse.Namespace, ship: ShipProfile, xi: float) -> Any:
+    """The plan's options as one PlanRequest (validated once, before the map is read), its
+    ends still to be set."""
+    from ..geometric import PlanRequest
+
+    options = {f: getattr(args, o) for f, o in _PLAN_FIELDS.items()
+               if getattr(args, o) is not None}
+    return PlanRequest((0.0, 0.0), (0.0, 0.0), ship, xi=xi, corridor=not args.no_corridor,
+                       **options)
+
+
+def _headings(start: tuple[float, ...], goal: tuple[float, ...]) -> dict[str, float]:
+    """--start/--goal headings (degrees clockwise from north) as the request's (radians
+    counter-clockwise from +x), or none."""
+    if (len(start) == 3) != (len(goal) == 3):
+        raise ParameterError("give a heading for both --start and --goal, or for neither")
+    if len(start) != 3:
+        return {}
+    return {"start_heading": math.radians(90.0 - float(start[2])),
+            "goal_heading": math.radians(90.0 - float(goal[2]))}
+
+
 def _cmd_plan(args: argparse.Namespace) -> int:
-    from ..geometric import plan
+    from ..geometric import plan_request
 
     ship, xi = _ship(args), _xi(args)
-    if args.time is not None and not (math.isfinite(args.time) and args.time > 0):
-        raise ParameterError(f"--time must be a positive number of seconds, got {args.time}")
-    if args.iterations is not None and args.iterations < 1:
-        raise ParameterError(f"--iterations must be at least 1, got {args.iterations}")
-    if args.seed is not None and not 0 <= args.seed < 2**32:
-        raise ParameterError(f"--seed must be an integer from 0 to {2**32 - 1}, got "
-                             f"{args.seed}")
-    if not (math.isfinite(args.keep) and 0 <= args.keep < 1):
-        raise ParameterError(f"--keep must be a fraction in [0, 1), got {args.keep}")
+    request = _plan_request(args, ship, xi)
     _check_outputs([args.json, args.geojson, args.gpx, args.rtz, args.trajectory])
     if not (math.isfinite(args.dt) and args.dt > 0):
         raise ParameterError(f"--dt must be a positive number of seconds, got {args.dt}")
@@ -403,20 +436,11 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     goal: tuple[float, ...] | None = args.goal or waterway.default_goal
     if start is None or goal is None:
         raise ParameterError("give --start and --goal (this map has no default start/goal)")
-    if (len(start) == 3) != (len(goal) == 3):
-        raise ParameterError("give a heading for both --start and --goal, or for neither")
     s_local, g_local = waterway.to_local(np.array([start[:2], goal[:2]]))
-    start_heading = goal_heading = None
-    if len(start) == 3 and len(goal) == 3:  # compass degrees -> counter-clockwise radians
-        start_heading = math.remainder(math.radians(90.0 - float(start[2])), 2 * math.pi)
-        goal_heading = math.remainder(math.radians(90.0 - float(goal[2])), 2 * math.pi)
+    request = dataclasses.replace(request, start=tuple(s_local), goal=tuple(g_local),
+                                  **_headings(start, goal))
     with stages("plan"):
-        res = plan(net, tuple(s_local), tuple(g_local), ship=ship, planner=args.planner,
-                   time_limit=args.time, iterations=args.iterations, seed=args.seed,
-                   xi=xi, objective=args.objective, corridor=not args.no_corridor,
-                   prefer_fairways=args.prefer_fairways, lane=args.lane,
-                   start_heading=start_heading,
-                   goal_heading=goal_heading, keep=args.keep)
+        res = plan_request(net, request)
     stages.times.pop("plan")
     stages.times.update(res.timings or {})
     m = res.metrics
@@ -465,7 +489,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
             write_rtz(args.rtz, waterway, res.xy, leg_speeds_kn(res.xy, traj, ship.v_max),
                       name=f"{waterway.name} path", half_beam=0.5 * ship.beam)
     if args.verbose:
-        print(stages.line())
+        print(stages.line() + f"; {res.legs} leg{'s' if res.legs > 1 else ''}")
     return 0
 
 
@@ -503,7 +527,7 @@ def _cmd_report(args: argparse.Namespace) -> int:
     if args.iterations < 1:
         raise ParameterError(f"--iterations must be at least 1, got {args.iterations}")
     if args.out.exists() and not args.out.is_dir():
-        raise MapError(f"{args.out}: exists and is not a folder")
+        raise OutputError(f"{args.out}: exists and is not a folder")
     made = not args.out.exists()
     try:
         return _report(args, write_report)

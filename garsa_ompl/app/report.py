@@ -145,8 +145,9 @@ def page_data(network: RouteNetwork, assessment: Assessment, start: tuple[float,
         traj = {"t": _r(t[idx]), "v": _r(np.asarray(trajectory.speed)[idx], 3),
                 "duration": round(float(trajectory.duration), 1)}
     refused = []
-    if ww.explain is not None and hasattr(ww.explain, "refused_areas"):
-        for area, why in ww.explain.refused_areas(ww.water):
+    chart = ww.chart
+    if chart is not None:
+        for area, why in chart.refused_areas(ww.water):
             for poly in shapely.get_parts(area):
                 if poly.geom_type != "Polygon" or poly.area < 1.0:
                     continue

@@ -1,18 +1,28 @@
 """OMPL glue mirroring ``ompl.base``: validity, motion validation, objectives, corridor."""
 
-from ..field import kernels
 from .corridor import CorridorValidityChecker
-from .objectives import OBJECTIVES, DynamicWidthObjective, make_objective
+from .objectives import (
+    DynamicWidthObjective,
+    ObjectiveFactory,
+    PathCostObjective,
+    make_objective,
+    objective_names,
+    register_objective,
+    unregister_objective,
+)
 from .validity import ClearanceMotionValidator, WidthValidityChecker, bounded, xy_reader
 
 __all__ = [
     "ClearanceMotionValidator",
     "CorridorValidityChecker",
     "DynamicWidthObjective",
-    "OBJECTIVES",
+    "ObjectiveFactory",
+    "PathCostObjective",
     "WidthValidityChecker",
     "bounded",
-    "kernels",
     "make_objective",
+    "objective_names",
+    "register_objective",
+    "unregister_objective",
     "xy_reader",
 ]

@@ -25,8 +25,7 @@ when the ``fast`` extra is installed).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
-from typing import Any
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 from ompl import base as ob
@@ -215,25 +214,68 @@ def _length_objective(si: Any, field: WidthField, xi: float, length_weight: floa
     return ob.PathLengthOptimizationObjective(si)
 
 
-#: The objectives ``plan()`` and ``--objective`` know, by name: a factory
-#: ``(si, field, xi m, length_weight per m, unit m, **extra) -> ob.OptimizationObjective``
-#: (``extra``: ``discount`` and ``clearance`` per field node, which a factory may ignore).
-#: To add one, write its class and register a factory here. Objectives with a
-#: ``path_cost(xy)`` method (costs in local metres) also judge the route's own polyline and
-#: the leg joins in plan().
-OBJECTIVES: dict[str, Callable[..., Any]] = {
+class ObjectiveFactory(Protocol):
+    """Makes an ``ob.OptimizationObjective`` for space information ``si`` over ``field``:
+    ``xi`` (m), ``length_weight`` (per m), ``unit`` (metres per state coordinate); ``extra``
+    holds ``discount`` and ``clearance`` per field node, which a factory may ignore."""
+
+    def __call__(self, si: Any, field: WidthField, xi: float, length_weight: float,
+                 unit: float, **extra: Any) -> Any: ...
+
+
+@runtime_checkable
+class PathCostObjective(Protocol):
+    """An objective that can also price a polyline in local metres: ``plan()`` then judges
+    the route's own polyline and the leg joins by it (and releases its scratch state)."""
+
+    def path_cost(self, xy: np.ndarray) -> float: ...
+
+    def release(self) -> None: ...
+
+
+_OBJECTIVES: dict[str, ObjectiveFactory] = {
     "dwc": _width_objective,      # DynamicWidthObjective: clearance and DWC (the default)
     "length": _length_objective,  # OMPL's path length (the plain baseline)
 }
 
 
+def register_objective(name: str, factory: ObjectiveFactory, *,
+                       replace: bool = False) -> None:
+    """Make ``factory`` the objective ``name`` of ``plan(objective=name)`` and
+    ``--objective name``; an existing name is refused unless ``replace``."""
+    if not isinstance(name, str) or not name.isidentifier():
+        raise ParameterError(f"an objective's name must be an identifier, got {name!r}")
+    if not callable(factory):
+        raise ParameterError(f"objective {name!r}: the factory must be callable")
+    if name in _OBJECTIVES and not replace:
+        raise ParameterError(f"objective {name!r} is registered already (replace=True)")
+    _OBJECTIVES[name] = factory
+
+
+def unregister_objective(name: str) -> None:
+    """Forget objective ``name`` (the built-in "dwc" and "length" stay)."""
+    if name in ("dwc", "length"):
+        raise ParameterError(f"objective {name!r} is built in")
+    _OBJECTIVES.pop(name, None)
+
+
+def objective_names() -> tuple[str, ...]:
+    """The registered objectives' names, the built-in ones first."""
+    return tuple(_OBJECTIVES)
+
+
+def check_objective(name: object) -> str:
+    """``name`` if an objective is registered under it, else a ParameterError."""
+    if not isinstance(name, str) or name not in _OBJECTIVES:
+        raise ParameterError(f"unknown objective {name!r}; choose one of "
+                             f"{', '.join(_OBJECTIVES)}")
+    return name
+
+
 def make_objective(name: str, si: Any, field: WidthField, xi: float = DEFAULT_XI_M,
                    length_weight: float = DEFAULT_LENGTH_WEIGHT, unit: float = 1.0,
                    **extra: Any) -> Any:
-    """The registered objective ``name`` (see :data:`OBJECTIVES`) for space information
-    ``si`` over ``field``; ``xi`` in m, ``unit`` metres per state coordinate; ``extra``
-    (e.g. ``discount``) goes to the factory, which may ignore it."""
-    if not isinstance(name, str) or name not in OBJECTIVES:
-        raise ParameterError(f"unknown objective {name!r}; choose one of "
-                             f"{', '.join(OBJECTIVES)}")
-    return OBJECTIVES[name](si, field, xi, length_weight, unit, **extra)
+    """The registered objective ``name`` (see :func:`register_objective`) for space
+    information ``si`` over ``field``; ``xi`` in m, ``unit`` metres per state coordinate;
+    ``extra`` (e.g. ``discount``) goes to the factory, which may ignore it."""
+    return _OBJECTIVES[check_objective(name)](si, field, xi, length_weight, unit, **extra)

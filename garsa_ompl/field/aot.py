@@ -1,4 +1,5 @@
-"""Ahead-of-time compiled kernels: :mod:`garsa_ompl.field.kernels` built once into an extension module.
+"""Ahead-of-time compiled kernels: a kernel module (:mod:`garsa_ompl.field.kernels`) built
+once into an extension module.
 
 numba's just-in-time start-up costs every run about 0.6 s of CPU before the first kernel runs:
 importing numba (0.3 s), starting LLVM and loading the kernels from numba's cache (0.3 s).
@@ -18,6 +19,17 @@ Cache folder: ``$NUMBA_CACHE_DIR/garsa_ompl`` when set, else ``__pycache__`` bes
 when writable, else ``~/.cache/garsa_ompl``. ``GARSA_OMPL_NO_AOT=1`` skips the
 ahead-of-time copies.
 
+The builder is generic: a kernel module hands :func:`load` its name, its source and its
+numba signatures by kernel name, and has ``PYTHON``, its pure functions by the same names
+(which may call each other). This module imports no kernel module except in the child that
+builds one.
+
+numba has announced the removal of ``numba.pycc``. Where it is gone (or a C compiler is
+missing) the build fails once, the marker records why, and the kernels run through numba's
+JIT, whose copies compute the same numbers (``tests/test_kernels.py`` runs both, and runs a
+build with ``numba.pycc`` missing). The replacement numba names for ahead-of-time builds can
+take over :func:`build_here` without changing its callers.
+
 The extension's functions trust their arguments: tables must be
 :func:`~garsa_ompl.field.kernels.make_table`'s float64 arrays. Given anything else they are
 undefined (they may crash the process); the kernels' callers never pass anything else.
@@ -36,17 +48,6 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-#: numba signatures of the kernels (``table`` is a contiguous float64 array).
-SIGNATURES = {
-    "locate": "Tuple((i8, f8, f8))(f8[::1], f8, f8)",
-    "value_at": "f8(f8[::1], f8, f8, f8)",
-    "margin_at": "f8(f8[::1], f8, f8)",
-    "trace_step": "f8(f8[::1], f8)",
-    "trace_fraction": "f8(f8[::1], f8, f8, f8, f8)",
-    "trace_straight": "b1(f8[::1], f8, f8, f8, f8)",
-    "integrand_step": "UniTuple(f8, 2)(f8[::1], f8, f8, f8, f8)",
-    "integrate_straight": "f8(f8[::1], f8, f8, f8, f8)",
-}
 #: Longest the child process may take to build the module (s).
 BUILD_TIMEOUT_S = 600.0
 
@@ -71,12 +72,12 @@ def cache_dir() -> Path:
     return Path.home() / ".cache" / "garsa_ompl"
 
 
-def module_name(source: str) -> str:
-    """The module's name: a digest of the kernels' source, the signatures and numpy's
-    version (the extension is built against numpy's C API)."""
+def module_name(source: str, signatures: dict[str, str]) -> str:
+    """The extension's name: a digest of the kernels' source, their signatures, numpy's
+    version (the extension is built against numpy's C API) and Python's."""
     import numpy
 
-    key = "\n".join([source, repr(sorted(SIGNATURES.items())), numpy.__version__,
+    key = "\n".join([source, repr(sorted(signatures.items())), numpy.__version__,
                      sys.version])
     return "_garsa_kernels_" + hashlib.sha256(key.encode()).hexdigest()[:20]
 
@@ -85,12 +86,13 @@ def _suffix() -> str:
     return str(sysconfig.get_config_var("EXT_SUFFIX") or ".so")
 
 
-def load(source: str) -> dict[str, Any] | None:
-    """The ahead-of-time kernels for ``source`` (kernels.py's text), built first if need be;
-    None when they cannot be had (then the JIT is used)."""
+def load(kernel_module: str, source: str, signatures: dict[str, str]) -> dict[str, Any] | None:
+    """The ahead-of-time copies of the kernels of module ``kernel_module`` (its importable
+    name; ``source`` its text, ``signatures`` numba's signature of each kernel by name), built
+    first if need be; None when they cannot be had (then the JIT is used)."""
     if not wanted():
         return None
-    name = module_name(source)
+    name = module_name(source, signatures)
     folder = cache_dir()
     path = folder / (name + _suffix())
     failed = folder / (name + ".failed")
@@ -101,7 +103,7 @@ def load(source: str) -> dict[str, Any] | None:
             folder.mkdir(parents=True, exist_ok=True)
         except OSError:
             return None
-        if not _build(name, folder, failed):
+        if not _build(name, kernel_module, folder, failed):
             return None
     try:
         loader = importlib.machinery.ExtensionFileLoader(name, str(path))
@@ -111,15 +113,18 @@ def load(source: str) -> dict[str, Any] | None:
         loader.exec_module(module)
     except (ImportError, OSError, AssertionError):
         return None
-    return {k: getattr(module, k) for k in SIGNATURES}
+    try:
+        return {k: getattr(module, k) for k in signatures}
+    except AttributeError:
+        return None
 
 
-def _build(name: str, folder: Path, failed: Path) -> bool:
+def _build(name: str, kernel_module: str, folder: Path, failed: Path) -> bool:
     """Build the module in a child process, into a temporary folder, then move it into
     place (several processes may build at once: the last move wins, each one whole)."""
     with tempfile.TemporaryDirectory(dir=folder) as tmp:
-        cmd = [sys.executable, "-c", "import sys; from garsa_ompl.field.aot import build_here; "
-               "build_here(sys.argv[1], sys.argv[2])", name, tmp]
+        cmd = [sys.executable, "-c", f"import sys; from {__name__} import build_here; "
+               "build_here(sys.argv[1], sys.argv[2], sys.argv[3])", name, tmp, kernel_module]
         try:
             run = subprocess.run(cmd, capture_output=True, text=True, timeout=BUILD_TIMEOUT_S,
                                  env={**os.environ, "GARSA_OMPL_NO_AOT": "1"})
@@ -141,19 +146,19 @@ def _mark(failed: Path, why: str) -> None:
         pass
 
 
-def build_here(name: str, out_dir: str) -> None:
-    """Build the kernels into extension module ``name`` in ``out_dir`` (in this process;
-    :func:`load` runs it in a child). Needs numba and a C compiler."""
+def build_here(name: str, out_dir: str, kernel_module: str) -> None:
+    """Build the kernels of ``kernel_module`` (its ``SIGNATURES`` and pure ``PYTHON``
+    functions) into extension module ``name`` in ``out_dir``, in this process (:func:`load`
+    runs it in a child). Needs numba's ``numba.pycc`` and a C compiler."""
+    import importlib
     import types
     import warnings
 
     import numba
     from numba.pycc import CC
 
-    from . import kernels
-
-    if set(SIGNATURES) != set(kernels.NAMES):
-        raise RuntimeError("aot.SIGNATURES and kernels.NAMES name different kernels")
+    kernels = importlib.import_module(kernel_module)
+    signatures: dict[str, str] = kernels.SIGNATURES
     warnings.simplefilter("ignore")  # numba.pycc's pending-deprecation notice
     cc = CC(name)
     cc.output_dir = out_dir
@@ -161,9 +166,9 @@ def build_here(name: str, out_dir: str) -> None:
     namespace = {k: v for k, v in vars(kernels).items() if not k.startswith("__")}
     namespace["__builtins__"] = __builtins__
     plain = {n: types.FunctionType(kernels.PYTHON[n].__code__, namespace, n,
-                                   kernels.PYTHON[n].__defaults__) for n in SIGNATURES}
+                                   kernels.PYTHON[n].__defaults__) for n in signatures}
     for n, f in plain.items():  # the kernels call each other compiled
         namespace[n] = numba.njit(f)
-    for n, sig in SIGNATURES.items():
+    for n, sig in signatures.items():
         cc.export(n, sig)(plain[n])
     cc.compile()

@@ -182,9 +182,19 @@ def integrate_straight(table: Any, x1: float, y1: float, x2: float, y2: float) -
     return total
 
 
+#: numba signatures of the kernels by name (``table`` is a contiguous float64 array).
+SIGNATURES = {
+    "locate": "Tuple((i8, f8, f8))(f8[::1], f8, f8)",
+    "value_at": "f8(f8[::1], f8, f8, f8)",
+    "margin_at": "f8(f8[::1], f8, f8)",
+    "trace_step": "f8(f8[::1], f8)",
+    "trace_fraction": "f8(f8[::1], f8, f8, f8, f8)",
+    "trace_straight": "b1(f8[::1], f8, f8, f8, f8)",
+    "integrand_step": "UniTuple(f8, 2)(f8[::1], f8, f8, f8, f8)",
+    "integrate_straight": "f8(f8[::1], f8, f8, f8, f8)",
+}
 #: The kernels by name.
-NAMES = ("locate", "value_at", "margin_at", "trace_step", "trace_fraction", "trace_straight",
-         "integrand_step", "integrate_straight")
+NAMES = tuple(SIGNATURES)
 #: The pure-Python kernels (this module's own functions, which call each other), always
 #: available; the tests compare the compiled ones against them.
 PYTHON: dict[str, Any] = {name: globals()[name] for name in NAMES}
@@ -205,7 +215,7 @@ def _compiled() -> dict[str, Any] | None:
         source = Path(__file__).read_text(encoding="utf-8")
     except OSError:
         source = None
-    ahead = aot.load(source) if source is not None else None
+    ahead = aot.load(__name__, source, SIGNATURES) if source is not None else None
     if ahead is not None:
         ENGINE = "aot"
         return ahead

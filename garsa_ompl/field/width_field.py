@@ -28,18 +28,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 import shapely
 
 from ..errors import ParameterError, ResourceError, of_type, polyline
+from ..network.graph import RouteNetwork
 from ..polyline import arc_length
 from ..water.waterway import boundary_features
 from . import kernels
-
-if TYPE_CHECKING:
-    from ..network.graph import RouteNetwork
 
 #: Cells per tile side.
 TILE = 32
@@ -223,8 +221,6 @@ class WidthField:
         WidthField
             O(1) ``clearance(x, y)`` and ``dwc(x, y)`` (m), vectorised ``*_many``.
         """
-        from ..network.graph import RouteNetwork
-
         of_type(network, RouteNetwork, "network")
         water = network.waterway.water
         if window is not None:
@@ -447,17 +443,18 @@ def _paint(tile_index: np.ndarray, x0: float, y0: float, res: float, cxy: np.nda
     return depth, best
 
 
-def axis_discs(network: RouteNetwork, spacing: float,
-                window: tuple[float, float, float, float] | None = None
-                ) -> tuple[np.ndarray, np.ndarray]:
-    """Centres (n, 2) and radii (m) of maximal discs of the whole medial axis (pruned branches
-    included: a corner's discs are real inscribed circles), thinned to one per
-    ``max(spacing, r / 8)`` m cell and per radius octave, and shrunk by the network's
-    simplification tolerance so that they lie in the original water; with ``window``
-    (xmin, ymin, xmax, ymax), only discs that reach into it."""
-    cached = network.cache.setdefault("discs", {})
-    key = round(spacing, 6)
-    if key not in cached:
+@dataclass(frozen=True)
+class AxisDiscs:
+    """Maximal discs of a network's whole medial axis, thinned (see :func:`axis_discs`):
+    centres (n, 2) and radii (m), with an R-tree of their boxes."""
+
+    xy: np.ndarray
+    r: np.ndarray
+    tree: shapely.STRtree
+
+    @classmethod
+    def of(cls, network: RouteNetwork, spacing: float) -> AxisDiscs:
+        """Sample the axis every ``spacing`` m and keep one disc per cell and radius octave."""
         samples = network.axis.sample(ds=spacing)
         r = samples.r - network.deviation
         keep = r > 0
@@ -470,8 +467,25 @@ def axis_discs(network: RouteNetwork, spacing: float,
         ks = keys[order]
         first = np.r_[True, np.any(ks[1:] != ks[:-1], axis=1)]
         chosen = order[first]
-        cached[key] = (xy[chosen], r[chosen])
-    xy, r = cached[key]
+        xy, r = xy[chosen], r[chosen]
+        return cls(xy, r, shapely.STRtree(shapely.box(*_disc_boxes(xy, r).T)))
+
+
+def _axis_discs(network: RouteNetwork, spacing: float) -> AxisDiscs:
+    return network.indexes.get(AxisDiscs, round(spacing, 6),
+                               lambda: AxisDiscs.of(network, spacing))
+
+
+def axis_discs(network: RouteNetwork, spacing: float,
+                window: tuple[float, float, float, float] | None = None
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """Centres (n, 2) and radii (m) of maximal discs of the whole medial axis (pruned branches
+    included: a corner's discs are real inscribed circles), thinned to one per
+    ``max(spacing, r / 8)`` m cell and per radius octave, and shrunk by the network's
+    simplification tolerance so that they lie in the original water; with ``window``
+    (xmin, ymin, xmax, ymax), only discs that reach into it."""
+    discs = _axis_discs(network, spacing)
+    xy, r = discs.xy, discs.r
     if window is not None:
         x0, y0, x1, y1 = window
         near = ((xy[:, 0] + r >= x0) & (xy[:, 0] - r <= x1) & (xy[:, 1] + r >= y0)
@@ -495,13 +509,10 @@ def ridge_dwc(network: RouteNetwork, pts: np.ndarray, own: np.ndarray,
         raise ParameterError(f"own has {len(out)} values for {len(pts)} points")
     if len(pts) == 0:
         return out
-    cxy, cr = axis_discs(network, spacing)
+    discs = _axis_discs(network, spacing)
+    cxy, cr, tree = discs.xy, discs.r, discs.tree
     if len(cr) == 0:
         return out
-    cache = network.cache.setdefault("disc_trees", {})
-    if spacing not in cache:
-        cache[spacing] = shapely.STRtree(shapely.box(*_disc_boxes(cxy, cr).T))
-    tree = cache[spacing]
     for a in range(0, len(pts), chunk):
         p = pts[a:a + chunk]
         who, idx = tree.query(shapely.points(p))

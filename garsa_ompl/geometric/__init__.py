@@ -1,7 +1,11 @@
-"""Planning, mirroring ``ompl.geometric``: the GARSA planner and the full ``plan()``."""
+"""Planning, mirroring ``ompl.geometric``: :func:`plan` (the SPI-best route's corridor, any
+OMPL planner, the route as fallback), the request and result it works on, polylines that pass
+the motion checks, and the GARSA route as an OMPL planner (:class:`GarsaPlanner`)."""
 
-from .garsa_planner import GarsaPlanner, valid_simplification
-from .plan import PLANNERS, PlanningError, PlanRequest, PlanResult, plan, plan_request
+from .garsa_planner import GarsaPlanner
+from .plan import plan, plan_request
+from .request import KEEP_FRACTION, PLANNERS, REFUSED, PlanRequest, PlanResult, check_planner
+from .simplification import valid_simplification
 
-__all__ = ["GarsaPlanner", "PLANNERS", "PlanRequest", "PlanResult", "PlanningError", "plan",
-           "plan_request", "valid_simplification"]
+__all__ = ["KEEP_FRACTION", "GarsaPlanner", "PLANNERS", "PlanRequest", "PlanResult", "REFUSED",
+           "check_planner", "plan", "plan_request", "valid_simplification"]

@@ -16,47 +16,18 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
 
-
-def valid_simplification(si: Any, xy: np.ndarray, tolerance: float = 20.0) -> np.ndarray | None:
-    """Fewest-vertex Douglas-Peucker version of a polyline (in the space's units) whose legs
-    pass ``si``'s motion checks (``tolerance`` halved until they do, nine times at most);
-    None when even the dense polyline fails."""
-    import shapely
-
-    line = shapely.LineString(np.asarray(xy, float))
-    path_xy = np.asarray(xy, float)
-    tol = tolerance
-    scratch = [si.allocState(), si.allocState()]
-    while tol >= tolerance / 512:
-        cand = np.asarray(shapely.simplify(line, tol, preserve_topology=False).coords)
-        if _legs_valid(si, cand, scratch):
-            return cand
-        tol /= 2.0
-    return path_xy if _legs_valid(si, path_xy, scratch) else None
-
-
-def _legs_valid(si: Any, xy: np.ndarray, scratch: list[Any]) -> bool:
-    a, b = scratch
-    if not isinstance(si.getStateSpace(), ob.RealVectorStateSpace):  # SE2: straight legs
-        a.setYaw(0.0)
-        b.setYaw(0.0)
-    for (x1, y1), (x2, y2) in zip(xy[:-1], xy[1:], strict=True):
-        _set(a, x1, y1)
-        _set(b, x2, y2)
-        if not si.checkMotion(a, b):
-            return False
-    return True
-
-
-def _set(state: Any, x: float, y: float) -> None:
-    if hasattr(state, "setXY"):
-        state.setXY(float(x), float(y))
-    else:
-        state[0], state[1] = float(x), float(y)
+from ..base.validity import xy_reader
+from ..errors import GarsaError, ParameterError
+from ..network.graph import RouteNetwork
+from ..network.routes import Route
+from ..network.spi import DEFAULT_XI_M
+from ..ship import ShipProfile
+from .garsa import route_polyline, ship_route
+from .plan import plan
+from .simplification import legs_valid, set_xy
 
 
 class GarsaPlanner(ob.Planner):
@@ -71,34 +42,27 @@ class GarsaPlanner(ob.Planner):
     the route otherwise: "GARSA + RRT*" as one planner in a Benchmark.
     """
 
-    def __init__(self, si: Any, network: Any, ship: Any = None, xi: float | None = None,
-                 unit: float = 1.0, max_routes: int = 100, refine: str | None = None,
-                 refine_time: float = 1.0) -> None:
+    def __init__(self, si: Any, network: RouteNetwork, ship: ShipProfile | None = None,
+                 xi: float | None = None, unit: float = 1.0, max_routes: int = 100,
+                 refine: str | None = None, refine_time: float = 1.0) -> None:
         super().__init__(si, "GARSA" if refine is None else f"GARSA+{refine}")
         self.refine = refine
         self.refine_time = float(refine_time)
-        from ..base.validity import xy_reader
-        from ..network.spi import DEFAULT_XI_M
-        from ..ship import ShipProfile
-
         if not isinstance(si.getStateSpace(), ob.RealVectorStateSpace):
-            raise ValueError("GarsaPlanner returns polylines: use a RealVector(2) space")
+            raise ParameterError("GarsaPlanner returns polylines: use a RealVector(2) space")
         self.network = network
         self.ship = ship or ShipProfile()
         self.xi = float(xi if xi is not None else DEFAULT_XI_M)
         self.unit = float(unit)
         self.max_routes = int(max_routes)
         self._xy = xy_reader(si.getStateSpace())
-        self.route: Any = None  # the last route answered with
+        self.route: Route | None = None  # the last route answered with
 
     def clear(self) -> None:
         self.route = None
         super().clear()
 
     def solve(self, ptc: Any) -> Any:  # noqa: D401 - OMPL's name
-        from ..errors import GarsaError
-        from ..network.routes import assess
-
         si = self.getSpaceInformation()
         inputs = self.getPlannerInputStates()
         inputs.restart()  # every solve answers the problem's first start and goal afresh
@@ -111,33 +75,26 @@ class GarsaPlanner(ob.Planner):
         u = self.unit
         (sx, sy), (gx, gy) = self._xy(start), self._xy(goal)
         try:
-            routes = assess(self.network, (sx * u, sy * u), (gx * u, gy * u), xi=self.xi,
-                            max_routes=self.max_routes).routes
+            self.route = ship_route(self.network, (sx * u, sy * u), (gx * u, gy * u),
+                                    self.ship, self.xi, self.max_routes)
         except GarsaError:
             return ob.PlannerStatus(ob.PlannerStatus.INFEASIBLE)
-        fits = [r for r in routes if r.min_dwc >= self.ship.min_clearance]
-        if not fits:
-            return ob.PlannerStatus(ob.PlannerStatus.INFEASIBLE)
-        self.route = fits[0]
-        xy = valid_simplification(si, self.route.xy / u, tolerance=20.0 / u)
+        xy = route_polyline(si, self.route.xy, u)
         if xy is None:
             return ob.PlannerStatus(ob.PlannerStatus.INFEASIBLE)
         if self.refine is not None:
-            from .plan import plan
-
             try:
                 refined = plan(self.network, (sx * u, sy * u), (gx * u, gy * u),
                                ship=self.ship, planner=self.refine, xi=self.xi,
                                time_limit=self.refine_time).xy / u
             except GarsaError:
                 refined = None
-            if refined is not None and _legs_valid(si, refined,
-                                                   [si.allocState(), si.allocState()]):
+            if refined is not None and legs_valid(si, refined):
                 xy = refined
         path = og.PathGeometric(si)
         scratch = si.allocState()  # Python owns it (never si.freeState it: a double free)
         for x, y in xy:
-            _set(scratch, x, y)
+            set_xy(scratch, x, y)
             path.append(scratch)  # copies the state
         self.getProblemDefinition().addSolutionPath(path, False, 0.0, self.getName())
         return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION)

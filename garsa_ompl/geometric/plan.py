@@ -29,117 +29,36 @@ from __future__ import annotations
 
 import contextlib
 import gc
-import math
 import time
 from collections.abc import Iterator
 from dataclasses import dataclass, fields
-from dataclasses import field as dc_field
 from typing import Any
 
 import numpy as np
-import shapely
 from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 
 from ..base.corridor import CorridorValidityChecker
-from ..base.objectives import (
-    DEFAULT_LENGTH_WEIGHT,
-    OBJECTIVES,
-    fairway_discount,
-    make_objective,
-)
+from ..base.objectives import PathCostObjective, fairway_discount, make_objective
 from ..base.validity import ClearanceMotionValidator, WidthValidityChecker, bounded
-from ..errors import (
-    GarsaError,
-    NoRouteError,
-    ParameterError,
-    PointError,
-    ResourceError,
-    is_int,
-    is_number,
-    point,
-)
-from ..evaluation.evaluate import PathMetrics, evaluate_path
-from ..field.lane import (
-    check_lane,
-    starboard_clearance,
-    starboard_line,
-    starboard_offer,
-    starboard_share,
-)
+from ..errors import ParameterError, PlanningError, PointError, ResourceError
+from ..evaluation.evaluate import evaluate_path
+from ..field.lane import starboard_clearance, starboard_line, starboard_offer, starboard_share
 from ..field.width_field import CORRIDOR_CAP_XI, RES_MAX, RES_MIN, CorridorDiscs, WidthField
 from ..network.graph import RouteNetwork
-from ..network.routes import Route, assess
-from ..network.spi import DEFAULT_XI_M, check_xi
+from ..network.routes import Route
 from ..polyline import densify, point_at
 from ..ship import ShipProfile
 from ..water.traffic import TrafficRules
-from .garsa_planner import valid_simplification
-
-#: Planners that work with a Python objective (each tested) and the GARSA planner itself.
-PLANNERS = ("RRTstar", "InformedRRTstar", "SORRTstar", "BITstar", "AORRTC", "FMT", "RRT",
-            "RRTConnect", "GARSA")
-#: Planners whose solve deadlocks with Python callbacks in these bindings.
-_UNBOUND = "compiled into the OMPL 2.0.1 wheel's libompl.so but not bound in its Python module"
-REFUSED = {"PRM": "deadlocks with a Python objective", "PRMstar":
-           "deadlocks with a Python objective", "LazyPRMstar": _UNBOUND,
-           "AITstar": _UNBOUND, "ABITstar": _UNBOUND, "EITstar": _UNBOUND, "TRRT": _UNBOUND,
-           "CForest": _UNBOUND}
-#: Metres per OMPL state coordinate in plan(): states are in km.
-UNIT = 1000.0
-#: Fraction of the clearance the route offers that every state of the path keeps.
-KEEP_FRACTION = 0.8
-#: plan() picks the SPI-best of this many shortest candidate routes (Yen's enumeration is
-#: the cost on charts with many islets).
-PLAN_MAX_ROUTES = 100
-#: Time cap (s) of a solve bounded by iterations alone.
-MAX_SOLVE_S = 600.0
-
-
-class PlanningError(GarsaError):
-    """No valid path was found within the budget, or the planner is unusable."""
-
-
-@dataclass(frozen=True)
-class PlanResult:
-    """A planned path (local m) with the route it refines and the evaluator's scores.
-
-    ``vertices`` is the planner's tree size (for BIT*, the samples it drew); ``corridor`` the
-    corridor's discs (``corridor.polygon()`` draws it); ``c_offer`` (m)
-    the clearance the route offers and ``required_clearance`` (m) what every state kept;
-    ``from_route`` is True when the route's own polyline cost less than the planner's path
-    and was returned; ``field`` is the width field planned on; ``timings`` the seconds of
-    each stage (routes, field, setup, solve, simplify, evaluate); ``request`` the request.
-    """
-
-    route: Route
-    xy: np.ndarray
-    planner: str
-    metrics: PathMetrics
-    solve_time_s: float
-    vertices: int
-    corridor: CorridorDiscs | None
-    c_offer: float = math.nan
-    required_clearance: float = math.nan
-    from_route: bool = False
-    field: WidthField | None = None
-    timings: dict[str, float] | None = None
-    #: what was asked for
-    request: PlanRequest | None = None
-    #: with ``lane="starboard"``: the share (0-1) of the path, 2 xi from its ends, on the
-    #: starboard half where the route is narrower than 2 xi (NaN: nowhere that narrow)
-    starboard_share: float | None = None
+from .garsa import route_polyline, ship_route
+from .request import PLAN_MAX_ROUTES, UNIT, PlanRequest, PlanResult, check_planner
+from .simplification import valid_simplification
 
 
 def _make_planner(name: str, si: Any) -> Any:
-    if name in REFUSED:
-        raise ParameterError(f"planner {name} is refused: it {REFUSED[name]}")
-    if name not in PLANNERS:
-        raise ParameterError(f"unknown planner {name!r}; choose one of {', '.join(PLANNERS)}")
-    if name == "GARSA":
-        return None  # answered with the route itself (see garsa_planner)
-    return getattr(og, name)(si)
+    """The OMPL planner ``name`` (one of :data:`PLANNERS` but GARSA) on ``si``."""
+    return getattr(og, check_planner(name))(si)
 
 
 def _counting_ptc(limit: int, seconds: float) -> Any:
@@ -153,98 +72,6 @@ def _counting_ptc(limit: int, seconds: float) -> Any:
         return count[0] > limit or clock() > deadline
 
     return ob.PlannerTerminationCondition(done)
-
-
-@dataclass(frozen=True)
-class PlanRequest:
-    """What one plan is asked for, validated once on construction (local metres, seconds,
-    radians); see :func:`plan` for the meaning of each field.
-
-    ``time_limit`` None becomes 1 s alone, or the cap ``MAX_SOLVE_S`` beside ``iterations``;
-    headings are wrapped into (-pi, pi].
-    """
-
-    start: tuple[float, float]
-    goal: tuple[float, float]
-    ship: ShipProfile = dc_field(default_factory=ShipProfile)
-    planner: str = "RRTstar"
-    time_limit: float | None = None
-    iterations: int | None = None
-    seed: int | None = None
-    xi: float = DEFAULT_XI_M
-    corridor: bool = True
-    length_weight: float = DEFAULT_LENGTH_WEIGHT
-    field_res: float | None = None
-    simplify: bool = True
-    objective: str = "dwc"
-    start_heading: float | None = None
-    goal_heading: float | None = None
-    keep: float = KEEP_FRACTION
-    prefer_fairways: bool = False
-    lane: str = "centre"
-
-    def __post_init__(self) -> None:
-        put = object.__setattr__
-        put(self, "start", point(self.start, "start"))
-        put(self, "goal", point(self.goal, "goal"))
-        if not isinstance(self.ship, ShipProfile):
-            raise ParameterError(f"ship must be a ShipProfile, got {type(self.ship).__name__}")
-        check_xi(self.xi)
-        put(self, "xi", float(self.xi))
-        it = self.iterations
-        if it is not None and not (is_int(it) and it > 0):
-            raise ParameterError(f"iterations must be a positive integer, got {it!r}")
-        limit = self.time_limit
-        if limit is None:
-            limit = 1.0 if it is None else MAX_SOLVE_S
-        if not (is_number(limit) and limit > 0 and math.isfinite(limit)):
-            raise ParameterError(f"time limit must be a positive number of seconds, got "
-                                 f"{limit!r}")
-        put(self, "time_limit", float(limit))
-        if self.seed is not None and not (is_int(self.seed) and 0 <= self.seed < 2**32):
-            raise ParameterError(f"seed must be an integer from 0 to 2**32 - 1, got "
-                                 f"{self.seed!r}")
-        if not (is_number(self.keep) and 0.0 <= self.keep < 1.0):
-            raise ParameterError(f"keep must be a fraction in [0, 1), got {self.keep!r}")
-        put(self, "keep", float(self.keep))
-        res = self.field_res
-        if res is not None and not (is_number(res) and res > 0 and math.isfinite(res)):
-            raise ParameterError(f"field_res must be a positive number of metres, got {res!r}")
-        lw = self.length_weight
-        if not (is_number(lw) and lw > 0 and math.isfinite(lw)):
-            raise ParameterError(f"length_weight must be a positive number, got {lw!r}")
-        if not isinstance(self.planner, str) or self.planner in REFUSED \
-                or self.planner not in PLANNERS:
-            _make_planner(str(self.planner), None)  # raises the clear error
-        if not isinstance(self.objective, str) or self.objective not in OBJECTIVES:
-            raise ParameterError(f"unknown objective {self.objective!r}; choose one of "
-                                 f"{', '.join(OBJECTIVES)}")
-        check_lane(self.lane)
-        if self.lane != "centre" and (self.objective == "length" or not self.corridor):
-            raise ParameterError(f"lane {self.lane} needs the dwc objective in the route's "
-                                 "corridor (it steers by the clearance the objective sees)")
-        if (self.start_heading is None) != (self.goal_heading is None):
-            raise ParameterError("give both headings or neither")
-        for name in ("start_heading", "goal_heading"):
-            h = getattr(self, name)
-            if h is None:
-                continue
-            if not (is_number(h) and math.isfinite(h)):
-                raise ParameterError("headings must be finite numbers of radians")
-            put(self, name, math.remainder(float(h), 2 * math.pi))
-
-    @property
-    def headings(self) -> tuple[float, float] | None:
-        """(start, goal) headings (rad, counter-clockwise from +x), or None."""
-        if self.start_heading is None or self.goal_heading is None:
-            return None
-        return (self.start_heading, self.goal_heading)
-
-    @property
-    def solve_limit(self) -> float:
-        """The solve's time limit (s)."""
-        assert self.time_limit is not None  # set in __post_init__
-        return self.time_limit
 
 
 @dataclass(frozen=True)
@@ -305,17 +132,10 @@ def plan_request(network: RouteNetwork, request: PlanRequest) -> PlanResult:
         raise ParameterError(f"request must be a PlanRequest, got {type(request).__name__}")
     with _ompl_log_level(ou.LogLevel.LOG_ERROR):
         t0 = time.perf_counter()
-        result = assess(network, request.start, request.goal, xi=request.xi,
-                        max_routes=PLAN_MAX_ROUTES)
-        need = request.ship.min_clearance
-        fits = [r for r in result.routes if r.min_dwc >= need]
-        if not fits:
-            widest = max(r.min_dwc for r in result.routes)
-            raise NoRouteError(
-                f"no route is wide enough for this ship: it needs a DWC of {need:g} m (half "
-                f"beam + margin), the widest route's narrowest point is {widest:.1f} m")
+        route = ship_route(network, request.start, request.goal, request.ship, request.xi,
+                           PLAN_MAX_ROUTES)
         timings = {"routes": time.perf_counter() - t0}
-        out = _solve(network, fits[0], request, timings)
+        out = _solve(network, route, request, timings)
     gc.collect()  # OMPL objects die here, not at interpreter exit (nanobind's leak report)
     return out
 
@@ -428,7 +248,6 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
     xy = np.concatenate(xy_parts)
     if len(spans) > 1 and request.corridor:
         xy, _ = _join_legs(network, field, route, xy, request, required)
-    timings["legs"] = float(len(spans))
     t0 = clock()
     metrics = evaluate_path(network, xy, xi=xi, ds=network.ds)
     timings["evaluate"] = clock() - t0
@@ -446,15 +265,28 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
         route.xy, route.width, xi, xy, skip_m=2 * xi)
     return PlanResult(route, xy, request.planner, metrics, solve_time, vertices, discs,
                       c_offer=c_offer, required_clearance=required, from_route=from_route,
-                      field=field, timings=timings, request=request,
+                      field=field, timings=timings, legs=len(spans), request=request,
                       starboard_share=on_starboard)
 
 
+@dataclass
+class _Problem:
+    """One planning problem's OMPL objects (states in km), alive inside :func:`_problem`."""
+
+    space: Any
+    si: Any
+    checker: WidthValidityChecker
+    validator: ClearanceMotionValidator
+    objective: Any = None
+
+
+@contextlib.contextmanager
 def _problem(field: WidthField, window: tuple[float, float, float, float] | None,
              ship: ShipProfile, required: float, use_corridor: bool,
              headings: tuple[float, float] | None,
-             traffic: TrafficRules | None = None) -> tuple[Any, Any, Any, Any]:
-    """Space (km), space information, checker and validator of one planning problem."""
+             traffic: TrafficRules | None = None) -> Iterator[_Problem]:
+    """Space (km), space information, checker and validator of one planning problem; on
+    exit the scratch states Python owns are dropped before the space goes."""
     u = UNIT
     space: Any
     if headings is None:
@@ -479,7 +311,14 @@ def _problem(field: WidthField, window: tuple[float, float, float, float] | None
     validator = ClearanceMotionValidator(si, checker, traffic=traffic)
     si.setMotionValidator(validator)
     si.setup()
-    return space, si, checker, validator
+    problem = _Problem(space, si, checker, validator)
+    try:
+        yield problem
+    finally:
+        if isinstance(problem.objective, PathCostObjective):
+            problem.objective.release()
+        validator.release()
+        del problem, checker, validator, si, space
 
 
 def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, guide: np.ndarray,
@@ -488,84 +327,117 @@ def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, guide: np
     """Plan one leg of the route (the whole route when it is one leg): path (m), solve time,
     tree size, and whether the route's own candidate (``guide``: its polyline, or with a
     lane the lane's line, vertex for vertex) won."""
-    clock = time.perf_counter
-    t0 = clock()
-    u = UNIT
-    planner_name, headings = request.planner, request.headings
-    use_corridor, window = request.corridor, leg.window
-    start, goal = leg.start, leg.goal
-    if planner_name == "GARSA" and headings is not None:
+    t0 = time.perf_counter()
+    headings = request.headings
+    if request.planner == "GARSA" and headings is not None:
         raise ParameterError("the GARSA planner returns polylines: plan without headings")
-    space, si, checker, validator = _problem(field, window, request.ship, required,
-                                             use_corridor, headings, _traffic(network, field))
-    for name, p, c, end in (("start", start, c_ends[0], leg.first),
-                            ("goal", goal, c_ends[1], leg.last)):
+    with _problem(field, leg.window, request.ship, required, request.corridor, headings,
+                  _traffic(network, field)) as problem:
+        _check_ends(field, problem.checker, request, leg, required, c_ends)
+        pdef = _problem_definition(problem, leg, headings)
+        problem.objective = make_objective(request.objective, problem.si, field,
+                                           xi=request.xi,
+                                           length_weight=request.length_weight, unit=UNIT,
+                                           **_extra(network, field, route, request))
+        pdef.setOptimizationObjective(problem.objective)
+        if leg.seed is not None and ou.RNG.getSeed() != int(leg.seed):
+            ou.RNG.setSeed(int(leg.seed))  # effective once per process, before any sampling
+        timings["setup"] += time.perf_counter() - t0
+        own_line = _leg_route(route, guide, leg)
+        if request.planner == "GARSA":
+            xy, solve_time, vertices = _garsa_leg(problem, own_line, timings)
+            return xy, solve_time, vertices, False
+        out = _ompl_leg(problem, pdef, own_line, request, leg, field, timings)
+        del pdef
+    return out
+
+
+def _check_ends(field: WidthField, checker: WidthValidityChecker, request: PlanRequest,
+                leg: _Leg, required: float, c_ends: tuple[float, float]) -> None:
+    """A PointError for the plan's start or goal (where the leg has it) without the
+    clearance every state keeps."""
+    for name, p, c, end in (("start", leg.start, c_ends[0], leg.first),
+                            ("goal", leg.goal, c_ends[1], leg.last)):
         if end and checker.margin_at(*p) < 0:
-            where = "" if not use_corridor or float(field.corridor_many(np.array(p))[0]) >= 0 \
-                else " (or outside the route's corridor)"
+            outside = request.corridor and float(field.corridor_many(np.array(p))[0]) < 0
+            where = " (or outside the route's corridor)" if outside else ""
             raise PointError(
                 f"{name} is too close to the shore for this ship{where}: clearance {c:.1f} m, "
                 f"it needs {required:.1f} m (+{field.error_m:.1f} m field tolerance)")
+
+
+def _problem_definition(problem: _Problem, leg: _Leg,
+                        headings: tuple[float, float] | None) -> Any:
+    """The leg's start and goal states (km; with headings, Dubins poses) in a problem
+    definition (which copies them)."""
+    u, space = UNIT, problem.space
     s_state, g_state = space.allocState(), space.allocState()
     if headings is None:
-        s_state[0], s_state[1] = float(start[0]) / u, float(start[1]) / u
-        g_state[0], g_state[1] = float(goal[0]) / u, float(goal[1]) / u
+        s_state[0], s_state[1] = float(leg.start[0]) / u, float(leg.start[1]) / u
+        g_state[0], g_state[1] = float(leg.goal[0]) / u, float(leg.goal[1]) / u
     else:
-        s_state.setXY(float(start[0]) / u, float(start[1]) / u)
+        s_state.setXY(float(leg.start[0]) / u, float(leg.start[1]) / u)
         s_state.setYaw(float(headings[0]))
-        g_state.setXY(float(goal[0]) / u, float(goal[1]) / u)
+        g_state.setXY(float(leg.goal[0]) / u, float(leg.goal[1]) / u)
         g_state.setYaw(float(headings[1]))
-    pdef = ob.ProblemDefinition(si)
-    pdef.setStartAndGoalStates(s_state, g_state, 1e-9)  # copies the states
-    objective = make_objective(request.objective, si, field, xi=request.xi,
-                               length_weight=request.length_weight, unit=u,
-                               **_extra(network, field, route, request))
-    pdef.setOptimizationObjective(objective)
-    if leg.seed is not None and ou.RNG.getSeed() != int(leg.seed):
-        ou.RNG.setSeed(int(leg.seed))  # effective once per process, before any sampling
-    timings["setup"] += clock() - t0
+    pdef = ob.ProblemDefinition(problem.si)
+    pdef.setStartAndGoalStates(s_state, g_state, 1e-9)
+    return pdef
+
+
+def _leg_route(route: Route, guide: np.ndarray, leg: _Leg) -> np.ndarray:
+    """The route's own line over this leg (m): ``guide`` from the leg's start to its goal."""
+    if leg.window is None:
+        return guide
+    s = route.s
+    a_s = float(s[np.argmin(np.hypot(*(guide - leg.start).T))])
+    b_s = float(s[np.argmin(np.hypot(*(guide - leg.goal).T))])
+    inner = (s > a_s) & (s < b_s)
+    return np.vstack([leg.start, guide[inner], leg.goal])
+
+
+def _garsa_leg(problem: _Problem, own_line: np.ndarray,
+               timings: dict[str, float]) -> tuple[np.ndarray, float, int]:
+    """The GARSA planner's answer: the route's own line, as few vertices as the motion
+    checks allow (m), with the time it took and its vertex count."""
+    t0 = time.perf_counter()
+    fewer = route_polyline(problem.si, own_line, UNIT)
+    solve_time = time.perf_counter() - t0
+    timings["solve"] += solve_time
+    if fewer is None:
+        raise PlanningError("the GARSA route does not pass the ship's validity checks")
+    return fewer * UNIT, solve_time, len(fewer)
+
+
+def _ompl_leg(problem: _Problem, pdef: Any, own_line: np.ndarray, request: PlanRequest,
+              leg: _Leg, field: WidthField,
+              timings: dict[str, float]) -> tuple[np.ndarray, float, int, bool]:
+    """An OMPL planner's answer on a leg (m), with its solve time and tree size; in the
+    corridor with an objective that prices polylines (and no headings), the route's own
+    line is a candidate too, and the answer where the planner found nothing."""
+    objective = problem.objective
+    refine = (request.corridor and isinstance(objective, PathCostObjective)
+              and request.headings is None)
+    started = time.perf_counter()
+    xy: np.ndarray | None
+    try:
+        xy, solve_time, vertices = _ompl_solve(problem.si, pdef, objective, request, leg,
+                                               field, timings)
+        xy = xy * UNIT
+    except PlanningError:
+        if not refine:
+            raise
+        # the time it took, not its budget (an iteration-bounded leg ends long before)
+        xy, solve_time, vertices = None, time.perf_counter() - started, 0
     from_route = False
-    leg_route = guide
-    if window is not None:  # the route's own stretch of this leg
-        s = route.s
-        a_s = float(s[np.argmin(np.hypot(*(guide - start).T))])
-        b_s = float(s[np.argmin(np.hypot(*(guide - goal).T))])
-        inner = (s > a_s) & (s < b_s)
-        leg_route = np.vstack([start, guide[inner], goal])
-    if planner_name == "GARSA":
-        t0 = clock()
-        fewer = valid_simplification(si, leg_route / u, tolerance=20.0 / u)
-        solve_time = clock() - t0
-        timings["solve"] += solve_time
-        if fewer is None:
-            raise PlanningError("the GARSA route does not pass the ship's validity checks")
-        xy, vertices = fewer * u, len(fewer)
-    else:
-        refine = use_corridor and hasattr(objective, "path_cost") and headings is None
-        started = clock()
-        try:
-            xy, solve_time, vertices = _ompl_solve(si, pdef, objective, request, leg, field,
-                                                   timings)
-            xy = xy * u
-        except PlanningError:
-            if not refine:
-                raise
-            # the time it took, not its budget (an iteration-bounded leg ends long before)
-            xy, solve_time, vertices = None, clock() - started, 0  # type: ignore[assignment]
-        if refine:
-            # the route itself, simplified as far as the motion checks allow, is a candidate
-            # (and the answer where the planner found no path within its budget)
-            own = valid_simplification(si, leg_route / u, tolerance=20.0 / u)
-            if own is not None and (xy is None or objective.path_cost(own * u)
-                                    < objective.path_cost(xy)):
-                xy, from_route = own * u, True
-            if xy is None:
-                raise PlanningError(f"{planner_name} found no valid path and the route does "
-                                    "not pass the ship's validity checks")
-        validator.release()
-        if hasattr(objective, "release"):
-            objective.release()
-    del pdef, objective, validator, checker, si, space, s_state, g_state
+    if refine:
+        own = route_polyline(problem.si, own_line, UNIT)
+        if own is not None and (xy is None or objective.path_cost(own * UNIT)
+                                < objective.path_cost(xy)):
+            xy, from_route = own * UNIT, True
+        if xy is None:
+            raise PlanningError(f"{request.planner} found no valid path and the route does "
+                                "not pass the ship's validity checks")
     assert xy is not None
     return xy, solve_time, vertices, from_route
 
@@ -601,23 +473,20 @@ def _extra(network: RouteNetwork, field: WidthField, route: Route,
 def _join_legs(network: RouteNetwork, field: WidthField, route: Route, xy: np.ndarray,
                request: PlanRequest, required: float) -> tuple[np.ndarray, bool]:
     """Smooth the joins of a path planned leg by leg: the whole path's fewest-vertex valid
-    simplification, kept where it does not cost more under the objective (objectives without
-    a ``path_cost`` keep the joins)."""
-    space, si, checker, validator = _problem(field, None, request.ship, required, True, None,
-                                             _traffic(network, field))
-    objective = make_objective(request.objective, si, field, xi=request.xi,
-                               length_weight=request.length_weight, unit=UNIT,
-                               **_extra(network, field, route, request))
-    out, better = xy, False
-    if hasattr(objective, "path_cost"):
-        fewer = valid_simplification(si, xy / UNIT, tolerance=field.res / UNIT)
-        better = fewer is not None and objective.path_cost(fewer * UNIT) <= objective.path_cost(
-            xy)
-        out = fewer * UNIT if better and fewer is not None else xy
-        objective.release()
-    validator.release()
-    del objective, validator, checker, si, space
-    return out, better
+    simplification, kept where it does not cost more under the objective (objectives that
+    cannot price a polyline keep the joins)."""
+    with _problem(field, None, request.ship, required, True, None,
+                  _traffic(network, field)) as problem:
+        objective = problem.objective = make_objective(
+            request.objective, problem.si, field, xi=request.xi,
+            length_weight=request.length_weight, unit=UNIT,
+            **_extra(network, field, route, request))
+        if not isinstance(objective, PathCostObjective):
+            return xy, False
+        fewer = valid_simplification(problem.si, xy / UNIT, tolerance=field.res / UNIT)
+        if fewer is not None and objective.path_cost(fewer * UNIT) <= objective.path_cost(xy):
+            return fewer * UNIT, True
+        return xy, False
 
 
 def _ompl_solve(si: Any, pdef: Any, objective: Any, request: PlanRequest, leg: _Leg,
@@ -659,7 +528,7 @@ def _ompl_solve(si: Any, pdef: Any, objective: Any, request: PlanRequest, leg: _
     if headings is None:
         xy = np.array([(path.getState(i)[0], path.getState(i)[1])
                        for i in range(path.getStateCount())])
-        if simplify and hasattr(objective, "path_cost"):
+        if simplify and isinstance(objective, PathCostObjective):
             u = objective.unit
             fewer = valid_simplification(si, xy, tolerance=field.res / u)
             if fewer is not None and objective.path_cost(fewer * u) <= objective.path_cost(
@@ -681,12 +550,3 @@ def _ompl_solve(si: Any, pdef: Any, objective: Any, request: PlanRequest, leg: _
     del planner, path, raw
     timings["simplify"] = timings.get("simplify", 0.0) + time.perf_counter() - t0
     return xy, solve_time, vertices
-
-
-def exact_clearance(network: RouteNetwork, xy: np.ndarray, step: float = 0.5) -> float:
-    """Smallest exact clearance (m) along a polyline, sampled every ``step`` m."""
-    line = shapely.LineString(np.asarray(xy, float))
-    n = max(2, int(line.length / step) + 1)
-    pts = shapely.line_interpolate_point(line, np.linspace(0, line.length, n))
-    xy_s = shapely.get_coordinates(pts)
-    return float(network.waterway.boundary_distance(xy_s[:, 0], xy_s[:, 1]).min())

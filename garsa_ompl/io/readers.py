@@ -1,6 +1,7 @@
 """Map and route readers: GeoJSON, any OGR vector file, S-57 ENC cells (by content, through
-:mod:`garsa_ompl.water.charts`) and RTZ routes; every failure is a :class:`~garsa_ompl.errors.MapError`
-or :class:`~garsa_ompl.errors.ParameterError` naming the file."""
+:mod:`garsa_ompl.io.s57`) and RTZ routes; every failure is a
+:class:`~garsa_ompl.errors.MapError` or :class:`~garsa_ompl.errors.ParameterError` naming the
+file."""
 
 from __future__ import annotations
 
@@ -16,17 +17,11 @@ from pyproj import CRS
 from shapely.geometry import shape
 
 from ..errors import MapError, ParameterError, is_number
-from ..water import charts
-from ..water.charts import (
-    DEFAULT_AIR_MARGIN_M,
-    DEFAULT_HAZARD_BUFFER_M,
-    DEFAULT_STRUCTURE_BUFFER_M,
-    DEFAULT_UKC_M,
-    is_s57,
-    read_enc,
-)
+from ..ship import DEFAULT_AIR_MARGIN_M, DEFAULT_UKC_M
+from ..water.charts import DEFAULT_HAZARD_BUFFER_M, DEFAULT_STRUCTURE_BUFFER_M
 from ..water.traffic import LANE, ZONE, TrafficArea, bearing_direction, zone_direction
 from ..water.waterway import WGS84, Waterway, collect_polygons
+from .s57 import is_s57, path_list, pyogrio_module, read_enc
 
 
 def read_map(
@@ -74,7 +69,7 @@ def read_map(
             raise ParameterError("give the ship or draft/ukc, not both")
         draft, ukc = ship.draft, ship.ukc
         air_draft, air_margin = ship.air_draft, ship.air_margin
-    plist = charts.path_list(paths)
+    plist = path_list(paths)
     for p in plist:
         if not p.exists():
             raise MapError(f"{p}: no such file")
@@ -185,7 +180,7 @@ def read_gis(path: str | Path, layer: str | int | None = None, where: str | None
     ``layer`` picks a layer, ``where`` is an OGR SQL filter on its fields (e.g.
     ``"natural = 'water'"``).
     """
-    pyogrio = charts._pyogrio()
+    pyogrio = pyogrio_module()
     p = Path(path)
     if not p.exists():
         raise MapError(f"{p}: no such file")

@@ -71,23 +71,41 @@ def anchor(network: RouteNetwork, point: tuple[float, float]) -> Anchor:
     return Anchor((x, y), e, s, connector)
 
 
-def _index(network: RouteNetwork) -> tuple[Any, list[Any]]:
-    """R-tree of the full axis's edges and the network's pathway segments (cached)."""
-    if "ridge_tree" not in network.cache:
-        network.cache["ridge_tree"] = shapely.STRtree(shapely.box(*network.axis.bounds().T))
-        # Network pieces, for locating a ridge point on a pathway.
-        net = []
-        for u, v, k, p in network.graph.edges(keys=True, data="pathway"):
-            seg = np.stack([p.xy[:-1], p.xy[1:]], axis=1)
-            net.append((u, v, k, seg, p.s))
-        network.cache["pathway_segments"] = net
-    return network.cache["ridge_tree"], network.cache["pathway_segments"]
+@dataclass(frozen=True)
+class PathwaySegments:
+    """One pathway's polyline as segments (n, 2, 2) with the arc length (m) of its vertices."""
+
+    edge: tuple[Any, Any, int]
+    segments: np.ndarray
+    s: np.ndarray
+
+
+@dataclass(frozen=True)
+class RidgeIndex:
+    """R-tree of the full (unpruned) axis's edges, and the network's pathways as segments:
+    where a ray from a point first meets the ridge, and where a ridge point lies on the
+    network."""
+
+    tree: shapely.STRtree
+    pathways: list[PathwaySegments]
+
+    @classmethod
+    def of(cls, network: RouteNetwork) -> RidgeIndex:
+        """Build the index of ``network``."""
+        pathways = [PathwaySegments((u, v, k), np.stack([p.xy[:-1], p.xy[1:]], axis=1), p.s)
+                    for u, v, k, p in network.graph.edges(keys=True, data="pathway")]
+        return cls(shapely.STRtree(shapely.box(*network.axis.bounds().T)), pathways)
+
+
+def _index(network: RouteNetwork) -> RidgeIndex:
+    """The network's ridge index, built on first use."""
+    return network.indexes.get(RidgeIndex, None, lambda: RidgeIndex.of(network))
 
 
 def _first_ridge_hit(network: RouteNetwork, p: np.ndarray,
                      direction: np.ndarray | None) -> tuple[np.ndarray, float, int]:
     """First point of the full ridge on the ray from ``p``: (xy, clearance, axis edge)."""
-    tree, _ = _index(network)
+    tree = _index(network).tree
     if direction is not None:
         reach = float(network.axis.vertex_r.max()) * 2.0 + 10.0 * network.ds
         ray = shapely.LineString([p, p + direction * reach])
@@ -111,7 +129,7 @@ def _first_ridge_hit(network: RouteNetwork, p: np.ndarray,
 
 
 def _nearest_ridge(network: RouteNetwork, p: np.ndarray) -> tuple[np.ndarray, float, int]:
-    tree, _ = _index(network)
+    tree = _index(network).tree
     pt = shapely.Point(p)
     cand = tree.query(pt)
     if cand.size == 0:
@@ -173,12 +191,12 @@ def _ridge_to_network(network: RouteNetwork, edge: int,
 
 def _locate_on_network(network: RouteNetwork,
                        pt: np.ndarray) -> tuple[tuple[Any, Any, int], float]:
-    _, pieces = _index(network)
     best: tuple[float, tuple[Any, Any, int] | None, float] = (math.inf, None, 0.0)
-    for u, v, k, seg, s in pieces:
+    for piece in _index(network).pathways:
+        seg, s = piece.segments, piece.s
         j, f, d = project(seg[:, 0], seg[:, 1], pt)
         if d < best[0]:
-            best = (d, (u, v, k), float(s[j] + f * (s[j + 1] - s[j])))
+            best = (d, piece.edge, float(s[j] + f * (s[j + 1] - s[j])))
     assert best[1] is not None
     return best[1], best[2]
 

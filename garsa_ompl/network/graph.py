@@ -22,9 +22,9 @@ Start and goal attach as the paper's virtual ship moves (section II-C): see
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Hashable
 from dataclasses import dataclass, field
-from typing import Any, NamedTuple, Protocol
+from typing import Any, NamedTuple, Protocol, TypeVar
 
 import networkx as nx
 import numpy as np
@@ -113,6 +113,26 @@ class Pathway:
         return pieces
 
 
+T = TypeVar("T")
+
+
+class Indexes:
+    """Indexes derived from one network, each built once on first use: one per type and key
+    (e.g. the ridge's R-tree for attachment, the axis's discs per spacing for the field)."""
+
+    def __init__(self) -> None:
+        self._built: dict[tuple[type, Hashable], object] = {}
+
+    def get(self, kind: type[T], key: Hashable, build: Callable[[], T]) -> T:
+        """The ``kind`` index for ``key``, built by ``build()`` the first time."""
+        slot = (kind, key)
+        if slot not in self._built:
+            self._built[slot] = build()
+        found = self._built[slot]
+        assert isinstance(found, kind)
+        return found
+
+
 @dataclass
 class RouteNetwork:
     """The waterway's route network (networkx MultiGraph) in local metres.
@@ -131,8 +151,9 @@ class RouteNetwork:
     #: the simplified boundary the network was built on, so that each width is at most the
     #: original water's clearance and at least it less ``tolerance``.
     deviation: float = 0.0
-    #: derived indexes (ridge R-tree, discs), built on first use by the modules that need them
-    cache: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+    #: derived indexes (the ridge's R-tree, the axis's discs), built on first use by the
+    #: stages that need them
+    indexes: Indexes = field(default_factory=lambda: Indexes(), repr=False, compare=False)
 
     # -- summary ---------------------------------------------------------------------------
     def count(self, kind: str) -> int:
@@ -157,14 +178,6 @@ class RouteNetwork:
         data = self.graph.edges[u, v, key]
         p: Pathway = data["pathway"]
         return p if data["tail"] == u else p.reversed()
-
-    # -- attachment --------------------------------------------------------------------------
-    def anchor(self, point: tuple[float, float]) -> Any:
-        """Attach a local point (m) the way the paper's virtual ship moves: an
-        :class:`~garsa_ompl.network.attach.Anchor` (see :func:`garsa_ompl.network.attach.anchor`)."""
-        from .attach import anchor
-
-        return anchor(self, point)
 
 
 def build_network(

@@ -29,7 +29,8 @@ import numpy as np
 from ..errors import NoRouteError, ParameterError, is_int, point
 from ..polyline import arc_length
 from ..water.traffic import TrafficRules
-from .attach import Anchor, attach
+from ..water.waterway import Waterway
+from .attach import Anchor, anchor, attach
 from .graph import Pathway, RouteNetwork
 from .simple_paths import BACKWARD, FORWARD, shortest_simple_paths
 from .spi import DEFAULT_XI_M, check_xi, spi
@@ -188,7 +189,7 @@ def assess(
     if math.hypot(float(start[0]) - float(goal[0]), float(start[1]) - float(goal[1])) < 1.0:
         raise ParameterError("start and goal are the same point (less than 1 m apart): "
                              "there is no passage to assess")
-    a_start, a_goal = network.anchor(start), network.anchor(goal)
+    a_start, a_goal = anchor(network, start), anchor(network, goal)
     if ww.part_index(a_start.point) != ww.part_index(a_goal.point):
         raise NoRouteError("start and goal lie in waters that are not connected"
                            + _closed_off(ww, a_start.point, a_goal.point))
@@ -303,11 +304,11 @@ def _enumerate(g: nx.MultiGraph, source: Any, target: Any, limit: int,
     return names, keys, [(nodes, edges) for _, nodes, edges in itertools.islice(paths, limit)]
 
 
-def _closed_off(ww: Any, start: tuple[float, float], goal: tuple[float, float]) -> str:
+def _closed_off(ww: Waterway, start: tuple[float, float], goal: tuple[float, float]) -> str:
     """What closes the goal's (else the start's) water off, where a chart's overhead
     structure does: "; the goal's water is closed off by 'X' (bridge): 6.4 m clear, ..."."""
-    explain = ww.explain
-    if explain is None or not hasattr(explain, "blocking"):
+    explain = ww.chart
+    if explain is None:
         return ""
     parts = ww.parts()
     for name, p in (("goal", goal), ("start", start)):

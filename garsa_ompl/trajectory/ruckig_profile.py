@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 from ruckig import InputParameter, Result, Ruckig, Trajectory
 
-from ..errors import ParameterError
+from ..errors import ParameterError, TrajectoryError
 from ..network.spi import DEFAULT_XI_M
 from ..ship import ShipProfile
 from .smoothing import SmoothPath
@@ -205,7 +205,7 @@ def time_parameterise(path: SmoothPath, width: np.ndarray, ship: ShipProfile,
         traj = Trajectory(1)
         res = otg.calculate(inp, traj)
         if res not in (Result.Working, Result.Finished):
-            raise ParameterError(f"ruckig could not profile section {k} ({res})")
+            raise TrajectoryError(f"ruckig could not profile section {k} ({res})")
         pieces.append((t0, traj))
         t0 += traj.duration
     t = np.arange(0.0, t0 + 1e-9, dt)

@@ -33,7 +33,6 @@ from typing import Any
 import numpy as np
 import shapely
 
-
 #: Largest deviation (rad) of a motion's heading from a lane's direction (90 degrees).
 TSS_MAX_DEVIATION = math.radians(90.0)
 #: A motion in a separation zone must be within this (rad) of a right angle to the zone.

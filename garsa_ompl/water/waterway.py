@@ -10,10 +10,8 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Callable
 from dataclasses import dataclass
-from pathlib import Path
-from typing import Any
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 import shapely
@@ -23,7 +21,8 @@ from pyproj.database import query_utm_crs_info
 from shapely.geometry import MultiPolygon, Polygon
 
 from ..errors import GeometryError, MapError, ParameterError, PointError
-from .traffic import TrafficRules
+from .overheads import Overhead
+from .traffic import TrafficArea, TrafficRules
 
 WGS84 = CRS.from_epsg(4326)
 
@@ -58,6 +57,29 @@ class BoundaryFeatures:
         return int(self.segments.shape[0])
 
 
+class Explanation(Protocol):
+    """Why a local point (m) is not navigable, in words ("too shallow ..."), or None."""
+
+    def __call__(self, x: float, y: float) -> str | None: ...
+
+
+@runtime_checkable
+class ChartExplanation(Protocol):
+    """A chart's explanation: why a point is refused, the charted depth (m) at points, the
+    overhead structures too low for the ship, and the refused areas with their reasons
+    (:class:`garsa_ompl.water.charts.ChartExplainer`)."""
+
+    def __call__(self, x: float, y: float) -> str | None: ...
+
+    def depth_at(self, xy: np.ndarray) -> np.ndarray: ...
+
+    def blocking(self) -> list[Overhead]: ...
+
+    def describe(self, o: Overhead) -> str: ...
+
+    def refused_areas(self, water: Any, simplify_m: float = 2.0) -> list[tuple[Any, str]]: ...
+
+
 @dataclass(frozen=True)
 class Waterway:
     """Navigable water in a local metric CRS (metres), with the way back to the map's CRS."""
@@ -69,15 +91,15 @@ class Waterway:
     default_start: tuple[float, float] | None = None
     default_goal: tuple[float, float] | None = None
     #: Optional: why a local point (m) is not navigable, e.g. "too shallow" on a chart.
-    explain: Callable[[float, float], str | None] | None = None
+    explain: Explanation | None = None
     #: Charted overhead structures over the water (bridges, cables, pipelines, conveyors):
-    #: the ones too low for the ship are already cut out of ``water``; see ``charts.Overhead``.
-    overheads: tuple[Any, ...] = ()
+    #: the ones too low for the ship are already cut out of ``water``.
+    overheads: tuple[Overhead, ...] = ()
     #: Charted fairways and the bands along recommended tracks and navigation lines (local m),
     #: or None.
     fairways: Any = None
     #: Traffic separation scheme lanes and separation zones (``traffic.TrafficArea``, local m).
-    traffic: tuple[Any, ...] = ()
+    traffic: tuple[TrafficArea, ...] = ()
 
     def __post_init__(self) -> None:
         shapely.prepare(self.water)
@@ -158,24 +180,22 @@ class Waterway:
             raise GeometryError(f"{name}: the water has zero area")
         return cls(water, local_crs, map_crs, name, default_start, default_goal)
 
-    @classmethod
-    def from_geojson(cls, path: str | Path, *, repair: bool = False) -> Waterway:
-        """Read a GeoJSON file (see :func:`garsa_ompl.io.readers.read_geojson`)."""
-        from ..io.readers import read_geojson
-
-        return read_geojson(path, repair=repair)
+    @property
+    def chart(self) -> ChartExplanation | None:
+        """The chart's explanation where the map is a nautical chart, else None."""
+        return self.explain if isinstance(self.explain, ChartExplanation) else None
 
     @property
     def has_depths(self) -> bool:
         """Whether the map charts depths (a nautical chart)."""
-        return getattr(self.explain, "depth_at", None) is not None
+        return self.chart is not None
 
     def depth_at(self, xy: np.ndarray) -> np.ndarray:
         """Charted minimum depth (m, plus the tide) at local points ``xy`` (n, 2); NaN where
         the map charts none (every map that is not a nautical chart)."""
         xy = np.asarray(xy, float).reshape(-1, 2)
-        depth_at = getattr(self.explain, "depth_at", None)
-        return depth_at(xy) if depth_at is not None else np.full(len(xy), np.nan)
+        chart = self.chart
+        return chart.depth_at(xy) if chart is not None else np.full(len(xy), np.nan)
 
     # -- coordinates ---------------------------------------------------------------------------
     @property

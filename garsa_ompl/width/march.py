@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from shapely.geometry import MultiPolygon, Polygon
 
-from ..errors import GarsaError, ParameterError
+from ..errors import MarchStallError, ParameterError
 from ..polyline import segment_lengths
 from ..water.waterway import boundary_features
 from .medial_axis import Samples
@@ -57,10 +57,6 @@ TURN_BACK_COS = -0.2
 #: the step budget: this many steps per perimeter step, plus a floor
 STEPS_PER_PERIMETER = 20
 STEP_FLOOR = 100_000
-
-
-class MarchStallError(GarsaError):
-    """The virtual ship made no progress within its step budget."""
 
 
 @dataclass

@@ -1,0 +1,171 @@
+"""What a plan is asked for and what it answers: :class:`PlanRequest` (validated once, frozen)
+and :class:`PlanResult`, with the planners a request may name."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from dataclasses import field as dc_field
+
+import numpy as np
+
+from ..base.objectives import DEFAULT_LENGTH_WEIGHT, check_objective
+from ..errors import ParameterError, is_int, is_number, point
+from ..evaluation.evaluate import PathMetrics
+from ..field.lane import check_lane
+from ..field.width_field import CorridorDiscs, WidthField
+from ..network.routes import Route
+from ..network.spi import DEFAULT_XI_M, check_xi
+from ..ship import ShipProfile
+
+#: Planners that work with a Python objective (each tested) and the GARSA planner itself.
+PLANNERS = ("RRTstar", "InformedRRTstar", "SORRTstar", "BITstar", "AORRTC", "FMT", "RRT",
+            "RRTConnect", "GARSA")
+#: Planners refused, and why: PRM and PRM* deadlock with Python callbacks in these bindings;
+#: the others are not bound in them.
+_UNBOUND = "compiled into the OMPL 2.0.1 wheel's libompl.so but not bound in its Python module"
+REFUSED = {"PRM": "deadlocks with a Python objective", "PRMstar":
+           "deadlocks with a Python objective", "LazyPRMstar": _UNBOUND,
+           "AITstar": _UNBOUND, "ABITstar": _UNBOUND, "EITstar": _UNBOUND, "TRRT": _UNBOUND,
+           "CForest": _UNBOUND}
+#: Metres per OMPL state coordinate in plan(): states are in km.
+UNIT = 1000.0
+#: Fraction of the clearance the route offers that every state of the path keeps.
+KEEP_FRACTION = 0.8
+#: plan() picks the SPI-best of this many shortest candidate routes (Yen's enumeration is
+#: the cost on charts with many islets).
+PLAN_MAX_ROUTES = 100
+#: Time cap (s) of a solve bounded by iterations alone.
+MAX_SOLVE_S = 600.0
+
+
+@dataclass(frozen=True)
+class PlanResult:
+    """A planned path (local m) with the route it refines and the evaluator's scores.
+
+    ``vertices`` is the planner's tree size (for BIT*, the samples it drew); ``corridor`` the
+    corridor's discs (``corridor.polygon()`` draws it); ``c_offer`` (m)
+    the clearance the route offers and ``required_clearance`` (m) what every state kept;
+    ``from_route`` is True when the route's own polyline cost less than the planner's path
+    and was returned; ``field`` is the width field planned on; ``timings`` the seconds of
+    each stage (routes, field, setup, solve, simplify, evaluate); ``legs`` the number of legs
+    the corridor was planned in; ``request`` the request.
+    """
+
+    route: Route
+    xy: np.ndarray
+    planner: str
+    metrics: PathMetrics
+    solve_time_s: float
+    vertices: int
+    corridor: CorridorDiscs | None
+    c_offer: float = math.nan
+    required_clearance: float = math.nan
+    from_route: bool = False
+    field: WidthField | None = None
+    timings: dict[str, float] | None = None
+    legs: int = 1
+    #: what was asked for
+    request: PlanRequest | None = None
+    #: with ``lane="starboard"``: the share (0-1) of the path, 2 xi from its ends, on the
+    #: starboard half where the route is narrower than 2 xi (NaN: nowhere that narrow)
+    starboard_share: float | None = None
+
+
+
+
+def check_planner(name: object) -> str:
+    """``name`` if it is one of :data:`PLANNERS`, else a ParameterError saying why not."""
+    if isinstance(name, str) and name in REFUSED:
+        raise ParameterError(f"planner {name} is refused: it {REFUSED[name]}")
+    if not isinstance(name, str) or name not in PLANNERS:
+        raise ParameterError(f"unknown planner {name!r}; choose one of {', '.join(PLANNERS)}")
+    return name
+
+
+@dataclass(frozen=True)
+class PlanRequest:
+    """What one plan is asked for, validated once on construction (local metres, seconds,
+    radians); see :func:`plan` for the meaning of each field.
+
+    ``time_limit`` None becomes 1 s alone, or the cap ``MAX_SOLVE_S`` beside ``iterations``;
+    headings are wrapped into (-pi, pi].
+    """
+
+    start: tuple[float, float]
+    goal: tuple[float, float]
+    ship: ShipProfile = dc_field(default_factory=ShipProfile)
+    planner: str = "RRTstar"
+    time_limit: float | None = None
+    iterations: int | None = None
+    seed: int | None = None
+    xi: float = DEFAULT_XI_M
+    corridor: bool = True
+    length_weight: float = DEFAULT_LENGTH_WEIGHT
+    field_res: float | None = None
+    simplify: bool = True
+    objective: str = "dwc"
+    start_heading: float | None = None
+    goal_heading: float | None = None
+    keep: float = KEEP_FRACTION
+    prefer_fairways: bool = False
+    lane: str = "centre"
+
+    def __post_init__(self) -> None:
+        put = object.__setattr__
+        put(self, "start", point(self.start, "start"))
+        put(self, "goal", point(self.goal, "goal"))
+        if not isinstance(self.ship, ShipProfile):
+            raise ParameterError(f"ship must be a ShipProfile, got {type(self.ship).__name__}")
+        check_xi(self.xi)
+        put(self, "xi", float(self.xi))
+        it = self.iterations
+        if it is not None and not (is_int(it) and it > 0):
+            raise ParameterError(f"iterations must be a positive integer, got {it!r}")
+        limit = self.time_limit
+        if limit is None:
+            limit = 1.0 if it is None else MAX_SOLVE_S
+        if not (is_number(limit) and limit > 0 and math.isfinite(limit)):
+            raise ParameterError(f"time limit must be a positive number of seconds, got "
+                                 f"{limit!r}")
+        put(self, "time_limit", float(limit))
+        if self.seed is not None and not (is_int(self.seed) and 0 <= self.seed < 2**32):
+            raise ParameterError(f"seed must be an integer from 0 to 2**32 - 1, got "
+                                 f"{self.seed!r}")
+        if not (is_number(self.keep) and 0.0 <= self.keep < 1.0):
+            raise ParameterError(f"keep must be a fraction in [0, 1), got {self.keep!r}")
+        put(self, "keep", float(self.keep))
+        res = self.field_res
+        if res is not None and not (is_number(res) and res > 0 and math.isfinite(res)):
+            raise ParameterError(f"field_res must be a positive number of metres, got {res!r}")
+        lw = self.length_weight
+        if not (is_number(lw) and lw > 0 and math.isfinite(lw)):
+            raise ParameterError(f"length_weight must be a positive number, got {lw!r}")
+        check_planner(self.planner)
+        check_objective(self.objective)
+        check_lane(self.lane)
+        if self.lane != "centre" and (self.objective == "length" or not self.corridor):
+            raise ParameterError(f"lane {self.lane} needs the dwc objective in the route's "
+                                 "corridor (it steers by the clearance the objective sees)")
+        if (self.start_heading is None) != (self.goal_heading is None):
+            raise ParameterError("give both headings or neither")
+        for name in ("start_heading", "goal_heading"):
+            h = getattr(self, name)
+            if h is None:
+                continue
+            if not (is_number(h) and math.isfinite(h)):
+                raise ParameterError("headings must be finite numbers of radians")
+            put(self, name, math.remainder(float(h), 2 * math.pi))
+
+    @property
+    def headings(self) -> tuple[float, float] | None:
+        """(start, goal) headings (rad, counter-clockwise from +x), or None."""
+        if self.start_heading is None or self.goal_heading is None:
+            return None
+        return (self.start_heading, self.goal_heading)
+
+    @property
+    def solve_limit(self) -> float:
+        """The solve's time limit (s)."""
+        assert self.time_limit is not None  # set in __post_init__
+        return self.time_limit

@@ -1,0 +1,269 @@
+"""S-57 ENC files (extra: ``pyogrio``): which files are cells, their update files, and the
+layers the chart rules read, handed to :func:`garsa_ompl.water.charts.chart_water`.
+
+GDAL's S-57 driver applies the update files (.001, .002, ...) beside each base cell; their
+sequence is checked first. A file is recognised by content (ISO 8211 leader with a DSID
+record), not by its name.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import shapely
+
+from ..errors import MapError
+from ..ship import DEFAULT_AIR_MARGIN_M, DEFAULT_UKC_M
+from ..water import charts
+from ..water.charts import (
+    DEFAULT_HAZARD_BUFFER_M,
+    DEFAULT_STRUCTURE_BUFFER_M,
+    CellLayers,
+    ChartedOverhead,
+    ChartedTraffic,
+    chart_water,
+)
+from ..water.traffic import LANE, ZONE
+from ..water.waterway import Waterway
+
+
+def pyogrio_module() -> Any:
+    """The ``pyogrio`` module, or a MapError naming the extra that brings it."""
+    try:
+        import pyogrio
+    except ImportError:  # pragma: no cover - depends on the installed extras
+        raise MapError("reading charts and GIS files needs the 'charts' extra (pyogrio)") from None
+    return pyogrio
+
+
+def is_s57(path: str | Path) -> bool:
+    """True when the file's content is an ISO 8211 S-57 exchange file (by content, not name)."""
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(4096)
+    except OSError:
+        return False
+    return len(head) >= 24 and head[5:7] == b"3L" and b"DSID" in head
+
+
+@dataclass(frozen=True)
+class EncCell:
+    """One base cell with the update files that GDAL will apply to it."""
+
+    path: Path
+    updates: tuple[Path, ...]
+
+
+def path_list(paths: str | Path | Sequence[str | Path]) -> list[Path]:
+    """One map path or a list of them, as a list of Paths (MapError for anything else)."""
+    if isinstance(paths, (str, Path)):
+        return [Path(paths)]
+    if not isinstance(paths, (list, tuple)) or not all(isinstance(p, (str, Path))
+                                                       for p in paths):
+        raise MapError(f"maps must be a file name or a list of them, got {paths!r}")
+    return [Path(p) for p in paths]
+
+
+def find_cells(paths: Sequence[str | Path]) -> list[EncCell]:
+    """Base cells named by ``paths`` (cell files, update files or folders), updates checked."""
+    bases: set[Path] = set()
+    for raw in paths:
+        p = Path(raw)
+        if not p.exists():
+            raise MapError(f"{p}: no such file or folder")
+        if p.is_dir():
+            bases.update(f for f in p.rglob("*.000") if f.is_file() and is_s57(f))
+            continue
+        if not is_s57(p):
+            raise MapError(f"{p}: not an S-57 file")
+        base = p
+        if re.fullmatch(r"\.\d{3}", p.suffix) and p.suffix != ".000":
+            base = p.with_suffix(".000")
+            if not base.is_file():
+                raise MapError(f"{p}: update file without its base cell {base.name}")
+        bases.add(base)
+    if not bases:
+        raise MapError("no S-57 cell found in " + ", ".join(str(p) for p in paths))
+    cells = []
+    for base in sorted(bases):
+        ups = sorted(q for q in base.parent.glob(base.stem + ".*")
+                     if re.fullmatch(r"\.\d{3}", q.suffix) and q.suffix != ".000")
+        numbers = [int(q.suffix[1:]) for q in ups]
+        if numbers != list(range(1, len(numbers) + 1)):
+            missing = sorted(set(range(1, max(numbers) + 1)) - set(numbers))
+            raise MapError(f"{base.name}: update files out of sequence (missing "
+                           + ", ".join(f".{n:03d}" for n in missing) + ")")
+        for q in ups:
+            if not is_s57(q):
+                raise MapError(f"{q}: update file is not an S-57 file")
+        cells.append(EncCell(base, tuple(ups)))
+    return cells
+
+
+@dataclass(frozen=True)
+class Layer:
+    """One layer of a cell: geometries (shapely, lon/lat; None where a feature has none) and
+    its attribute columns by name."""
+
+    geometries: np.ndarray
+    columns: dict[str, np.ndarray]
+
+    def __len__(self) -> int:
+        return len(self.geometries)
+
+    def column(self, name: str) -> np.ndarray:
+        """An attribute as an object array (None where the layer has no such attribute)."""
+        col = self.columns.get(name)
+        return col if col is not None else np.full(len(self), None, dtype=object)
+
+    def numbers(self, name: str) -> np.ndarray:
+        """An attribute as floats (NaN where absent or not a number)."""
+        return np.array([_number(v) for v in self.column(name)], dtype=float)
+
+    def present(self) -> np.ndarray:
+        """Mask of the features that have a non-empty geometry."""
+        return np.array([g is not None and not g.is_empty for g in self.geometries], bool)
+
+
+def _number(value: Any) -> float:
+    try:
+        out = float(value) if value is not None else math.nan
+    except (TypeError, ValueError, OverflowError):
+        return math.nan
+    return out
+
+
+def read_layer(path: Path, name: str) -> Layer:
+    """One layer of a cell (empty when the cell has no such layer)."""
+    try:
+        meta, _, wkb, fields = pyogrio_module().raw.read(path, layer=name)
+    except MapError:
+        raise
+    except Exception:  # layer absent from this cell
+        return Layer(np.empty(0, dtype=object), {})
+    columns = {str(c): np.asarray(f, dtype=object) for c, f in zip(meta["fields"], fields,
+                                                                   strict=True)}
+    return Layer(shapely.from_wkb(wkb), columns)
+
+
+def _dsid(path: Path) -> dict[str, Any]:
+    try:
+        meta, _, _, fields = pyogrio_module().raw.read(path, layer="DSID")
+    except MapError:
+        raise
+    except Exception as exc:
+        raise MapError(f"{path}: cannot read the S-57 cell ({exc})") from None
+    return {k: (v[0] if len(v) else None) for k, v in zip(meta["fields"], fields, strict=True)}
+
+
+def _polygonal(geoms: np.ndarray) -> np.ndarray:
+    return np.array([g is not None and g.geom_type in ("Polygon", "MultiPolygon")
+                     for g in geoms], dtype=bool)
+
+
+def _category_set(value: Any) -> set[int]:
+    values = value if isinstance(value, (list, tuple, np.ndarray)) else [value]
+    return {int(c) for c in values if c is not None and str(c).isdigit()}
+
+
+def _overheads(path: Path) -> list[ChartedOverhead]:
+    out = []
+    for name in charts.OVERHEAD_LAYERS:
+        layer = read_layer(path, name)
+        objnam, cats = layer.column("OBJNAM"), layer.column("CATBRG")
+        clear = {c: layer.numbers(c) for c in ("VERCLR", "VERCCL", "VERCOP", "VERCSA")}
+        for k in np.flatnonzero(layer.present()):
+            out.append(ChartedOverhead(
+                layer.geometries[k], name, objnam[k], clear["VERCLR"][k], clear["VERCCL"][k],
+                clear["VERCOP"][k], clear["VERCSA"][k],
+                bool(_category_set(cats[k]) & charts.OPENING_BRIDGES)))
+    return out
+
+
+def _traffic(path: Path) -> list[ChartedTraffic]:
+    out = []
+    for name, kind in (("TSSLPT", LANE), ("TSEZNE", ZONE)):
+        layer = read_layer(path, name)
+        orient, objnam, inform = (layer.numbers("ORIENT"), layer.column("OBJNAM"),
+                                  layer.column("INFORM"))
+        for k in np.flatnonzero(_polygonal(layer.geometries)):
+            if kind == LANE and not math.isfinite(orient[k]):
+                continue  # a lane part without a charted direction sets no rule
+            out.append(ChartedTraffic(layer.geometries[k], kind,
+                                      None if kind == ZONE else float(orient[k]),
+                                      objnam[k] or inform[k] or None))
+    return out
+
+
+def read_cell(cell: EncCell) -> CellLayers:
+    """The layers of one cell (lon/lat) that the chart rules read, updates applied."""
+    dsid = _dsid(cell.path)
+    updn = int(dsid.get("DSID_UPDN") or 0)
+    if updn != len(cell.updates) and cell.updates:
+        raise MapError(f"{cell.path.name}: updates applied up to {updn} of "
+                       f"{len(cell.updates)}: update files out of sequence")
+    depth_geoms, depth_min = [], []
+    for name in charts.DEPTH_LAYERS:
+        layer = read_layer(cell.path, name)
+        polys = _polygonal(layer.geometries)
+        depth_geoms.extend(layer.geometries[polys])
+        depth_min.extend(layer.numbers("DRVAL1")[polys])
+    if not depth_geoms:
+        raise MapError(f"{cell.path.name}: the cell has no depth areas (DEPARE/DRGARE)")
+    land: list[Any] = []  # land as charted
+    structures: list[Any] = []  # structures, land lines and points
+    for name in charts.LAND_LAYERS + charts.STRUCTURE_LAYERS:
+        layer = read_layer(cell.path, name)
+        g = layer.geometries[layer.present()]
+        area = _polygonal(g) & (name in charts.LAND_LAYERS)
+        land.extend(g[area])
+        structures.extend(g[~area])
+    hazards: list[Any] = []
+    hazard_depth: list[float] = []
+    for name in charts.HAZARD_LAYERS:
+        layer = read_layer(cell.path, name)
+        keep = layer.present()
+        hazards.extend(layer.geometries[keep])
+        hazard_depth.extend(layer.numbers("VALSOU")[keep])
+    cov = read_layer(cell.path, "M_COVR")
+    catcov = cov.numbers("CATCOV")
+    coverage = [g for g, c in zip(cov.geometries, catcov, strict=True)
+                if g is not None and c == 1]
+    fairways = [g for name in charts.FAIRWAY_LAYERS + charts.TRACK_LAYERS
+                for g in read_layer(cell.path, name).geometries if g is not None]
+    return CellLayers(
+        name=cell.path.name, band=int(dsid.get("DSID_INTU") or 0),
+        depth_areas=np.asarray(depth_geoms, dtype=object),
+        depth_min=np.asarray(depth_min, dtype=float),
+        land=land, structures=structures,
+        hazards=np.asarray(hazards, dtype=object),
+        hazard_depth=np.asarray(hazard_depth, dtype=float),
+        coverage=coverage, fairways=fairways,
+        overheads=_overheads(cell.path), traffic=_traffic(cell.path))
+
+
+def read_enc(
+    paths: str | Path | Sequence[str | Path],
+    draft: float,
+    ukc: float = DEFAULT_UKC_M,
+    hazard_buffer: float = DEFAULT_HAZARD_BUFFER_M,
+    structure_buffer: float = DEFAULT_STRUCTURE_BUFFER_M,
+    air_draft: float | None = None,
+    air_margin: float = DEFAULT_AIR_MARGIN_M,
+    bridge_openings: bool = False,
+    tide: float = 0.0,
+) -> Waterway:
+    """Navigable water for a ship of ``draft`` (m) from S-57 cells, update files or folders
+    (see :func:`garsa_ompl.water.charts.chart_water` for the rules and parameters)."""
+    rules = dict(draft=draft, ukc=ukc, hazard_buffer=hazard_buffer,
+                 structure_buffer=structure_buffer, air_draft=air_draft,
+                 air_margin=air_margin, bridge_openings=bridge_openings, tide=tide)
+    charts.check_rules(**rules)  # before any file is read
+    cells = find_cells(path_list(paths))
+    return chart_water([read_cell(c) for c in cells], **rules)  # type: ignore[arg-type]

@@ -1,0 +1,36 @@
+"""Charted overhead structures (bridges, cables, pipelines, conveyors) and why one stops a
+ship: its vertical clearance against the air draft and margin."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+
+@dataclass(frozen=True)
+class Overhead:
+    """A charted overhead structure (local m): its vertical clearance (m above the chart's
+    vertical datum for heights; NaN where not charted) as it applies to this passage (an
+    opening bridge's closed clearance VERCCL, its open one VERCOP with bridge openings, a
+    cable's safe clearance VERCSA where charted, else VERCLR), and whether it stops the ship."""
+
+    geometry: Any
+    kind: str
+    name: str | None
+    clearance: float
+    blocks: bool
+    opening: bool
+    #: an opening bridge's clearance when open (VERCOP, m; NaN where not charted)
+    open_clearance: float = math.nan
+
+    def describe(self, air_draft: float, margin: float) -> str:
+        """"'Hylebos Bridge East 11th Street' (bridge): 6.4 m clear, air draft 10 m + 1 m"."""
+        label = f"'{self.name}' ({self.kind})" if self.name else f"a {self.kind}"
+        clear = (f"{self.clearance:g} m clear" if math.isfinite(self.clearance)
+                 else "vertical clearance not charted")
+        text = f"{label}: {clear}, air draft {air_draft:g} m + {margin:g} m"
+        if self.opening and self.open_clearance > self.clearance:
+            text += (f" (it opens to {self.open_clearance:g} m: --bridge-openings)"
+                     if self.open_clearance >= air_draft + margin else "")
+        return text
