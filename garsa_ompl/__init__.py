@@ -1,16 +1,35 @@
 """garsa_ompl: safety-first ship route planning in restricted waters.
 
-Pipeline, in the order data flows: :class:`Waterway` (water polygons, local metres) ->
-:func:`medial_axis` (exact DWC) -> :func:`build_network` (junctions, pathways with W(s)) ->
-:func:`assess` (candidate routes ranked by :func:`spi`) -> :class:`WidthField` and
-:func:`plan` (OMPL in the corridor of the best route) -> :mod:`garsa_ompl.trajectory`.
+Pipeline, in the order data flows: :func:`read_map` (GeoJSON, GIS files, S-57 charts) ->
+:class:`Waterway` (water polygons, local metres) -> :func:`medial_axis` (exact DWC) ->
+:func:`build_network` (junctions, pathways with W(s)) -> :func:`assess` (candidate routes ranked
+by :func:`spi`) -> :class:`WidthField` and :func:`plan` (OMPL in the corridor of the best route)
+-> :mod:`garsa_ompl.trajectory`.
+
+``plan``, ``plan_request``, ``PlanRequest``, ``PlanResult`` and ``GarsaPlanner`` need the
+'plan' extra (OMPL): they are imported on first use, so the names in ``__all__`` (and
+``from garsa_ompl import *``) work without OMPL.
 """
 
-from typing import Any
+from __future__ import annotations
 
-from .errors import GarsaError, GeometryError, MapError, NoRouteError, ParameterError, PointError
+from typing import TYPE_CHECKING, Any
+
+from .errors import (
+    GarsaError,
+    GeometryError,
+    MapError,
+    NoRouteError,
+    OutputError,
+    ParameterError,
+    PlanningError,
+    PointError,
+    ResourceError,
+    TrajectoryError,
+)
 from .field.width_field import WidthField
 from .io.bundled import bundled_map
+from .io.readers import read_geojson, read_map
 from .network.graph import Pathway, RouteNetwork, build_network
 from .network.routes import Assessment, Route, assess
 from .network.spi import spi
@@ -18,15 +37,24 @@ from .ship import ShipProfile
 from .water.waterway import BoundaryFeatures, Waterway
 from .width.medial_axis import MedialAxis, medial_axis
 
+if TYPE_CHECKING:
+    from .geometric import GarsaPlanner, PlanRequest, PlanResult, plan, plan_request
+
+#: Names that need OMPL, loaded on first use.
+_WITH_OMPL = ("GarsaPlanner", "PlanRequest", "PlanResult", "plan", "plan_request")
+
 
 def __getattr__(name: str) -> Any:
-    """``plan``, ``plan_request`` and ``PlanRequest`` need the 'plan' extra (ompl, ruckig):
-    imported on first use."""
-    if name in ("plan", "plan_request", "PlanRequest"):
+    if name in _WITH_OMPL:
         from . import geometric
 
         return getattr(geometric, name)
     raise AttributeError(f"module 'garsa_ompl' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted([*__all__, *_WITH_OMPL])
+
 
 __all__ = [
     "Assessment",
@@ -36,21 +64,24 @@ __all__ = [
     "MapError",
     "MedialAxis",
     "NoRouteError",
+    "OutputError",
     "ParameterError",
-    "PlanRequest",
     "Pathway",
+    "PlanningError",
     "PointError",
+    "ResourceError",
     "Route",
     "RouteNetwork",
     "ShipProfile",
+    "TrajectoryError",
     "Waterway",
     "WidthField",
     "assess",
     "build_network",
     "bundled_map",
     "medial_axis",
-    "plan",
-    "plan_request",
+    "read_geojson",
+    "read_map",
     "spi",
 ]
 __version__ = "0.1.0"

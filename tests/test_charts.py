@@ -12,8 +12,7 @@ from pyproj import Transformer
 from garsa_ompl import MapError, ParameterError, PointError, assess, build_network
 from garsa_ompl.app.cli import main
 from garsa_ompl.errors import GarsaError
-from garsa_ompl.io import read_gis, read_map, read_rtz
-from garsa_ompl.io import s57
+from garsa_ompl.io import read_gis, read_map, read_rtz, s57
 from garsa_ompl.io.s57 import find_cells, is_s57, read_enc
 
 pytest.importorskip("pyogrio")

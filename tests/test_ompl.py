@@ -24,11 +24,12 @@ from garsa_ompl.base import (
     WidthValidityChecker,
     bounded,
 )
+from garsa_ompl.errors import PlanningError
 from garsa_ompl.field.width_field import WidthField
-from garsa_ompl.geometric import PlanningError, plan
-from tests.oracles import exact_clearance
+from garsa_ompl.geometric import plan
 from garsa_ompl.network.spi import narrowness_penalty
 from garsa_ompl.ship import ShipProfile
+from tests.oracles import exact_clearance
 
 from .conftest import SHORTCUT_GOAL, SHORTCUT_START, shortcut_map
 
