@@ -23,7 +23,16 @@ class GeometryError(GarsaError):
 
 
 class ParameterError(GarsaError, ValueError):
-    """A numeric parameter is out of its meaningful range (xi <= 0, ds <= 0, ...)."""
+    """A parameter is out of its meaningful range (xi <= 0, ds <= 0, ...). ``field`` names
+    the parameter where one is at fault (a :class:`~garsa_ompl.geometric.PlanRequest` field,
+    say), so that a front end can name its own option for it; ``subject`` is how the message
+    begins to name it."""
+
+    def __init__(self, message: str, *, field: str | None = None,
+                 subject: str | None = None) -> None:
+        super().__init__(message)
+        self.field = field
+        self.subject = subject if subject is not None else field
 
 
 class PointError(GarsaError):

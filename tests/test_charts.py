@@ -15,6 +15,8 @@ from garsa_ompl.errors import GarsaError
 from garsa_ompl.io import read_gis, read_map, read_rtz, s57
 from garsa_ompl.io.s57 import find_cells, is_s57, read_enc
 
+pytestmark = pytest.mark.slow  # real charts
+
 pytest.importorskip("pyogrio")
 
 TACOMA = "noaa_us5wa22m_tacoma/ENC_ROOT/US5WA22M"

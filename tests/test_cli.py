@@ -153,6 +153,7 @@ def _plan_json(tmp_path, name):
     return json.loads(out.read_text())
 
 
+@pytest.mark.slow
 def test_plan_json_and_seeded_runs_are_reproducible(tmp_path, harbour):
     a = _plan_json(tmp_path, "a.json")
     b = _plan_json(tmp_path, "b.json")
@@ -224,6 +225,7 @@ def test_plan_with_bitstar_leaves_the_output_clean():
     assert proc.stderr == "" and "path:" in proc.stdout
 
 
+@pytest.mark.slow
 def test_first_plan_on_a_fresh_numba_cache_succeeds_within_the_default_budget(tmp_path):
     """Numba compiles (or loads) the kernels before the planner's clock starts: on an empty
     cache the default 1 s plan still solves, and its solve time is the budget, not the

@@ -10,7 +10,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 from shapely.geometry import box
 
-from garsa_ompl import ParameterError, Waterway, build_network
+from garsa_ompl import NoRouteError, ParameterError, Waterway, build_network
 from garsa_ompl.evaluation.baselines import Grid, astar, rasterise
 from garsa_ompl.evaluation.evaluate import evaluate_path
 
@@ -59,7 +59,7 @@ def test_astar_is_a_shortest_grid_path(seed):
     grid = Grid(free, 0.0, 0.0, 1.0)
     ref = _dijkstra_length(free, (0, 0), (39, 29))
     if not np.isfinite(ref):
-        with pytest.raises(Exception, match="not connected"):
+        with pytest.raises(NoRouteError, match="not connected"):
             astar(grid, (0.0, 0.0), (39.0, 29.0))
         return
     path = astar(grid, (0.0, 0.0), (39.0, 29.0))

@@ -7,6 +7,7 @@ import sys
 import textwrap
 
 import numpy as np
+import pytest
 import shapely
 
 SCRIPT = textwrap.dedent("""
@@ -69,6 +70,7 @@ SCRIPT = textwrap.dedent("""
 """)
 
 
+@pytest.mark.slow
 def test_garsa_planner_in_simple_setup_and_benchmark(tmp_path):
     script = tmp_path / "run.py"
     script.write_text(SCRIPT)

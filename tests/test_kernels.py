@@ -8,6 +8,9 @@ import math
 import numpy as np
 import pytest
 import shapely
+
+pytest.importorskip("ompl", reason="needs the 'plan' extra (ompl)")
+
 from ompl import base as ob
 from ompl import geometric as og
 
@@ -136,6 +139,7 @@ def test_jumps_skip_only_water_with_a_flat_integrand(harbour_si, harbour_field):
     assert checked > 2000
 
 
+@pytest.mark.slow
 def test_tiles_exist_only_round_the_corridor(harbour_net):
     """A corridor field stores the tiles its discs touch, not the window: off them the
     field is off the grid (invalid), and the stored nodes are far fewer than the window's."""
@@ -170,6 +174,7 @@ def test_tiles_exist_only_round_the_corridor(harbour_net):
     assert far.sum() > 50 and (node_c[far] < 0).all()
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not kernels.COMPILED, reason="numba (the `fast` extra) is not installed")
 def test_ahead_of_time_and_jit_kernels_agree(tmp_path):
     """The ahead-of-time module (built on first use) and numba's JIT copies give the same

@@ -9,6 +9,8 @@ import numpy as np
 import pytest
 import shapely
 
+pytest.importorskip("ompl", reason="needs the 'plan' extra (ompl)")
+
 from garsa_ompl.app.cli import main
 from garsa_ompl.errors import ParameterError
 from garsa_ompl.field.lane import starboard_distance, starboard_line

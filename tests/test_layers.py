@@ -57,6 +57,7 @@ def test_the_layer_contracts_hold():
     # the library importing the application
     ("io/records.py", "from ..app import cli", "never imports the application"),
 ])
+@pytest.mark.slow
 def test_the_contracts_catch_a_reversed_import(tmp_path, module, line, broken):
     """A copy of the package with one import pointing the wrong way fails lint-imports,
     naming the broken contract."""

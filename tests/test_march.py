@@ -66,6 +66,7 @@ def test_march_straight_channel_records_half_width():
     assert len(w) > 1300 and np.abs(w - 40.0).max() < 1e-6
 
 
+@pytest.mark.slow
 def test_march_agrees_with_exact_on_the_default_harbour(harbour):
     s, g = harbour.to_local(np.array([harbour.default_start, harbour.default_goal]))
     # at the boundary kept for 2 m widths (Douglas-Peucker 0.96 m): at the default 1 m the
@@ -82,6 +83,7 @@ def test_march_stalls_with_a_clear_error():
         march_axis(box(0, 0, 10, 10), v=0)
 
 
+@pytest.mark.slow
 def test_cli_method_march(capsys):
     assert main(["assess", "--method", "march"]) == 0
     assert "candidate routes" in capsys.readouterr().out

@@ -7,6 +7,9 @@ import math
 import numpy as np
 import pytest
 import shapely
+
+pytest.importorskip("ompl", reason="needs the 'plan' extra (ompl)")
+
 from ompl import base as ob
 from ompl import geometric as og
 
@@ -103,6 +106,7 @@ def test_validity_and_motion_checks_are_conservative(shortcut_net):
     assert valid_states > 30 and valid_motions > 5
 
 
+@pytest.mark.slow
 def test_plain_rrtstar_takes_the_shortcut_garsa_does_not(shortcut_net):
     kw = dict(ship=SMALL, iterations=4000, field_res=2.0)
     plain = plan(shortcut_net, SHORTCUT_START, SHORTCUT_GOAL, objective="length",
@@ -133,6 +137,7 @@ def test_every_planner_solves_the_default_harbour(harbour_net, harbour_points, p
     assert res.metrics.min_dwc_m >= 45.0  # never through the 30 m canal
 
 
+@pytest.mark.slow
 def test_aorrtc_solves_in_process_at_harbour_scale(harbour_net, harbour_points):
     """OMPL 2.0.1's AORRTC loses its nearest neighbours to float rounding at coordinates of
     thousands of units and then dereferences a null motion; plan() works in km, where it
@@ -179,6 +184,7 @@ def test_objective_cost_equals_an_independent_integral(harbour_net, harbour_poin
     assert penalised >= 3  # the narrow routes really carry a penalty
 
 
+@pytest.mark.slow
 def test_objective_on_the_ridge_is_the_spi_summand_and_land_costs_more(harbour_net,
                                                                        harbour_points):
     """On the ridge c = W: the integrand is length_weight plus the SPI's penalty of W; off the

@@ -12,6 +12,8 @@ import numpy as np
 import pytest
 from shapely.geometry import box, mapping
 
+pytest.importorskip("ompl", reason="needs the 'plan' extra (ompl)")
+
 from garsa_ompl import ParameterError, Waterway, build_network
 from garsa_ompl.app import cli as cli_module
 from garsa_ompl.app.cli import main
@@ -46,9 +48,10 @@ def test_bad_requests_exit_2_with_one_line(capsys, tmp_path, argv, needle):
 
 
 def test_plot_to_an_existing_folder_is_refused(capsys, tmp_path):
+    before = sorted(tmp_path.parent.iterdir())
     assert main(["assess", "--plot", str(tmp_path)]) == 2
     assert "is a folder" in _one_line(capsys)
-    assert not (tmp_path.parent / f"{tmp_path.name}.png").exists()
+    assert sorted(tmp_path.parent.iterdir()) == before and list(tmp_path.iterdir()) == []
 
 
 def test_a_failed_multi_output_run_leaves_earlier_outputs_untouched(capsys, tmp_path,

@@ -18,6 +18,8 @@ import pytest
 
 from garsa_ompl.app.cli import main
 
+pytestmark = pytest.mark.slow  # a browser
+
 ROOT = Path(__file__).resolve().parents[1]
 CHROMIUM = os.environ.get("GARSA_CHROMIUM") or shutil.which("chromium") or "/usr/bin/chromium"
 ARTIFACTS = Path(os.environ.get("GARSA_ARTIFACTS", ROOT / "artifacts"))

@@ -7,6 +7,9 @@ import numpy as np
 import pytest
 import shapely
 
+pytest.importorskip("ompl", reason="needs the 'plan' extra (ompl)")
+pytest.importorskip("ruckig", reason="needs the 'plan' extra (ruckig)")
+
 from garsa_ompl import Waterway, build_network
 from garsa_ompl.geometric import plan
 from garsa_ompl.ship import ShipProfile

@@ -10,12 +10,12 @@ import pytest
 
 pytest.importorskip("ompl")
 
-from ompl import base as ob  # noqa: E402
+from ompl import base as ob
 
-from garsa_ompl import PlanRequest, ShipProfile, plan  # noqa: E402
-from garsa_ompl.app.cli import main  # noqa: E402
-from garsa_ompl.base import objective_names, register_objective, unregister_objective  # noqa: E402,E501
-from garsa_ompl.errors import ParameterError  # noqa: E402
+from garsa_ompl import PlanRequest, ShipProfile, plan
+from garsa_ompl.app.cli import main
+from garsa_ompl.base import objective_names, register_objective, unregister_objective  # noqa: E501
+from garsa_ompl.errors import ParameterError
 
 
 def _ends(ww):

@@ -9,8 +9,11 @@ import math
 import numpy as np
 import pytest
 import shapely
-from ompl import base as ob
 from shapely.geometry import box, mapping
+
+pytest.importorskip("ompl", reason="needs the 'plan' extra (ompl)")
+
+from ompl import base as ob
 
 from garsa_ompl.base import ClearanceMotionValidator, WidthValidityChecker
 from garsa_ompl.errors import MapError, NoRouteError
@@ -223,6 +226,7 @@ def test_tacoma_path_through_the_lane_follows_orient(tacoma):
         plan(net, tuple(goal), tuple(start), iterations=3000, seed=5)
 
 
+@pytest.mark.slow
 def test_dubins_plans_keep_to_their_lane_too(tmp_path):
     """With headings the validator checks the lanes along the space's own curves."""
     ww = read_map(_scheme(tmp_path))

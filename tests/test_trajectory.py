@@ -7,6 +7,9 @@ import pytest
 import shapely
 from shapely.geometry import box
 
+pytest.importorskip("ompl", reason="needs the 'plan' extra (ompl)")
+pytest.importorskip("ruckig", reason="needs the 'plan' extra (ruckig)")
+
 from garsa_ompl import Waterway, build_network
 from garsa_ompl.field.width_field import WidthField, ridge_dwc
 from garsa_ompl.geometric import plan
@@ -45,7 +48,16 @@ def test_ruckig_on_the_harbour_respects_every_limit(harbour, harbour_net, harbou
     assert (np.hypot(np.diff(traj.x), np.diff(traj.y)) <= SHIP.v_max * dt * 1.01 + 1e-6).all()
     assert (np.abs(np.diff(traj.speed)) <= SHIP.a_max * dt * 1.01 + 1e-9).all()
     assert (np.abs(np.diff(traj.acceleration)) <= SHIP.j_max * dt * 1.01 + 1e-9).all()
-    assert smooth.max_curvature * SHIP.v_max > 0  # curvature is reported
+    # the reported curvature is the path's own: the circumradius of each three samples
+    a, b, c = smooth.xy[:-2], smooth.xy[1:-1], smooth.xy[2:]
+    cross = np.abs((b - a)[:, 0] * (c - a)[:, 1] - (b - a)[:, 1] * (c - a)[:, 0])
+    sides = (np.linalg.norm(b - a, axis=1) * np.linalg.norm(c - b, axis=1)
+             * np.linalg.norm(c - a, axis=1))
+    kappa = 2.0 * cross / np.maximum(sides, 1e-12)
+    assert smooth.max_curvature == pytest.approx(kappa.max(), rel=0.1)
+    # and no sample turns faster than the ship's turn rate allows
+    k_at = np.interp(traj.s, smooth.s, np.abs(smooth.curvature))
+    assert (np.abs(traj.speed) * k_at <= SHIP.r_max * 1.05 + 1e-6).all()
 
 
 def test_straight_channel_duration_matches_the_closed_form():

@@ -7,7 +7,7 @@ import numpy as np
 import shapely
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from shapely.geometry import Point, Polygon, box
+from shapely.geometry import Point, Polygon
 
 from garsa_ompl import Waterway, assess, build_network
 
@@ -55,13 +55,11 @@ def test_reported_widths_never_exceed_the_original_clearance(case, tolerance):
     for route in assess(net, start, goal, all_variants=True).routes:
         line = shapely.LineString(route.xy)
         assert water.buffer(1e-6).covers(line)  # routes never cross the original boundary
-        on_ridge = route.xy[1:-1]
-        true = shapely.distance(boundary, shapely.points(on_ridge))
-        # the start and goal connectors carry their cross-section's DWC (paper, II-C);
-        # every other sample is at most its own clearance
-        ridge = route.width[1:-1] <= true + 0.01
-        assert ridge.mean() > 0.9 and route.min_dwc <= shapely.distance(
-            boundary, shapely.points(route.xy)).max() + 0.01
+        true = shapely.distance(boundary, shapely.points(route.xy))
+        # the two end samples carry the start's and goal's cross-section DWC (paper, II-C);
+        # every other sample is at most its own clearance on the original water
+        assert np.all(route.width[1:-1] <= true[1:-1] + 0.01)
+        assert route.min_dwc <= true.max() + 0.01
 
 
 def test_a_spike_no_longer_flatters_the_channel():
@@ -84,4 +82,3 @@ def test_a_spike_no_longer_flatters_the_channel():
         assert 19.55 - (tolerance + 0.01) <= r.min_dwc <= 19.55 + 0.01
         assert np.all(r.width[1:-1] <= shapely.distance(
             water.boundary, shapely.points(r.xy[1:-1])) + 0.01)
-    assert box(0, 0, 1000, 40).area > 0

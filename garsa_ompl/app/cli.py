@@ -1,4 +1,4 @@
-"""Command line: ``garsa-ompl assess | network``.
+"""Command line: ``garsa-ompl assess | plan | report | network``.
 
 Every failure on bad input prints one line ``garsa-ompl: error: ...`` on stderr and exits 2.
 """
@@ -268,8 +268,10 @@ def _load(args: argparse.Namespace, stages: Stages | None = None) -> tuple[Water
     stages = stages or Stages()
     for name in ("ds", "tolerance", "prune_ratio", "prune_min"):
         val = getattr(args, name)
-        if not math.isfinite(val) or val < 0 or (val == 0 and name in ("ds", "prune_ratio")):
-            raise ParameterError(f"--{name.replace('_', '-')} must be a positive number, "
+        positive = name in ("ds", "prune_ratio")
+        if not math.isfinite(val) or val < 0 or (val == 0 and positive):
+            raise ParameterError(f"--{name.replace('_', '-')} must be a "
+                                 f"{'positive' if positive else 'non-negative'} number, "
                                  f"got {val}")
     paths = [Path(p) for p in args.map] or [bundled_map()]
     with stages("read"):
@@ -399,8 +401,16 @@ def _plan_request(args: argparse.Namespace, ship: ShipProfile, xi: float) -> Any
 
     options = {f: getattr(args, o) for f, o in _PLAN_FIELDS.items()
                if getattr(args, o) is not None}
-    return PlanRequest((0.0, 0.0), (0.0, 0.0), ship, xi=xi, corridor=not args.no_corridor,
-                       **options)
+    try:
+        return PlanRequest((0.0, 0.0), (0.0, 0.0), ship, xi=xi,
+                           corridor=not args.no_corridor, **options)
+    except ParameterError as exc:  # name the option the user gave
+        option = _PLAN_FIELDS.get(exc.field or "")
+        if option is None or not exc.subject or not str(exc).startswith(exc.subject):
+            raise
+        flag = "--" + option.replace("_", "-")
+        raise ParameterError(flag + str(exc)[len(exc.subject):], field=exc.field,
+                             subject=flag) from None
 
 
 def _headings(start: tuple[float, ...], goal: tuple[float, ...]) -> dict[str, float]:

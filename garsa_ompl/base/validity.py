@@ -39,12 +39,12 @@ def xy_reader(space: Any) -> Callable[[Any], tuple[float, float]]:
     """How to read (x, y) in metres from a state of ``space``."""
     if isinstance(space, ob.RealVectorStateSpace):
         if space.getDimension() < 2:
-            raise ValueError("a RealVector space needs at least 2 dimensions (x, y)")
+            raise ParameterError("a RealVector space needs at least 2 dimensions (x, y)")
         return lambda s: (s[0], s[1])
     if isinstance(space, ob.SE2StateSpace):
         return lambda s: (s.getX(), s.getY())
-    raise ValueError(f"unsupported state space {type(space).__name__}: use RealVector(2), "
-                     "SE2, Dubins or Reeds-Shepp")
+    raise ParameterError(f"unsupported state space {type(space).__name__}: use RealVector(2), "
+                         "SE2, Dubins or Reeds-Shepp")
 
 
 def bounded(space: Any, field: WidthField, unit: float = 1.0) -> Any:
@@ -111,10 +111,6 @@ class WidthValidityChecker(ob.StateValidityChecker):
         """Margin (m) above the validity threshold at local point (x, y) m; < 0 invalid."""
         u = self.unit
         return float(kernels.fast.margin_at(self.margin_table, x / u, y / u)) * u
-
-    def margin_many(self, xy: np.ndarray) -> np.ndarray:
-        """Margins (m) at (n, 2) points, vectorised; -inf off the grid."""
-        return self.field.sample(self.margin_tiles, xy, -math.inf)
 
 
 class ClearanceMotionValidator(ob.MotionValidator):

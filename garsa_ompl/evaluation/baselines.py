@@ -125,9 +125,7 @@ def astar(grid: Grid, start: tuple[float, float], goal: tuple[float, float]) -> 
                 best[nxt] = nc
                 parent[nxt] = cur
                 heapq.heappush(heap, (nc + _octile(nxt, (gi, gj)), nc, nxt))
-    else:
-        raise NoRouteError("A*: start and goal are not connected on the grid")
-    if g not in best:
+    else:  # the heap ran dry before the goal was reached
         raise NoRouteError("A*: start and goal are not connected on the grid")
     cells = [g]
     while cells[-1] != s:

@@ -222,85 +222,39 @@ class WidthField:
             O(1) ``clearance(x, y)`` and ``dwc(x, y)`` (m), vectorised ``*_many``.
         """
         of_type(network, RouteNetwork, "network")
+        if not (saturation > 0):
+            raise ParameterError(f"saturation must be positive, got {saturation}")
         water = network.waterway.water
-        if window is not None:
-            xmin, ymin, xmax, ymax = (float(v) for v in window)
-            if not (xmax > xmin and ymax > ymin and all(math.isfinite(v) for v in window)):
-                raise ParameterError(f"field window must be (xmin, ymin, xmax, ymax) with "
-                                     f"xmin < xmax and ymin < ymax, got {window}")
-        elif corridor is not None:
-            xmin, ymin, xmax, ymax = corridor.window(0.0)
-        else:
-            xmin, ymin, xmax, ymax = water.bounds
-        if res is None:
-            res = float(np.clip(math.sqrt((xmax - xmin) * (ymax - ymin) / 400_000), 1.0, 5.0))
-        if not (isinstance(res, (int, float)) and res > 0 and math.isfinite(res)):
-            raise ParameterError(f"field resolution must be a positive number of metres, "
-                                 f"got {res}")
-        res = float(res)
+        res, (xmin, ymin, xmax, ymax) = _window(water, res, window, corridor)
         band = 4.0 * res
         span = TILE * res
-        if corridor is not None:
-            xmin, ymin, xmax, ymax = corridor.window(band)
         x0, y0 = xmin - band, ymin - band
         ntx = max(1, int(math.ceil((xmax + band - x0) / span)))
         nty = max(1, int(math.ceil((ymax + band - y0) / span)))
-        if corridor is not None:
-            boxes = _disc_boxes(corridor.xy, corridor.radius + band)
-            used = np.zeros((nty, ntx), bool)
-            _, tiles = _box_tiles(boxes, x0, y0, span, ntx, nty)
-            used.ravel()[tiles] = True
-        else:
-            if ntx * nty > 4 * max_nodes // (TILE * TILE):
-                raise _too_big(ntx * nty * (TILE + 1) ** 2, res)
-            ti, tj = np.meshgrid(np.arange(ntx), np.arange(nty))
-            tb = shapely.box(x0 + ti * span - band, y0 + tj * span - band,
-                             x0 + (ti + 1) * span + band, y0 + (tj + 1) * span + band)
-            shapely.prepare(water)
-            used = shapely.intersects(water, tb)
+        used = _used_tiles(water, corridor, x0, y0, res, band, ntx, nty, max_nodes)
         ntiles = int(used.sum())
         n_nodes = ntiles * (TILE + 1) ** 2
         if n_nodes > max_nodes:
             raise _too_big(n_nodes, res)
         tile_index = np.full((nty, ntx), -1, dtype=np.int64)
         tile_index[used] = np.arange(ntiles)
-        gx, gy = _node_xy(tile_index, TILE, x0, y0, res)
-        px, py = gx.ravel(), gy.ravel()
+        far = _far_corner(tile_index, x0, y0, span)
         # paint the discs: corridor depth (corridor) and the DWC lower bound
         if corridor is not None:
             cxy, c_rad, c_dwc = corridor.xy, corridor.radius + band, corridor.dwc
         else:
-            cxy, c_dwc = axis_discs(network, res, (x0, y0, *_far_corner(tile_index, x0,
-                                                                         y0, span)))
+            cxy, c_dwc = axis_discs(network, res, (x0, y0, *far))
             c_rad = c_dwc
         depth, dwc = _paint(tile_index, x0, y0, res, cxy, c_rad, c_dwc,
                             with_depth=corridor is not None)
-        # clearance: exact signed distance at the nodes
-        features = boundary_features(water)
         # a node lies within c_rad of a disc centre whose clearance is at most dwc + the
         # simplification tolerance: its nearest boundary point is within this reach
         reach = (float(c_dwc.max() + c_rad.max()) + network.deviation + 2 * res
                  if len(c_dwc) else math.inf)
-        segs = _segments_near(features.segments, (x0, y0, *_far_corner(tile_index, x0, y0,
-                                                                       span)), reach)
-        if not (saturation > 0):
-            raise ParameterError(f"saturation must be positive, got {saturation}")
-        dist = np.full(len(px), float(saturation))
-        # a node deep in a corridor disc (in the water) is at least that deep from the shore
-        ask = (np.ones(len(px), bool) if depth is None
-               else depth.ravel() - band < saturation)
-        dist[ask] = _boundary_distance(segs, np.column_stack([px[ask], py[ask]]), res / 2,
-                                       upper=saturation)
-        if corridor is not None:
-            assert depth is not None
-            surely_wet = depth.ravel() - band > 0.0  # inside a disc that lies in the water
-            inside = surely_wet.copy()
-            rest = ~surely_wet
-            inside[rest] = shapely.contains_xy(water, px[rest], py[rest])
-        else:
-            inside = shapely.contains_xy(water, px, py)
-        clear = np.where(inside, dist, -dist).reshape(gx.shape)
-        dwc = np.where(inside.reshape(gx.shape), np.maximum(dwc, clear), 0.0)
+        gx, gy = _node_xy(tile_index, TILE, x0, y0, res)
+        clear, inside = _signed_clearance(water, gx, gy, depth, band, res, (x0, y0, *far),
+                                          reach, float(saturation))
+        dwc = np.where(inside, np.maximum(dwc, clear), 0.0)
         corridor_tiles = None
         if depth is not None:
             corridor_tiles = np.maximum(depth - band, -band)
@@ -354,6 +308,72 @@ class WidthField:
         c, d = tiles[k, lj + 1, li], tiles[k, lj + 1, li + 1]
         val = (a + (b - a) * tx) * (1 - ty) + (c + (d - c) * tx) * ty
         return np.where(ok, val, outside)
+
+
+def _window(water: Any, res: float | None, window: tuple[float, float, float, float] | None,
+            corridor: CorridorDiscs | None) -> tuple[float, tuple[float, float, float, float]]:
+    """A field's resolution (m) and the window (xmin, ymin, xmax, ymax, m) its nodes cover:
+    the one given, the corridor's (grown by the band of four cells) or the water's."""
+    if window is not None:
+        xmin, ymin, xmax, ymax = (float(v) for v in window)
+        if not (xmax > xmin and ymax > ymin and all(math.isfinite(v) for v in window)):
+            raise ParameterError(f"field window must be (xmin, ymin, xmax, ymax) with "
+                                 f"xmin < xmax and ymin < ymax, got {window}")
+    elif corridor is not None:
+        xmin, ymin, xmax, ymax = corridor.window(0.0)
+    else:
+        xmin, ymin, xmax, ymax = water.bounds
+    if res is None:
+        res = float(np.clip(math.sqrt((xmax - xmin) * (ymax - ymin) / 400_000), 1.0, 5.0))
+    if not (isinstance(res, (int, float)) and res > 0 and math.isfinite(res)):
+        raise ParameterError(f"field resolution must be a positive number of metres, "
+                             f"got {res}")
+    res = float(res)
+    if corridor is not None:
+        return res, corridor.window(4.0 * res)
+    return res, (xmin, ymin, xmax, ymax)
+
+
+def _used_tiles(water: Any, corridor: CorridorDiscs | None, x0: float, y0: float, res: float,
+                band: float, ntx: int, nty: int, max_nodes: int) -> np.ndarray:
+    """Which tiles of the window are stored: those the corridor's discs (grown by ``band``
+    m) touch, else those within ``band`` of the water."""
+    span = TILE * res
+    if corridor is not None:
+        boxes = _disc_boxes(corridor.xy, corridor.radius + band)
+        used = np.zeros((nty, ntx), bool)
+        _, tiles = _box_tiles(boxes, x0, y0, span, ntx, nty)
+        used.ravel()[tiles] = True
+        return used
+    if ntx * nty > 4 * max_nodes // (TILE * TILE):
+        raise _too_big(ntx * nty * (TILE + 1) ** 2, res)
+    ti, tj = np.meshgrid(np.arange(ntx), np.arange(nty))
+    tb = shapely.box(x0 + ti * span - band, y0 + tj * span - band,
+                     x0 + (ti + 1) * span + band, y0 + (tj + 1) * span + band)
+    shapely.prepare(water)
+    return np.asarray(shapely.intersects(water, tb))
+
+
+def _signed_clearance(water: Any, gx: np.ndarray, gy: np.ndarray, depth: np.ndarray | None,
+                      band: float, res: float, window: tuple[float, float, float, float],
+                      reach: float, saturation: float) -> tuple[np.ndarray, np.ndarray]:
+    """Exact signed distance (m; > 0 in the water) of every node to the water's boundary,
+    saturated at ``saturation``, and which nodes are in the water (both shaped like ``gx``);
+    nodes deep in a corridor disc are known to be wet and at least that deep (``depth``),
+    which spares their distance queries."""
+    px, py = gx.ravel(), gy.ravel()
+    segs = _segments_near(boundary_features(water).segments, window, reach)
+    dist = np.full(len(px), saturation)
+    ask = np.ones(len(px), bool) if depth is None else depth.ravel() - band < saturation
+    dist[ask] = _boundary_distance(segs, np.column_stack([px[ask], py[ask]]), res / 2,
+                                   upper=saturation)
+    if depth is not None:
+        inside = depth.ravel() - band > 0.0  # inside a disc that lies in the water
+        rest = ~inside
+        inside[rest] = shapely.contains_xy(water, px[rest], py[rest])
+    else:
+        inside = shapely.contains_xy(water, px, py)
+    return np.where(inside, dist, -dist).reshape(gx.shape), inside.reshape(gx.shape)
 
 
 def _too_big(nodes: int, res: float) -> ResourceError:

@@ -121,19 +121,21 @@ class PlanRequest:
         put(self, "xi", float(self.xi))
         it = self.iterations
         if it is not None and not (is_int(it) and it > 0):
-            raise ParameterError(f"iterations must be a positive integer, got {it!r}")
+            raise ParameterError(f"iterations must be a positive integer, got {it!r}",
+                                 field="iterations")
         limit = self.time_limit
         if limit is None:
             limit = 1.0 if it is None else MAX_SOLVE_S
         if not (is_number(limit) and limit > 0 and math.isfinite(limit)):
             raise ParameterError(f"time limit must be a positive number of seconds, got "
-                                 f"{limit!r}")
+                                 f"{limit!r}", field="time_limit", subject="time limit")
         put(self, "time_limit", float(limit))
         if self.seed is not None and not (is_int(self.seed) and 0 <= self.seed < 2**32):
             raise ParameterError(f"seed must be an integer from 0 to 2**32 - 1, got "
-                                 f"{self.seed!r}")
+                                 f"{self.seed!r}", field="seed")
         if not (is_number(self.keep) and 0.0 <= self.keep < 1.0):
-            raise ParameterError(f"keep must be a fraction in [0, 1), got {self.keep!r}")
+            raise ParameterError(f"keep must be a fraction in [0, 1), got {self.keep!r}",
+                                 field="keep")
         put(self, "keep", float(self.keep))
         res = self.field_res
         if res is not None and not (is_number(res) and res > 0 and math.isfinite(res)):

@@ -26,10 +26,10 @@ from .traffic import TrafficArea, TrafficRules
 
 WGS84 = CRS.from_epsg(4326)
 
-#: Default Douglas-Peucker tolerance of the boundary decomposition (m): keeps 5 m features.
 #: Share of the width tolerance given to Douglas-Peucker: just under half, because GEOS's
 #: topology-preserving variant overshoots its tolerance by about 1 % (Tacoma: 0.505 m at 0.5 m).
 SIMPLIFY_SHARE = 0.48
+#: Default width tolerance (m): every reported width is at most this below the truth.
 DEFAULT_TOLERANCE_M = 1.0
 
 
