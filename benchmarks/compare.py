@@ -18,8 +18,9 @@ Methods, per map and start/goal pair (PAIRS below) and seed:
   GARSA + RRT*         RRT* with the DWC objective in that route's corridor
   GARSA + RRT* + ruckig   ...then smoothed and time-parameterised (travel time reported)
   GARSA + DWA          the route followed by the paper's DWA baseline
-Every path is scored by garsa_ompl.evaluation.evaluate.evaluate_path. Writes benchmarks/results/compare.csv
-and compare.md, and the network/comparison figures under benchmarks/results/.
+Every path is scored by garsa_ompl.evaluation.evaluate.evaluate_path. Writes
+benchmarks/results/compare.csv and compare.md, and the network/comparison figures under
+benchmarks/results/.
 """
 
 from __future__ import annotations

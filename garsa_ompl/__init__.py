@@ -37,8 +37,12 @@ from .ship import ShipProfile
 from .water.waterway import BoundaryFeatures, Waterway
 from .width.medial_axis import MedialAxis, medial_axis
 
-if TYPE_CHECKING:
-    from .geometric import GarsaPlanner, PlanRequest, PlanResult, plan, plan_request
+if TYPE_CHECKING:  # re-exported, loaded on first use (see __getattr__)
+    from .geometric import GarsaPlanner as GarsaPlanner
+    from .geometric import PlanRequest as PlanRequest
+    from .geometric import PlanResult as PlanResult
+    from .geometric import plan as plan
+    from .geometric import plan_request as plan_request
 
 #: Names that need OMPL, loaded on first use.
 _WITH_OMPL = ("GarsaPlanner", "PlanRequest", "PlanResult", "plan", "plan_request")

@@ -145,9 +145,9 @@ def test_negative_coordinates_need_no_equals_sign():
 
 def _plan_json(tmp_path, name):
     out = tmp_path / name
-    proc = subprocess.run([sys.executable, "-m", "garsa_ompl.app.cli", "plan", "--iterations", "300",
-                           "--seed", "7", "--json", str(out)], capture_output=True, text=True,
-                          timeout=300)
+    proc = subprocess.run([sys.executable, "-m", "garsa_ompl.app.cli", "plan", "--iterations",
+                           "300", "--seed", "7", "--json", str(out)], capture_output=True,
+                          text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr
     assert "leaked" not in proc.stderr  # OMPL objects are released before exit
     return json.loads(out.read_text())

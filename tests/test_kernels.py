@@ -211,3 +211,41 @@ def test_ahead_of_time_and_jit_kernels_agree(tmp_path):
     a, j = np.array(runs["aot"]["out"], float), np.array(runs["jit"]["out"], float)
     np.testing.assert_allclose(a, j, rtol=1e-12, atol=1e-12)
     assert 0 < a[:, 1].sum() < len(a)  # valid and invalid motions both occur
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not kernels.COMPILED, reason="numba (the `fast` extra) is not installed")
+def test_kernels_fall_back_to_the_jit_when_numba_pycc_is_gone(tmp_path):
+    """numba has announced the removal of numba.pycc: with it gone, the ahead-of-time build
+    fails once, says why in its marker file, and the kernels run through the JIT with the
+    same numbers as the pure ones."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    hide = tmp_path / "site"
+    hide.mkdir()
+    (hide / "sitecustomize.py").write_text("import sys\nsys.modules['numba.pycc'] = None\n")
+    cache = tmp_path / "cache"
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(cache),
+           "PYTHONPATH": os.pathsep.join([str(hide), os.environ.get("PYTHONPATH", "")])}
+    env.pop("GARSA_OMPL_NO_AOT", None)
+    code = (
+        "import json, numpy as np\n"
+        "from garsa_ompl.field import kernels\n"
+        "kernels.warm_up()\n"
+        "t = kernels.make_table(np.array([[0]]), np.linspace(-5, 20, 33 * 33).reshape(1, 33, 33),"
+        " 0.0, 0.0, 1.0, (0.1, 10.0, 2.2))\n"
+        "segs = [(1.0, 1.0, 30.0, 20.0), (3.0, 30.0, 31.0, 2.0), (0.5, 0.5, 0.6, 0.9)]\n"
+        "fast = [kernels.fast.trace_fraction(t, *s) for s in segs]\n"
+        "pure = [kernels.PYTHON['trace_fraction'](t, *s) for s in segs]\n"
+        "print(json.dumps({'engine': kernels.ENGINE, 'fast': fast, 'pure': pure}))\n")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          timeout=600, env=env)
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    assert out["engine"] == "jit"
+    np.testing.assert_allclose(out["fast"], out["pure"], rtol=1e-12)
+    (marker,) = (cache / "garsa_ompl").glob("_garsa_kernels_*.failed")
+    assert "pycc" in marker.read_text()

@@ -41,7 +41,8 @@ def test_plotting_leaves_the_process_matplotlib_state_alone(tmp_path):
 
     code = ("import sys, matplotlib; matplotlib.use('svg'); "
             "from garsa_ompl import build_network, read_geojson; "
-            "from garsa_ompl.io.bundled import bundled_map; from garsa_ompl.app.plot import plot_assessment; "
+            "from garsa_ompl.io.bundled import bundled_map; "
+            "from garsa_ompl.app.plot import plot_assessment; "
             "net = build_network(read_geojson(bundled_map())); "
             f"plot_assessment(net, None, {str(tmp_path / 'n.png')!r}); "
             "print(matplotlib.get_backend(), 'matplotlib.pyplot' in sys.modules)")

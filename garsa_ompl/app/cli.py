@@ -181,12 +181,18 @@ def _ship_options(sp: argparse.ArgumentParser) -> None:
                     "or 'pianc': half the ship's PIANC one-way channel width")
 
 
+def _ends(sp: argparse.ArgumentParser) -> None:
+    """--start and --goal as X,Y in the map's CRS (default: the map's own, where it has them)."""
+    for end in ("start", "goal"):
+        sp.add_argument(f"--{end}", type=_point, help="X,Y in the map's CRS (lon,lat for "
+                        "RFC 7946)")
+
+
 def _assess_parser(sub: Any) -> None:
     a = sub.add_parser("assess", help="rank every candidate route between start and goal")
     _map_options(a)
     _ship_options(a)
-    a.add_argument("--start", type=_point, help="X,Y in the map's CRS (lon,lat for RFC 7946)")
-    a.add_argument("--goal", type=_point, help="X,Y in the map's CRS (lon,lat for RFC 7946)")
+    _ends(a)
     a.add_argument("--max-routes", type=int, default=DEFAULT_MAX_ROUTES,
                    help="cap on enumerated routes, shortest first (default %(default)s)")
     a.add_argument("--all-variants", action="store_true", help="list every route, also those "
@@ -242,8 +248,7 @@ def _report_parser(sub: Any) -> None:
     rp = sub.add_parser("report", help="write a self-contained HTML report")
     _map_options(rp)
     _ship_options(rp)
-    rp.add_argument("--start", type=_point, help="X,Y in the map's CRS")
-    rp.add_argument("--goal", type=_point, help="X,Y in the map's CRS")
+    _ends(rp)
     rp.add_argument("--iterations", type=int, default=1500, help="OMPL iterations")
     rp.add_argument("--out", type=Path, required=True, help="output folder")
 

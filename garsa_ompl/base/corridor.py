@@ -4,7 +4,7 @@ The corridor is the union of the maximal inscribed discs along the route (radius
 sample's clearance, capped at a few xi), each shrunk by the ship's half beam: the room the
 ship's centre has without leaving the route's own sub-waterways. A planner restricted to it
 refines the SPI-best route and cannot jump to another topology (another side of an island, a
-narrow shortcut). The discs are :class:`~garsa_ompl.field.width_field.CorridorDiscs`; the field built with
+narrow shortcut). The discs are :class:`~garsa_ompl.field.CorridorDiscs`; the field built with
 them (``WidthField.from_network(net, corridor=discs)``) holds the corridor's signed distance
 (exact outside, a lower bound inside, 1-Lipschitz), so membership is an O(1) lookup and motion
 checks step by the distance to the corridor's edge as they do for the shore.

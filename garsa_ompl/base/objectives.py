@@ -226,7 +226,10 @@ class ObjectiveFactory(Protocol):
 @runtime_checkable
 class PathCostObjective(Protocol):
     """An objective that can also price a polyline in local metres: ``plan()`` then judges
-    the route's own polyline and the leg joins by it (and releases its scratch state)."""
+    the route's own polyline and the leg joins by it (and releases its scratch state).
+    ``unit`` is the metres per state coordinate it was made for."""
+
+    unit: float
 
     def path_cost(self, xy: np.ndarray) -> float: ...
 

@@ -1,11 +1,11 @@
 """One scorer for any path in water, whatever produced it: length, clearance, DWC, SPI, turns.
 
 Clearances are exact (shapely, against the water polygon); the DWC of the cross-sections the
-path passes is the largest ridge disc containing each point (:func:`~garsa_ompl.field.width_field.ridge_dwc`);
-the SPI uses the same resampling as routes: the midpoints of ``ceil(L / ds)`` equal steps.
-The *clearance SPI* is eq. 9 with ``min(c(s), W(s))`` in place of ``W(s)``: what the ship's
-own clearance makes of the cross-sections it sails through (on the ridge ``c = W`` and it is the
-route's SPI; off the ridge it is lower).
+path passes is the largest ridge disc containing each point
+(:func:`~garsa_ompl.field.width_field.ridge_dwc`); the SPI uses the same resampling as routes:
+the midpoints of ``ceil(L / ds)`` equal steps. The *clearance SPI* is eq. 9 with ``min(c(s),
+W(s))`` in place of ``W(s)``: what the ship's own clearance makes of the cross-sections it sails
+through (on the ridge ``c = W`` and it is the route's SPI; off the ridge it is lower).
 """
 
 from __future__ import annotations

@@ -7,7 +7,7 @@ depends on. Both loops are written once, over flat *tables*; with numba installe
 :mod:`garsa_ompl.field.aot`, else by numba's JIT), otherwise they run as plain Python over lists.
 Every version computes the same numbers.
 
-A table is a tiled node grid (the layout of :class:`~garsa_ompl.field.width_field.WidthField`): square
+A table is a tiled node grid (the layout of :class:`~garsa_ompl.field.WidthField`): square
 tiles of ``T`` cells (``T + 1`` nodes a side, neighbours sharing their edge nodes) are stored
 only where the field was computed; the others are off the grid. Layout, all float64:
 

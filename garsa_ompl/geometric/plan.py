@@ -2,16 +2,17 @@
 
 The route is the best-ranked one the ship fits (minimum DWC at least its ``min_clearance``).
 What the route offers the ship is ``c_offer = min(xi, the route's min DWC, the clearance of the
-start, the clearance of the goal)``; every state of the path must keep ``max(min_clearance,
-keep * c_offer)`` from the shore (``keep`` 0.8 by default; in the corridor only: without it,
-the ship's ``min_clearance`` alone), so the path keeps the clearance its route offers. The
-width field covers only the route's corridor (:class:`~garsa_ompl.field.width_field.CorridorDiscs`) at a
+start, the clearance of the goal)``; every state of the path must keep ``max(min_clearance, keep
+* c_offer)`` from the shore (``keep`` 0.8 by default; in the corridor only: without it, the
+ship's ``min_clearance`` alone), so the path keeps the clearance its route offers. The width
+field covers only the route's corridor (:class:`~garsa_ompl.field.CorridorDiscs`) at a
 resolution chosen from ``c_offer`` (a tenth of it, 0.5-5 m; the field's error bound is its
 resolution), so memory grows with the corridor's area, not with the chart's; a grid past
-:data:`~garsa_ompl.field.width_field.MAX_NODES` nodes is refused up front. States are restricted to the corridor
-(:class:`~garsa_ompl.base.CorridorValidityChecker`, unless ``corridor=False``); the objective
-is :class:`~garsa_ompl.base.DynamicWidthObjective`. OMPL works in kilometres (``UNIT``): OMPL
-2.0.1's AORRTC loses its neighbours to float rounding at coordinates of thousands of units.
+:data:`~garsa_ompl.field.width_field.MAX_NODES` nodes is refused up front. States are restricted
+to the corridor (:class:`~garsa_ompl.base.CorridorValidityChecker`, unless ``corridor=False``);
+the objective is :class:`~garsa_ompl.base.DynamicWidthObjective`. OMPL works in kilometres
+(``UNIT``): OMPL 2.0.1's AORRTC loses its neighbours to float rounding at coordinates of
+thousands of units.
 
 The solution is shortcut by OMPL's ``PathSimplifier`` (which uses the same motion validator, so
 it stays valid). In the corridor with the DWC objective, the route's own polyline (simplified

@@ -18,17 +18,9 @@ from typing import Any
 import numpy as np
 import shapely
 
-from ..errors import MapError
-from ..ship import DEFAULT_AIR_MARGIN_M, DEFAULT_UKC_M
+from ..errors import MapError, ParameterError
 from ..water import charts
-from ..water.charts import (
-    DEFAULT_HAZARD_BUFFER_M,
-    DEFAULT_STRUCTURE_BUFFER_M,
-    CellLayers,
-    ChartedOverhead,
-    ChartedTraffic,
-    chart_water,
-)
+from ..water.charts import CellLayers, ChartedOverhead, ChartedTraffic, ChartRules, chart_water
 from ..water.traffic import LANE, ZONE
 from ..water.waterway import Waterway
 
@@ -248,22 +240,15 @@ def read_cell(cell: EncCell) -> CellLayers:
         overheads=_overheads(cell.path), traffic=_traffic(cell.path))
 
 
-def read_enc(
-    paths: str | Path | Sequence[str | Path],
-    draft: float,
-    ukc: float = DEFAULT_UKC_M,
-    hazard_buffer: float = DEFAULT_HAZARD_BUFFER_M,
-    structure_buffer: float = DEFAULT_STRUCTURE_BUFFER_M,
-    air_draft: float | None = None,
-    air_margin: float = DEFAULT_AIR_MARGIN_M,
-    bridge_openings: bool = False,
-    tide: float = 0.0,
-) -> Waterway:
-    """Navigable water for a ship of ``draft`` (m) from S-57 cells, update files or folders
-    (see :func:`garsa_ompl.water.charts.chart_water` for the rules and parameters)."""
-    rules = dict(draft=draft, ukc=ukc, hazard_buffer=hazard_buffer,
-                 structure_buffer=structure_buffer, air_draft=air_draft,
-                 air_margin=air_margin, bridge_openings=bridge_openings, tide=tide)
-    charts.check_rules(**rules)  # before any file is read
+def read_enc(paths: str | Path | Sequence[str | Path], draft: float,
+             **rules: Any) -> Waterway:
+    """Navigable water for a ship of ``draft`` (m) from S-57 cells, update files or folders;
+    ``rules`` are the other fields of :class:`~garsa_ompl.water.charts.ChartRules` (``ukc``,
+    ``hazard_buffer``, ``structure_buffer``, ``air_draft``, ``air_margin``,
+    ``bridge_openings``, ``tide``), checked before any file is read."""
+    try:
+        chart = ChartRules(draft, **rules)
+    except TypeError as exc:
+        raise ParameterError(f"read_enc: {exc}") from None
     cells = find_cells(path_list(paths))
-    return chart_water([read_cell(c) for c in cells], **rules)  # type: ignore[arg-type]
+    return chart_water([read_cell(c) for c in cells], chart)

@@ -109,21 +109,43 @@ class CellLayers:
     traffic: list[ChartedTraffic] = field(default_factory=list)
 
 
-def check_rules(draft: float, ukc: float, hazard_buffer: float, structure_buffer: float,
-                air_draft: float | None, air_margin: float, bridge_openings: bool,
-                tide: float) -> None:
-    """ParameterError for a chart rule's parameter out of its range (see :func:`chart_water`)."""
-    for name, val, positive in (("draft", draft, True), ("ukc", ukc, False),
-                                ("hazard_buffer", hazard_buffer, False),
-                                ("structure_buffer", structure_buffer, False)):
-        if not math.isfinite(val) or val < 0 or (positive and val == 0):
-            raise ParameterError(f"{name} must be {'> 0' if positive else '>= 0'} m, got {val}")
-    if air_draft is not None and not (math.isfinite(air_draft) and air_draft > 0):
-        raise ParameterError(f"air draft must be > 0 m, got {air_draft}")
-    if not (math.isfinite(air_margin) and air_margin >= 0):
-        raise ParameterError(f"air margin must be >= 0 m, got {air_margin}")
-    if not math.isfinite(tide):
-        raise ParameterError(f"tide must be a finite height in m, got {tide}")
+@dataclass(frozen=True)
+class ChartRules:
+    """What makes charted water navigable for one ship, validated on construction: its
+    ``draft`` and under-keel clearance ``ukc`` (m), the safety radii round hazards and round
+    structures and land lines (m), its ``air_draft`` (m above the waterline; None: overhead
+    structures are not checked) with ``air_margin`` (m), whether opening bridges open
+    (``bridge_openings``), and the height of tide at passage (``tide``, m, added to every
+    charted depth)."""
+
+    draft: float
+    ukc: float = DEFAULT_UKC_M
+    hazard_buffer: float = DEFAULT_HAZARD_BUFFER_M
+    structure_buffer: float = DEFAULT_STRUCTURE_BUFFER_M
+    air_draft: float | None = None
+    air_margin: float = DEFAULT_AIR_MARGIN_M
+    bridge_openings: bool = False
+    tide: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name, val, positive in (("draft", self.draft, True), ("ukc", self.ukc, False),
+                                    ("hazard_buffer", self.hazard_buffer, False),
+                                    ("structure_buffer", self.structure_buffer, False)):
+            if not math.isfinite(val) or val < 0 or (positive and val == 0):
+                raise ParameterError(f"{name} must be {'> 0' if positive else '>= 0'} m, "
+                                     f"got {val}")
+        air = self.air_draft
+        if air is not None and not (math.isfinite(air) and air > 0):
+            raise ParameterError(f"air draft must be > 0 m, got {air}")
+        if not (math.isfinite(self.air_margin) and self.air_margin >= 0):
+            raise ParameterError(f"air margin must be >= 0 m, got {self.air_margin}")
+        if not math.isfinite(self.tide):
+            raise ParameterError(f"tide must be a finite height in m, got {self.tide}")
+
+    @property
+    def need(self) -> float:
+        """The charted depth (m) the ship needs: draft + UKC less the tide."""
+        return self.draft + self.ukc - self.tide
 
 
 class _Frame:
@@ -150,31 +172,22 @@ def _buffered(geoms: list[Any], radius: float) -> list[Any]:
     return list(shapely.buffer(np.asarray(geoms, dtype=object), radius, quad_segs=4))
 
 
-def chart_water(
-    cells: Sequence[CellLayers],
-    draft: float,
-    ukc: float = DEFAULT_UKC_M,
-    hazard_buffer: float = DEFAULT_HAZARD_BUFFER_M,
-    structure_buffer: float = DEFAULT_STRUCTURE_BUFFER_M,
-    air_draft: float | None = None,
-    air_margin: float = DEFAULT_AIR_MARGIN_M,
-    bridge_openings: bool = False,
-    tide: float = 0.0,
-) -> Waterway:
-    """Navigable water for a ship of ``draft`` (m) with under-keel clearance ``ukc`` (m).
+def chart_water(cells: Sequence[CellLayers], rules: ChartRules) -> Waterway:
+    """Navigable water of chart cells for a ship under ``rules``: depth areas at least
+    ``draft + ukc`` deep (after the tide), less land, buffered structures and hazards.
 
-    With ``air_draft`` (m, above the waterline), water under a bridge, overhead cable,
-    pipeline or conveyor whose vertical clearance is below ``air_draft + air_margin`` (or is
-    not charted) is not navigable; an opening bridge counts with its closed clearance, or with
-    its open one (VERCOP) when ``bridge_openings``. Vertical clearances are heights above the
-    chart's vertical datum for heights (on US charts, mean high water), not above the water
-    at the time of passage. ``tide`` (m, the height of tide at passage) is added to every
-    charted depth. ``hazard_buffer`` and ``structure_buffer`` (m) are the safety radii round
-    hazards and round structures and land lines.
+    With an air draft, water under a bridge, overhead cable, pipeline or conveyor whose
+    vertical clearance is below ``air_draft + air_margin`` (or is not charted) is not
+    navigable; an opening bridge counts with its closed clearance, or with its open one
+    (VERCOP) with ``bridge_openings``. Vertical clearances are heights above the chart's
+    vertical datum for heights (on US charts, mean high water), not above the water at the
+    time of passage.
     """
-    check_rules(draft, ukc, hazard_buffer, structure_buffer, air_draft, air_margin,
-                bridge_openings, tide)
-    need = draft + ukc - tide
+    draft, ukc, tide = rules.draft, rules.ukc, rules.tide
+    hazard_buffer, structure_buffer = rules.hazard_buffer, rules.structure_buffer
+    air_draft, air_margin = rules.air_draft, rules.air_margin
+    bridge_openings = rules.bridge_openings
+    need = rules.need
     loc = _Frame(cells)
     waters: list[Any] = []
     higher: list[Any] = []  # coverages of the cells of larger scale, as they are done

@@ -110,8 +110,9 @@ class _Elements:
 
 @dataclass
 class MarchAxis:
-    """The march's ridge graph, with the interface of :class:`~garsa_ompl.width.medial_axis.MedialAxis`
-    that the network needs: vertices with clearance, edges with length and stored samples."""
+    """The march's ridge graph, with the interface of
+    :class:`~garsa_ompl.width.medial_axis.MedialAxis` that the network needs: vertices with
+    clearance, edges with length and stored samples."""
 
     vertex_xy: np.ndarray
     vertex_r: np.ndarray
