@@ -18,7 +18,11 @@ from shapely.geometry import shape
 
 from ..errors import MapError, ParameterError, is_number
 from ..ship import DEFAULT_AIR_MARGIN_M, DEFAULT_UKC_M
-from ..water.charts import DEFAULT_HAZARD_BUFFER_M, DEFAULT_STRUCTURE_BUFFER_M
+from ..water.charts import (
+    DEFAULT_BUOY_BUFFER_M,
+    DEFAULT_HAZARD_BUFFER_M,
+    DEFAULT_STRUCTURE_BUFFER_M,
+)
 from ..water.traffic import LANE, ZONE, TrafficArea, bearing_direction, zone_direction
 from ..water.waterway import WGS84, Waterway, collect_polygons
 from .s57 import is_s57, path_list, pyogrio_module, read_enc
@@ -37,6 +41,9 @@ def read_map(
     ship: Any = None,
     bridge_openings: bool = False,
     tide: float = 0.0,
+    buoy_buffer: float = DEFAULT_BUOY_BUFFER_M,
+    through_locks: bool = False,
+    assume_depth: float | None = None,
 ) -> Waterway:
     """Read any supported map, told apart by content.
 
@@ -50,8 +57,14 @@ def read_map(
         (after ``tide``) is not navigable.
     repair : bool
         Repair invalid polygons instead of refusing them.
-    hazard_buffer, structure_buffer : float
-        Charts: safety radius (m) round shallow hazards and round piers and pontoons.
+    hazard_buffer, structure_buffer, buoy_buffer : float
+        Charts: safety radius (m) round shallow hazards, round fixed structures and
+        obstacles (piers, pontoons, dolphins, piles, beacons, ...), and round floating aids.
+    through_locks : bool
+        Charts: lock gates and basins are passable (a basin the ship fits by its charted
+        width, length and depth); otherwise they close the water.
+    assume_depth : float, optional
+        Charts: the depth (m) taken for canals and rivers charted without depth areas.
 
     Returns
     -------
@@ -63,12 +76,14 @@ def read_map(
     overhead structures; ``bridge_openings`` lets opening bridges count as open; ``tide`` (m,
     the height of tide at passage) is added to every charted depth."""
     air_draft, air_margin = None, DEFAULT_AIR_MARGIN_M
+    beam = length = None
     from_ship = ship is not None
     if ship is not None:
         if draft is not None or ukc != DEFAULT_UKC_M:
             raise ParameterError("give the ship or draft/ukc, not both")
         draft, ukc = ship.draft, ship.ukc
         air_draft, air_margin = ship.air_draft, ship.air_margin
+        beam, length = ship.beam, ship.length
     plist = path_list(paths)
     for p in plist:
         if not p.exists():
@@ -82,7 +97,9 @@ def read_map(
             raise ParameterError(f"{plist[0]}: {what} needs the ship's draft (--draft M)")
         return read_enc(plist, draft, ukc=ukc, hazard_buffer=hazard_buffer,
                         structure_buffer=structure_buffer, air_draft=air_draft,
-                        air_margin=air_margin, bridge_openings=bridge_openings, tide=tide)
+                        air_margin=air_margin, bridge_openings=bridge_openings, tide=tide,
+                        buoy_buffer=buoy_buffer, through_locks=through_locks, beam=beam,
+                        length=length, assume_depth=assume_depth)
     if draft is not None and not from_ship:  # a ship's own draft is simply not needed
         raise ParameterError(f"{plist[0]}: --draft applies to S-57 charts only")
     if len(plist) != 1:

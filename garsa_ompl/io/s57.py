@@ -8,8 +8,10 @@ record), not by its name.
 
 from __future__ import annotations
 
+import functools
 import math
 import re
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -20,7 +22,15 @@ import shapely
 
 from ..errors import MapError, ParameterError
 from ..water import charts
-from ..water.charts import CellLayers, ChartedOverhead, ChartedTraffic, ChartRules, chart_water
+from ..water.charts import (
+    CellLayers,
+    ChartedLock,
+    ChartedObstacle,
+    ChartedOverhead,
+    ChartedTraffic,
+    ChartRules,
+    chart_water,
+)
 from ..water.traffic import LANE, ZONE
 from ..water.waterway import Waterway
 
@@ -101,7 +111,8 @@ def find_cells(paths: Sequence[str | Path]) -> list[EncCell]:
 @dataclass(frozen=True)
 class Layer:
     """One layer of a cell: geometries (shapely, lon/lat; None where a feature has none) and
-    its attribute columns by name."""
+    its attribute columns by name (looked up in either case: Inland ENC spells some of
+    S-57's attributes in lower case)."""
 
     geometries: np.ndarray
     columns: dict[str, np.ndarray]
@@ -112,6 +123,8 @@ class Layer:
     def column(self, name: str) -> np.ndarray:
         """An attribute as an object array (None where the layer has no such attribute)."""
         col = self.columns.get(name)
+        if col is None:
+            col = self.columns.get(name.lower(), self.columns.get(name.upper()))
         return col if col is not None else np.full(len(self), None, dtype=object)
 
     def numbers(self, name: str) -> np.ndarray:
@@ -131,17 +144,57 @@ def _number(value: Any) -> float:
     return out
 
 
-def read_layer(path: Path, name: str) -> Layer:
-    """One layer of a cell (empty when the cell has no such layer)."""
+def _layer_index(path: Path) -> dict[str, int]:
+    """The cell's layers by their exact name (GDAL looks names up regardless of case, and
+    Inland ENC has ``bridge`` beside S-57's ``BRIDGE``: layers are read by index)."""
     try:
-        meta, _, wkb, fields = pyogrio_module().raw.read(path, layer=name)
+        stat = path.stat()
+    except OSError as exc:
+        raise MapError(f"{path}: cannot read the S-57 cell ({exc.strerror})") from None
+    return _listed(path, stat.st_mtime_ns, stat.st_size)
+
+
+@functools.lru_cache(maxsize=64)
+def _listed(path: Path, mtime_ns: int, size: int) -> dict[str, int]:
+    try:
+        listed = pyogrio_module().list_layers(path)
     except MapError:
         raise
-    except Exception:  # layer absent from this cell
+    except Exception as exc:
+        raise MapError(f"{path}: cannot read the S-57 cell ({exc})") from None
+    return {str(row[0]): k for k, row in enumerate(listed)}
+
+
+def read_layer(path: Path, name: str) -> Layer:
+    """One layer of a cell, by its exact name (empty when the cell has no such layer)."""
+    index = _layer_index(Path(path)).get(name)
+    if index is None:
         return Layer(np.empty(0, dtype=object), {})
+    with warnings.catch_warnings():  # GDAL's notes on attributes outside its schema
+        warnings.simplefilter("ignore", RuntimeWarning)
+        try:
+            meta, _, wkb, fields = pyogrio_module().raw.read(path, layer=index)
+        except MapError:
+            raise
+        except Exception as exc:
+            raise MapError(f"{Path(path).name}: cannot read layer {name} ({exc})") from None
     columns = {str(c): np.asarray(f, dtype=object) for c, f in zip(meta["fields"], fields,
                                                                    strict=True)}
     return Layer(shapely.from_wkb(wkb), columns)
+
+
+def read_class(path: Path, name: str) -> Layer:
+    """An S-57 object class of a cell, with the Inland ENC class of the same meaning and a
+    lower-case name (``bridge`` beside ``BRIDGE``, ``lokbsn`` beside ``LOKBSN``) appended."""
+    layer = read_layer(path, name)
+    inland = read_layer(path, name.lower()) if name.lower() != name else None
+    if inland is None or len(inland) == 0:
+        return layer
+    if len(layer) == 0:
+        return inland
+    names = {k.upper() for k in layer.columns} | {k.upper() for k in inland.columns}
+    columns = {k: np.concatenate([layer.column(k), inland.column(k)]) for k in names}
+    return Layer(np.concatenate([layer.geometries, inland.geometries]), columns)
 
 
 def _dsid(path: Path) -> dict[str, Any]:
@@ -167,7 +220,7 @@ def _category_set(value: Any) -> set[int]:
 def _overheads(path: Path) -> list[ChartedOverhead]:
     out = []
     for name in charts.OVERHEAD_LAYERS:
-        layer = read_layer(path, name)
+        layer = read_class(path, name)
         objnam, cats = layer.column("OBJNAM"), layer.column("CATBRG")
         clear = {c: layer.numbers(c) for c in ("VERCLR", "VERCCL", "VERCOP", "VERCSA")}
         for k in np.flatnonzero(layer.present()):
@@ -178,10 +231,52 @@ def _overheads(path: Path) -> list[ChartedOverhead]:
     return out
 
 
+def _obstacles(path: Path) -> list[ChartedObstacle]:
+    """Every charted object a hull can strike (see ``charts.FIXED_OBSTACLES`` and
+    ``charts.FLOATING_OBSTACLES``), points, lines and areas alike."""
+    out = []
+    for name in (*charts.FIXED_OBSTACLES, *charts.FLOATING_OBSTACLES):
+        layer = read_class(path, name)
+        if len(layer) == 0:
+            continue
+        objnam = layer.column("OBJNAM")
+        category = {attr: layer.column(attr) for attr in charts.CATEGORY_OF.get(name, ())}
+        for k in np.flatnonzero(layer.present()):
+            cats = {attr: _category_set(col[k]) for attr, col in category.items()}
+            label, floating = charts.obstacle_kind(name, cats)
+            out.append(ChartedObstacle(layer.geometries[k], name, label, floating,
+                                       objnam[k] or None))
+    return out
+
+
+def _gates(path: Path) -> list[ChartedObstacle]:
+    """Gates (GATCON): lock gates, flood barrage gates, caissons, sluices."""
+    layer = read_class(path, "GATCON")
+    objnam, catgat = layer.column("OBJNAM"), layer.column("CATGAT")
+    return [ChartedObstacle(layer.geometries[k], "GATCON",
+                            charts.gate_kind(_category_set(catgat[k])), False,
+                            objnam[k] or None)
+            for k in np.flatnonzero(layer.present())]
+
+
+def _locks(path: Path) -> list[ChartedLock]:
+    """Lock basins (LOKBSN, Inland ENC ``lokbsn``) with their charted length, width and
+    depth (m; NaN where not charted)."""
+    layer = read_class(path, "LOKBSN")
+    objnam = layer.column("OBJNAM")
+    length = np.fmin(layer.numbers("HORLEN"), layer.numbers("horcll"))
+    width = np.fmin(np.fmin(layer.numbers("HORWID"), layer.numbers("horclw")),
+                    layer.numbers("HORCLR"))
+    depth = layer.numbers("DRVAL1")
+    return [ChartedLock(layer.geometries[k], objnam[k] or None, float(length[k]),
+                        float(width[k]), float(depth[k]))
+            for k in np.flatnonzero(_polygonal(layer.geometries))]
+
+
 def _traffic(path: Path) -> list[ChartedTraffic]:
     out = []
     for name, kind in (("TSSLPT", LANE), ("TSEZNE", ZONE)):
-        layer = read_layer(path, name)
+        layer = read_class(path, name)
         orient, objnam, inform = (layer.numbers("ORIENT"), layer.column("OBJNAM"),
                                   layer.column("INFORM"))
         for k in np.flatnonzero(_polygonal(layer.geometries)):
@@ -202,7 +297,7 @@ def read_cell(cell: EncCell) -> CellLayers:
                        f"{len(cell.updates)}: update files out of sequence")
     depth_geoms, depth_min = [], []
     for name in charts.DEPTH_LAYERS:
-        layer = read_layer(cell.path, name)
+        layer = read_class(cell.path, name)
         polys = _polygonal(layer.geometries)
         depth_geoms.extend(layer.geometries[polys])
         depth_min.extend(layer.numbers("DRVAL1")[polys])
@@ -211,24 +306,26 @@ def read_cell(cell: EncCell) -> CellLayers:
     land: list[Any] = []  # land as charted
     structures: list[Any] = []  # structures, land lines and points
     for name in charts.LAND_LAYERS + charts.STRUCTURE_LAYERS:
-        layer = read_layer(cell.path, name)
+        layer = read_class(cell.path, name)
         g = layer.geometries[layer.present()]
         area = _polygonal(g) & (name in charts.LAND_LAYERS)
         land.extend(g[area])
         structures.extend(g[~area])
     hazards: list[Any] = []
     hazard_depth: list[float] = []
+    hazard_layer: list[str] = []
     for name in charts.HAZARD_LAYERS:
-        layer = read_layer(cell.path, name)
+        layer = read_class(cell.path, name)
         keep = layer.present()
         hazards.extend(layer.geometries[keep])
         hazard_depth.extend(layer.numbers("VALSOU")[keep])
+        hazard_layer.extend([name] * int(keep.sum()))
     cov = read_layer(cell.path, "M_COVR")
     catcov = cov.numbers("CATCOV")
     coverage = [g for g, c in zip(cov.geometries, catcov, strict=True)
                 if g is not None and c == 1]
     fairways = [g for name in charts.FAIRWAY_LAYERS + charts.TRACK_LAYERS
-                for g in read_layer(cell.path, name).geometries if g is not None]
+                for g in read_class(cell.path, name).geometries if g is not None]
     return CellLayers(
         name=cell.path.name, band=int(dsid.get("DSID_INTU") or 0),
         depth_areas=np.asarray(depth_geoms, dtype=object),
@@ -236,8 +333,15 @@ def read_cell(cell: EncCell) -> CellLayers:
         land=land, structures=structures,
         hazards=np.asarray(hazards, dtype=object),
         hazard_depth=np.asarray(hazard_depth, dtype=float),
+        hazard_layer=np.asarray(hazard_layer, dtype=object),
         coverage=coverage, fairways=fairways,
-        overheads=_overheads(cell.path), traffic=_traffic(cell.path))
+        overheads=_overheads(cell.path), traffic=_traffic(cell.path),
+        obstacles=_obstacles(cell.path), gates=_gates(cell.path), locks=_locks(cell.path),
+        axes=[g for g in read_class(cell.path, "wtwaxs").geometries
+              if g is not None and not g.is_empty],
+        undepthed=[g for name in charts.UNDEPTHED_LAYERS
+                   for g in read_class(cell.path, name).geometries
+                   if g is not None and g.geom_type in ("Polygon", "MultiPolygon")])
 
 
 def read_enc(paths: str | Path | Sequence[str | Path], draft: float,

@@ -21,7 +21,7 @@ from pyproj.database import query_utm_crs_info
 from shapely.geometry import MultiPolygon, Polygon
 
 from ..errors import GeometryError, MapError, ParameterError, PointError
-from .overheads import Overhead
+from .structures import Lock, Overhead
 from .traffic import TrafficArea, TrafficRules
 
 WGS84 = CRS.from_epsg(4326)
@@ -79,6 +79,8 @@ class ChartExplanation(Protocol):
 
     def refused_areas(self, water: Any, simplify_m: float = 2.0) -> list[tuple[Any, str]]: ...
 
+    def summary(self) -> str: ...
+
 
 @dataclass(frozen=True)
 class Waterway:
@@ -100,6 +102,10 @@ class Waterway:
     fairways: Any = None
     #: Traffic separation scheme lanes and separation zones (``traffic.TrafficArea``, local m).
     traffic: tuple[TrafficArea, ...] = ()
+    #: Locks a ship may pass (charts, ``through_locks``), local m.
+    locks: tuple[Lock, ...] = ()
+    #: Charted waterway axes (Inland ENC ``wtwaxs``), local m, or None.
+    axes: Any = None
 
     def __post_init__(self) -> None:
         shapely.prepare(self.water)

@@ -1,5 +1,6 @@
-"""Charted overhead structures (bridges, cables, pipelines, conveyors) and why one stops a
-ship: its vertical clearance against the air draft and margin."""
+"""Charted structures a passage meets, in local metres: overhead structures (bridges, cables,
+pipelines, conveyors) and why one stops a ship, locks a ship may pass, and the barriers the
+chart rules cut out of the water, each with the reason a user reads."""
 
 from __future__ import annotations
 
@@ -34,3 +35,25 @@ class Overhead:
             text += (f" (it opens to {self.open_clearance:g} m: --bridge-openings)"
                      if self.open_clearance >= air_draft + margin else "")
         return text
+
+
+@dataclass(frozen=True)
+class Lock:
+    """A lock a ship may pass (``--through-locks``): its basin, or its gates grouped, in local
+    metres, with its name where charted."""
+
+    geometry: Any
+    name: str | None
+    #: "lock basin" or "lock gates"
+    kind: str
+
+
+@dataclass(frozen=True)
+class Barrier:
+    """Something the chart rules cut out of the water (local m, with its safety buffer):
+    ``reason`` says what and why ("within the 3 m --structure-buffer of a pile 'P 4'"),
+    ``group`` is the kind it is shown and counted under ("pile")."""
+
+    geometry: Any
+    reason: str
+    group: str
