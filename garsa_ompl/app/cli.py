@@ -39,10 +39,14 @@ from ..io.records import (
     waypoints,
 )
 from ..network.graph import DEFAULT_PRUNE_MIN_M, DEFAULT_PRUNE_RATIO, RouteNetwork, build_network
-from ..network.routes import DEFAULT_MAX_ROUTES, Assessment, assess
+from ..network.routes import DEFAULT_MAX_ROUTES, Assessment, assess, route_limit
 from ..network.spi import DEFAULT_XI_M, check_xi, spi_text
 from ..ship import DEFAULT_AIR_MARGIN_M, DEFAULT_UKC_M, ShipProfile
-from ..water.charts import DEFAULT_HAZARD_BUFFER_M, DEFAULT_STRUCTURE_BUFFER_M
+from ..water.charts import (
+    DEFAULT_BUOY_BUFFER_M,
+    DEFAULT_HAZARD_BUFFER_M,
+    DEFAULT_STRUCTURE_BUFFER_M,
+)
 from ..water.waterway import DEFAULT_TOLERANCE_M, Waterway
 
 PROG = "garsa-ompl"
@@ -149,7 +153,18 @@ def _map_options(sp: argparse.ArgumentParser) -> None:
     sp.add_argument("--hazard-buffer", type=float, default=DEFAULT_HAZARD_BUFFER_M,
                     help="ENC: safety radius round shallow hazards (m, default %(default)s)")
     sp.add_argument("--structure-buffer", type=float, default=DEFAULT_STRUCTURE_BUFFER_M,
-                    help="ENC: buffer round piers and pontoons (m, default %(default)s)")
+                    help="ENC: safety radius round fixed structures and objects in the water "
+                    "(piers, pontoons, dolphins, piles, beacons, platforms, pylons, dams; m, "
+                    "default %(default)s)")
+    sp.add_argument("--buoy-buffer", type=float, default=DEFAULT_BUOY_BUFFER_M,
+                    help="ENC: safety radius round floating aids (buoys, light floats and "
+                    "vessels, mooring buoys; m, default %(default)s: a buoy swings round its "
+                    "sinker)")
+    sp.add_argument("--through-locks", action="store_true", help="ENC: pass locks (lock "
+                    "gates open; a lock basin the ship fits by its charted width, length and "
+                    "depth is water); without it gates and lock basins close the water")
+    sp.add_argument("--assume-depth", type=float, help="ENC: take canals and rivers charted "
+                    "without depth areas as this deep (m; default: not navigable)")
     sp.add_argument("--layer", help="GIS file: the layer holding the water polygons")
     sp.add_argument("--where", help="GIS file: OGR SQL filter, e.g. \"natural = 'water'\"")
     sp.add_argument("--ds", type=float, default=1.0, help="sample spacing along the ridge "
@@ -168,6 +183,8 @@ def _map_options(sp: argparse.ArgumentParser) -> None:
     sp.add_argument("--repair", action="store_true", help="repair invalid polygons "
                     "instead of rejecting them")
     sp.add_argument("--geojson", type=Path, help="write features (GeoJSON, map CRS)")
+    sp.add_argument("--verbose", action="store_true", help="print what the chart rules cut "
+                    "and repaired, and the time of each stage")
 
 
 def _ship_options(sp: argparse.ArgumentParser) -> None:
@@ -176,6 +193,8 @@ def _ship_options(sp: argparse.ArgumentParser) -> None:
                     help="ship beam (m, default %(default)s)")
     sp.add_argument("--margin", type=float, default=ShipProfile.margin,
                     help="clearance beyond half the beam (m, default %(default)s)")
+    sp.add_argument("--length", type=float, default=ShipProfile.length,
+                    help="ship length (m, default %(default)s; checked against locks)")
     sp.add_argument("--xi", type=_xi_arg, default=DEFAULT_XI_M,
                     help="DWC threshold of the SPI (m, default %(default)s, the paper's), "
                     "or 'pianc': half the ship's PIANC one-way channel width")
@@ -222,7 +241,6 @@ def _plan_parser(sub: Any) -> None:
                     "--seed; bounded by --time too, 600 s when --time is not given)")
     pl.add_argument("--keep", type=float, help="fraction of the clearance the route offers "
                     f"that every point of the path keeps (default {keep})")
-    pl.add_argument("--verbose", action="store_true", help="print the time of each stage")
     pl.add_argument("--seed", type=int, help="OMPL random seed")
     pl.add_argument("--prefer-fairways", action="store_true", help="ENC: water in fairways "
                     "and along recommended tracks costs less (the planner leans towards them)")
@@ -283,7 +301,12 @@ def _load(args: argparse.Namespace, stages: Stages | None = None) -> tuple[Water
         waterway = read_map(paths, ship=_ship(args), repair=args.repair, layer=args.layer,
                             where=args.where, hazard_buffer=args.hazard_buffer,
                             structure_buffer=args.structure_buffer,
-                            bridge_openings=args.bridge_openings, tide=args.tide)
+                            bridge_openings=args.bridge_openings, tide=args.tide,
+                            buoy_buffer=args.buoy_buffer, through_locks=args.through_locks,
+                            assume_depth=args.assume_depth)
+    chart = waterway.chart
+    if args.verbose and chart is not None and chart.summary():
+        print(f"{PROG}: chart: {chart.summary()}", file=sys.stderr)
     with stages("network"):
         net = build_network(waterway, ds=args.ds, tolerance=args.tolerance,
                             prune_ratio=args.prune_ratio, prune_min_m=args.prune_min,
@@ -293,13 +316,14 @@ def _load(args: argparse.Namespace, stages: Stages | None = None) -> tuple[Water
 
 def _ship(args: argparse.Namespace) -> ShipProfile:
     """The one ShipProfile of a run, from --beam, --margin, --draft and --ukc."""
-    for name in ("beam", "margin", "draft", "ukc", "air_draft", "air_margin"):
+    for name in ("beam", "margin", "length", "draft", "ukc", "air_draft", "air_margin"):
         val = getattr(args, name, None)
         if val is not None and not math.isfinite(val):
             raise ParameterError(f"--{name} must be a finite number, got {val}")
     try:
         return ShipProfile(beam=getattr(args, "beam", ShipProfile.beam),
                            margin=getattr(args, "margin", ShipProfile.margin),
+                           length=getattr(args, "length", ShipProfile.length),
                            draft=args.draft, ukc=args.ukc, air_draft=args.air_draft,
                            air_margin=args.air_margin)
     except ParameterError as exc:  # name the option, not the field
@@ -336,6 +360,8 @@ def _endpoints(args: argparse.Namespace, waterway: Waterway) -> tuple[tuple[floa
     return (float(s_local[0]), float(s_local[1])), (float(g_local[0]), float(g_local[1]))
 
 
+#: Routes whose narrowest point the table explains.
+LIMITS_SHOWN = 5
 #: File types ``--plot`` writes (matplotlib's, by suffix).
 PLOT_SUFFIXES = (".png", ".pdf", ".svg", ".jpg", ".jpeg", ".eps", ".ps", ".tif", ".tiff",
                  ".webp")
@@ -476,6 +502,9 @@ def _cmd_plan(args: argparse.Namespace) -> int:
             f"{100 * share:.0f}% of the path where the channel is narrower than 2 xi "
             f"({2 * xi:g} m) lies on its starboard half (the route offers it "
             f"{res.c_offer:.1f} m)"))
+    locks = waterway.locks_on(res.xy)
+    if locks:
+        print(f"locks: the path passes {len(locks)}: " + "; ".join(locks))
     if waterway.traffic:
         rules = waterway.traffic_rules
         for area, dev in rules.passages(res.xy):
@@ -615,6 +644,19 @@ def _print_table(waterway: Waterway, net: RouteNetwork, result: Assessment, xi: 
     if under:
         print("under: the lowest charted vertical clearance the route passes under (m above "
               "the chart's vertical datum; n/c: not charted)")
+    shown = result.routes[:LIMITS_SHOWN]
+    for i, r in enumerate(shown):
+        limit = route_limit(waterway, r)
+        print(f"route {i + 1} is narrowest ({limit.width:.1f} m) at {waterway.where(limit.xy)}: "
+              f"{limit.text}")
+        locks = waterway.locks_on(r.xy)
+        if locks:
+            print(f"route {i + 1} passes {len(locks)} lock{'s' if len(locks) > 1 else ''}: "
+                  + "; ".join(locks))
+        off = waterway.axis_offset(r.xy)
+        if off is not None:
+            print(f"route {i + 1} keeps {off[0]:.0f} m from the charted waterway axis on "
+                  f"average, {off[1]:.0f} m at most")
 
 
 def _join_negative_points(argv: Sequence[str]) -> list[str]:

@@ -10,7 +10,7 @@ import numpy as np
 
 from ..errors import NoRouteError
 from ..network.graph import RouteNetwork
-from ..network.routes import Route, assess
+from ..network.routes import Route, assess, route_limit
 from ..ship import ShipProfile
 from .simplification import valid_simplification
 
@@ -27,10 +27,12 @@ def ship_route(network: RouteNetwork, start: tuple[float, float], goal: tuple[fl
     for route in routes:
         if route.min_dwc >= need:
             return route
-    widest = max(r.min_dwc for r in routes)
+    widest = max(routes, key=lambda r: r.min_dwc)
+    limit = route_limit(network.waterway, widest)
     raise NoRouteError(
         f"no route is wide enough for this ship: it needs a DWC of {need:g} m (half "
-        f"beam + margin), the widest route's narrowest point is {widest:.1f} m")
+        f"beam + margin), the widest route's narrowest point is {limit.width:.1f} m at "
+        f"{network.waterway.where(limit.xy)}, bounded by {limit.text}")
 
 
 def route_polyline(si: Any, xy: np.ndarray, unit: float) -> np.ndarray | None:

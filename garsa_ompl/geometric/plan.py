@@ -48,7 +48,7 @@ from ..evaluation.evaluate import evaluate_path
 from ..field.lane import starboard_clearance, starboard_line, starboard_offer, starboard_share
 from ..field.width_field import CORRIDOR_CAP_XI, RES_MAX, RES_MIN, CorridorDiscs, WidthField
 from ..network.graph import RouteNetwork
-from ..network.routes import Route
+from ..network.routes import Route, route_limit
 from ..polyline import densify, point_at
 from ..ship import ShipProfile
 from ..water.traffic import TrafficRules
@@ -240,8 +240,12 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
             window=None if len(spans) == 1 or discs is None
             else discs.window(4 * field.res, s0, s1),
             first=k == 0, last=last)
-        xy, dt, n, own = _solve_leg(network, field, route, guide, request, leg, required,
-                                    (c_start, c_goal), timings)
+        try:
+            xy, dt, n, own = _solve_leg(network, field, route, guide, request, leg, required,
+                                        (c_start, c_goal), timings)
+        except PlanningError as exc:
+            raise PlanningError(str(exc) + _too_tight(network, route, required, field)) \
+                from None
         xy_parts.append(xy if k == 0 else xy[1:])
         solve_time += dt
         vertices += n
@@ -443,6 +447,20 @@ def _ompl_leg(problem: _Problem, pdef: Any, own_line: np.ndarray, request: PlanR
     return xy, solve_time, vertices, from_route
 
 
+def _too_tight(network: RouteNetwork, route: Route, required: float,
+               field: WidthField) -> str:
+    """Why no time would help, where the route leaves no room: its narrowest point, what
+    bounds it, and what the ship keeps there; "" where the route has room."""
+    room = route.min_dwc - required - field.error_m
+    if room > 0:
+        return "; give it more time or iterations"
+    limit = route_limit(network.waterway, route)
+    return (f": the route is narrowest ({limit.width:.1f} m) at "
+            f"{network.waterway.where(limit.xy)}, bounded by {limit.text}, where the ship "
+            f"keeps {required:.1f} m (+{field.error_m:.1f} m field tolerance); a smaller "
+            "--margin or --keep, or a smaller safety buffer, would make room")
+
+
 def _traffic(network: RouteNetwork, field: WidthField | None = None) -> TrafficRules | None:
     """The waterway's traffic rules, or None where it has no traffic areas (within the
     field's bounds, which bound every state, when ``field`` is given)."""
@@ -513,7 +531,7 @@ def _ompl_solve(si: Any, pdef: Any, objective: Any, request: PlanRequest, leg: _
     if not pdef.hasExactSolution():
         budget = f"{iterations} iterations" if iterations is not None else f"{time_limit:g} s"
         raise PlanningError(f"{planner_name} found no valid path within {budget} "
-                            f"(status: {status}); give it more time or iterations")
+                            f"(status: {status})")
     timings["solve"] = timings.get("solve", 0.0) + solve_time
     t0 = time.perf_counter()
     path = pdef.getSolutionPath()

@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from ..network.graph import RouteNetwork
-from ..network.routes import Assessment, Route
+from ..network.routes import Assessment, Route, route_limit
 from ..network.spi import spi_json
 from ..polyline import arc_length
 from ..water.waterway import Waterway
@@ -21,6 +21,14 @@ M_PER_NM = 1852.0
 
 def _round(xy: np.ndarray, geographic: bool) -> list[list[float]]:
     return np.round(xy, 7 if geographic else 3).tolist()
+
+
+def _limit_field(waterway: Waterway, route: Route) -> dict[str, Any]:
+    """Where the route is narrowest and what bounds it there (``limit``, ``limit_xy`` in the
+    map's CRS)."""
+    limit = route_limit(waterway, route)
+    xy = waterway.to_map(np.array([limit.xy]))[0]
+    return {"limit": limit.text, "limit_xy": _round(xy, waterway.map_crs.is_geographic)}
 
 
 def route_record(waterway: Waterway, route: Route, rank: int) -> dict[str, Any]:
@@ -35,6 +43,10 @@ def route_record(waterway: Waterway, route: Route, rank: int) -> dict[str, Any]:
         **_depth_field(waterway, route),
         **({} if (share := fairway_share(waterway, route.xy)) is None
            else {"fairway_share": round(share, 4)}),
+        **_limit_field(waterway, route),
+        **({"locks": locks} if (locks := waterway.locks_on(route.xy)) else {}),
+        **({} if (off := waterway.axis_offset(route.xy)) is None
+           else {"axis_offset_m": {"mean": round(off[0], 2), "max": round(off[1], 2)}}),
         "geometry": _round(waterway.to_map(route.xy), waterway.map_crs.is_geographic),
     }
 

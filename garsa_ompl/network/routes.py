@@ -191,8 +191,7 @@ def assess(
                              "there is no passage to assess")
     a_start, a_goal = anchor(network, start), anchor(network, goal)
     if ww.part_index(a_start.point) != ww.part_index(a_goal.point):
-        raise NoRouteError("start and goal lie in waters that are not connected"
-                           + _closed_off(ww, a_start.point, a_goal.point))
+        raise NoRouteError(_not_connected(ww, a_start.point, a_goal.point))
     g = attach(network, [(START, a_start), (GOAL, a_goal)])
     rules = ww.traffic_rules if ww.traffic else None
     names, edge_keys, found = _enumerate(g, START, GOAL, max_routes + 1, rules)
@@ -206,15 +205,25 @@ def assess(
                 + "; ".join(rules.describe(xy)))
     if not found:
         raise NoRouteError("start and goal lie in waters that are not connected")
-    truncated = len(found) > max_routes
-    # Streamed: each route is built, scored and assigned to its family, and only each
-    # family's best-ranked variant keeps its geometry (all of them with all_variants).
+    routes, variants = _families(network, g, names, edge_keys, found[:max_routes], xi,
+                                 all_variants)
+    return Assessment(routes, len(found) > max_routes, a_start, a_goal, max_routes,
+                      tuple(bool(d) for d in dominated(routes)), tuple(variants), float(xi))
+
+
+def _families(network: RouteNetwork, g: nx.MultiGraph, names: list[Any],
+              edge_keys: list[tuple[Any, Any, int]], found: list[tuple[list[int], list[int]]],
+              xi: float, all_variants: bool) -> tuple[list[Route], list[int]]:
+    """The routes of ``found`` (node and edge ids, shortest first), one per family (the same
+    winding round every island of a hectare or more) unless ``all_variants``, best first,
+    with each family's number of variants. Streamed: each route is built, scored and
+    assigned to its family, and only each family's best-ranked variant keeps its geometry."""
     points = island_points(network) if not all_variants else np.zeros((0, 2))
     ref: np.ndarray | None = None
     winding: dict[int, np.ndarray] = {}  # per edge id: its pathway's winding, tail to head
     best: dict[Any, Route] = {}
     count: dict[Any, int] = {}
-    for n_found, (path_nodes, path_edges) in enumerate(found[:max_routes]):
+    for n_found, (path_nodes, path_edges) in enumerate(found):
         pieces: list[Pathway] = []
         nodes: list[Any] = [names[path_nodes[0]]]
         angles = np.zeros(len(points))
@@ -240,10 +249,7 @@ def assess(
         if fam not in best or rank_key(route) < rank_key(best[fam]):
             best[fam] = route
     order = sorted(best, key=lambda f: rank_key(best[f]))
-    routes = [best[f] for f in order]
-    variants = [count[f] for f in order]
-    return Assessment(routes, truncated, a_start, a_goal, max_routes,
-                      tuple(bool(d) for d in dominated(routes)), tuple(variants), float(xi))
+    return [best[f] for f in order], [count[f] for f in order]
 
 
 def _route_xy(g: nx.MultiGraph, names: list[Any], keys: list[tuple[Any, Any, int]],
@@ -302,6 +308,42 @@ def _enumerate(g: nx.MultiGraph, source: Any, target: Any, limit: int,
                                   index[source], index[target],
                                   direction=_directions(g, keys, rules))
     return names, keys, [(nodes, edges) for _, nodes, edges in itertools.islice(paths, limit)]
+
+
+def _not_connected(ww: Waterway, start: tuple[float, float],
+                   goal: tuple[float, float]) -> str:
+    """The refusal of a passage between two waters: what closes them off, and where."""
+    text = "start and goal lie in waters that are not connected"
+    closed = _closed_off(ww, start, goal)
+    if closed:
+        return text + closed
+    return f"{text}: {ww.separation(start, goal)}"
+
+
+@dataclass(frozen=True)
+class RouteLimit:
+    """Where a route is narrowest and what bounds the water there: ``xy`` (local m) the
+    narrowest sample, ``width`` its DWC (m), ``reasons`` what lies beyond each side."""
+
+    xy: tuple[float, float]
+    width: float
+    reasons: tuple[str, ...]
+
+    @property
+    def text(self) -> str:
+        """The reasons in one phrase."""
+        return "; ".join(self.reasons)
+
+
+def route_limit(waterway: Waterway, route: Route) -> RouteLimit:
+    """Where ``route`` is narrowest (its min-DWC sample) and what bounds the water on each
+    side there, in a chart's words where the map is one (its depth, a named obstacle, a
+    hazard's buffer, a lock) — what to dredge, wait for, or have opened."""
+    k = int(np.argmin(route.width))
+    xy = (float(route.xy[k, 0]), float(route.xy[k, 1]))
+    width = float(route.width[k])
+    sides = waterway.limits_at(xy, width)
+    return RouteLimit(xy, width, tuple(dict.fromkeys(why for why, _ in sides)))
 
 
 def _closed_off(ww: Waterway, start: tuple[float, float], goal: tuple[float, float]) -> str:

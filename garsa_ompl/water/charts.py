@@ -95,6 +95,11 @@ TRACK_BAND_M = 50.0
 OVERHEAD_LINE_CUT_M = 2.0
 #: Half-width (m) of the cut a closed gate makes at least (a gate is charted as a line).
 GATE_CUT_M = 2.0
+#: A refusal names the barriers within this (m, or half the start-goal distance) of the
+#: straight line between start and goal.
+SEPARATION_REACH_M = 500.0
+#: Gaps (m) between a freed barrier and the water that only rounding made.
+JOIN_TOLERANCE_M = 0.01
 #: Gates of one lock lie within this (m) of each other.
 LOCK_GATES_APART_M = 400.0
 
@@ -281,11 +286,20 @@ class _Frame:
             self._to_local.transform(xy[:, 0], xy[:, 1]))))
 
 
-def _buffered(geoms: list[Any], radius: float) -> list[Any]:
-    """Geometries buffered by ``radius`` m (as they are where it is 0)."""
-    if radius <= 0 or not geoms:
+#: Segments per quarter circle of a safety buffer.
+BUFFER_QUAD_SEGS = 4
+#: A buffer polygon's vertices lie on its circle and its edges inside it by this factor:
+#: radii are divided by it, so the polygon holds the whole circle (a cut keeps its radius).
+_INSCRIBED = math.cos(math.pi / (4 * BUFFER_QUAD_SEGS))
+
+
+def _buffered(geoms: list[Any], radius: float | np.ndarray) -> list[Any]:
+    """Geometries grown by at least ``radius`` m everywhere (as they are where it is 0)."""
+    r = np.asarray(radius, float)
+    if not geoms or not (r > 0).any():
         return list(geoms)
-    return list(shapely.buffer(np.asarray(geoms, dtype=object), radius, quad_segs=4))
+    return list(shapely.buffer(np.asarray(geoms, dtype=object), r / _INSCRIBED,
+                               quad_segs=BUFFER_QUAD_SEGS))
 
 
 class _Repairs:
@@ -374,6 +388,8 @@ class _Assembly:
     axes: list[Any] = field(default_factory=list)
     cut: Counter[str] = field(default_factory=Counter)
     undepthed: list[Any] = field(default_factory=list)
+    #: per cell: the deep water before the cuts (within its coverage), and lock basins
+    deep: list[Any] = field(default_factory=list)
 
     def charted_above(self, g: Any) -> bool:
         return self.higher_union is not None and bool(self.higher_union.contains(g))
@@ -406,6 +422,11 @@ class _Assembly:
             self.deep_before_cuts = (self.deep_before_cuts
                                      or not water.intersection(cov).is_empty)
             stop = self._stops(cell, water, need)
+            deep = water.intersection(cov)
+            if self.higher_union is not None:
+                deep = deep.difference(self.higher_union)
+            self.deep.append(shapely.union_all([deep, *self.repairs.polygons(
+                self.loc([lk.geometry for lk in cell.locks]))]))
             if stop:
                 water = water.difference(shapely.union_all(stop))
             water = water.intersection(cov)
@@ -473,7 +494,7 @@ class _Assembly:
         geoms = self.repairs.any(self.loc([o.geometry for o in cell.obstacles]))
         radius = np.array([rules.buoy_buffer if o.floating else rules.structure_buffer
                            for o in cell.obstacles])
-        cut = list(shapely.buffer(np.asarray(geoms, dtype=object), radius, quad_segs=4))
+        cut = _buffered(geoms, radius)
         reasons = [_obstacle_reason(o.label, o.name, "--buoy-buffer" if o.floating else
                                     "--structure-buffer", r)
                    for o, r in zip(cell.obstacles, radius, strict=True)]
@@ -487,7 +508,7 @@ class _Assembly:
         half = max(rules.structure_buffer, GATE_CUT_M)
         gates = self.repairs.any(self.loc([o.geometry for o in cell.gates]))
         for g, o in zip(gates, cell.gates, strict=True):
-            cut.append(g.buffer(half, quad_segs=4))
+            cut.append(_buffered([g], half)[0])
             what = f"{o.label} '{o.name}'" if o.name else f"{o.label}s"
             self._record([cut[-1]], water, [f"{what}: closed without --through-locks"],
                          [o.label])
@@ -590,7 +611,7 @@ def _chart_water(cells: Sequence[CellLayers], rules: ChartRules) -> Waterway:
         depth_bands = np.r_[depth_bands, np.full(len(build.undepthed), -1.0)]
     explainer = ChartExplainer(depth_polys, depth_vals, depth_bands, build.higher, rules,
                                build.overheads, build.barriers, build.undepthed,
-                               build.cut, repairs.count)
+                               build.cut, repairs.count, build.deep)
     axes = shapely.union_all(build.axes) if build.axes else None
     return Waterway(merged, loc.crs, WGS84, name, explain=explainer,
                     overheads=tuple(o for o in build.overheads
@@ -651,7 +672,8 @@ class ChartExplainer:
                  coverage: list[Any], rules: ChartRules,
                  overheads: list[Overhead] | None = None,
                  barriers: list[Barrier] | None = None, undepthed: list[Any] | None = None,
-                 cut: Counter[str] | None = None, repaired: int = 0) -> None:
+                 cut: Counter[str] | None = None, repaired: int = 0,
+                 deep: list[Any] | None = None) -> None:
         self._tree = shapely.STRtree(polys)
         self._depth, self._band = depth, band
         self._coverage = shapely.union_all(coverage) if coverage else None
@@ -664,6 +686,8 @@ class ChartExplainer:
         self._undepthed = shapely.union_all(undepthed) if undepthed else None
         self.cut = Counter(cut or {})
         self.repaired = repaired
+        #: the water deep enough before the rules' cuts, with the lock basins (local m)
+        self._deep = shapely.union_all(deep) if deep else None
 
     def depth_at(self, xy: np.ndarray) -> np.ndarray:
         """Charted minimum depth (m, DRVAL1 plus the tide; the larger-scale cell winning)
@@ -755,6 +779,94 @@ class ChartExplainer:
                 out.append((area, "charted land"))
         return [(shapely.simplify(a, simplify_m), why) for a, why in out if not a.is_empty]
 
+    def separation(self, water: Any, start: tuple[float, float],
+                   goal: tuple[float, float]) -> list[tuple[str, list[tuple[float, float]]]]:
+        """What would join the water of ``start`` to the water of ``goal`` (local m): each
+        kind of barrier (lock gates, low overhead structures, depth areas too shallow, a kind
+        of obstacle, hazards' buffers) that joins them when taken away alone, or else the
+        kinds that do it together, with their members nearest the straight line between them
+        (up to three each: reason and where). Taken away, a barrier gives back only the
+        water it took (not the land or shoal under its buffer)."""
+        parts = list(getattr(water, "geoms", [water]))
+        s_pt, g_pt = shapely.Point(start), shapely.Point(goal)
+        home = next((p for p in parts if p.intersects(s_pt)), None)
+        away = next((p for p in parts if p.intersects(g_pt)), None)
+        if home is None or away is None:
+            return []
+        line = shapely.LineString([start, goal])
+        near_home, near_away = home.buffer(1.0), away.buffer(1.0)
+        reach = max(SEPARATION_REACH_M, 0.5 * line.length)
+
+        def joins(freed: list[Any]) -> bool:
+            joined = shapely.union_all([water, *freed])
+            part = next((p for p in getattr(joined, "geoms", [joined]) if p.intersects(s_pt)),
+                        None)
+            return part is not None and bool(part.intersects(g_pt))
+
+        def places(summary: str | None, members: list[tuple[Any, str]]
+                   ) -> tuple[str, list[tuple[float, float]]]:
+            # between the two waters where members touch both, else at either of them
+            touching = ([m for m in members if near_home.intersects(m[0])
+                         and near_away.intersects(m[0])]
+                        or [m for m in members if (near_home.intersects(m[0])
+                                                   or near_away.intersects(m[0]))
+                            and m[0].distance(line) <= reach] or members)
+            nearest = sorted(touching, key=lambda m: m[0].distance(line))[:3]
+            whys = list(dict.fromkeys(why for _, why in nearest))
+            return (summary or "; ".join(whys), [_place(g, line) for g, _ in nearest])
+
+        kinds = []
+        for summary, members, opens in self._barrier_kinds():
+            freed = shapely.union_all([g for g, _ in members])
+            if opens is not None:
+                freed = freed.intersection(opens)
+            # grown by a hair: its edges meet the water's only to rounding
+            kinds.append((summary, members, freed.buffer(JOIN_TOLERANCE_M, quad_segs=1)))
+        alone = [places(s, m) for s, m, freed in kinds
+                 if freed.intersects(near_home) and joins([freed])]
+        if alone or not kinds or not joins([f for _, _, f in kinds]):
+            return alone
+        # together: the kinds at either water, each named where it meets them
+        together = [places(s, m) for s, m, freed in kinds
+                    if freed.intersects(near_home) or freed.intersects(near_away)]
+        return [(("together: " if k == 0 else "with ") + why, at)
+                for k, (why, at) in enumerate(together)]
+
+    def _barrier_kinds(self) -> list[tuple[str | None, list[tuple[Any, str]], Any]]:
+        """The barriers by kind, in the order a user would change them (locks, overhead
+        structures, depth, obstacles, hazards, structures): each kind's summary (None: its
+        members' own reasons say it), its members as (geometry, reason), and the water it
+        would give back where taken away (None: all of its area)."""
+        kinds: dict[str, list[tuple[Any, str]]] = {}
+        for b in self.barriers:
+            kinds.setdefault(b.group, []).append((b.geometry, b.reason))
+        deep = self._deep
+        out: list[tuple[str | None, list[tuple[Any, str]], Any]] = []
+        for group in ("lock gate", "lock basin", "gate", "flood barrage gate", "caisson",
+                      "dyke gate", "sluice"):
+            if group in kinds:
+                out.append((None, kinds.pop(group), deep))
+        if self._blocking:
+            out.append((None, [(o.geometry, "under " + self.describe(o))
+                               for o in self._blocking], deep))
+        need = self._draft + self._ukc
+        shallow = np.flatnonzero(~(self._depth + self._tide >= need))
+        if len(shallow):
+            depths = self._depth[shallow]
+            known = depths[np.isfinite(depths)]
+            span = (f"{known.min():g}-{known.max():g} m" if len(known) and known.min() < known.max()
+                    else f"{known.min():g} m" if len(known) else "of no charted depth")
+            polys = self._tree.geometries
+            out.append((f"depth areas charted {span} deep (draft {self._draft:g} m + UKC "
+                        f"{self._ukc:g} m need {need:g} m{self._tide_note()})",
+                        [(polys[k], "shallow") for k in shallow], None))
+        rest = sorted(kinds.items(), key=lambda kv: kv[0] in ("hazard", "structure"))
+        out.extend((None, members, deep) for _, members in rest)
+        return out
+
+    def _tide_note(self) -> str:
+        return f", with a {self._tide:g} m tide" if self._tide else ""
+
     def __call__(self, x: float, y: float) -> str | None:
         p = shapely.Point(x, y)
         for o in self._blocking:
@@ -785,6 +897,17 @@ class ChartExplainer:
             return (f"in water {where}, too shallow for draft {self._draft:g} m + "
                     f"UKC {self._ukc:g} m")
         return "too close to a charted hazard or structure (inside its safety buffer)"
+
+
+def _place(geometry: Any, line: Any) -> tuple[float, float]:
+    """Where a barrier meets the line between start and goal: the middle of its crossing,
+    else its point nearest the line."""
+    crossing = geometry.intersection(line)
+    if not crossing.is_empty:
+        c = crossing.centroid
+        return (c.x, c.y)
+    x, y = shapely.shortest_line(geometry, line).coords[0]
+    return (x, y)
 
 
 def _plural(word: str, n: int) -> str:

@@ -33,6 +33,8 @@ SIMPLIFY_SHARE = 0.48
 DEFAULT_TOLERANCE_M = 1.0
 
 
+#: How far beyond the shore (m) a point is probed for what bounds the water there.
+LIMIT_PROBE_M = 0.5
 #: ``repair`` refuses invalid polygons with more vertices than this.
 REPAIR_MAX_VERTICES = 100_000
 #: A lon/lat map wider or taller than this (degrees) is refused: one UTM-style projection
@@ -80,6 +82,10 @@ class ChartExplanation(Protocol):
     def refused_areas(self, water: Any, simplify_m: float = 2.0) -> list[tuple[Any, str]]: ...
 
     def summary(self) -> str: ...
+
+    def separation(self, water: Any, start: tuple[float, float],
+                   goal: tuple[float, float]) -> list[tuple[str, list[tuple[float, float]]]]:
+        ...
 
 
 @dataclass(frozen=True)
@@ -266,6 +272,93 @@ class Waterway:
             if part.contains(p):
                 return i
         raise PointError(f"point {xy[0]:.2f},{xy[1]:.2f} (local m) is not in water")
+
+    # -- why: what bounds the water, what parts two waters ------------------------------------
+    def where(self, xy: tuple[float, float] | np.ndarray) -> str:
+        """A local point (m) in the map's own coordinates, as a user would type it
+        ("lon,lat" to 6 decimals on lon/lat maps, else "x,y" to the centimetre)."""
+        m = self.to_map(np.asarray(xy, float).reshape(1, 2))[0]
+        digits = 6 if self.map_crs.is_geographic else 2
+        return f"{m[0]:.{digits}f},{m[1]:.{digits}f}"
+
+    def limit_at(self, xy: tuple[float, float]) -> tuple[str, tuple[float, float]]:
+        """What bounds the water nearest to local point ``xy`` (m): the reason a point just
+        beyond the nearest shore is not water (on a chart: its depth, a named obstacle, a
+        hazard's buffer, land), and that shore point (local m)."""
+        p = shapely.Point(float(xy[0]), float(xy[1]))
+        q = np.asarray(shapely.shortest_line(p, self.water.boundary).coords[1])
+        away = q - np.asarray(p.coords[0])
+        norm = float(np.hypot(*away))
+        probe = q + (away / norm if norm > 0 else np.zeros(2)) * LIMIT_PROBE_M
+        reason = self.explain(float(probe[0]), float(probe[1])) if self.explain else None
+        return reason or "the shore of the map's water", (float(q[0]), float(q[1]))
+
+    def limits_at(self, xy: tuple[float, float], radius: float) -> list[tuple[str, tuple[
+            float, float]]]:
+        """Both sides of the cross-section of half-width ``radius`` (m) at local point
+        ``xy``: the nearest shore and the nearest one beyond ``radius`` of it, each with what
+        bounds the water there (see :meth:`limit_at`); one entry where they agree."""
+        first = self.limit_at(xy)
+        q = shapely.Point(first[1])
+        other = self.water.boundary.difference(q.buffer(max(radius, LIMIT_PROBE_M)))
+        out = [first]
+        if not other.is_empty:
+            p = shapely.Point(float(xy[0]), float(xy[1]))
+            q2 = np.asarray(shapely.shortest_line(p, other).coords[1])
+            if p.distance(shapely.Point(q2)) <= 1.5 * radius + 1.0:
+                away = q2 - np.asarray(p.coords[0])
+                norm = float(np.hypot(*away))
+                probe = q2 + (away / norm if norm > 0 else np.zeros(2)) * LIMIT_PROBE_M
+                why = self.explain(float(probe[0]), float(probe[1])) if self.explain else None
+                second = (why or "the shore of the map's water", (float(q2[0]), float(q2[1])))
+                if second[0] != first[0]:
+                    out.append(second)
+        return out
+
+    def separation(self, start: tuple[float, float], goal: tuple[float, float]) -> str:
+        """What separates the water of ``start`` from the water of ``goal`` (local m), in
+        words with map coordinates: on a chart, the barriers that alone would join them
+        (lock gates, depth areas too shallow, obstacles' buffers, low structures), nearest the
+        straight line between them; else the narrowest gap between the two waters."""
+        chart = self.chart
+        if chart is not None:
+            found = chart.separation(self.water, start, goal)
+            if found:
+                return "; or ".join(f"{why} at " + ", ".join(self.where(p) for p in places)
+                                    for why, places in found)
+        parts = self.parts()
+        a, b = parts[self.part_index(start)], parts[self.part_index(goal)]
+        gap = shapely.shortest_line(a, b)
+        mid = gap.interpolate(0.5, normalized=True)
+        why = self.explain(mid.x, mid.y) if self.explain else None
+        return (f"{why or 'land'} at {self.where((mid.x, mid.y))} (the narrowest gap between "
+                f"the two waters, {gap.length:.0f} m)")
+
+    def locks_on(self, xy: np.ndarray) -> list[str]:
+        """The locks a polyline (local m) passes, by name (or kind and place), in order."""
+        if not self.locks:
+            return []
+        line = shapely.LineString(np.asarray(xy, float))
+        passed = [(line.project(lk.geometry.centroid), lk) for lk in self.locks
+                  if lk.geometry.intersects(line)]
+        return [lk.name or f"{lk.kind} at {self.where(lk.geometry.centroid.coords[0])}"
+                for _, lk in sorted(passed, key=lambda p: p[0])]
+
+    def axis_offset(self, xy: np.ndarray, step: float = 5.0) -> tuple[float, float] | None:
+        """Mean and largest distance (m) of a polyline (local m, sampled every ``step`` m)
+        from the chart's waterway axes (Inland ENC ``wtwaxs``), over its stretches within
+        the water the axes run through; None where the map charts no axes."""
+        if self.axes is None:
+            return None
+        line = shapely.LineString(np.asarray(xy, float))
+        n = max(2, int(line.length / step) + 1)
+        pts = shapely.line_interpolate_point(line, np.linspace(0.0, line.length, n))
+        d = shapely.distance(self.axes, pts)
+        # only where an axis is charted for this stretch: within the channel's half-width
+        near = d <= np.maximum(self.clearance(*shapely.get_coordinates(pts).T) * 2.0, 1.0)
+        if not near.any():
+            return None
+        return float(d[near].mean()), float(d[near].max())
 
     def simplified(self, tolerance: float = DEFAULT_TOLERANCE_M) -> Polygon | MultiPolygon:
         """The water with its boundary simplified for widths within ``tolerance`` (m) of the
