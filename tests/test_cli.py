@@ -36,8 +36,12 @@ def test_assess_json_has_the_documented_shape(tmp_path, harbour):
     assert ranks == list(range(1, len(ranks) + 1))
     for r in doc["routes"]:
         assert set(r) == {"rank", "length_m", "mean_dwc_m", "min_dwc_m", "spi", "geometry",
-                          "dominated", "variants"}
+                          "dominated", "variants", "limit", "limit_xy"}
         assert r["spi"] == "inf" or isinstance(r["spi"], float)
+        # where the route is narrowest (map CRS) and what bounds the water there
+        assert isinstance(r["limit"], str) and r["limit"]
+        lx, ly = r["limit_xy"]
+        assert shapely.contains_xy(harbour.water.buffer(1.0), lx, ly)
         xy = np.array(r["geometry"])
         assert shapely.contains_xy(harbour.water, xy[:, 0], xy[:, 1]).all()  # map CRS
     first = doc["routes"][0]["geometry"][0]

@@ -24,6 +24,7 @@ import numpy as np
 from ..errors import GarsaError, OutputError, ParameterError
 from ..field.lane import LANES
 from ..io import Outputs, read_map, write_gpx, write_json, write_rtz, write_trajectory
+from ..io.atomic import output_target
 from ..io.bundled import bundled_map
 from ..io.records import (
     assessment_json,
@@ -361,29 +362,26 @@ def _endpoints(args: argparse.Namespace, waterway: Waterway) -> tuple[tuple[floa
 
 
 #: Routes whose narrowest point the table explains.
-LIMITS_SHOWN = 5
+LIMITS_SHOWN = 3
 #: File types ``--plot`` writes (matplotlib's, by suffix).
 PLOT_SUFFIXES = (".png", ".pdf", ".svg", ".jpg", ".jpeg", ".eps", ".ps", ".tif", ".tiff",
                  ".webp")
 
 
 def _check_outputs(paths: Sequence[Path | None], plot: Path | None = None) -> None:
-    """Refuse, before any work, outputs that cannot be written: an empty name, a folder,
-    a missing or read-only folder, a plot of a type matplotlib does not write."""
+    """Refuse, before any work, outputs that cannot be written (the rules of
+    :func:`garsa_ompl.io.atomic.output_target`: no name, a folder, a missing or read-only
+    folder, a read-only file, a FIFO), one file named twice, a plot of a type matplotlib
+    does not write."""
     seen: set[Path] = set()
     for out in [*paths, plot]:
         if out is None:
             continue
-        if str(out) in ("", ".") or out.is_dir():
-            raise OutputError(f"{out or repr(str(out))}: is a folder, not a file to write")
-        parent = out.parent if str(out.parent) else Path(".")
-        if not parent.is_dir():
-            raise OutputError(f"{out}: the output folder does not exist")
-        if not os.access(parent, os.W_OK):
-            raise OutputError(f"{out}: the output folder is not writable")
-        if out.resolve() in seen:
-            raise ParameterError(f"{out}: named for two outputs")
-        seen.add(out.resolve())
+        target = output_target(out)
+        if not target.device:
+            if target.path.resolve() in seen:
+                raise ParameterError(f"{out}: named for two outputs")
+            seen.add(target.path.resolve())
     if plot is not None and plot.suffix.lower() not in PLOT_SUFFIXES:
         raise ParameterError(f"{plot}: --plot must end in one of {', '.join(PLOT_SUFFIXES)}")
 
@@ -570,9 +568,18 @@ def _cmd_report(args: argparse.Namespace) -> int:
     _xi(args)  # refused before the folder is made
     if args.iterations < 1:
         raise ParameterError(f"--iterations must be at least 1, got {args.iterations}")
-    if args.out.exists() and not args.out.is_dir():
-        raise OutputError(f"{args.out}: exists and is not a folder")
-    made = not args.out.exists()
+    out = args.out
+    if str(out) in ("", "."):
+        raise OutputError(f"{str(out)!r}: no folder name given for --out")
+    if out.exists() and not out.is_dir():
+        raise OutputError(f"{out}: exists and is not a folder")
+    parent = out.parent if str(out.parent) else Path(".")
+    if not out.exists() and not parent.is_dir():
+        raise OutputError(f"{out}: the output folder's parent does not exist (only the last "
+                          "folder of --out is made)")
+    if out.is_dir():
+        output_target(out / "index.html")  # a read-only or odd index.html, up front
+    made = not out.exists()
     try:
         return _report(args, write_report)
     except BaseException:

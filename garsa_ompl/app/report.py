@@ -263,7 +263,7 @@ def write_report(network: RouteNetwork, start: tuple[float, float], goal: tuple[
     ``out_dir`` (start and goal in local m, xi in m); returns the page's path."""
     ship = ship or ShipProfile()
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    out.mkdir(exist_ok=True)  # its parent must exist (the CLI says so up front)
     ww = network.waterway
     result = assess(network, start, goal, xi=xi)
     planned = plan(network, start, goal, ship=ship, iterations=iterations, xi=xi)

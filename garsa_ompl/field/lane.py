@@ -109,6 +109,8 @@ def starboard_share(route_xy: np.ndarray, route_width: np.ndarray, xi: float,
     it applies nowhere along the path."""
     path_xy = np.asarray(path_xy, float)
     s = arc_length(path_xy)
+    if not 2.0 * skip_m < s[-1]:
+        return float("nan")  # the path is too short to leave anything past its ends
     inner = np.arange(skip_m, s[-1] - skip_m, step)
     if len(inner) == 0:
         return float("nan")

@@ -92,6 +92,9 @@ class CorridorDiscs:
         """Bounding box (m) of the discs (those between arc positions ``s0`` and ``s1`` m)
         grown by ``band`` m."""
         sel = (self.s >= s0) & (self.s <= s1)
+        if not sel.any():
+            raise ParameterError("the route's corridor is empty: no stretch of it has room "
+                                 "for the ship's half beam")
         xy, r = self.xy[sel], self.radius[sel] + band
         return (float((xy[:, 0] - r).min()), float((xy[:, 1] - r).min()),
                 float((xy[:, 0] + r).max()), float((xy[:, 1] + r).max()))

@@ -164,6 +164,12 @@ def plan_resolution(c_offer: float, spare: float) -> float:
 SATURATION_CELLS = 40
 
 
+def _corridor_cap(xi: float, ship: ShipProfile) -> float:
+    """The corridor discs' radius cap (m): CORRIDOR_CAP_XI times xi, and never less than
+    twice the ship's own clearance need (a tiny xi would leave the ship no corridor)."""
+    return max(CORRIDOR_CAP_XI * xi, 2.0 * ship.min_clearance)
+
+
 def _plan_field(network: RouteNetwork, route: Route, ship: ShipProfile, xi: float, res: float,
                 use_corridor: bool, fixed: bool, c_offer: float,
                 required: float) -> tuple[WidthField, CorridorDiscs | None]:
@@ -183,7 +189,7 @@ def _plan_field(network: RouteNetwork, route: Route, ship: ShipProfile, xi: floa
         try:
             if use_corridor:
                 discs = CorridorDiscs.of_route(xy, width, 0.5 * ship.beam,
-                                               CORRIDOR_CAP_XI * xi, res,
+                                               _corridor_cap(xi, ship), res,
                                                clearance=own)
                 return WidthField.from_network(network, res=res, corridor=discs,
                                                saturation=saturation), discs

@@ -19,7 +19,7 @@ import shapely
 from ..field.width_field import WidthField
 from ..polyline import arc_length
 from ..ship import ShipProfile
-from .ruckig_profile import TimedTrajectory
+from .ruckig_profile import TimedTrajectory, check_samples
 
 #: seconds to reach the full turn rate from rest (the turn-rate acceleration is r_max / this)
 TURN_RATE_RISE_S = 10.0
@@ -30,6 +30,9 @@ STALL_SPEED_SHARE = 0.05
 STALL_S = 60.0
 #: minimum goal tolerance (m); otherwise half the waypoint spacing
 MIN_GOAL_TOLERANCE_M = 10.0
+#: Shortest control period (s): a smaller --dt samples the trajectory more densely, the
+#: controller still decides this often (its cost grows as the inverse square of the period).
+MIN_CONTROL_S = 0.5
 
 
 @dataclass(frozen=True)
@@ -51,7 +54,10 @@ def dwa_follow(route_xy: np.ndarray, field: WidthField, ship: ShipProfile,
                weights: tuple[float, float, float] = (1.0, 0.4, 0.6),
                goal_tolerance: float | None = None, max_steps: int | None = None,
                n_v: int = 7, n_w: int = 11) -> DwaResult:
-    """Follow a route (local m) with DWA; see the module docstring."""
+    """Follow a route (local m) with DWA; see the module docstring. The controller decides
+    every ``max(dt, MIN_CONTROL_S)`` s (its cost grows as the inverse square of its period);
+    the trajectory is sampled every ``dt`` s."""
+    out_dt, dt = dt, max(dt, MIN_CONTROL_S)
     line = shapely.LineString(np.asarray(route_xy, float))
     n_wp = max(2, int(line.length / spacing) + 1)
     wps = shapely.get_coordinates(shapely.line_interpolate_point(
@@ -115,6 +121,12 @@ def dwa_follow(route_xy: np.ndarray, field: WidthField, ship: ShipProfile,
             status = "stalled"
             break
     arr = np.array(rows)
+    if out_dt < dt:  # resampled at the step asked for (headings unwrapped first)
+        check_samples(float(arr[-1, 0]), out_dt)
+        t_out = np.arange(0.0, arr[-1, 0] + 1e-9, out_dt)
+        arr[:, 3] = np.unwrap(arr[:, 3])
+        arr = np.column_stack([t_out] + [np.interp(t_out, arr[:, 0], arr[:, c])
+                                         for c in range(1, arr.shape[1])])
     t = arr[:, 0]
     acc = arr[:, 5]
     jerk = np.r_[np.diff(acc) / np.diff(t), 0.0] if len(t) > 1 else np.zeros(1)

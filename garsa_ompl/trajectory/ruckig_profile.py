@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 from ruckig import InputParameter, Result, Ruckig, Trajectory
 
-from ..errors import ParameterError, TrajectoryError
+from ..errors import ParameterError, ResourceError, TrajectoryError
 from ..network.spi import DEFAULT_XI_M
 from ..ship import ShipProfile
 from .smoothing import SmoothPath
@@ -175,6 +175,21 @@ def _runs(s: np.ndarray, lim: np.ndarray, v_max: float, min_run: float) -> list[
     return runs
 
 
+#: A trajectory of more samples than this is refused up front (about 100 MB of samples).
+MAX_SAMPLES = 2_000_000
+
+
+def check_samples(duration: float, dt: float) -> None:
+    """A ResourceError where a trajectory of ``duration`` s sampled every ``dt`` s would
+    exceed :data:`MAX_SAMPLES`."""
+    n = duration / dt
+    if not n <= MAX_SAMPLES:
+        raise ResourceError(
+            f"a {duration:.0f} s trajectory sampled every {dt:g} s would have {n:.2g} "
+            f"samples (limit {MAX_SAMPLES:.0e}): give a --dt of at least "
+            f"{duration / MAX_SAMPLES:.2g} s")
+
+
 def time_parameterise(path: SmoothPath, width: np.ndarray, ship: ShipProfile,
                       xi: float = DEFAULT_XI_M, dt: float = 0.5, v_start: float = 0.0,
                       v_end: float = 0.0, min_run: float = 20.0,
@@ -208,6 +223,7 @@ def time_parameterise(path: SmoothPath, width: np.ndarray, ship: ShipProfile,
             raise TrajectoryError(f"ruckig could not profile section {k} ({res})")
         pieces.append((t0, traj))
         t0 += traj.duration
+    check_samples(t0, dt)
     t = np.arange(0.0, t0 + 1e-9, dt)
     if t[-1] < t0:
         t = np.r_[t, t0]

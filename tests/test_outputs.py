@@ -1,0 +1,83 @@
+"""Where outputs may go (issue 27, items 1-2): devices, links, FIFOs, read-only files and
+missing folders, by one rule for every output (garsa_ompl.io.atomic.output_target)."""
+
+from __future__ import annotations
+
+import os
+import stat
+from pathlib import Path
+
+import pytest
+
+from garsa_ompl.app.cli import main
+
+
+def _one_line(capsys) -> str:
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1, err
+    return err
+
+
+def test_a_character_device_is_written_to_not_replaced(capsys):
+    assert main(["assess", "--rtz", "/dev/null"]) == 0
+    assert stat.S_ISCHR(os.stat("/dev/null").st_mode)
+
+
+@pytest.mark.skipif(not Path("/dev/full").exists(), reason="no /dev/full on this system")
+def test_a_full_device_is_one_line_and_stays_a_device(capsys, tmp_path):
+    json_out = tmp_path / "a.json"
+    assert main(["assess", "--gpx", "/dev/full", "--json", str(json_out)]) == 2
+    assert "No space left on device" in _one_line(capsys)
+    assert stat.S_ISCHR(os.stat("/dev/full").st_mode)
+
+
+def test_the_same_device_may_take_two_outputs(capsys):
+    assert main(["assess", "--rtz", "/dev/null", "--gpx", "/dev/null"]) == 0
+
+
+def test_a_link_is_written_through_and_stays_a_link(tmp_path):
+    target = tmp_path / "real.gpx"
+    target.write_text("old\n")
+    link = tmp_path / "link.gpx"
+    link.symlink_to(target)
+    assert main(["assess", "--gpx", str(link)]) == 0
+    assert link.is_symlink() and os.readlink(link) == str(target)
+    assert target.read_text().startswith("<?xml")
+
+
+def test_a_fifo_is_refused_and_left_alone(capsys, tmp_path):
+    fifo = tmp_path / "pipe.json"
+    os.mkfifo(fifo)
+    assert main(["assess", "--json", str(fifo)]) == 2
+    assert "is a FIFO" in _one_line(capsys)
+    assert stat.S_ISFIFO(os.stat(fifo).st_mode)
+
+
+def test_a_read_only_file_is_refused_and_kept_as_it_was(capsys, tmp_path):
+    """Refused as root too (mode 444 says nobody is to write it)."""
+    ro = tmp_path / "ro.json"
+    ro.write_text("keep\n")
+    ro.chmod(0o444)
+    assert main(["assess", "--json", str(ro)]) == 2
+    assert "read-only (mode 444)" in _one_line(capsys)
+    assert ro.read_text() == "keep\n" and stat.S_IMODE(ro.stat().st_mode) == 0o444
+
+
+def test_a_replaced_file_keeps_its_permissions(tmp_path):
+    f = tmp_path / "a.json"
+    f.write_text("{}\n")
+    f.chmod(0o640)
+    assert main(["assess", "--json", str(f)]) == 0
+    assert stat.S_IMODE(f.stat().st_mode) == 0o640 and f.stat().st_size > 100
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["report", "--out", ""], "no folder name given"),
+    (["report", "--out", "/nonexistent/deep/x"], "parent does not exist"),
+    (["assess", "--rtz", "/nonexistent/x.rtz"], "the output folder does not exist"),
+    (["assess", "--gpx", ""], "no file name given"),
+])
+def test_one_rule_for_every_output_folder(capsys, argv, needle):
+    assert main(argv) == 2
+    assert needle in _one_line(capsys)
+    assert not Path("/nonexistent").exists()
