@@ -64,6 +64,14 @@ class MarchStallError(GarsaError):
     """The virtual ship (the paper's Algorithm 1) made no progress within its step budget."""
 
 
+def shown(value: Any, limit: int = 60) -> str:
+    """A value as a refusal quotes it: floats to 6 significant digits, long text cut."""
+    if isinstance(value, (float, np.floating)):
+        return f"{float(value):.6g}"
+    text = str(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
 def is_int(value: Any) -> bool:
     """An integer (Python or numpy), not a bool."""
     return isinstance(value, (int, np.integer)) and not isinstance(value, (bool, np.bool_))

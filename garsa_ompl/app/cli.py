@@ -49,6 +49,7 @@ from ..water.charts import (
     DEFAULT_STRUCTURE_BUFFER_M,
 )
 from ..water.waterway import DEFAULT_TOLERANCE_M, Waterway
+from . import options
 
 PROG = "garsa-ompl"
 
@@ -225,12 +226,11 @@ def _assess_parser(sub: Any) -> None:
                    help="leg speed written to RTZ (kn, default %(default)s)")
 
 
-def _plan_parser(sub: Any) -> None:
+def _planning_options(pl: argparse.ArgumentParser) -> None:
+    """What a plan is asked for (plan and report): ends with headings, planner, budget,
+    seed, the clearance kept, the lane, the objective."""
     library = _plan_library()
     planners, objectives, keep = library if library is not None else ((), None, None)
-    pl = sub.add_parser("plan", help="plan a path along the SPI-best route with OMPL")
-    _map_options(pl)
-    _ship_options(pl)
     pl.add_argument("--start", type=_pose, help="X,Y[,HEADING] in the map's CRS; heading in "
                     "degrees clockwise from north (plans with Dubins curves)")
     pl.add_argument("--goal", type=_pose, help="X,Y[,HEADING] in the map's CRS")
@@ -253,6 +253,13 @@ def _plan_parser(sub: Any) -> None:
                     "(OMPL's path length, the plain baseline; with --no-corridor), or one "
                     "registered with base.register_objective")
     pl.add_argument("--no-corridor", action="store_true", help="plan in the whole waterway")
+
+
+def _plan_parser(sub: Any) -> None:
+    pl = sub.add_parser("plan", help="plan a path along the SPI-best route with OMPL")
+    _map_options(pl)
+    _ship_options(pl)
+    _planning_options(pl)
     pl.add_argument("--json", type=Path, help="write route and path as JSON")
     pl.add_argument("--gpx", type=Path, help="write the path as GPX")
     pl.add_argument("--rtz", type=Path, help="write the path as RTZ 1.0")
@@ -264,11 +271,11 @@ def _plan_parser(sub: Any) -> None:
 
 
 def _report_parser(sub: Any) -> None:
-    rp = sub.add_parser("report", help="write a self-contained HTML report")
+    rp = sub.add_parser("report", help="write a self-contained HTML report (the plan's own "
+                        "options; without --time or --iterations, 1500 iterations)")
     _map_options(rp)
     _ship_options(rp)
-    _ends(rp)
-    rp.add_argument("--iterations", type=int, default=1500, help="OMPL iterations")
+    _planning_options(rp)
     rp.add_argument("--out", type=Path, required=True, help="output folder")
 
 
@@ -284,6 +291,7 @@ def _parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     for build in (_assess_parser, _plan_parser, _report_parser, _network_parser):
         build(sub)
+    options.annotate(p)
     return p
 
 
@@ -361,6 +369,8 @@ def _endpoints(args: argparse.Namespace, waterway: Waterway) -> tuple[tuple[floa
     return (float(s_local[0]), float(s_local[1])), (float(g_local[0]), float(g_local[1]))
 
 
+#: The report's plans without --time or --iterations: reproducible with --seed.
+REPORT_ITERATIONS = 1500
 #: Routes whose narrowest point the table explains.
 LIMITS_SHOWN = 3
 #: File types ``--plot`` writes (matplotlib's, by suffix).
@@ -453,14 +463,29 @@ def _headings(start: tuple[float, ...], goal: tuple[float, ...]) -> dict[str, fl
             "goal_heading": math.radians(90.0 - float(goal[2]))}
 
 
+def _ends_of(args: argparse.Namespace, waterway: Waterway, request: Any) -> Any:
+    """The request with --start/--goal (or the map's defaults) in local metres and their
+    headings."""
+    start: tuple[float, ...] | None = args.start or waterway.default_start
+    goal: tuple[float, ...] | None = args.goal or waterway.default_goal
+    if start is None or goal is None:
+        raise ParameterError("give --start and --goal (this map has no default start/goal)")
+    s_local, g_local = waterway.to_local(np.array([start[:2], goal[:2]]))
+    return dataclasses.replace(request, start=tuple(s_local), goal=tuple(g_local),
+                               **_headings(start, goal))
+
+
 def _cmd_plan(args: argparse.Namespace) -> int:
     from ..geometric import plan_request
 
     ship, xi = _ship(args), _xi(args)
     request = _plan_request(args, ship, xi)
     _check_outputs([args.json, args.geojson, args.gpx, args.rtz, args.trajectory])
-    if not (math.isfinite(args.dt) and args.dt > 0):
-        raise ParameterError(f"--dt must be a positive number of seconds, got {args.dt}")
+    if args.trajectory is None:
+        for dest, default in (("follower", "ruckig"), ("dt", 1.0)):
+            if getattr(args, dest) != default:
+                raise ParameterError(f"{options.option(dest)} applies with --trajectory "
+                                     "(the time-parameterised path it writes)")
     if args.trajectory is not None and args.trajectory.suffix.lower() not in (
             ".csv", ".json", ".geojson"):
         raise ParameterError("--trajectory must end in .csv, .json or .geojson")
@@ -471,13 +496,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     kernels.warm_up_in_background(preload=("scipy.spatial",))
     stages = Stages(show=True if args.verbose else None)
     waterway, net = _load(args, stages)
-    start: tuple[float, ...] | None = args.start or waterway.default_start
-    goal: tuple[float, ...] | None = args.goal or waterway.default_goal
-    if start is None or goal is None:
-        raise ParameterError("give --start and --goal (this map has no default start/goal)")
-    s_local, g_local = waterway.to_local(np.array([start[:2], goal[:2]]))
-    request = dataclasses.replace(request, start=tuple(s_local), goal=tuple(g_local),
-                                  **_headings(start, goal))
+    request = _ends_of(args, waterway, request)
     with stages("plan"):
         res = plan_request(net, request)
     stages.times.pop("plan")
@@ -565,9 +584,9 @@ def _trajectory(args: argparse.Namespace, waterway: Waterway, net: RouteNetwork,
 def _cmd_report(args: argparse.Namespace) -> int:
     from .report import write_report
 
-    _xi(args)  # refused before the folder is made
-    if args.iterations < 1:
-        raise ParameterError(f"--iterations must be at least 1, got {args.iterations}")
+    if args.time is None and args.iterations is None:
+        args.iterations = REPORT_ITERATIONS
+    request = _plan_request(args, _ship(args), _xi(args))  # refused before the folder is made
     out = args.out
     if str(out) in ("", "."):
         raise OutputError(f"{str(out)!r}: no folder name given for --out")
@@ -581,18 +600,21 @@ def _cmd_report(args: argparse.Namespace) -> int:
         output_target(out / "index.html")  # a read-only or odd index.html, up front
     made = not out.exists()
     try:
-        return _report(args, write_report)
+        return _report(args, write_report, request)
     except BaseException:
         if made and args.out.is_dir() and not any(args.out.iterdir()):
             args.out.rmdir()  # a failed run leaves no empty folder behind
         raise
 
 
-def _report(args: argparse.Namespace, write_report: Any) -> int:
-    waterway, net = _load(args)
-    s_local, g_local = _endpoints(args, waterway)
-    index = write_report(net, s_local, g_local, args.out, ship=_ship(args), xi=_xi(args),
-                         iterations=args.iterations)
+def _report(args: argparse.Namespace, write_report: Any, request: Any) -> int:
+    stages = Stages(show=True if args.verbose else None)
+    waterway, net = _load(args, stages)
+    request = _ends_of(args, waterway, request)
+    with stages("report"):
+        index = write_report(net, request.start, request.goal, args.out, request=request)
+    if args.verbose:
+        print(stages.line())
     print(f"report: {index}")
     return 0
 
@@ -682,12 +704,30 @@ def _join_negative_points(argv: Sequence[str]) -> list[str]:
     return out
 
 
+def _is_chart(args: argparse.Namespace) -> bool:
+    """Whether the maps named are S-57 charts (cells or folders), by content."""
+    from ..io.s57 import is_s57
+
+    return any(Path(p).is_dir() or is_s57(p) for p in args.map)
+
+
+def _defaults(parser: argparse.ArgumentParser, command: str) -> dict[str, Any]:
+    """Each option's default in subcommand ``command``."""
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            return {a.dest: a.default for a in action.choices[command]._actions}
+    return {}
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit status (0 ok, 2 bad input)."""
-    args = _parser().parse_args(_join_negative_points(sys.argv[1:] if argv is None else argv))
+    parser = _parser()
+    args = parser.parse_args(_join_negative_points(sys.argv[1:] if argv is None else argv))
     commands = {"assess": _cmd_assess, "plan": _cmd_plan, "report": _cmd_report,
                 "network": _cmd_network}
     try:
+        options.check(args)
+        options.check_applies(args, _defaults(parser, args.command), _is_chart(args))
         # all outputs of a run appear together, or none does
         with warnings.catch_warnings(), Outputs():
             warnings.simplefilter("ignore", RuntimeWarning)  # e.g. shapely on NaN input
@@ -696,7 +736,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"{PROG}: interrupted", file=sys.stderr)
         return 130
     except GarsaError as exc:
-        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        print(f"{PROG}: error: {options.one_line(str(exc))}", file=sys.stderr)
         return 2
     except OSError as exc:
         print(f"{PROG}: error: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)

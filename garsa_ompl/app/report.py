@@ -13,6 +13,7 @@ separation zones as another, each hover naming its rule. The data behind it is e
 
 from __future__ import annotations
 
+import dataclasses
 import html
 import json
 import math
@@ -26,7 +27,7 @@ import shapely
 from ..errors import GarsaError
 from ..evaluation.baselines import astar, rasterise
 from ..evaluation.evaluate import evaluate_path
-from ..geometric import plan
+from ..geometric import PlanRequest, plan_request
 from ..io import write_text
 from ..io.records import assessment_json
 from ..network.graph import RouteNetwork
@@ -130,7 +131,9 @@ def page_data(network: RouteNetwork, assessment: Assessment, start: tuple[float,
         pts = shapely.get_coordinates(shapely.line_interpolate_point(line, at))
         c = ww.clearance(pts[:, 0], pts[:, 1])
         bins = np.array_split(np.arange(len(at)), min(PROFILE_BINS, len(at)))
-        page_paths.append({"name": name, "colour": PATH_COLOURS.get(name, "#333"),
+        colour = PATH_COLOURS.get(name, PATH_COLOURS["GARSA + RRT* + ruckig"]
+                                  if name.startswith("GARSA") else "#333")
+        page_paths.append({"name": name, "colour": colour,
                            "x": _r(xy[:, 0]), "y": _r(xy[:, 1]),
                            "cs": _r([float(at[b].mean()) for b in bins]),
                            "cc": _r([float(c[b].min()) for b in bins], 2),
@@ -258,23 +261,30 @@ margin {ship.get('margin', '-')} m.{html.escape(chart)} Not for navigation.</p><
 
 def write_report(network: RouteNetwork, start: tuple[float, float], goal: tuple[float, float],
                  out_dir: str | Path, ship: ShipProfile | None = None, xi: float = DEFAULT_XI_M,
-                 iterations: int = 1500) -> Path:
-    """Assess, plan (GARSA + RRT* + ruckig, plain RRT*, grid A*) and write ``index.html`` to
-    ``out_dir`` (start and goal in local m, xi in m); returns the page's path."""
-    ship = ship or ShipProfile()
+                 iterations: int = 1500, request: PlanRequest | None = None) -> Path:
+    """Assess, plan (GARSA + the request's planner + ruckig, plain RRT* on the same budget,
+    grid A*) and write ``index.html`` to ``out_dir`` (start and goal in local m, xi in m);
+    ``request`` is the plan as ``plan`` would make it (default: RRT* for ``iterations``);
+    returns the page's path."""
+    if request is None:
+        request = PlanRequest(start, goal, ship or ShipProfile(), iterations=iterations, xi=xi)
+    ship, xi = request.ship, request.xi
     out = Path(out_dir)
     out.mkdir(exist_ok=True)  # its parent must exist (the CLI says so up front)
     ww = network.waterway
     result = assess(network, start, goal, xi=xi)
-    planned = plan(network, start, goal, ship=ship, iterations=iterations, xi=xi)
+    planned = plan_request(network, request)
     _, traj = follow_path(network, planned.xy, ship, xi=xi)
     verify(traj, ship, ww)
-    paths: dict[str, np.ndarray] = {"GARSA + RRT* + ruckig": traj.xy}
+    label = {"RRTstar": "RRT*", "GARSA": "route"}.get(request.planner, request.planner)
+    paths: dict[str, np.ndarray] = {f"GARSA + {label} + ruckig": traj.xy}
     missing: dict[str, str] = {}
     # the baselines are for comparison: one that finds nothing is reported, not fatal
     try:
-        paths["RRT* (length)"] = plan(network, start, goal, ship=ship, iterations=iterations,
-                                      xi=xi, objective="length", corridor=False).xy
+        plain = dataclasses.replace(request, planner="RRTstar", objective="length",
+                                    corridor=False, lane="centre", prefer_fairways=False,
+                                    start_heading=None, goal_heading=None)
+        paths["RRT* (length)"] = plan_request(network, plain).xy
     except GarsaError as exc:
         missing["RRT* (length)"] = str(exc)
     try:

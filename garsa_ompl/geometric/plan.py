@@ -131,7 +131,7 @@ def plan_request(network: RouteNetwork, request: PlanRequest) -> PlanResult:
     """Carry out a :class:`PlanRequest` on ``network``; see :func:`plan`."""
     if not isinstance(request, PlanRequest):
         raise ParameterError(f"request must be a PlanRequest, got {type(request).__name__}")
-    with _ompl_log_level(ou.LogLevel.LOG_ERROR):
+    with _ompl_log_level(ou.LogLevel.LOG_NONE):  # every failure is told in our own words
         t0 = time.perf_counter()
         route = ship_route(network, request.start, request.goal, request.ship, request.xi,
                            PLAN_MAX_ROUTES)
@@ -351,8 +351,11 @@ def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, guide: np
                                            length_weight=request.length_weight, unit=UNIT,
                                            **_extra(network, field, route, request))
         pdef.setOptimizationObjective(problem.objective)
-        if leg.seed is not None and ou.RNG.getSeed() != int(leg.seed):
-            ou.RNG.setSeed(int(leg.seed))  # effective once per process, before any sampling
+        if leg.seed is not None:
+            # OMPL's seed generator is process-wide; setSeed reseeds it every time (and logs
+            # that generators made before keep their seeds: none of this plan's exist yet),
+            # so a seeded request gives the same path however many plans ran before it
+            ou.RNG.setSeed(int(leg.seed))
         timings["setup"] += time.perf_counter() - t0
         own_line = _leg_route(route, guide, leg)
         if request.planner == "GARSA":
@@ -459,7 +462,7 @@ def _too_tight(network: RouteNetwork, route: Route, required: float,
     bounds it, and what the ship keeps there; "" where the route has room."""
     room = route.min_dwc - required - field.error_m
     if room > 0:
-        return "; give it more time or iterations"
+        return "; give it more time or iterations"  # the route has room: the budget is short
     limit = route_limit(network.waterway, route)
     return (f": the route is narrowest ({limit.width:.1f} m) at "
             f"{network.waterway.where(limit.xy)}, bounded by {limit.text}, where the ship "

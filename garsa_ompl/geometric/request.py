@@ -74,6 +74,13 @@ class PlanResult:
 
 
 
+def wrap_heading(h: float) -> float:
+    """A heading (rad) in [-pi, pi), OMPL's SO2 range: pi itself is out of its bounds there,
+    so a heading of 180 degrees (clockwise, from north) becomes -pi, as 270 does."""
+    out = math.fmod(h + math.pi, 2 * math.pi)
+    return (out + 2 * math.pi if out < 0 else out) - math.pi
+
+
 def check_planner(name: object) -> str:
     """``name`` if it is one of :data:`PLANNERS`, else a ParameterError saying why not."""
     if isinstance(name, str) and name in REFUSED:
@@ -89,7 +96,7 @@ class PlanRequest:
     radians); see :func:`plan` for the meaning of each field.
 
     ``time_limit`` None becomes 1 s alone, or the cap ``MAX_SOLVE_S`` beside ``iterations``;
-    headings are wrapped into (-pi, pi].
+    headings are wrapped into [-pi, pi).
     """
 
     start: tuple[float, float]
@@ -157,7 +164,7 @@ class PlanRequest:
                 continue
             if not (is_number(h) and math.isfinite(h)):
                 raise ParameterError("headings must be finite numbers of radians")
-            put(self, name, math.remainder(float(h), 2 * math.pi))
+            put(self, name, wrap_heading(float(h)))
 
     @property
     def headings(self) -> tuple[float, float] | None:

@@ -16,7 +16,7 @@ import shapely
 from pyproj import CRS
 from shapely.geometry import shape
 
-from ..errors import MapError, ParameterError, is_number
+from ..errors import MapError, ParameterError, is_number, shown
 from ..ship import DEFAULT_AIR_MARGIN_M, DEFAULT_UKC_M
 from ..water.charts import (
     DEFAULT_BUOY_BUFFER_M,
@@ -144,7 +144,9 @@ def read_geojson(path: str | Path, *, repair: bool = False) -> Waterway:
         try:
             geom = shape(geom_doc)
         except Exception as exc:  # shapely raises several types for malformed input
-            raise MapError(f"{path}: malformed geometry ({exc})") from None
+            raise MapError(f"{path}: malformed geometry ({shown(exc, 120)})") from None
+        if geom.is_empty:
+            continue  # a feature without coordinates charts nothing
         props = feat.get("properties")
         props = props if isinstance(props, dict) else {}
         role = props.get("role")
@@ -168,14 +170,23 @@ def _traffic_feature(geom: Any, props: dict[str, Any], path: Path) -> dict[str, 
     or ``"separation zone"``, a polygon, optionally ``"name"``."""
     rule = props.get("rule")
     if rule not in (LANE, ZONE):
-        raise MapError(f"{path}: unknown rule {rule!r} (use {LANE!r} or {ZONE!r})")
-    if geom.geom_type not in ("Polygon", "MultiPolygon") or not geom.is_valid:
-        raise MapError(f"{path}: a {rule} must be a valid polygon")
+        raise MapError(f"{path}: unknown rule {shown(rule)!r} (use {LANE!r} or {ZONE!r})")
+    if (geom.geom_type not in ("Polygon", "MultiPolygon") or geom.is_empty
+            or not geom.is_valid or geom.area <= 0):
+        raise MapError(f"{path}: a {rule} must be a valid polygon of some area")
     orient: Any = props.get("orient")
-    if rule == LANE and not (is_number(orient) and math.isfinite(orient)):
-        raise MapError(f"{path}: a {rule} needs its direction: \"orient\" in degrees true")
-    return {"geometry": geom, "kind": rule, "name": props.get("name"),
-            "orient": float(orient) % 360.0 if rule == LANE else None}
+    if rule == LANE:
+        try:
+            bearing = float(orient) if is_number(orient) else math.nan
+        except OverflowError:  # an integer too large for a float
+            bearing = math.nan
+        if not (math.isfinite(bearing) and -360.0 <= bearing <= 720.0):
+            raise MapError(f"{path}: a {rule} needs its direction: \"orient\" in degrees "
+                           f"true (0-360), got {shown(orient)}")
+        orient = bearing % 360.0
+    name = props.get("name")
+    return {"geometry": geom, "kind": rule, "orient": orient if rule == LANE else None,
+            "name": shown(name, 120) if name is not None else None}
 
 
 def _with_traffic(ww: Waterway, rules: list[dict[str, Any]]) -> Waterway:
@@ -248,8 +259,30 @@ def _geojson_crs(doc: dict[str, Any], path: Path) -> CRS:
     try:
         crs = CRS.from_user_input(name)
     except Exception:
-        raise MapError(f"{path}: unknown CRS {name!r}") from None
-    return WGS84 if crs.is_geographic else crs
+        raise MapError(f"{path}: unknown CRS {shown(name)!r}") from None
+    if crs.is_geographic:
+        if crs.equals(WGS84, ignore_axis_order=True) or crs.to_epsg() == 4326:
+            return WGS84
+        _check_datum(crs, path)
+    return crs
+
+
+def _check_datum(crs: CRS, path: Path) -> None:
+    """A MapError where PROJ has no real transformation from the geographic ``crs`` to WGS84
+    here (only a 'ballpark' one, without the datum shift): its coordinates would be read as
+    if they were WGS84, metres to a hundred metres off."""
+    import warnings
+
+    from pyproj.transformer import TransformerGroup
+
+    with warnings.catch_warnings():  # PROJ's notes on grids it would prefer
+        warnings.simplefilter("ignore")
+        group = TransformerGroup(crs, WGS84, always_xy=True)
+    real = [t for t in group.transformers if "ballpark" not in t.description.lower()]
+    if not real:
+        raise MapError(f"{path}: no datum transformation from {crs.name} to WGS 84 is "
+                       "available here (only a ballpark one, without the datum shift); "
+                       "give the map in WGS 84 or a projected CRS")
 
 
 def _geojson_features(doc: dict[str, Any]) -> list[dict[str, Any]]:

@@ -107,9 +107,10 @@ def route_features(network: RouteNetwork, assessment: Assessment) -> list[dict[s
 
 
 def feature_collection(waterway: Waterway, features: list[dict[str, Any]]) -> dict[str, Any]:
-    """A FeatureCollection; a projected map CRS is named in a legacy ``crs`` member."""
+    """A FeatureCollection; a map CRS other than WGS 84 lon/lat (RFC 7946's) is named in a
+    legacy ``crs`` member."""
     doc: dict[str, Any] = {"type": "FeatureCollection", "features": features}
-    if not waterway.map_crs.is_geographic:
+    if waterway.map_crs.to_epsg() != 4326:
         code = waterway.map_crs.to_epsg()
         if code:
             doc["crs"] = {"type": "name", "properties": {"name": f"urn:ogc:def:crs:EPSG::{code}"}}

@@ -213,8 +213,20 @@ def _polygonal(geoms: np.ndarray) -> np.ndarray:
 
 
 def _category_set(value: Any) -> set[int]:
-    values = value if isinstance(value, (list, tuple, np.ndarray)) else [value]
-    return {int(c) for c in values if c is not None and str(c).isdigit()}
+    """A category attribute (an integer, a list of them, or their text: "1", "1,7", 1.0)
+    as a set of integers."""
+    if isinstance(value, str):
+        values: list[Any] = value.replace(";", ",").split(",")
+    elif isinstance(value, (list, tuple, np.ndarray)):
+        values = list(value)
+    else:
+        values = [value]
+    out = set()
+    for c in values:
+        number = _number(c)
+        if math.isfinite(number) and number == int(number):
+            out.add(int(number))
+    return out
 
 
 def _overheads(path: Path) -> list[ChartedOverhead]:
@@ -231,12 +243,46 @@ def _overheads(path: Path) -> list[ChartedOverhead]:
     return out
 
 
+def _read_together(path: Path, names: list[str],
+                   columns: dict[str, tuple[str, ...]]) -> dict[str, Layer] | None:
+    """Several layers of a cell in one query (one opening of the cell and its updates, where
+    each layer read apart opens it again: ~30 ms a layer): each with OBJNAM and its
+    ``columns``; None where the query fails (a layer without such an attribute)."""
+    if not names:
+        return {}
+    extra = sorted({c for cs in columns.values() for c in cs})
+    selects = []
+    for name in names:
+        own = columns.get(name, ())
+        cols = ", ".join([f"'{name}' AS layer_name", "OBJNAM"]
+                         + [(c if c in own else "NULL") + f" AS {c}" for c in extra])
+        selects.append(f'SELECT {cols}, GEOMETRY FROM "{name}"')
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            meta, _, wkb, fields = pyogrio_module().raw.read(
+                path, sql=" UNION ALL ".join(selects), sql_dialect="SQLITE")
+    except Exception:
+        return None
+    cols = {str(c): np.asarray(f, dtype=object) for c, f in zip(meta["fields"], fields,
+                                                                strict=True)}
+    geoms = shapely.from_wkb(wkb)
+    which = cols.pop("layer_name")
+    return {name: Layer(geoms[which == name], {c: v[which == name] for c, v in cols.items()})
+            for name in names}
+
+
 def _obstacles(path: Path) -> list[ChartedObstacle]:
     """Every charted object a hull can strike (see ``charts.FIXED_OBSTACLES`` and
     ``charts.FLOATING_OBSTACLES``), points, lines and areas alike."""
     out = []
-    for name in (*charts.FIXED_OBSTACLES, *charts.FLOATING_OBSTACLES):
-        layer = read_class(path, name)
+    present = _layer_index(Path(path))
+    names = [n for n in (*charts.FIXED_OBSTACLES, *charts.FLOATING_OBSTACLES)
+             if n in present or n.lower() in present]
+    together = _read_together(path, [n for n in names if n in present and n.isupper()
+                                     and n.lower() not in present], charts.CATEGORY_OF)
+    for name in names:
+        layer = (together or {}).get(name) or read_class(path, name)
         if len(layer) == 0:
             continue
         objnam = layer.column("OBJNAM")

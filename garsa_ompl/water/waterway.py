@@ -290,8 +290,15 @@ class Waterway:
         away = q - np.asarray(p.coords[0])
         norm = float(np.hypot(*away))
         probe = q + (away / norm if norm > 0 else np.zeros(2)) * LIMIT_PROBE_M
+        return self._beyond(probe), (float(q[0]), float(q[1]))
+
+    def _beyond(self, probe: np.ndarray) -> str:
+        """What a point just beyond the shore is, in words."""
         reason = self.explain(float(probe[0]), float(probe[1])) if self.explain else None
-        return reason or "the shore of the map's water", (float(q[0]), float(q[1]))
+        if reason:
+            return reason
+        return "the edge of the charted area" if self.chart is not None else (
+            "the shore of the map's water")
 
     def limits_at(self, xy: tuple[float, float], radius: float) -> list[tuple[str, tuple[
             float, float]]]:
@@ -309,8 +316,7 @@ class Waterway:
                 away = q2 - np.asarray(p.coords[0])
                 norm = float(np.hypot(*away))
                 probe = q2 + (away / norm if norm > 0 else np.zeros(2)) * LIMIT_PROBE_M
-                why = self.explain(float(probe[0]), float(probe[1])) if self.explain else None
-                second = (why or "the shore of the map's water", (float(q2[0]), float(q2[1])))
+                second = (self._beyond(probe), (float(q2[0]), float(q2[1])))
                 if second[0] != first[0]:
                     out.append(second)
         return out

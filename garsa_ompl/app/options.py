@@ -1,0 +1,130 @@
+"""The command line's numeric ranges, what applies to which map, and how a refusal shows what
+the user typed: one table, checked before any work and shown in ``--help``.
+
+Every number an option takes has a range a ship, a chart or a run can have (a 30 m draft, a
+20 m tide, a 600 s solve); values outside it, and NaN or infinity, are refused naming the
+option and the range. Chart options on a map that is not a chart (and GIS options on a chart)
+are refused too, so nobody believes a check was made that was not.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import re
+from dataclasses import dataclass
+from typing import Any
+
+from ..errors import ParameterError, shown
+
+
+@dataclass(frozen=True)
+class Range:
+    """Allowed values ``lo..hi`` (``lo`` itself excluded where ``above``), in ``unit``."""
+
+    lo: float
+    hi: float
+    unit: str = ""
+    above: bool = False
+    integer: bool = False
+
+    def text(self) -> str:
+        unit = f" {self.unit}" if self.unit else ""
+        lo, hi = (f"{int(v):d}" if self.integer else f"{v:g}" for v in (self.lo, self.hi))
+        if self.above:
+            return f"more than {lo} and at most {hi}{unit}"
+        return f"from {lo} to {hi}{unit}"
+
+    def holds(self, value: float) -> bool:
+        if not math.isfinite(value):
+            return False
+        if self.integer and value != int(value):
+            return False
+        return (value > self.lo if self.above else value >= self.lo) and value <= self.hi
+
+
+#: Every numeric option's range, by its argparse name.
+RANGES: dict[str, Range] = {
+    "draft": Range(0.0, 30.0, "m", above=True),
+    "ukc": Range(0.0, 10.0, "m"),
+    "air_draft": Range(0.0, 100.0, "m", above=True),
+    "air_margin": Range(0.0, 20.0, "m"),
+    "tide": Range(-20.0, 20.0, "m"),
+    "hazard_buffer": Range(0.0, 5000.0, "m"),
+    "structure_buffer": Range(0.0, 1000.0, "m"),
+    "buoy_buffer": Range(0.0, 1000.0, "m"),
+    "assume_depth": Range(0.0, 100.0, "m", above=True),
+    "ds": Range(0.1, 100.0, "m"),
+    "tolerance": Range(0.0, 50.0, "m"),
+    "prune_ratio": Range(0.0, 10.0, above=True),
+    "prune_min": Range(0.0, 1000.0, "m"),
+    "beam": Range(0.0, 100.0, "m", above=True),
+    "margin": Range(0.0, 500.0, "m"),
+    "length": Range(0.0, 500.0, "m", above=True),
+    "xi": Range(0.0, 10_000.0, "m", above=True),
+    "max_routes": Range(1, 100_000, integer=True),
+    "speed": Range(0.0, 50.0, "kn", above=True),
+    "time": Range(0.0, 600.0, "s", above=True),
+    "iterations": Range(1, 100_000_000, integer=True),
+    "seed": Range(0, 2**32 - 1, integer=True),
+    "keep": Range(0.0, 0.99),
+    "dt": Range(0.01, 3600.0, "s"),
+}
+
+#: Options that mean something on S-57 charts only, with their defaults.
+CHART_ONLY = {"draft": None, "ukc": None, "air_draft": None, "air_margin": None, "tide": 0.0,
+              "hazard_buffer": None, "structure_buffer": None, "buoy_buffer": None,
+              "bridge_openings": False, "through_locks": False, "assume_depth": None,
+              "prefer_fairways": False}
+#: Options that mean something on GIS files (not charts, not GeoJSON read as such) only.
+GIS_ONLY = ("layer", "where")
+
+
+def option(dest: str) -> str:
+    """The command-line spelling of an argparse name: ``air_draft`` -> ``--air-draft``."""
+    return "--" + dest.replace("_", "-")
+
+
+def annotate(parser: argparse.ArgumentParser) -> None:
+    """Append each numeric option's range to its help, in every subcommand."""
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for sub in action.choices.values():
+                annotate(sub)
+        elif action.dest in RANGES and action.help and "range:" not in action.help:
+            action.help += f" (range: {RANGES[action.dest].text()})"
+
+
+def check(args: argparse.Namespace) -> None:
+    """A ParameterError for the first numeric option outside its range."""
+    for dest, rng in RANGES.items():
+        value = getattr(args, dest, None)
+        if value is None or isinstance(value, str):  # not given, or --xi pianc
+            continue
+        if not rng.holds(float(value)):
+            raise ParameterError(f"{option(dest)} must be {rng.text()}, got {shown(value)}")
+
+
+def check_applies(args: argparse.Namespace, defaults: dict[str, Any], is_chart: bool) -> None:
+    """A ParameterError for an option given that does not apply to this map: a chart option
+    on a map that is not an S-57 chart, ``--layer``/``--where`` on a chart."""
+    if is_chart:
+        for dest in GIS_ONLY:
+            if getattr(args, dest, None) is not None:
+                raise ParameterError(f"{option(dest)} applies to GIS files, not to S-57 "
+                                     "charts (a chart's layers are read by their classes)")
+        return
+    for dest in CHART_ONLY:
+        if not hasattr(args, dest):
+            continue
+        if getattr(args, dest) != defaults.get(dest):
+            raise ParameterError(f"{option(dest)} applies to S-57 charts only: this map "
+                                 "charts no depths, structures or overheads")
+
+
+def one_line(message: str, limit: int = 1500) -> str:
+    """A refusal as one readable line: no newlines, no runs of text or digits a user cannot
+    read (a name 100,000 characters long is cut), at most ``limit`` characters."""
+    text = " ".join(message.split())
+    text = re.sub(r"\S{120,}", lambda m: m.group(0)[:57] + "..." + m.group(0)[-20:], text)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
