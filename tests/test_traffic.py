@@ -16,7 +16,7 @@ pytest.importorskip("ompl", reason="needs the 'plan' extra (ompl)")
 from ompl import base as ob
 
 from garsa_ompl.base import ClearanceMotionValidator, WidthValidityChecker
-from garsa_ompl.errors import MapError, NoRouteError
+from garsa_ompl.errors import MapError, NoRouteError, PointError
 from garsa_ompl.field.width_field import WidthField
 from garsa_ompl.geometric import plan
 from garsa_ompl.io import read_map
@@ -255,3 +255,61 @@ def test_curved_motions_are_checked_along_the_curve(tmp_path):
     assert plain.checkMotion(b, a)  # the water alone allows it
     validator.release()
     plain.release()
+
+
+def _standard_scheme(tmp_path):
+    """A 10 km open strait with the standard three-part scheme: eastbound lane (south), a
+    separation zone, westbound lane (north), ships keeping to starboard."""
+    feats = [{"type": "Feature", "properties": {},
+              "geometry": mapping(shapely.transform(box(0, 0, 10_000, 3000),
+                                                    lambda xy: xy + (E0, N0)))}]
+    for b, rule, orient, name in ((box(1000, 400, 9000, 1300), LANE, 90, "eastbound"),
+                                  (box(1000, 1300, 9000, 1700), ZONE, None, "SZ"),
+                                  (box(1000, 1700, 9000, 2600), LANE, 270, "westbound")):
+        props = {"rule": rule, "name": name, **({"orient": orient} if orient else {})}
+        feats.append({"type": "Feature", "properties": props,
+                      "geometry": mapping(shapely.transform(b, lambda xy: xy + (E0, N0)))})
+    path = tmp_path / "standard.geojson"
+    path.write_text(json.dumps({"type": "FeatureCollection", "features": feats, "crs": {
+        "type": "name", "properties": {"name": "urn:ogc:def:crs:EPSG::32633"}}}))
+    return read_map(path)
+
+
+def test_a_standard_scheme_is_passed_by_its_lanes_both_ways(tmp_path):
+    """Its ridge ran down the separation zone's centre line, so every route went along the
+    zone and the passage was refused; the zone is a barrier for the network, and each lane
+    carries its own one-way pathway."""
+    ww = _standard_scheme(tmp_path)
+    net = build_network(ww)
+    rules = ww.traffic_rules
+    east = assess(net, (E0 + 1500, N0 + 850), (E0 + 8500, N0 + 850))
+    west = assess(net, (E0 + 8500, N0 + 2150), (E0 + 1500, N0 + 2150))
+    for result, lane_y in ((east, (400, 1300)), (west, (1700, 2600))):
+        assert result.routes
+        best = result.routes[0]
+        assert rules.violations(best.xy) == []
+        middle = best.xy[(best.xy[:, 0] > E0 + 2000) & (best.xy[:, 0] < E0 + 8000)]
+        assert len(middle) and ((middle[:, 1] > N0 + lane_y[0])
+                                & (middle[:, 1] < N0 + lane_y[1])).all()
+        # widths stay lower bounds of the water's own clearance
+        assert (best.width[1:-1] <= ww.clearance(*best.xy[1:-1].T) + 0.01).all()
+    # westward between two points of the eastbound lane: by the westbound lane, round the
+    # zone's ends, never west along the eastbound one
+    back = assess(net, (E0 + 8500, N0 + 850), (E0 + 1500, N0 + 850)).routes[0]
+    assert rules.violations(back.xy) == []
+    middle = back.xy[(back.xy[:, 0] > E0 + 2000) & (back.xy[:, 0] < E0 + 8000)]
+    assert len(middle) and (middle[:, 1] > N0 + 1700).all()
+
+
+def test_a_standard_scheme_may_be_crossed_at_right_angles(tmp_path):
+    ww = _standard_scheme(tmp_path)
+    rules = ww.traffic_rules
+    a, b = (E0 + 5000, N0 + 200), (E0 + 5000, N0 + 2800)
+    assert rules.allows(*a, *b)  # straight across lanes and zone at 90 deg
+    assert not rules.allows(E0 + 2000, N0 + 1500, E0 + 8000, N0 + 1500)  # along the zone
+    result = assess(build_network(ww), a, b)
+    assert result.routes and rules.violations(result.routes[0].xy) == []
+    res = plan(build_network(ww), a, b, iterations=3000, seed=1)
+    assert rules.violations(res.xy) == [] and res.metrics.in_water
+    with pytest.raises(PointError, match="separation zone"):
+        assess(build_network(ww), (E0 + 5000, N0 + 1500), b)

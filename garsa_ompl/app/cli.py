@@ -519,6 +519,11 @@ def _cmd_plan(args: argparse.Namespace) -> int:
             f"{100 * share:.0f}% of the path where the channel is narrower than 2 xi "
             f"({2 * xi:g} m) lies on its starboard half (the route offers it "
             f"{res.c_offer:.1f} m)"))
+        if not math.isnan(share) and res.c_offer < ship.min_clearance:
+            print(f"starboard keeping: the ship needs {ship.min_clearance:g} m from the shore, "
+                  f"more than the starboard half offers ({res.c_offer:.1f} m at its narrowest): "
+                  "its centre keeps to starboard as far as its clearance allows, its hull "
+                  "does not fit the half there")
     locks = waterway.locks_on(res.xy)
     if locks:
         print(f"locks: the path passes {len(locks)}: " + "; ".join(locks))

@@ -373,11 +373,14 @@ def _check_ends(field: WidthField, checker: WidthValidityChecker, request: PlanR
     for name, p, c, end in (("start", leg.start, c_ends[0], leg.first),
                             ("goal", leg.goal, c_ends[1], leg.last)):
         if end and checker.margin_at(*p) < 0:
-            outside = request.corridor and float(field.corridor_many(np.array(p))[0]) < 0
-            where = " (or outside the route's corridor)" if outside else ""
+            if c >= required + field.error_m:  # room enough: it is off the planning field
+                raise PointError(
+                    f"{name} lies outside the corridor of the SPI-best route, which the plan "
+                    f"keeps to (its clearance, {c:.1f} m, is enough); --no-corridor plans in "
+                    "the whole waterway")
             raise PointError(
-                f"{name} is too close to the shore for this ship{where}: clearance {c:.1f} m, "
-                f"it needs {required:.1f} m (+{field.error_m:.1f} m field tolerance)")
+                f"{name} is too close to the shore for this ship: clearance {c:.1f} m, it "
+                f"needs {required:.1f} m (+{field.error_m:.1f} m field tolerance)")
 
 
 def _problem_definition(problem: _Problem, leg: _Leg,

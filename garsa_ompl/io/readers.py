@@ -8,6 +8,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import re
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -144,7 +145,9 @@ def read_geojson(path: str | Path, *, repair: bool = False) -> Waterway:
         try:
             geom = shape(geom_doc)
         except Exception as exc:  # shapely raises several types for malformed input
-            raise MapError(f"{path}: malformed geometry ({shown(exc, 120)})") from None
+            why = ("its positions mix 2D and 3D coordinates" if "inhomogeneous" in str(exc)
+                   else shown(exc, 120))
+            raise MapError(f"{path}: malformed geometry: {why}") from None
         if geom.is_empty:
             continue  # a feature without coordinates charts nothing
         props = feat.get("properties")
@@ -215,11 +218,26 @@ def read_gis(path: str | Path, layer: str | int | None = None, where: str | None
     try:
         meta, _, wkb, _ = pyogrio.raw.read(p, layer=layer, where=where)
     except Exception as exc:
-        raise MapError(f"{p}: cannot read ({str(exc).splitlines()[0]})") from None
+        raise MapError(f"{p}: cannot read it: {_gdal_text(exc)}") from None
+    if wkb is None:
+        raise MapError(f"{p}: the file has no geometries (water polygons are needed)")
     geoms = [g for g in shapely.from_wkb(wkb) if g is not None]
     crs_text = meta.get("crs")
     crs = CRS.from_user_input(crs_text) if crs_text else WGS84
     return Waterway.from_geometry(collect_polygons(geoms), crs, repair=repair, name=p.name)
+
+
+def _gdal_text(exc: BaseException) -> str:
+    """GDAL's message in a user's words: its first line, without driver hints for
+    programmers or Python byte-string reprs."""
+    text = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+    text = re.sub(r"b'([^']*)'", r"\1", text)
+    text = re.sub(r";?\s*It might help to specify the correct driver.*$", "", text)
+    if "not recognized as being in a supported file format" in text:
+        return "not a map format GDAL reads (GeoJSON, GeoPackage, Shapefile, FlatGeobuf, S-57)"
+    if text.startswith("Invalid SQL query"):
+        return "--where is not a valid OGR SQL filter on the layer's fields"
+    return shown(text, 160)
 
 
 def read_rtz(path: str | Path) -> dict[str, Any]:

@@ -22,8 +22,9 @@ from scipy.sparse.csgraph import dijkstra
 
 from ..errors import PointError
 from ..polyline import arc_length, project
+from ..water.traffic import ZONE
 from ..water.waterway import Waterway
-from .graph import Pathway, RouteNetwork
+from .graph import Pathway, RouteNetwork, separation_zones
 
 
 @dataclass(frozen=True)
@@ -50,8 +51,14 @@ def anchor(network: RouteNetwork, point: tuple[float, float]) -> Anchor:
         if ww.explain is not None:
             where = ww.explain(x, y) or where
         raise PointError(f"point {_fmt(ww, (x, y))} is {where}")
+    for area in ww.traffic:
+        if area.kind == ZONE and area.geometry.contains(shapely.Point(x, y)):
+            raise PointError(f"point {_fmt(ww, (x, y))} is inside {area.label()}, which ships "
+                             "may only cross (COLREG Rule 10): start and end outside it")
     p = np.array([x, y])
-    boundary = ww.water.boundary
+    zones = separation_zones(ww)  # the network's own boundary has them
+    boundary = ww.water.boundary if zones is None else shapely.union(ww.water.boundary,
+                                                                     zones.boundary)
     q = np.asarray(shapely.shortest_line(shapely.Point(x, y), boundary).coords[1])
     away = p - q
     dist = float(np.hypot(*away))

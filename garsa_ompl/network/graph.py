@@ -34,6 +34,7 @@ from scipy.sparse.csgraph import breadth_first_order, connected_components
 
 from ..errors import ParameterError, ResourceError
 from ..polyline import arc_length, segment_lengths
+from ..water.traffic import ZONE
 from ..water.waterway import DEFAULT_TOLERANCE_M, Waterway, polygonal_part
 from ..width.medial_axis import Samples, medial_axis, paused_gc
 
@@ -239,6 +240,12 @@ def build_network(
         # (clearances in water inside the original are lower bounds with no shift)
         water = polygonal_part(shapely.intersection(water, waterway.water))
         deviation = 0.0
+    zones = separation_zones(waterway)
+    if zones is not None:
+        # a separation zone is a barrier for the network (COLREG 10): the ridge runs down each
+        # lane beside it, not along the zone's centre line; widths measured to its edge are
+        # lower bounds of the water's
+        water = polygonal_part(shapely.difference(water, zones))
     axis: AxisLike
     with paused_gc():
         if method == "exact":
@@ -251,6 +258,12 @@ def build_network(
         graph = _pathway_graph(axis, kept, deviation)
     return RouteNetwork(waterway, axis, kept, graph, float(ds), float(tolerance),
                         deviation=deviation)
+
+
+def separation_zones(waterway: Waterway) -> Any:
+    """The waterway's traffic separation zones as one geometry (local m), or None."""
+    zones = [a.geometry for a in waterway.traffic if a.kind == ZONE]
+    return shapely.union_all(zones) if zones else None
 
 
 def simplification_deviation(original: Any, simplified: Any) -> float:

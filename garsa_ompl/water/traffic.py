@@ -35,6 +35,9 @@ import shapely
 
 #: Largest deviation (rad) of a motion's heading from a lane's direction (90 degrees).
 TSS_MAX_DEVIATION = math.radians(90.0)
+#: "At right angles" holds within this (rad): a lane's direction is charted to a tenth of a
+#: degree (ORIENT), and the grid's convergence turns a true bearing by a fraction of one.
+TSS_RIGHT_ANGLE_TOLERANCE = math.radians(0.1)
 #: A motion in a separation zone must be within this (rad) of a right angle to the zone.
 TSS_CROSS_TOLERANCE = math.radians(15.0)
 #: Depth (m) a motion must reach into an area to count as inside it.
@@ -73,7 +76,7 @@ class TrafficArea:
         """Whether a motion with ``heading`` (rad) may run inside this area."""
         c = math.cos(heading - self.direction)
         if self.kind == LANE:
-            return c >= math.cos(TSS_MAX_DEVIATION) - 1e-9
+            return c >= math.cos(TSS_MAX_DEVIATION + TSS_RIGHT_ANGLE_TOLERANCE)
         return abs(c) <= math.sin(TSS_CROSS_TOLERANCE) + 1e-9
 
 

@@ -168,7 +168,7 @@ class Waterway:
                 if not repair:
                     raise GeometryError(
                         f"{name}: polygon {i} is invalid ({reason}); "
-                        "fix the map or pass repair=True (CLI: --repair)"
+                        "fix the map, or repair it (--repair; repair=True in Python)"
                     )
                 n = int(shapely.get_num_coordinates(poly))
                 if n > REPAIR_MAX_VERTICES:
