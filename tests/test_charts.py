@@ -262,8 +262,9 @@ def test_refusals_on_merged_cells_say_what_the_chart_says(capsys):
     err = capsys.readouterr().err
     assert "charted -5.3 m deep" in err and "5.4" not in err
     assert main([*base, "--start", "-151.414,59.605", "--hazard-buffer", "1e6"]) == 2
-    err = capsys.readouterr().err
-    assert "no water is left" in err and "hazard-buffer" in err
+    assert "--hazard-buffer must be from 0 to" in capsys.readouterr().err  # its range
+    with pytest.raises(GarsaError, match="no water is left.*hazard-buffer"):
+        read_enc(root, draft=4.0, hazard_buffer=1e6)
 
 
 # -- air draft (issue 15): bridges, overhead cables, pipelines and conveyors ------------------
@@ -309,7 +310,7 @@ def test_a_point_under_a_low_bridge_is_refused_with_its_name(tacoma_dir, capsys)
     assert ("under 'Hylebos Bridge East 11th Street' (bridge): 6.4 m clear, air draft 10 m "
             "+ 1 m") in err
     assert main(["assess", str(tacoma_dir), "--draft", "4", "--air-draft", "-3"]) == 2
-    assert "--air-draft must be a positive number" in capsys.readouterr().err
+    assert "--air-draft must be more than 0" in capsys.readouterr().err
 
 
 # -- depth along the route and squat (issue 15) ----------------------------------------------

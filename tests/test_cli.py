@@ -177,7 +177,7 @@ def test_plan_json_and_seeded_runs_are_reproducible(tmp_path, harbour):
 @pytest.mark.parametrize("argv,needle", [
     (["plan", "--planner", "PRM"], "deadlocks"),
     (["plan", "--planner", "Nope"], "unknown planner"),
-    (["plan", "--beam", "500"], "wide enough"),
+    (["plan", "--beam", "100", "--margin", "200"], "wide enough"),
     (["plan", "--start", "562200,5930604"], "too close to the shore"),
     (["plan", "--iterations", "2", "--no-corridor"], "no valid path"),
     (["plan", "--start", "562200,5930700,90"], "heading for both"),

@@ -14,7 +14,7 @@ from shapely.geometry import box, mapping
 
 pytest.importorskip("ompl", reason="needs the 'plan' extra (ompl)")
 
-from garsa_ompl import ParameterError, Waterway, build_network
+from garsa_ompl import ParameterError, Waterway, build_network, bundled_map
 from garsa_ompl.app import cli as cli_module
 from garsa_ompl.app.cli import main
 from garsa_ompl.geometric import plan
@@ -171,8 +171,12 @@ def test_api_entry_points_raise_the_projects_errors_naming_the_parameter(harbour
 
 def test_requests_that_would_exhaust_memory_are_refused_up_front(capsys, tmp_path,
                                                                   monkeypatch):
-    assert main(["assess", "--ds", "1e-4"]) == 2
-    assert "would sample the ridge" in _one_line(capsys)
+    assert main(["assess", "--ds", "1e-4"]) == 2  # out of its range, before any work
+    assert "--ds must be from 0.1" in _one_line(capsys)
+    from garsa_ompl.errors import ResourceError
+
+    with pytest.raises(ResourceError, match="would sample the ridge"):  # the library's guard
+        build_network(read_geojson(bundled_map()), ds=1e-4)
     # a lon/lat polygon round the globe: no single local projection serves it
     doc = {"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {},
            "geometry": mapping(box(-170.0, -10.0, 170.0, 10.0))}]}

@@ -43,8 +43,8 @@ def output_target(path: str | Path) -> Target:
     """Where ``path`` may be written, by the rules of the module doc; an OutputError naming
     ``path`` where it may not."""
     shown = str(path)
-    if shown in ("", "."):
-        raise OutputError(f"{shown!r}: no file name given")
+    if shown == "":
+        raise OutputError("'': no file name given")
     given = Path(path)
     real = Path(os.path.realpath(given)) if given.is_symlink() else given
     try:
