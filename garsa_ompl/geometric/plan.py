@@ -52,6 +52,7 @@ from ..network.routes import Route, route_limit
 from ..polyline import densify, point_at
 from ..ship import ShipProfile
 from ..water.traffic import TrafficRules
+from ..water.waterway import Waterway
 from .garsa import route_polyline, ship_route
 from .request import PLAN_MAX_ROUTES, UNIT, PlanRequest, PlanResult, check_planner
 from .simplification import valid_simplification
@@ -215,11 +216,13 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
     required = max(ship.min_clearance, request.keep * c_offer if request.corridor else 0.0)
     res = request.field_res if request.field_res is not None else plan_resolution(
         c_offer, min(c_start, c_goal) - required)
-    for name, c in (("start", c_start), ("goal", c_goal)):
+    for name, c, p in (("start", c_start, request.start), ("goal", c_goal, request.goal)):
         if c < required + res:  # refused before any grid is built
+            why, _ = ww.limit_at(p)
             raise PointError(
-                f"{name} is too close to the shore for this ship: clearance {c:.1f} m, it "
-                f"needs {required:.1f} m (+{res:.1f} m field tolerance)")
+                f"{name} is too close to the shore for this ship: clearance {c:.1f} m (the "
+                f"water's edge there: {why}), it needs {required:.1f} m (+{res:.1f} m field "
+                "tolerance)")
     field, discs = _plan_field(network, route, ship, xi, float(res), request.corridor,
                                request.field_res is not None, c_offer, required)
     timings["field"] = clock() - t0
@@ -344,7 +347,7 @@ def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, guide: np
         raise ParameterError("the GARSA planner returns polylines: plan without headings")
     with _problem(field, leg.window, request.ship, required, request.corridor, headings,
                   _traffic(network, field)) as problem:
-        _check_ends(field, problem.checker, request, leg, required, c_ends)
+        _check_ends(network.waterway, field, problem.checker, request, leg, required, c_ends)
         pdef = _problem_definition(problem, leg, headings)
         problem.objective = make_objective(request.objective, problem.si, field,
                                            xi=request.xi,
@@ -366,7 +369,8 @@ def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, guide: np
     return out
 
 
-def _check_ends(field: WidthField, checker: WidthValidityChecker, request: PlanRequest,
+def _check_ends(waterway: Waterway, field: WidthField, checker: WidthValidityChecker,
+                request: PlanRequest,
                 leg: _Leg, required: float, c_ends: tuple[float, float]) -> None:
     """A PointError for the plan's start or goal (where the leg has it) without the
     clearance every state keeps."""
@@ -378,9 +382,11 @@ def _check_ends(field: WidthField, checker: WidthValidityChecker, request: PlanR
                     f"{name} lies outside the corridor of the SPI-best route, which the plan "
                     f"keeps to (its clearance, {c:.1f} m, is enough); --no-corridor plans in "
                     "the whole waterway")
+            why, _ = waterway.limit_at((float(p[0]), float(p[1])))
             raise PointError(
-                f"{name} is too close to the shore for this ship: clearance {c:.1f} m, it "
-                f"needs {required:.1f} m (+{field.error_m:.1f} m field tolerance)")
+                f"{name} is too close to the shore for this ship: clearance {c:.1f} m (the "
+                f"water's edge there: {why}), it needs {required:.1f} m "
+                f"(+{field.error_m:.1f} m field tolerance)")
 
 
 def _problem_definition(problem: _Problem, leg: _Leg,

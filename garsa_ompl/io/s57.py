@@ -12,7 +12,7 @@ import functools
 import math
 import re
 import warnings
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -244,7 +244,7 @@ def _overheads(path: Path) -> list[ChartedOverhead]:
 
 
 def _read_together(path: Path, names: list[str],
-                   columns: dict[str, tuple[str, ...]]) -> dict[str, Layer] | None:
+                   columns: Mapping[str, tuple[str, ...]]) -> dict[str, Layer] | None:
     """Several layers of a cell in one query (one opening of the cell and its updates, where
     each layer read apart opens it again: ~30 ms a layer): each with OBJNAM and its
     ``columns``; None where the query fails (a layer without such an attribute)."""
@@ -264,11 +264,11 @@ def _read_together(path: Path, names: list[str],
                 path, sql=" UNION ALL ".join(selects), sql_dialect="SQLITE")
     except Exception:
         return None
-    cols = {str(c): np.asarray(f, dtype=object) for c, f in zip(meta["fields"], fields,
-                                                                strict=True)}
+    table = {str(c): np.asarray(f, dtype=object) for c, f in zip(meta["fields"], fields,
+                                                                 strict=True)}
     geoms = shapely.from_wkb(wkb)
-    which = cols.pop("layer_name")
-    return {name: Layer(geoms[which == name], {c: v[which == name] for c, v in cols.items()})
+    which = table.pop("layer_name")
+    return {name: Layer(geoms[which == name], {c: v[which == name] for c, v in table.items()})
             for name in names}
 
 

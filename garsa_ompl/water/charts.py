@@ -66,7 +66,8 @@ FLOATING_OBSTACLES = {
     "BOYINB": "installation buoy", "LITFLT": "light float", "LITVES": "light vessel",
 }
 #: Category attributes that name an obstacle more exactly.
-CATEGORY_OF = {"MORFAC": ("CATMOR",), "DAMCON": ("CATDAM",), "PYLONS": ("CATPYL",)}
+CATEGORY_OF: dict[str, tuple[str, ...]] = {"MORFAC": ("CATMOR",), "DAMCON": ("CATDAM",),
+                                           "PYLONS": ("CATPYL",)}
 #: CATMOR: 1 dolphin, 2 deviation dolphin, 3 bollard, 4 tie-up wall, 5 post or pile,
 #: 6 chain/wire/cable, 7 mooring buoy (floating).
 MOORING_KINDS = {1: "mooring dolphin", 2: "deviation dolphin", 3: "bollard",
@@ -256,10 +257,10 @@ class ChartRules:
             raise ParameterError(f"air margin must be >= 0 m, got {self.air_margin}")
         if not math.isfinite(self.tide):
             raise ParameterError(f"tide must be a finite height in m, got {self.tide}")
-        for name, val in (("beam", self.beam), ("length", self.length),
-                          ("assume_depth", self.assume_depth)):
-            if val is not None and not (math.isfinite(val) and val > 0):
-                raise ParameterError(f"{name} must be > 0 m, got {val}")
+        for name, given in (("beam", self.beam), ("length", self.length),
+                            ("assume_depth", self.assume_depth)):
+            if given is not None and not (math.isfinite(given) and given > 0):
+                raise ParameterError(f"{name} must be > 0 m, got {given}")
 
     @property
     def need(self) -> float:
