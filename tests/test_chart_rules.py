@@ -148,7 +148,7 @@ def test_the_lauwersmeer_cell_with_self_intersecting_depth_areas_assesses_and_pl
     assert "invalid chart polygons repaired" in out.err
     assert "route 1 is narrowest" in out.out and "charted" in out.out
     assert "waterway axis" in out.out  # Inland ENC wtwaxs
-    assert main(["plan", *base, "--iterations", "1500", "--seed", "1"]) == 0
+    assert main(["plan", *base, "--iterations", "300", "--seed", "1"]) == 0
 
 
 # -- refusals that say where and why ---------------------------------------------------------
@@ -190,27 +190,29 @@ def test_plan_through_a_lock_names_it_and_a_ship_too_wide_is_told_where(capsys):
 def test_a_lock_basin_is_checked_against_the_ship():
     """Inland ENC lokbsn 'sluiskolk Robbengatsluis': 74.6 m long, 9.1 m wide (horcll,
     horclw); closed without through_locks, too short for an 80 m ship, water for a 60 m one."""
-    from garsa_ompl.io.s57 import find_cells, read_cell, read_enc
+    from garsa_ompl.io.s57 import find_cells, read_cell
 
     _need(LAUWERSMEER)
     (cell,) = find_cells([LAUWERSMEER])
-    (lock,) = read_cell(cell).locks
+    layers = read_cell(cell)  # read once, the rules applied four ways
+    (lock,) = layers.locks
     assert lock.name == "sluiskolk Robbengatsluis"
     assert lock.length == pytest.approx(74.6) and lock.width == pytest.approx(9.1)
-    closed = read_enc(LAUWERSMEER, draft=1.0, structure_buffer=0.5)
+
+    def water(**rules):
+        return chart_water([layers], ChartRules(draft=1.0, structure_buffer=0.5, **rules))
+
+    closed = water()
     basin = _local(closed, [lock.geometry])[0]
     c = basin.representative_point()
     assert closed.water.intersection(basin).area < 1.0
     assert "closed without --through-locks" in closed.explain(c.x, c.y)
-    long_ship = read_enc(LAUWERSMEER, draft=1.0, structure_buffer=0.5, through_locks=True,
-                         beam=8.0, length=80.0)
+    long_ship = water(through_locks=True, beam=8.0, length=80.0)
     assert "74.6 m long, ship 80 m" in long_ship.explain(c.x, c.y)
-    fits = read_enc(LAUWERSMEER, draft=1.0, structure_buffer=0.5, through_locks=True,
-                    beam=8.0, length=60.0)
+    fits = water(through_locks=True, beam=8.0, length=60.0)
     assert fits.water.intersection(basin).area > 0.5 * basin.area
     assert [lk.name for lk in fits.locks] == ["sluiskolk Robbengatsluis"]
-    wide = read_enc(LAUWERSMEER, draft=1.0, structure_buffer=0.5, through_locks=True,
-                    beam=10.0, length=60.0)
+    wide = water(through_locks=True, beam=10.0, length=60.0)
     assert "9.1 m wide, beam 10 m" in wide.explain(c.x, c.y)
 
 

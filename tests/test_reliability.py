@@ -38,7 +38,7 @@ def _one_line(capsys) -> str:
     (["assess", "--plot", "p.xyz"], "--plot must end in"),
     (["network", "--plot", "n.bogus"], "--plot must end in"),
     (["assess", "--start", "562200,5930700", "--goal", "562200.2,5930700"], "same point"),
-    (["assess", "--json", ""], "is a folder"),
+    (["assess", "--json", ""], "no file name given"),
 ])
 def test_bad_requests_exit_2_with_one_line(capsys, tmp_path, argv, needle):
     argv = [a if not a.endswith((".xyz", ".bogus")) else str(tmp_path / a) for a in argv]

@@ -184,7 +184,7 @@ def _map_options(sp: argparse.ArgumentParser) -> None:
                     "virtual-ship march (reference, slow)")
     sp.add_argument("--repair", action="store_true", help="repair invalid polygons "
                     "instead of rejecting them")
-    sp.add_argument("--geojson", type=Path, help="write features (GeoJSON, map CRS)")
+    sp.add_argument("--geojson", type=_output, help="write features (GeoJSON, map CRS)")
     sp.add_argument("--verbose", action="store_true", help="print what the chart rules cut "
                     "and repaired, and the time of each stage")
 
@@ -218,10 +218,10 @@ def _assess_parser(sub: Any) -> None:
                    help="cap on enumerated routes, shortest first (default %(default)s)")
     a.add_argument("--all-variants", action="store_true", help="list every route, also those "
                    "that differ only by the side of islands under 1 ha they pass")
-    a.add_argument("--json", type=Path, help="write the ranking as JSON")
-    a.add_argument("--plot", type=Path, help="write a PNG: network heat map, routes, W(s)")
-    a.add_argument("--gpx", type=Path, help="write the best route as GPX (WGS84 waypoints)")
-    a.add_argument("--rtz", type=Path, help="write the best route as RTZ 1.0 (ECDIS import)")
+    a.add_argument("--json", type=_output, help="write the ranking as JSON")
+    a.add_argument("--plot", type=_output, help="write a PNG: network heat map, routes, W(s)")
+    a.add_argument("--gpx", type=_output, help="write the best route as GPX (WGS84 waypoints)")
+    a.add_argument("--rtz", type=_output, help="write the best route as RTZ 1.0 (ECDIS import)")
     a.add_argument("--speed", type=float, default=6.0,
                    help="leg speed written to RTZ (kn, default %(default)s)")
 
@@ -260,10 +260,10 @@ def _plan_parser(sub: Any) -> None:
     _map_options(pl)
     _ship_options(pl)
     _planning_options(pl)
-    pl.add_argument("--json", type=Path, help="write route and path as JSON")
-    pl.add_argument("--gpx", type=Path, help="write the path as GPX")
-    pl.add_argument("--rtz", type=Path, help="write the path as RTZ 1.0")
-    pl.add_argument("--trajectory", type=Path, help="time-parameterise the path and write the "
+    pl.add_argument("--json", type=_output, help="write route and path as JSON")
+    pl.add_argument("--gpx", type=_output, help="write the path as GPX")
+    pl.add_argument("--rtz", type=_output, help="write the path as RTZ 1.0")
+    pl.add_argument("--trajectory", type=_output, help="time-parameterise the path and write the "
                     "samples: .csv, .json, or .geojson (with times)")
     pl.add_argument("--follower", choices=("ruckig", "dwa"), default="ruckig",
                     help="ruckig jerk-limited profile (default) or the paper's DWA baseline")
@@ -276,13 +276,13 @@ def _report_parser(sub: Any) -> None:
     _map_options(rp)
     _ship_options(rp)
     _planning_options(rp)
-    rp.add_argument("--out", type=Path, required=True, help="output folder")
+    rp.add_argument("--out", type=_folder, required=True, help="output folder")
 
 
 def _network_parser(sub: Any) -> None:
     n = sub.add_parser("network", help="build the route network of a map")
     _map_options(n)
-    n.add_argument("--plot", type=Path, help="write a PNG of the network heat map")
+    n.add_argument("--plot", type=_output, help="write a PNG of the network heat map")
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -347,6 +347,17 @@ def _xi(args: argparse.Namespace) -> float:
     except ParameterError as exc:  # name the option
         raise ParameterError(f"--{exc}") from None
     return float(xi)
+
+
+def _output(text: str) -> Any:
+    """An output's name as a Path; an empty one stays ``""`` (``Path("")`` would be the
+    current folder), for the output rule to refuse in the CLI's words."""
+    return Path(text) if text else ""
+
+
+def _folder(text: str) -> Any:
+    """An output folder's name, likewise."""
+    return Path(text) if text else ""
 
 
 def _xi_arg(text: str) -> float | str:
@@ -592,9 +603,9 @@ def _cmd_report(args: argparse.Namespace) -> int:
     if args.time is None and args.iterations is None:
         args.iterations = REPORT_ITERATIONS
     request = _plan_request(args, _ship(args), _xi(args))  # refused before the folder is made
+    if args.out == "":
+        raise OutputError("'': no folder name given for --out")
     out = args.out
-    if str(out) in ("", "."):
-        raise OutputError(f"{str(out)!r}: no folder name given for --out")
     if out.exists() and not out.is_dir():
         raise OutputError(f"{out}: exists and is not a folder")
     parent = out.parent if str(out.parent) else Path(".")
