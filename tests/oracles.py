@@ -14,3 +14,10 @@ def exact_clearance(network, xy: np.ndarray, step: float = 0.5) -> float:
     pts = shapely.line_interpolate_point(line, np.linspace(0, line.length, n))
     xy_s = shapely.get_coordinates(pts)
     return float(network.waterway.boundary_distance(xy_s[:, 0], xy_s[:, 1]).min())
+
+
+def one_line(capsys) -> str:
+    """What a refused run printed on stderr, asserting it is one line."""
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1, err
+    return err

@@ -11,11 +11,7 @@ import pytest
 
 from garsa_ompl.app.cli import main
 
-
-def _one_line(capsys) -> str:
-    err = capsys.readouterr().err.strip()
-    assert len(err.splitlines()) == 1, err
-    return err
+from .oracles import one_line
 
 
 def test_a_character_device_is_written_to_not_replaced(capsys):
@@ -27,7 +23,7 @@ def test_a_character_device_is_written_to_not_replaced(capsys):
 def test_a_full_device_is_one_line_and_stays_a_device(capsys, tmp_path):
     json_out = tmp_path / "a.json"
     assert main(["assess", "--gpx", "/dev/full", "--json", str(json_out)]) == 2
-    assert "No space left on device" in _one_line(capsys)
+    assert "No space left on device" in one_line(capsys)
     assert stat.S_ISCHR(os.stat("/dev/full").st_mode)
 
 
@@ -49,7 +45,7 @@ def test_a_fifo_is_refused_and_left_alone(capsys, tmp_path):
     fifo = tmp_path / "pipe.json"
     os.mkfifo(fifo)
     assert main(["assess", "--json", str(fifo)]) == 2
-    assert "is a FIFO" in _one_line(capsys)
+    assert "is a FIFO" in one_line(capsys)
     assert stat.S_ISFIFO(os.stat(fifo).st_mode)
 
 
@@ -59,7 +55,7 @@ def test_a_read_only_file_is_refused_and_kept_as_it_was(capsys, tmp_path):
     ro.write_text("keep\n")
     ro.chmod(0o444)
     assert main(["assess", "--json", str(ro)]) == 2
-    assert "read-only (mode 444)" in _one_line(capsys)
+    assert "read-only (mode 444)" in one_line(capsys)
     assert ro.read_text() == "keep\n" and stat.S_IMODE(ro.stat().st_mode) == 0o444
 
 
@@ -79,5 +75,5 @@ def test_a_replaced_file_keeps_its_permissions(tmp_path):
 ])
 def test_one_rule_for_every_output_folder(capsys, argv, needle):
     assert main(argv) == 2
-    assert needle in _one_line(capsys)
+    assert needle in one_line(capsys)
     assert not Path("/nonexistent").exists()

@@ -19,16 +19,12 @@ from garsa_ompl import ParameterError, build_network, bundled_map, read_geojson
 from garsa_ompl.app.cli import main
 from garsa_ompl.field.lane import starboard_share
 
+from .oracles import one_line
+
 pytest.importorskip("ompl", reason="needs the 'plan' extra (ompl)")
 pytest.importorskip("ruckig", reason="needs the 'plan' extra (ruckig)")
 
 CHANNEL = str(bundled_map("channel.geojson"))
-
-
-def _one_line(capsys) -> str:
-    err = capsys.readouterr().err.strip()
-    assert len(err.splitlines()) == 1, err
-    return err
 
 
 @pytest.mark.parametrize("xi", ["1", "0.1"])
@@ -40,7 +36,7 @@ def test_a_tiny_xi_plans(capsys, xi):
 def test_an_enormous_xi_is_refused_and_the_share_survives_a_long_skip(capsys):
     """Item 4: xi 1e308 asked starboard_share for an infinite stretch."""
     assert main(["plan", CHANNEL, "--lane", "starboard", "--xi", "1e308"]) == 2
-    assert "--xi must be" in _one_line(capsys)
+    assert "--xi must be" in one_line(capsys)
     xy = np.array([[0.0, 0.0], [100.0, 0.0]])
     assert math.isnan(starboard_share(xy, np.array([10.0, 10.0]), 70.0, xy, skip_m=1e308))
 
@@ -53,7 +49,7 @@ def test_a_tiny_trajectory_step_is_one_line_before_any_allocation(capsys, tmp_pa
     out = tmp_path / "t.csv"
     assert main(["plan", "--iterations", "300", "--trajectory", str(out), "--dt",
                  "1e-9"]) == 2
-    assert "--dt must be" in _one_line(capsys) and not out.exists()
+    assert "--dt must be" in one_line(capsys) and not out.exists()
     with pytest.raises(ResourceError, match="samples"):
         check_samples(1000.0, 1000.0 / (10 * MAX_SAMPLES))
     check_samples(1000.0, 1000.0 / MAX_SAMPLES)  # at the limit: allowed
@@ -80,7 +76,7 @@ def test_dwa_decides_at_its_own_period_whatever_the_sample_step(harbour_net, har
 def test_report_takes_the_plans_budget(capsys, tmp_path):
     """Item 7: report had only --iterations (two solves of up to 600 s each)."""
     assert main(["report", "--iterations", "100000000000", "--out", str(tmp_path / "r")]) == 2
-    assert "--iterations must be from 1 to" in _one_line(capsys)
+    assert "--iterations must be from 1 to" in one_line(capsys)
     assert not (tmp_path / "r").exists()
     t0 = time.perf_counter()
     assert main(["report", "--time", "0.2", "--planner", "GARSA", "--seed", "1", "--out",
@@ -108,7 +104,7 @@ def test_odd_traffic_features_are_one_line_or_nothing(capsys, tmp_path):
     lane = mapping(box(563000, 5931000, 565000, 5932000))
     ends = ["--start", "562500,5930500", "--goal", "565500,5933500"]
     assert main(["assess", _lane_map(tmp_path, int("9" * 401), lane), *ends]) == 2
-    err = _one_line(capsys)
+    err = one_line(capsys)
     assert "orient" in err and len(err) < 300
     assert main(["assess", _lane_map(tmp_path, 90, {"type": "Polygon", "coordinates": []}),
                  *ends]) == 0
@@ -175,7 +171,7 @@ def test_another_geographic_datum_is_transformed_not_relabelled(capsys, tmp_path
 def test_every_number_has_a_range(capsys, argv, needle):
     """Item 12: 309-digit depths, 1e308 speeds and 1e9 tolerances were accepted."""
     assert main(argv) == 2
-    err = _one_line(capsys)
+    err = one_line(capsys)
     assert needle in err and "range" not in err.split(needle)[0] and len(err) < 200
 
 
@@ -197,7 +193,7 @@ def test_the_ranges_are_in_the_help(capsys):
 def test_options_that_do_not_apply_are_refused(capsys, argv, needle):
     """Item 13: chart options on a plain map were silently ignored."""
     assert main(argv) == 2
-    assert needle in _one_line(capsys)
+    assert needle in one_line(capsys)
 
 
 def test_gis_options_on_a_chart_are_refused(capsys):
@@ -207,7 +203,7 @@ def test_gis_options_on_a_chart_are_refused(capsys):
     if not tacoma.is_dir():
         pytest.skip(f"chart data not present at {tacoma}")
     assert main(["network", str(tacoma), "--draft", "8", "--layer", "DEPARE"]) == 2
-    assert "--layer applies to GIS files" in _one_line(capsys)
+    assert "--layer applies to GIS files" in one_line(capsys)
 
 
 def test_a_seeded_request_is_reproducible_in_one_process(harbour_net, harbour):

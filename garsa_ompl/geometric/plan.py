@@ -109,14 +109,15 @@ def plan(
         (termination-condition checks, deterministic with a ``seed``; with ``time_limit``,
         whichever ends first), ``xi`` (m), ``corridor`` (plan in the route's corridor),
         ``length_weight`` (per m), ``field_res`` (m, overrides the field's resolution),
-        ``simplify``, ``objective`` (a name in ``base.OBJECTIVES``: "dwc", or "length", the
-        plain baseline, best with ``corridor=False``), ``start_heading``/``goal_heading``
+        ``simplify``, ``objective`` (a registered name, ``base.objective_names()``: "dwc",
+        or "length", the plain baseline, best with ``corridor=False``),
+        ``start_heading``/``goal_heading``
         (rad, counter-clockwise from +x, wrapped; plan in a Dubins space whose turning radius
         is ``ship.v_max / ship.r_max``), ``keep`` (0-1, the share of the offered clearance
         every state keeps), ``prefer_fairways`` (charts: water in fairways and along
         recommended tracks costs ``base.objectives.FAIRWAY_DISCOUNT`` of elsewhere),
         ``lane`` ("centre", the paper's, or "starboard": keep to the starboard half where
-        the cross-section is narrower than 2 xi, COLREG Rule 9; see ``base.lane``).
+        the cross-section is narrower than 2 xi, COLREG Rule 9; see ``field.lane``).
 
     Returns
     -------

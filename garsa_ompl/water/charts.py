@@ -310,20 +310,16 @@ class _Repairs:
         self.count = 0
 
     def polygons(self, geoms: Sequence[Any] | np.ndarray) -> list[Any]:
-        """``geoms`` with every invalid one replaced by its valid polygonal part (an empty
-        polygon where nothing polygonal is left)."""
-        arr = np.asarray(list(geoms), dtype=object)
-        if len(arr) == 0:
-            return []
-        bad = ~shapely.is_valid(arr)
-        if bad.any():
-            self.count += int(bad.sum())
-            arr = arr.copy()
-            arr[bad] = [polygonal_part(shapely.make_valid(g)) for g in arr[bad]]
-        return list(arr)
+        """``geoms`` (areas) with every invalid one replaced by its valid polygonal part (an
+        empty polygon where nothing polygonal is left)."""
+        return self._mend(geoms, polygonal_part)
 
     def any(self, geoms: Sequence[Any] | np.ndarray) -> list[Any]:
-        """Points, lines and areas made valid (an invalid area keeps its polygonal part)."""
+        """``geoms`` (points, lines or areas) with every invalid one made valid, whatever
+        parts that leaves (a bow-tie area, say, becomes two triangles)."""
+        return self._mend(geoms, lambda g: g)
+
+    def _mend(self, geoms: Sequence[Any] | np.ndarray, keep: Any) -> list[Any]:
         arr = np.asarray(list(geoms), dtype=object)
         if len(arr) == 0:
             return []
@@ -331,7 +327,7 @@ class _Repairs:
         if bad.any():
             self.count += int(bad.sum())
             arr = arr.copy()
-            arr[bad] = [shapely.make_valid(g) for g in arr[bad]]
+            arr[bad] = [keep(shapely.make_valid(g)) for g in arr[bad]]
         return list(arr)
 
 
