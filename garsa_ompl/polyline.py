@@ -32,6 +32,23 @@ def densify(xy: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:
     return out, arc_length(out)
 
 
+def resample(xy: np.ndarray, n: int) -> np.ndarray:
+    """``n`` points (n, 2) m at equal arc-length steps along a polyline ``xy`` (m), its ends
+    included: linear in the polyline's size (shapely's ``line_interpolate_point`` walks the
+    line from its start for every point: quadratic on a long path)."""
+    xy = np.asarray(xy, float)
+    s = arc_length(xy)
+    at = np.linspace(0.0, s[-1], max(int(n), 2))
+    return np.column_stack([np.interp(at, s, xy[:, 0]), np.interp(at, s, xy[:, 1])])
+
+
+def resample_every(xy: np.ndarray, step: float) -> np.ndarray:
+    """Points at equal arc-length steps of at most ``step`` m along a polyline (ends
+    included)."""
+    length = float(arc_length(xy)[-1])
+    return resample(xy, int(np.ceil(length / step)) + 1)
+
+
 def point_at(xy: np.ndarray, s: np.ndarray, at: float) -> np.ndarray:
     """The point (m) at arc position ``at`` (m) of a polyline ``xy`` whose vertices have arc
     positions ``s`` (m; from :func:`arc_length`)."""

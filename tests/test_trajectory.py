@@ -5,6 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from shapely.geometry import box
 
 pytest.importorskip("ompl", reason="needs the 'plan' extra (ompl)")
@@ -124,3 +126,31 @@ def test_barrass_squat_in_closed_form():
     sq = max_squat(lim[:2], 0.8, 20.0 * 10.0 / (width[:2] * depth[:2]))
     assert sq == pytest.approx([1.5, 1.5])
     assert lim[0] > lim[1] and np.isinf(lim[2])  # open water allows more; no depth, no limit
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.tuples(st.floats(-500, 500), st.floats(-500, 500)), min_size=2,
+                max_size=30), st.integers(2, 400))
+def test_resampling_is_shapelys_interpolation_in_linear_time(points, n):
+    """polyline.resample gives shapely's line_interpolate_point points (which walk the line
+    from its start for every point: quadratic on a long path, 74 of a 40 km trajectory's
+    81 s)."""
+    from garsa_ompl.polyline import resample
+
+    xy = np.asarray(points, float)
+    line = shapely.LineString(xy)
+    if line.length == 0:
+        return
+    ref = shapely.get_coordinates(shapely.line_interpolate_point(
+        line, np.linspace(0.0, line.length, n)))
+    assert np.allclose(resample(xy, n), ref, atol=1e-6)
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.tuples(st.floats(10, 2990), st.floats(10, 190)), min_size=1, max_size=50),
+       st.floats(0.0, 120.0))
+def test_keeps_agrees_with_the_exact_clearance(points, need):
+    ww = Waterway.from_geometry(box(0, 0, 3000, 200).difference(box(1000, 80, 1200, 120)))
+    xy = np.asarray(points, float)
+    exact = ww.contains(xy[:, 0], xy[:, 1]).all() and ww.clearance(*xy.T).min() >= need
+    assert ww.keeps(xy, need) == bool(exact)

@@ -33,6 +33,7 @@ from ..io.records import assessment_json
 from ..network.graph import RouteNetwork
 from ..network.routes import Assessment, assess
 from ..network.spi import DEFAULT_XI_M, spi_text
+from ..polyline import arc_length, resample
 from ..ship import ShipProfile
 from ..trajectory import follow_path, verify
 from ..water.traffic import LANE
@@ -126,9 +127,9 @@ def page_data(network: RouteNetwork, assessment: Assessment, start: tuple[float,
     page_paths = []
     for name, (xy, m) in (paths or {}).items():
         # the clearance along the path every ~2 m, each of at most PROFILE_BINS bins its min
-        line = shapely.LineString(xy)
-        at = np.linspace(0.0, line.length, max(2, int(line.length / 2.0) + 1))
-        pts = shapely.get_coordinates(shapely.line_interpolate_point(line, at))
+        length = float(arc_length(np.asarray(xy, float))[-1])
+        at = np.linspace(0.0, length, max(2, int(length / 2.0) + 1))
+        pts = resample(np.asarray(xy, float), len(at))
         c = ww.clearance(pts[:, 0], pts[:, 1])
         bins = np.array_split(np.arange(len(at)), min(PROFILE_BINS, len(at)))
         colour = PATH_COLOURS.get(name, PATH_COLOURS["GARSA + RRT* + ruckig"]

@@ -17,7 +17,7 @@ import numpy as np
 import shapely
 
 from ..field.width_field import WidthField
-from ..polyline import arc_length
+from ..polyline import arc_length, resample
 from ..ship import ShipProfile
 from .ruckig_profile import TimedTrajectory, check_samples
 
@@ -60,8 +60,7 @@ def dwa_follow(route_xy: np.ndarray, field: WidthField, ship: ShipProfile,
     out_dt, dt = dt, max(dt, MIN_CONTROL_S)
     line = shapely.LineString(np.asarray(route_xy, float))
     n_wp = max(2, int(line.length / spacing) + 1)
-    wps = shapely.get_coordinates(shapely.line_interpolate_point(
-        line, np.linspace(0, line.length, n_wp)))[1:]
+    wps = resample(np.asarray(route_xy, float), n_wp)[1:]
     tol = goal_tolerance if goal_tolerance is not None else max(MIN_GOAL_TOLERANCE_M,
                                                                  0.5 * spacing)
     x, y = float(route_xy[0][0]), float(route_xy[0][1])

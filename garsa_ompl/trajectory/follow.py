@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
-import shapely
 
 from ..errors import polyline
 from ..field.width_field import ridge_dwc
 from ..network.graph import RouteNetwork
 from ..network.spi import DEFAULT_XI_M
+from ..polyline import arc_length, resample
 from ..ship import ShipProfile
 from .ruckig_profile import TimedTrajectory, time_parameterise
 from .smoothing import SmoothPath, smooth_path
@@ -42,9 +42,8 @@ def follow_path(network: RouteNetwork, xy: np.ndarray, ship: ShipProfile,
     """
     ww = network.waterway
     xy = polyline(xy, "path")
-    line = shapely.LineString(xy)
-    dense = shapely.get_coordinates(shapely.line_interpolate_point(
-        line, np.linspace(0.0, line.length, max(2, int(line.length) + 1))))
+    length = float(arc_length(xy)[-1])
+    dense = resample(xy, max(2, int(length) + 1))
     path_min = float(ww.clearance(dense[:, 0], dense[:, 1]).min())
     keep = max(ship.min_clearance, path_min - CLEARANCE_GIVE_M)
     smooth = smooth_path(ww, xy, keep)

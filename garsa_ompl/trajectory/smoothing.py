@@ -15,7 +15,7 @@ import shapely
 from scipy.interpolate import splev, splprep
 
 from ..errors import polyline
-from ..polyline import arc_length
+from ..polyline import arc_length, resample
 from ..water.waterway import Waterway
 
 
@@ -64,9 +64,7 @@ def smooth_path(waterway: Waterway, xy: np.ndarray, min_clearance: float,
 
 
 def _resample(line: shapely.LineString, step: float) -> np.ndarray:
-    n = max(2, int(np.ceil(line.length / step)) + 1)
-    return shapely.get_coordinates(shapely.line_interpolate_point(line, np.linspace(
-        0.0, line.length, n)))
+    return resample(np.asarray(line.coords), max(2, int(np.ceil(line.length / step)) + 1))
 
 
 def _sample_spline(tck: object, approx_len: float, step: float) -> tuple[
@@ -90,7 +88,4 @@ def _sample_spline(tck: object, approx_len: float, step: float) -> tuple[
 
 def _clear(waterway: Waterway, pts: np.ndarray, need: float,
            check_step: float) -> bool:
-    line = shapely.LineString(pts)
-    dense = _resample(line, check_step)
-    inside = waterway.contains(dense[:, 0], dense[:, 1]).all()
-    return bool(inside and waterway.boundary_distance(dense[:, 0], dense[:, 1]).min() >= need)
+    return waterway.keeps(_resample(shapely.LineString(pts), check_step), need)

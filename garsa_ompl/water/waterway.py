@@ -21,6 +21,7 @@ from pyproj.database import query_utm_crs_info
 from shapely.geometry import MultiPolygon, Polygon
 
 from ..errors import GeometryError, MapError, ParameterError, PointError
+from ..polyline import arc_length, resample
 from .structures import Lock, Overhead
 from .traffic import TrafficArea, TrafficRules
 
@@ -246,11 +247,7 @@ class Waterway:
         """Exact distance (m) from local points to the water boundary, on either side: the
         nearest boundary segment from an R-tree of them (O(log n) a point)."""
         xs, ys = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
-        tree = self.__dict__.get("_segment_tree")
-        if tree is None:
-            segs = boundary_features(self.water).segments
-            tree = shapely.STRtree(shapely.linestrings(segs))
-            self.__dict__["_segment_tree"] = tree
+        tree = self._segment_tree()
         pts = shapely.points(xs.ravel(), ys.ravel())
         out = np.full(len(pts), np.nan)
         ok = np.isfinite(xs.ravel()) & np.isfinite(ys.ravel())
@@ -260,6 +257,30 @@ class Waterway:
             res[idx[0]] = dist
             out[ok] = res
         return out.reshape(xs.shape) if xs.ndim else out.reshape(())
+
+    def keeps(self, xy: np.ndarray, distance: float) -> bool:
+        """Whether every local point of ``xy`` (n, 2) lies in the water at least ``distance``
+        m from its boundary: an R-tree query for boundary segments within ``distance`` of a
+        point, which needs no nearest search from open water."""
+        xy = np.asarray(xy, float).reshape(-1, 2)
+        if not np.isfinite(xy).all() or not self.contains(xy[:, 0], xy[:, 1]).all():
+            return False
+        hits = self._segment_tree().query(shapely.points(xy), predicate="dwithin",
+                                          distance=float(distance))
+        if hits.shape[1] == 0:
+            return True
+        # dwithin includes the distance itself: a point exactly at it keeps it
+        segs = self._segment_tree().geometries[hits[1]]
+        return bool((shapely.distance(segs, shapely.points(xy[hits[0]])) >= distance).all())
+
+    def _segment_tree(self) -> shapely.STRtree:
+        """R-tree of the boundary's segments (built on first use)."""
+        tree = self.__dict__.get("_boundary_tree")
+        if tree is None:
+            segs = boundary_features(self.water).segments
+            tree = shapely.STRtree(shapely.linestrings(segs))
+            self.__dict__["_boundary_tree"] = tree
+        return tree
 
     def parts(self) -> list[Polygon]:
         """The connected water bodies."""
@@ -356,9 +377,8 @@ class Waterway:
         the water the axes run through; None where the map charts no axes."""
         if self.axes is None:
             return None
-        line = shapely.LineString(np.asarray(xy, float))
-        n = max(2, int(line.length / step) + 1)
-        pts = shapely.line_interpolate_point(line, np.linspace(0.0, line.length, n))
+        xy = np.asarray(xy, float)
+        pts = shapely.points(resample(xy, max(2, int(arc_length(xy)[-1] / step) + 1)))
         d = shapely.distance(self.axes, pts)
         # only where an axis is charted for this stretch: within the channel's half-width
         near = d <= np.maximum(self.clearance(*shapely.get_coordinates(pts).T) * 2.0, 1.0)
