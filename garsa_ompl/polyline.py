@@ -42,13 +42,6 @@ def resample(xy: np.ndarray, n: int) -> np.ndarray:
     return np.column_stack([np.interp(at, s, xy[:, 0]), np.interp(at, s, xy[:, 1])])
 
 
-def resample_every(xy: np.ndarray, step: float) -> np.ndarray:
-    """Points at equal arc-length steps of at most ``step`` m along a polyline (ends
-    included)."""
-    length = float(arc_length(xy)[-1])
-    return resample(xy, int(np.ceil(length / step)) + 1)
-
-
 def point_at(xy: np.ndarray, s: np.ndarray, at: float) -> np.ndarray:
     """The point (m) at arc position ``at`` (m) of a polyline ``xy`` whose vertices have arc
     positions ``s`` (m; from :func:`arc_length`)."""
