@@ -17,6 +17,8 @@ Methods, per map and start/goal pair (PAIRS below) and seed:
   GARSA route          the SPI-best route the ship fits, as a valid polyline
   GARSA + RRT*         RRT* with the DWC objective in that route's corridor
   GARSA + RRT* + ruckig   ...then smoothed and time-parameterised (travel time reported)
+  GARSA + Dubins RRT* + ruckig   the same with headings: Dubins curves of the ship's turning
+                       radius, leaving the start and reaching the goal along the route
   GARSA + DWA          the route followed by the paper's DWA baseline
 Every path is scored by garsa_ompl.evaluation.evaluate.evaluate_path. Writes
 benchmarks/results/compare.csv and compare.md, and the network/comparison figures under
@@ -41,6 +43,7 @@ from garsa_ompl.evaluation.baselines import astar, rasterise
 from garsa_ompl.evaluation.evaluate import evaluate_path
 from garsa_ompl.field.width_field import WidthField
 from garsa_ompl.geometric import plan
+from garsa_ompl.geometric.garsa import route_headings
 from garsa_ompl.io import read_geojson
 from garsa_ompl.ship import ShipProfile
 from garsa_ompl.trajectory import dwa_follow, follow_path, verify
@@ -136,6 +139,21 @@ def run(seeds: int, iterations: int, maps: list[str] | None = None) -> list[dict
                     bad = verify(traj, ship, ww)
                     record("GARSA + RRT* + ruckig", seed, traj.xy, time.perf_counter() - t0,
                            {**_traj_stats(traj, res.route.xy, len(bad)), **offer})
+            # with headings: the ship leaves and arrives along the route, Dubins curves
+            reach = 0.5 * ship.v_max / ship.r_max
+            yaw = route_headings(garsa.route.xy, reach)
+            t0 = time.perf_counter()
+            try:
+                res = plan(net, s, g, ship=ship, iterations=iterations,
+                           start_heading=float(yaw[0]), goal_heading=float(yaw[-1]))
+                _, traj = follow_path(net, res.xy, ship)
+                record("GARSA + Dubins RRT* + ruckig", seed, traj.xy,
+                       time.perf_counter() - t0,
+                       {**_traj_stats(traj, res.route.xy, len(verify(traj, ship, ww))),
+                        "from_route": res.from_route})
+            except Exception as exc:  # noqa: BLE001 - a failed run is a result
+                print("   failed:", exc)
+                record("GARSA + Dubins RRT* + ruckig", seed, None, time.perf_counter() - t0)
         lo, hi = garsa.route.xy.min(axis=0) - 300, garsa.route.xy.max(axis=0) + 300
         field = WidthField.from_network(net, window=(lo[0], lo[1], hi[0], hi[1]))
         t0 = time.perf_counter()

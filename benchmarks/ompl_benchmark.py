@@ -31,7 +31,7 @@ from garsa_ompl.base import (
     bounded,
 )
 from garsa_ompl.field.width_field import CORRIDOR_CAP_XI, CorridorDiscs, WidthField
-from garsa_ompl.geometric import GarsaPlanner
+from garsa_ompl.geometric import BestCosts, GarsaPlanner
 from garsa_ompl.io import read_geojson
 from garsa_ompl.network.spi import DEFAULT_XI_M
 from garsa_ompl.ship import ShipProfile
@@ -70,12 +70,15 @@ def run(runs: int, seconds: float) -> Path:
                 og.SORRTstar(si), og.BITstar(si)]
     for p in planners:
         bench.addPlanner(p)
+    costs = BestCosts()  # GARSA's runs get a best cost, as RRT*'s have
+    bench.setPostRunEvent(costs)
     req = ot.Request()
     req.maxTime = seconds
     req.runCount = runs
     req.displayProgress = False
     req.saveConsoleOutput = False  # else an ompl_vm_*.console file lands in the cwd
     bench.benchmark(req)
+    costs.apply(bench)
     OUT.mkdir(parents=True, exist_ok=True)
     log = OUT / "ompl_benchmark.log"
     bench.saveResultsToFile(str(log))

@@ -253,6 +253,11 @@ def _planning_options(pl: argparse.ArgumentParser) -> None:
                     "(OMPL's path length, the plain baseline; with --no-corridor), or one "
                     "registered with base.register_objective")
     pl.add_argument("--no-corridor", action="store_true", help="plan in the whole waterway")
+    pl.add_argument("--turning-radius", type=float, help="with headings: the ship's turning "
+                    "radius (m; default v_max / r_max = "
+                    f"{ShipProfile.v_max / ShipProfile.r_max:.0f} m)")
+    pl.add_argument("--reverse", action="store_true", help="with headings: Reeds-Shepp "
+                    "curves, astern allowed (berthing); off by default")
 
 
 def _plan_parser(sub: Any) -> None:
@@ -329,12 +334,14 @@ def _ship(args: argparse.Namespace) -> ShipProfile:
         val = getattr(args, name, None)
         if val is not None and not math.isfinite(val):
             raise ParameterError(f"--{name} must be a finite number, got {val}")
+    radius = getattr(args, "turning_radius", None)
+    turning = {} if radius is None else {"r_max": ShipProfile.v_max / radius}
     try:
         return ShipProfile(beam=getattr(args, "beam", ShipProfile.beam),
                            margin=getattr(args, "margin", ShipProfile.margin),
                            length=getattr(args, "length", ShipProfile.length),
                            draft=args.draft, ukc=args.ukc, air_draft=args.air_draft,
-                           air_margin=args.air_margin)
+                           air_margin=args.air_margin, **turning)
     except ParameterError as exc:  # name the option, not the field
         raise ParameterError(str(exc).replace("ship ", "--", 1).replace("_", "-")) from None
 
@@ -482,8 +489,14 @@ def _ends_of(args: argparse.Namespace, waterway: Waterway, request: Any) -> Any:
     if start is None or goal is None:
         raise ParameterError("give --start and --goal (this map has no default start/goal)")
     s_local, g_local = waterway.to_local(np.array([start[:2], goal[:2]]))
+    headings = _headings(start, goal)
+    if not headings:
+        for dest in ("turning_radius", "reverse"):
+            if getattr(args, dest, None):
+                raise ParameterError(f"{options.option(dest)} applies with headings (give "
+                                     "--start X,Y,HEADING and --goal X,Y,HEADING)")
     return dataclasses.replace(request, start=tuple(s_local), goal=tuple(g_local),
-                               **_headings(start, goal))
+                               reverse=bool(getattr(args, "reverse", False)), **headings)
 
 
 def _cmd_plan(args: argparse.Namespace) -> int:
@@ -520,7 +533,10 @@ def _cmd_plan(args: argparse.Namespace) -> int:
           f"{m.p5_clearance_m:.1f} m; the route offers {res.c_offer:.1f} m, every point keeps "
           f"{res.required_clearance:.1f} m), clearance SPI {spi_text(m.clearance_spi)}, solved "
           f"in {res.solve_time_s:.2f} s ({res.vertices} vertices"
-          + ("; the route's own polyline cost less and is returned" if res.from_route else "")
+          + (("; the route's own curves cost less and are returned"
+               if res.request is not None and res.request.headings
+              else "; the route's own polyline cost less and is returned") if res.from_route
+             else "")
           + ")")
     if res.starboard_share is not None:
         share = res.starboard_share

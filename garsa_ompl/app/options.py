@@ -69,6 +69,7 @@ RANGES: dict[str, Range] = {
     "seed": Range(0, 2**32 - 1, integer=True),
     "keep": Range(0.0, 0.99),
     "dt": Range(0.01, 3600.0, "s"),
+    "turning_radius": Range(1.0, 10_000.0, "m"),
 }
 
 #: Options that mean something on S-57 charts only, with their defaults.

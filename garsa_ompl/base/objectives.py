@@ -34,6 +34,7 @@ from ..errors import ParameterError
 from ..field import kernels
 from ..field.width_field import WidthField
 from ..network.spi import DEFAULT_XI_M, narrowness_penalty
+from .spaces import Motions, pose_of
 from .validity import xy_reader
 
 #: Default weight of length against narrowness (per metre): 10 m of extra length cost as much
@@ -96,7 +97,7 @@ class DynamicWidthObjective(ob.OptimizationObjective):
         space = si.getStateSpace()
         self._space = space
         self._straight = isinstance(space, ob.RealVectorStateSpace)
-        self._scratch = None if self._straight else space.allocState()
+        self.motions = Motions.of(space)
         self._xy = xy_reader(space)
         self._inv_step = 1.0 / self.step
         # Free zone: a point whose interpolated clearance exceeds xi by z is at least z - slack
@@ -121,10 +122,13 @@ class DynamicWidthObjective(ob.OptimizationObjective):
             # calls it ~275 times per RRT* vertex). Subclasses that override motionCost keep
             # theirs.
             self.motionCost = _straight_motion_cost(self._table)  # type: ignore[method-assign]
+        elif self.motions.curved and type(self).motionCost is DynamicWidthObjective.motionCost:
+            self.motionCost = _curve_motion_cost(  # type: ignore[method-assign]
+                self._table, self.motions)
 
     def release(self) -> None:
-        """Drop the scratch state (Python owns it) before the space goes."""
-        self._scratch = None
+        """Nothing to drop any more (curved motions need no scratch state); kept for the
+        callers that release every OMPL helper before its space goes."""
 
     def stateCost(self, state: Any) -> Any:  # noqa: N802
         return ob.Cost(0.0)
@@ -137,22 +141,14 @@ class DynamicWidthObjective(ob.OptimizationObjective):
         return ob.Cost(self._curve_cost(s1, s2))
 
     def _curve_cost(self, s1: Any, s2: Any) -> float:
-        """The same integral along the space's own curve (Dubins, Reeds-Shepp, SE2)."""
-        length = self._space.distance(s1, s2)
-        if length == 0.0:
-            return 0.0
-        table, step, inv_len = self._table, self.step / self.unit, 1.0 / length
-        step_at = kernels.fast.integrand_step
-        total = 0.0
-        s = 0.0
-        while s < length:
-            run = step if step < length - s else length - s
-            self._space.interpolate(s1, s2, (s + 0.5 * run) * inv_len, self._scratch)
-            xm, ym = self._xy(self._scratch)
-            cost, run = step_at(table, xm, ym, run, length - s)
-            total += cost
-            s += run
-        return total
+        """The same integral along the motion: the space's own curve (Dubins,
+        Reeds-Shepp) in the kernel, or an SE2 motion's straight segment."""
+        p1, p2 = pose_of(s1), pose_of(s2)
+        m = self.motions
+        if m.kind is None:
+            return float(kernels.fast.integrate_straight(self._table, p1[0], p1[1],
+                                                         p2[0], p2[1]))
+        return float(kernels.fast.integrate_curve(self._table, m.kind, m.rho, *p1, *p2))
 
     def motionCostHeuristic(self, s1: Any, s2: Any) -> Any:  # noqa: N802
         x1, y1 = self._xy(s1)
@@ -185,6 +181,19 @@ def _straight_motion_cost(table: Any) -> Any:
 
     def motion_cost(s1: Any, s2: Any) -> Any:
         return cost(integrate(table, s1[0], s1[1], s2[0], s2[1]))
+
+    return motion_cost
+
+
+def _curve_motion_cost(table: Any, motions: Motions) -> Any:
+    """``motionCost`` for Dubins or Reeds-Shepp states over ``table``, closed over its data."""
+    integrate = kernels.fast.integrate_curve
+    cost = ob.Cost
+    kind, rho = motions.kind, motions.rho
+
+    def motion_cost(s1: Any, s2: Any) -> Any:
+        return cost(integrate(table, kind, rho, s1.getX(), s1.getY(), s1.getYaw(),
+                              s2.getX(), s2.getY(), s2.getYaw()))
 
     return motion_cost
 

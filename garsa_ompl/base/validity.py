@@ -9,8 +9,9 @@ Motions are checked by sphere tracing on the field: where the field exceeds the 
 ``m``, the next ``m / K`` metres cannot cross it (``K`` bounds the slope of the interpolated
 field), so the validator steps by that much, never less than ``min_step``. No returned path can
 cut a corner between two checked states, unlike OMPL's fixed-resolution discrete checks.
-Works on RealVector(2) (straight motions) and SE2, Dubins and Reeds-Shepp spaces (the space's
-own interpolation, its curves). ``checkMotion(s1, s2, last_valid)`` also reports how far a
+Works on RealVector(2) and SE2 (straight motions) and Dubins and Reeds-Shepp spaces, whose
+curves the compiled kernels compute in closed form once per motion and walk along
+(:mod:`garsa_ompl.base.spaces`). ``checkMotion(s1, s2, last_valid)`` also reports how far a
 motion is valid: OMPL's ``(state, fraction)`` pair is filled with the last valid point. Given
 the waterway's traffic rules, the validator also refuses motions against a traffic lane or
 along a separation zone (exactly, on the areas' polygons; :mod:`garsa_ompl.water.traffic`).
@@ -29,6 +30,7 @@ from ..errors import ParameterError
 from ..field import kernels
 from ..field.width_field import WidthField
 from ..water.traffic import TRAFFIC_CHORD_M, TrafficRules
+from .spaces import Motions, pose_of, set_pose
 
 #: Upper bound on the slope of the bilinearly interpolated clearance (1-Lipschitz data,
 #: node error <= res / 4): sqrt(2) * 1.5.
@@ -132,8 +134,7 @@ class ClearanceMotionValidator(ob.MotionValidator):
         space = si.getStateSpace()
         self._space = space
         self._straight = isinstance(space, ob.RealVectorStateSpace)
-        # reused for curved motions (no allocation per call); freed by release()
-        self._scratch = None if self._straight else space.allocState()
+        self.motions = Motions.of(space)
         self._xy = xy_reader(space)
         # the checker's margin tiles as they are now, with this validator's steps
         self._table = checker.field.cached(
@@ -141,15 +142,19 @@ class ClearanceMotionValidator(ob.MotionValidator):
             lambda: checker.field.table(checker.margin_tiles / unit,
                                         (self.min_step / unit, self.max_step / unit,
                                          FIELD_SLOPE), unit=unit))
-        if self._straight and type(self).checkMotion is ClearanceMotionValidator.checkMotion:
+        if type(self).checkMotion is ClearanceMotionValidator.checkMotion:
             # OMPL finds the instance's attribute before the class's: the same check as
             # checkMotion below without its attribute look-ups. Subclasses keep theirs.
-            self.checkMotion = _straight_check(  # type: ignore[method-assign]
-                self._table, space, self.traffic, unit)
+            if self._straight:
+                self.checkMotion = _straight_check(  # type: ignore[method-assign]
+                    self._table, space, self.traffic, unit)
+            elif self.motions.curved and self.traffic is None:
+                self.checkMotion = _curve_check(  # type: ignore[method-assign]
+                    self._table, self.motions)
 
     def release(self) -> None:
-        """Drop the scratch state (Python owns it) before the space goes."""
-        self._scratch = None
+        """Nothing to drop any more (curved motions need no scratch state); kept for the
+        callers that release every OMPL helper before its space goes."""
 
     def checkMotion(self, s1: Any, s2: Any, *last_valid: Any) -> bool:  # noqa: N802
         if last_valid:
@@ -160,7 +165,7 @@ class ClearanceMotionValidator(ob.MotionValidator):
             u = self.checker.unit
             return bool(kernels.fast.trace_straight(self._table, x1, y1, x2, y2)) and (
                 self.traffic is None or self.traffic.allows(x1 * u, y1 * u, x2 * u, y2 * u))
-        if kernels.fast.margin_at(self._table, x2, y2) < 0.0:
+        if not (kernels.fast.margin_at(self._table, x2, y2) >= 0.0):
             return False
         return self._curve_fraction(s1, s2) >= 1.0
 
@@ -178,68 +183,57 @@ class ClearanceMotionValidator(ob.MotionValidator):
             frac = self._curve_fraction(s1, s2)
         if frac >= 1.0:
             return True
-        _fill_last_valid(self._space, s1, s2, frac, out)
+        _fill_last_valid(self._space, s1, s2, frac, out, self.motions)
         return False
 
     def _curve_fraction(self, s1: Any, s2: Any) -> float:
-        """Along the space's own curve: the same steps as ``trace_fraction`` (and, near
-        traffic areas, the traffic rules on chords of ``TRAFFIC_CHORD_M``)."""
-        frac = self._curve_fraction_shore(s1, s2)
+        """Along the motion (a straight SE2 segment or the space's curve): the same steps
+        as ``trace_fraction`` (and, near traffic areas, the traffic rules on chords of
+        ``TRAFFIC_CHORD_M`` between points of the same curve)."""
+        p1, p2 = pose_of(s1), pose_of(s2)
+        m = self.motions
+        if m.kind is None:
+            frac = float(kernels.fast.trace_fraction(self._table, p1[0], p1[1], p2[0], p2[1]))
+        else:
+            frac = float(kernels.fast.trace_curve(self._table, m.kind, m.rho, *p1, *p2))
         if self.traffic is None or frac <= 0.0:
             return frac
-        return min(frac, self._curve_traffic_fraction(s1, s2))
+        return min(frac, self._curve_traffic_fraction(p1, p2))
 
-    def _curve_traffic_fraction(self, s1: Any, s2: Any) -> float:
-        """The fraction of a curved motion before its first chord that breaks a traffic
-        rule (1.0: none does)."""
+    def _curve_traffic_fraction(self, p1: tuple[float, float, float],
+                                p2: tuple[float, float, float]) -> float:
+        """The fraction of a motion between poses ``p1`` and ``p2`` before its first chord
+        that breaks a traffic rule (1.0: none does)."""
         assert self.traffic is not None
         u = self.checker.unit
-        length = self._space.distance(s1, s2)
-        (x1, y1), (x2, y2) = self._xy(s1), self._xy(s2)
-        if not self.traffic.near(x1 * u, y1 * u, x2 * u, y2 * u, pad=length * u):
+        length = self.motions.length(p1, p2)
+        if not self.traffic.near(p1[0] * u, p1[1] * u, p2[0] * u, p2[1] * u, pad=length * u):
             return 1.0
         n = max(1, math.ceil(length * u / TRAFFIC_CHORD_M))
-        px, py = x1, y1
+        px, py = p1[0], p1[1]
         for i in range(1, n + 1):
-            t = i / n
-            self._space.interpolate(s1, s2, t, self._scratch)
-            x, y = self._xy(self._scratch)
+            x, y, _ = self.motions.pose(p1, p2, i / n)
             if not self.traffic.allows(px * u, py * u, x * u, y * u):
                 return (i - 1) / n
             px, py = x, y
         return 1.0
 
-    def _curve_fraction_shore(self, s1: Any, s2: Any) -> float:
-        """Along the space's own curve: the same steps as ``trace_fraction``."""
-        table = self._table
-        end_ok = kernels.fast.margin_at(table, *self._xy(s2)) >= 0.0
-        length = self._space.distance(s1, s2)
-        t = last = 0.0
-        x, y = self._xy(s1)
-        while True:
-            m = kernels.fast.margin_at(table, x, y)
-            if not (m >= 0.0):
-                return last
-            last = t
-            if length == 0.0:
-                return 1.0 if end_ok else 0.0
-            t += kernels.fast.trace_step(table, m) / length
-            if t >= 1.0:
-                return 1.0 if end_ok else last
-            self._space.interpolate(s1, s2, t, self._scratch)
-            x, y = self._xy(self._scratch)
 
-
-def _fill_last_valid(space: Any, s1: Any, s2: Any, frac: float, out: Any) -> None:
+def _fill_last_valid(space: Any, s1: Any, s2: Any, frac: float, out: Any,
+                     motions: Motions | None = None) -> None:
     """Write the state at ``frac`` of the motion into OMPL's ``lastValid`` pair (or a
-    ``[state, fraction]`` list), where it has a state to fill."""
+    ``[state, fraction]`` list), where it has a state to fill: on a curved space the pose
+    at ``frac`` of the curve the kernels checked."""
     state = None
     try:
         state = out[0]
     except (TypeError, IndexError):
         state = getattr(out, "first", None)
     if state is not None:
-        space.interpolate(s1, s2, frac, state)
+        if motions is not None and motions.curved:
+            set_pose(state, *motions.pose(pose_of(s1), pose_of(s2), frac))
+        else:
+            space.interpolate(s1, s2, frac, state)
     try:
         out[1] = frac
     except (TypeError, IndexError):
@@ -277,5 +271,27 @@ def _straight_check(table: Any, space: Any, traffic: TrafficRules | None = None,
             _fill_last_valid(space, s1, s2, frac, last_valid[0])
             return False
         return trace(table, s1[0], s1[1], s2[0], s2[1])
+
+    return check_motion
+
+
+def _curve_check(table: Any, motions: Motions) -> Any:
+    """``checkMotion`` for Dubins or Reeds-Shepp states over ``table``, closed over its
+    data: the end first, then sphere tracing along the curve in the kernel."""
+    trace, at = kernels.fast.trace_curve, kernels.fast.margin_at
+    kind, rho = motions.kind, motions.rho
+
+    def check_motion(s1: Any, s2: Any, *last_valid: Any) -> bool:
+        x1, y1, h1 = s1.getX(), s1.getY(), s1.getYaw()
+        x2, y2, h2 = s2.getX(), s2.getY(), s2.getYaw()
+        if last_valid:
+            frac = trace(table, kind, rho, x1, y1, h1, x2, y2, h2)
+            if frac >= 1.0:
+                return True
+            _fill_last_valid(None, s1, s2, frac, last_valid[0], motions)
+            return False
+        if not (at(table, x2, y2) >= 0.0):
+            return False
+        return trace(table, kind, rho, x1, y1, h1, x2, y2, h2) >= 1.0
 
     return check_motion

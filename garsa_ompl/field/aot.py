@@ -21,7 +21,8 @@ ahead-of-time copies.
 
 The builder is generic: a kernel module hands :func:`load` its name, its source and its
 numba signatures by kernel name, and has ``PYTHON``, its pure functions by the same names
-(which may call each other). This module imports no kernel module except in the child that
+(which may call each other), and optionally ``compile_namespace()``, the globals they are
+compiled in (else its own). This module imports no kernel module except in the child that
 builds one.
 
 numba has announced the removal of ``numba.pycc``. Where it is gone (or a C compiler is
@@ -163,7 +164,8 @@ def build_here(name: str, out_dir: str, kernel_module: str) -> None:
     cc = CC(name)
     cc.output_dir = out_dir
     cc.verbose = False
-    namespace = {k: v for k, v in vars(kernels).items() if not k.startswith("__")}
+    namespace = (kernels.compile_namespace() if hasattr(kernels, "compile_namespace")
+                 else {k: v for k, v in vars(kernels).items() if not k.startswith("__")})
     namespace["__builtins__"] = __builtins__
     plain = {n: types.FunctionType(kernels.PYTHON[n].__code__, namespace, n,
                                    kernels.PYTHON[n].__defaults__) for n in signatures}

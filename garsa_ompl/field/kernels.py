@@ -1,4 +1,5 @@
-"""The per-motion loops behind the OMPL callbacks, on straight motions over a tiled grid.
+"""The per-motion loops behind the OMPL callbacks, on straight and curved motions over a tiled
+grid.
 
 OMPL calls a motion validator and an objective hundreds of thousands of times per second of
 planning, one motion at a time, so the loop along a motion is what a planner's tree size
@@ -19,6 +20,11 @@ only where the field was computed; the others are off the grid. Layout, all floa
 
 Node ``(i, j)`` of the whole grid is at ``(x0 + i res, y0 + j res)`` metres; values between
 nodes are bilinear.
+
+Curved motions (Dubins and Reeds-Shepp, :mod:`garsa_ompl.field.curves`) choose their word once
+per motion and then walk along it by arc length: the same sphere tracing and the same midpoint
+integral as the straight ones. An arc is never shorter than its chord, so a step that is safe
+along a chord is safe along the arc.
 """
 
 from __future__ import annotations
@@ -33,6 +39,9 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from . import curves
+from .curves import curve_word, point_on, segment, word_length
 
 #: Index of the first tile-index entry in a table; the header before it holds the layout.
 HEADER = 16
@@ -182,7 +191,79 @@ def integrate_straight(table: Any, x1: float, y1: float, x2: float, y2: float) -
     return total
 
 
-#: numba signatures of the kernels by name (``table`` is a contiguous float64 array).
+def trace_curve(table: Any, kind: int, rho: float, x1: float, y1: float, yaw1: float,
+                x2: float, y2: float, yaw2: float) -> float:
+    """The fraction (of its length) of the curve of ``kind`` (``curves.DUBINS`` or
+    ``curves.REEDS_SHEPP``, turning radius ``rho``) from pose 1 to pose 2 known valid by
+    sphere tracing along its arc length: as :func:`trace_fraction` for a straight motion.
+    The word is chosen once; the walk goes segment by segment, one sine and cosine a step."""
+    end_ok = margin_at(table, x2, y2) >= 0.0
+    word, l0, l1, l2, l3, l4 = curve_word(kind, x1, y1, yaw1, x2, y2, yaw2, rho)
+    length = word_length(l0, l1, l2, l3, l4) * rho
+    if length == 0.0:
+        return 1.0 if end_ok and margin_at(table, x1, y1) >= 0.0 else 0.0
+    # the segment being walked: its index, turn, signed length, start pose, arc span
+    k = 0
+    turn, seg = segment(word, l0, l1, l2, l3, l4, 0)
+    xs, ys, phs = x1, y1, yaw1
+    s0 = 0.0
+    s1 = abs(seg) * rho
+    s = 0.0
+    x = x1
+    y = y1
+    last = 0.0
+    while True:
+        m = margin_at(table, x, y)
+        if not (m >= 0.0):
+            return last / length
+        last = s
+        s += trace_step(table, m)
+        if s >= length:
+            return 1.0 if end_ok else last / length
+        while s > s1 and k < 4:
+            xs, ys, phs = point_on(turn, seg, xs, ys, phs, rho, s1 - s0)
+            k += 1
+            turn, seg = segment(word, l0, l1, l2, l3, l4, k)
+            s0 = s1
+            s1 = s0 + abs(seg) * rho
+        x, y, _ = point_on(turn, seg, xs, ys, phs, rho, s - s0)
+
+
+def integrate_curve(table: Any, kind: int, rho: float, x1: float, y1: float, yaw1: float,
+                    x2: float, y2: float, yaw2: float) -> float:
+    """Integral along the curve of ``kind`` from pose 1 to pose 2 of the integrand in
+    ``table``: :func:`integrate_straight`'s midpoint rule and jumps, along the arc, walked
+    segment by segment as in :func:`trace_curve`."""
+    word, l0, l1, l2, l3, l4 = curve_word(kind, x1, y1, yaw1, x2, y2, yaw2, rho)
+    length = word_length(l0, l1, l2, l3, l4) * rho
+    if length == 0.0:
+        return 0.0
+    step = table[P2]
+    k = 0
+    turn, seg = segment(word, l0, l1, l2, l3, l4, 0)
+    xs, ys, phs = x1, y1, yaw1
+    s0 = 0.0
+    s1 = abs(seg) * rho
+    total = 0.0
+    s = 0.0
+    while s < length:
+        run = step if step < length - s else length - s
+        mid = s + 0.5 * run
+        while mid > s1 and k < 4:
+            xs, ys, phs = point_on(turn, seg, xs, ys, phs, rho, s1 - s0)
+            k += 1
+            turn, seg = segment(word, l0, l1, l2, l3, l4, k)
+            s0 = s1
+            s1 = s0 + abs(seg) * rho
+        x, y, _ = point_on(turn, seg, xs, ys, phs, rho, mid - s0)
+        cost, run = integrand_step(table, x, y, run, length - s)
+        total += cost
+        s += run
+    return total
+
+
+#: numba signatures of the kernels by name (``table`` is a contiguous float64 array); the
+#: curves' functions are compiled with them.
 SIGNATURES = {
     "locate": "Tuple((i8, f8, f8))(f8[::1], f8, f8)",
     "value_at": "f8(f8[::1], f8, f8, f8)",
@@ -192,12 +273,16 @@ SIGNATURES = {
     "trace_straight": "b1(f8[::1], f8, f8, f8, f8)",
     "integrand_step": "UniTuple(f8, 2)(f8[::1], f8, f8, f8, f8)",
     "integrate_straight": "f8(f8[::1], f8, f8, f8, f8)",
+    "trace_curve": "f8(f8[::1], i8, f8, f8, f8, f8, f8, f8, f8)",
+    "integrate_curve": "f8(f8[::1], i8, f8, f8, f8, f8, f8, f8, f8)",
+    **curves.SIGNATURES,
 }
 #: The kernels by name.
 NAMES = tuple(SIGNATURES)
 #: The pure-Python kernels (this module's own functions, which call each other), always
 #: available; the tests compare the compiled ones against them.
-PYTHON: dict[str, Any] = {name: globals()[name] for name in NAMES}
+PYTHON: dict[str, Any] = {name: globals().get(name) or getattr(curves, name)
+                          for name in NAMES}
 
 
 def _compiled() -> dict[str, Any] | None:
@@ -212,7 +297,8 @@ def _compiled() -> dict[str, Any] | None:
     from . import aot
 
     try:
-        source = Path(__file__).read_text(encoding="utf-8")
+        source = "".join(Path(f).read_text(encoding="utf-8")
+                         for f in (__file__, curves.__file__))
     except OSError:
         source = None
     ahead = aot.load(__name__, source, SIGNATURES) if source is not None else None
@@ -225,11 +311,17 @@ def _compiled() -> dict[str, Any] | None:
         return None
     ENGINE = "jit"
     jit = numba.njit(cache=True, nogil=True)
-    namespace = dict(globals())
+    namespace = compile_namespace()
     for name in NAMES:
         f = PYTHON[name]
         namespace[name] = jit(types.FunctionType(f.__code__, namespace, name, f.__defaults__))
     return {name: namespace[name] for name in NAMES}
+
+
+def compile_namespace() -> dict[str, Any]:
+    """The globals the kernels are compiled in: this module's and the curves' (whose
+    functions are compiled with them), without the modules' own dunders."""
+    return {k: v for k, v in {**vars(curves), **globals()}.items() if not k.startswith("__")}
 
 
 def _numba_wanted() -> bool:

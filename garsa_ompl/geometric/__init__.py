@@ -2,10 +2,10 @@
 OMPL planner, the route as fallback), the request and result it works on, polylines that pass
 the motion checks, and the GARSA route as an OMPL planner (:class:`GarsaPlanner`)."""
 
-from .garsa_planner import GarsaPlanner
+from .garsa_planner import BestCosts, GarsaPlanner
 from .plan import plan, plan_request
 from .request import KEEP_FRACTION, PLANNERS, REFUSED, PlanRequest, PlanResult, check_planner
 from .simplification import valid_simplification
 
 __all__ = ["KEEP_FRACTION", "GarsaPlanner", "PLANNERS", "PlanRequest", "PlanResult", "REFUSED",
-           "check_planner", "plan", "plan_request", "valid_simplification"]
+           "BestCosts", "check_planner", "plan", "plan_request", "valid_simplification"]

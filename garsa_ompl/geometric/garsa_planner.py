@@ -4,7 +4,8 @@
 the planner input states, attaches them to the route network, takes the best-ranked route the
 ship fits, simplifies it as far as the space information's motion checks allow and hands it to
 the problem definition as a ``PathGeometric``. It runs in ``SimpleSetup`` and in
-``ompl.tools.Benchmark`` beside OMPL's own planners.
+``ompl.tools.Benchmark`` beside OMPL's own planners; ``bench.setPostRunEvent(record_best_cost)``
+gives its runs a best cost (its path's cost under the problem's objective), as RRT*'s have.
 
 In these bindings (OMPL 2.0.1, nanobind) the start must be read through
 ``getPlannerInputStates().nextStart()``: ``ProblemDefinition.getStartState()`` hands Python
@@ -57,6 +58,8 @@ class GarsaPlanner(ob.Planner):
         self.max_routes = int(max_routes)
         self._xy = xy_reader(si.getStateSpace())
         self.route: Route | None = None  # the last route answered with
+        #: the last answer's cost under the problem's objective (None without one)
+        self.best_cost: float | None = None
 
     def clear(self) -> None:
         self.route = None
@@ -96,5 +99,56 @@ class GarsaPlanner(ob.Planner):
         for x, y in xy:
             set_xy(scratch, x, y)
             path.append(scratch)  # copies the state
-        self.getProblemDefinition().addSolutionPath(path, False, 0.0, self.getName())
+        pdef = self.getProblemDefinition()
+        objective = pdef.getOptimizationObjective() if pdef.hasOptimizationObjective() else None
+        self.best_cost = None if objective is None else float(path.cost(objective).value())
+        pdef.addSolutionPath(path, False, 0.0, self.getName())
         return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION)
+
+
+#: The run property OMPL's Benchmark and Planner Arena read a run's best cost from.
+BEST_COST = "best cost REAL"
+
+
+class BestCosts:
+    """Gives a GarsaPlanner's runs in an ``ompl.tools.Benchmark`` their best cost (the path's
+    cost under the problem's objective), the column Planner Arena compares RRT*'s on::
+
+        costs = BestCosts()
+        bench.setPostRunEvent(costs)   # records each GARSA run's cost
+        bench.benchmark(request)
+        costs.apply(bench)             # writes them into the experiment, before saving
+
+    Two steps, because these bindings hand the post-run event a copy of the run's
+    properties: what the event writes there never reaches the experiment, while the
+    experiment's planner records can be replaced as a whole.
+    """
+
+    def __init__(self) -> None:
+        #: per planner name, the cost of each of its runs in order (None: no answer)
+        self.costs: dict[str, list[float | None]] = {}
+
+    def __call__(self, planner: Any, run: Any) -> None:
+        if isinstance(planner, GarsaPlanner):
+            self.costs.setdefault(planner.getName(), []).append(planner.best_cost)
+
+    def apply(self, bench: Any) -> int:
+        """Write the recorded costs into ``bench``'s experiment; the number of runs given
+        one."""
+        exp = bench.getRecordedExperimentData()
+        planners = exp.planners
+        done = 0
+        for rec in planners:
+            # Benchmark names its planners by their kind and name: "geometric_" + name
+            costs = next((c for name, c in self.costs.items()
+                          if rec.name in (name, "geometric_" + name)), None)
+            if costs is None:
+                continue
+            runs = rec.runs
+            for run, cost in zip(runs, costs, strict=False):
+                if cost is not None and BEST_COST not in run:
+                    run[BEST_COST] = repr(float(cost))
+                    done += 1
+            rec.runs = runs
+        exp.planners = planners
+        return done

@@ -42,6 +42,7 @@ from ompl import util as ou
 
 from ..base.corridor import CorridorValidityChecker
 from ..base.objectives import PathCostObjective, fairway_discount, make_objective
+from ..base.spaces import Motions, pose_of, set_pose
 from ..base.validity import ClearanceMotionValidator, WidthValidityChecker, bounded
 from ..errors import ParameterError, PlanningError, PointError, ResourceError
 from ..evaluation.evaluate import evaluate_path
@@ -53,7 +54,14 @@ from ..polyline import densify, point_at
 from ..ship import ShipProfile
 from ..water.traffic import TrafficRules
 from ..water.waterway import Waterway
-from .garsa import route_polyline, ship_route
+from .garsa import (
+    route_candidates,
+    route_curve_search,
+    route_curves,
+    route_headings,
+    route_polyline,
+    ship_route,
+)
 from .request import PLAN_MAX_ROUTES, UNIT, PlanRequest, PlanResult, check_planner
 from .simplification import valid_simplification
 
@@ -88,6 +96,9 @@ class _Leg:
     window: tuple[float, float, float, float] | None
     first: bool
     last: bool
+    #: headings (rad) at the leg's start and goal where the plan has headings
+    start_yaw: float | None = None
+    goal_yaw: float | None = None
 
 
 def plan(
@@ -113,9 +124,11 @@ def plan(
         or "length", the plain baseline, best with ``corridor=False``),
         ``start_heading``/``goal_heading``
         (rad, counter-clockwise from +x, wrapped; plan in a Dubins space whose turning radius
-        is ``ship.v_max / ship.r_max``), ``keep`` (0-1, the share of the offered clearance
-        every state keeps), ``prefer_fairways`` (charts: water in fairways and along
-        recommended tracks costs ``base.objectives.FAIRWAY_DISCOUNT`` of elsewhere),
+        is ``ship.v_max / ship.r_max``, the legs meeting at poses heading along the route),
+        ``reverse`` (with headings: a Reeds-Shepp space, astern allowed), ``keep`` (0-1,
+        the share of the offered clearance every state keeps), ``prefer_fairways`` (charts:
+        water in fairways and along recommended tracks costs
+        ``base.objectives.FAIRWAY_DISCOUNT`` of elsewhere),
         ``lane`` ("centre", the paper's, or "starboard": keep to the starboard half where
         the cross-section is narrower than 2 xi, COLREG Rule 9; see ``field.lane``).
 
@@ -227,7 +240,7 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
     field, discs = _plan_field(network, route, ship, xi, float(res), request.corridor,
                                request.field_res is not None, c_offer, required)
     timings["field"] = clock() - t0
-    if request.planner == "GARSA" or discs is None or request.headings is not None:
+    if request.planner == "GARSA" or discs is None:
         spans = [(0.0, route.length)]
     else:
         spans = discs.legs()
@@ -235,6 +248,9 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
     guide = route.xy  # the line the legs' ends lie on and the route's own candidate
     if request.lane == "starboard":
         guide = starboard_line(route.xy, route.width, xi, keep_clear=required + 2 * field.res)
+    headings = request.headings
+    # with headings, the legs meet at poses heading along the route
+    yaw_at = None if headings is None else route_headings(guide, _reach(request.ship))
     xy_parts, solve_time, vertices, from_route = [], 0.0, 0, False
     timings["setup"] = timings["solve"] = timings["simplify"] = 0.0
     for k, (s0, s1) in enumerate(spans):
@@ -249,19 +265,26 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
             seed=request.seed if k == 0 else None,
             window=None if len(spans) == 1 or discs is None
             else discs.window(4 * field.res, s0, s1),
-            first=k == 0, last=last)
+            first=k == 0, last=last,
+            start_yaw=None if headings is None or yaw_at is None else
+            headings[0] if k == 0 else _yaw_at(route_s, yaw_at, s0),
+            goal_yaw=None if headings is None or yaw_at is None else
+            headings[1] if last else _yaw_at(route_s, yaw_at, s1))
         try:
             xy, dt, n, own = _solve_leg(network, field, route, guide, request, leg, required,
                                         (c_start, c_goal), timings)
         except PlanningError as exc:
-            raise PlanningError(str(exc) + _too_tight(network, route, required, field)) \
-                from None
+            why = _cannot_turn(network, field, guide, request, required) if (
+                headings is not None) else ""
+            raise PlanningError(str(exc) + (why or _too_tight(network, route, required,
+                                                             field))) from None
         xy_parts.append(xy if k == 0 else xy[1:])
         solve_time += dt
         vertices += n
         from_route = from_route or own
     xy = np.concatenate(xy_parts)
-    if len(spans) > 1 and request.corridor:
+    if len(spans) > 1 and request.corridor and headings is None:
+        # (with headings the legs meet at a shared pose: the curves join smoothly there)
         xy, _ = _join_legs(network, field, route, xy, request, required)
     t0 = clock()
     metrics = evaluate_path(network, xy, xi=xi, ds=network.ds)
@@ -299,13 +322,16 @@ class _Problem:
 def _problem(field: WidthField, window: tuple[float, float, float, float] | None,
              ship: ShipProfile, required: float, use_corridor: bool,
              headings: tuple[float, float] | None,
-             traffic: TrafficRules | None = None) -> Iterator[_Problem]:
-    """Space (km), space information, checker and validator of one planning problem; on
-    exit the scratch states Python owns are dropped before the space goes."""
+             traffic: TrafficRules | None = None, reverse: bool = False) -> Iterator[_Problem]:
+    """Space (km), space information, checker and validator of one planning problem (with
+    headings a Dubins space, or with ``reverse`` a Reeds-Shepp one, of the ship's turning
+    radius); on exit the scratch states Python owns are dropped before the space goes."""
     u = UNIT
     space: Any
     if headings is None:
         space = ob.RealVectorStateSpace(2)
+    elif reverse:
+        space = ob.ReedsSheppStateSpace(ship.v_max / ship.r_max / u)
     else:
         space = ob.DubinsStateSpace(ship.v_max / ship.r_max / u)
     if window is None:
@@ -347,7 +373,7 @@ def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, guide: np
     if request.planner == "GARSA" and headings is not None:
         raise ParameterError("the GARSA planner returns polylines: plan without headings")
     with _problem(field, leg.window, request.ship, required, request.corridor, headings,
-                  _traffic(network, field)) as problem:
+                  _traffic(network, field), request.reverse) as problem:
         _check_ends(network.waterway, field, problem.checker, request, leg, required, c_ends)
         pdef = _problem_definition(problem, leg, headings)
         problem.objective = make_objective(request.objective, problem.si, field,
@@ -400,10 +426,9 @@ def _problem_definition(problem: _Problem, leg: _Leg,
         s_state[0], s_state[1] = float(leg.start[0]) / u, float(leg.start[1]) / u
         g_state[0], g_state[1] = float(leg.goal[0]) / u, float(leg.goal[1]) / u
     else:
-        s_state.setXY(float(leg.start[0]) / u, float(leg.start[1]) / u)
-        s_state.setYaw(float(headings[0]))
-        g_state.setXY(float(leg.goal[0]) / u, float(leg.goal[1]) / u)
-        g_state.setYaw(float(headings[1]))
+        assert leg.start_yaw is not None and leg.goal_yaw is not None
+        set_pose(s_state, float(leg.start[0]) / u, float(leg.start[1]) / u, leg.start_yaw)
+        set_pose(g_state, float(leg.goal[0]) / u, float(leg.goal[1]) / u, leg.goal_yaw)
     pdef = ob.ProblemDefinition(problem.si)
     pdef.setStartAndGoalStates(s_state, g_state, 1e-9)
     return pdef
@@ -440,8 +465,7 @@ def _ompl_leg(problem: _Problem, pdef: Any, own_line: np.ndarray, request: PlanR
     corridor with an objective that prices polylines (and no headings), the route's own
     line is a candidate too, and the answer where the planner found nothing."""
     objective = problem.objective
-    refine = (request.corridor and isinstance(objective, PathCostObjective)
-              and request.headings is None)
+    refine = request.corridor and isinstance(objective, PathCostObjective)
     started = time.perf_counter()
     xy: np.ndarray | None
     try:
@@ -455,15 +479,108 @@ def _ompl_leg(problem: _Problem, pdef: Any, own_line: np.ndarray, request: PlanR
         xy, solve_time, vertices = None, time.perf_counter() - started, 0
     from_route = False
     if refine:
-        own = route_polyline(problem.si, own_line, UNIT)
-        if own is not None and (xy is None or objective.path_cost(own * UNIT)
+        own = _own_candidate(problem, own_line, request, leg)
+        if own is not None and (xy is None or objective.path_cost(own)
                                 < objective.path_cost(xy)):
-            xy, from_route = own * UNIT, True
+            xy, from_route = own, True
         if xy is None:
             raise PlanningError(f"{request.planner} found no valid path and the route does "
                                 "not pass the ship's validity checks")
     assert xy is not None
     return xy, solve_time, vertices, from_route
+
+
+def _own_candidate(problem: _Problem, own_line: np.ndarray, request: PlanRequest,
+                   leg: _Leg) -> np.ndarray | None:
+    """The route's own line over the leg as a path (m) that passes the motion checks: the
+    fewest-vertex polyline, or with headings the route's poses joined by the space's curves,
+    sampled every 2 m along them; None where it does not pass."""
+    if request.headings is None:
+        own = route_polyline(problem.si, own_line, UNIT)
+        return None if own is None else own * UNIT
+    assert leg.start_yaw is not None and leg.goal_yaw is not None
+    poses = route_curves(problem.si, own_line, leg.start_yaw, leg.goal_yaw, UNIT,
+                         _reach(request.ship))
+    if poses is None:
+        return None
+    return problem.validator.motions.sample(poses, 2.0 / UNIT) * UNIT
+
+
+def _reach(ship: ShipProfile) -> float:
+    """How far (m) ahead and behind the route's direction is read at a pose: half the
+    ship's turning radius."""
+    return 0.5 * ship.v_max / ship.r_max
+
+
+def _yaw_at(s: np.ndarray, yaw: np.ndarray, at: float) -> float:
+    """The route's direction (rad) at arc length ``at`` (m): that of its nearest vertex."""
+    return float(yaw[int(np.clip(np.searchsorted(s, at), 0, len(yaw) - 1))])
+
+
+#: Points a turning circle is checked at.
+TURN_CIRCLE_POINTS = 72
+
+
+def turning_room(waterway: Waterway, xy: tuple[float, float], yaw: float, radius: float,
+                 required: float) -> tuple[bool, bool, float]:
+    """Whether the ship's left and right turning circles (``radius`` m) at pose ``xy``
+    (local m), ``yaw`` (rad), keep ``required`` m of clearance all round (exactly, at
+    ``TURN_CIRCLE_POINTS`` points each), and the least clearance (m) on the better one."""
+    t = np.linspace(0.0, 2.0 * np.pi, TURN_CIRCLE_POINTS, endpoint=False)
+    out: list[float] = []
+    for side in (1.0, -1.0):  # left, right: the centre a radius to that side
+        cx = xy[0] - side * radius * np.sin(yaw)
+        cy = xy[1] + side * radius * np.cos(yaw)
+        c = waterway.clearance(cx + radius * np.cos(t), cy + radius * np.sin(t))
+        out.append(float(np.min(c)))
+    return out[0] >= required, out[1] >= required, max(out)
+
+
+def _cannot_turn(network: RouteNetwork, field: WidthField, guide: np.ndarray,
+                 request: PlanRequest, required: float) -> str:
+    """Why a plan with headings failed where more budget would not help: the ends from which
+    no curve of the ship's turning radius that passes the motion checks reaches the route
+    (heading along it) anywhere, or to which none arrives from it, with the room the turning
+    circles have there and what would help; "" where both ends reach the route."""
+    assert request.headings is not None
+    radius = request.ship.v_max / request.ship.r_max
+    need = required + field.error_m
+    with _problem(field, None, request.ship, required, request.corridor, request.headings,
+                  _traffic(network, field), request.reverse) as problem:
+        poses = route_candidates(guide, _reach(request.ship), UNIT)
+        space = problem.space
+        a, b = space.allocState(), space.allocState()
+
+        def reaches(p: tuple[float, float, float], to_route: bool) -> bool:
+            set_pose(a if to_route else b, *p)
+            for q in poses[1:-1]:
+                set_pose(b if to_route else a, *q)
+                if problem.si.checkMotion(a, b):
+                    return True
+            return False
+
+        ends: list[str] = []
+        for name, p, yaw, out in (("start", request.start, request.headings[0], True),
+                                  ("goal", request.goal, request.headings[1], False)):
+            if reaches((p[0] / UNIT, p[1] / UNIT, yaw), out):
+                continue
+            _, _, room = turning_room(network.waterway, p, yaw, radius, need)
+            way = "from the start to the route" if out else "from the route to the goal"
+            ends.append(f"no curve of radius {radius:.0f} m that keeps {need:.1f} m from the "
+                        f"shore leads {way} at the {name}'s heading (its turning circles "
+                        f"come within {room:.1f} m of the shore)")
+        if not ends:  # both ends reach the route: does a bend of it stop the curves?
+            found, stuck = route_curve_search(problem.si, guide, request.headings[0],
+                                              request.headings[1], UNIT, _reach(request.ship))
+            if found is None:
+                at = network.waterway.where((float(stuck[0]), float(stuck[1])))
+                ends.append(f"the route bends at {at} more tightly than a curve of radius "
+                            f"{radius:.0f} m keeping {need:.1f} m from the shore can follow")
+    if not ends:
+        return ""
+    return ("; " + " and ".join(ends) + ": more time would not change that; another "
+            "heading (one the water ahead allows), a smaller --keep or --margin, a smaller "
+            "--turning-radius, or --reverse (astern allowed) may make room")
 
 
 def _too_tight(network: RouteNetwork, route: Route, required: float,
@@ -572,10 +689,9 @@ def _ompl_solve(si: Any, pdef: Any, objective: Any, request: PlanRequest, leg: _
             if fewer is not None and objective.path_cost(fewer * u) <= objective.path_cost(
                     xy * u):
                 xy = fewer
-    else:  # Dubins curves: dense samples along them
-        path.interpolate(max(2, int(path.length() * UNIT / 2.0) + 1))
-        xy = np.array([(path.getState(i).getX(), path.getState(i).getY())
-                       for i in range(path.getStateCount())])
+    else:  # curves: dense samples along the very curves the kernels checked, every 2 m
+        poses = np.array([pose_of(path.getState(i)) for i in range(path.getStateCount())])
+        xy = Motions.of(si.getStateSpace()).sample(poses, 2.0 / UNIT)
     if planner_name == "BITstar":
         # BIT*'s getPlannerData keeps the space information alive to the end of the process
         # (nanobind's leak report at exit): count the samples it drew instead.

@@ -46,10 +46,10 @@ class PlanResult:
     ``vertices`` is the planner's tree size (for BIT*, the samples it drew); ``corridor`` the
     corridor's discs (``corridor.polygon()`` draws it); ``c_offer`` (m)
     the clearance the route offers and ``required_clearance`` (m) what every state kept;
-    ``from_route`` is True when the route's own polyline cost less than the planner's path
-    and was returned; ``field`` is the width field planned on; ``timings`` the seconds of
-    each stage (routes, field, setup, solve, simplify, evaluate); ``legs`` the number of legs
-    the corridor was planned in; ``request`` the request.
+    ``from_route`` is True when the route's own polyline (with headings, its curves) cost
+    less than the planner's path and was returned; ``field`` is the width field planned on;
+    ``timings`` the seconds of each stage (routes, field, setup, solve, simplify, evaluate);
+    ``legs`` the number of legs the corridor was planned in; ``request`` the request.
     """
 
     route: Route
@@ -117,6 +117,7 @@ class PlanRequest:
     keep: float = KEEP_FRACTION
     prefer_fairways: bool = False
     lane: str = "centre"
+    reverse: bool = False
 
     def __post_init__(self) -> None:
         put = object.__setattr__
@@ -165,6 +166,11 @@ class PlanRequest:
             if not (is_number(h) and math.isfinite(h)):
                 raise ParameterError("headings must be finite numbers of radians")
             put(self, name, wrap_heading(float(h)))
+        if not isinstance(self.reverse, bool):
+            raise ParameterError(f"reverse must be True or False, got {self.reverse!r}")
+        if self.reverse and self.start_heading is None:
+            raise ParameterError("reverse (Reeds-Shepp curves, astern allowed) needs headings "
+                                 "at the start and the goal", field="reverse")
 
     @property
     def headings(self) -> tuple[float, float] | None:
