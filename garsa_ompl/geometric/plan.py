@@ -651,6 +651,12 @@ def _ompl_solve(si: Any, pdef: Any, objective: Any, request: PlanRequest, leg: _
     planner_name, iterations, time_limit = request.planner, leg.iterations, leg.time_limit
     headings, simplify = request.headings, request.simplify
     planner = _make_planner(planner_name, si)
+    if headings is not None and hasattr(planner, "setKNearest"):
+        # On a Dubins or Reeds-Shepp space (not a metric: OMPL's nearest-neighbour search is
+        # a scan) k-nearest RRT* rewires k = 2^(d+1) e (1 + 1/d) log n ~ 400 neighbours a
+        # vertex, two motion costs each: OMPL alone grows ~800 vertices in 2 s with free
+        # checks. Its radius variant (also asymptotically optimal) asks far fewer.
+        planner.setKNearest(False)
     if planner_name == "FMT" and iterations is not None:
         planner.setNumSamples(max(100, iterations))
     planner.setProblemDefinition(pdef)
