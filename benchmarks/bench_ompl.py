@@ -158,7 +158,7 @@ def per_call(field, pairs_xy, yaws, rho_km: float, repeat: int) -> dict:
 
 
 def dubins_tree(field, start, goal, headings, rho_km: float, seconds: float,
-                setup: str, seed: int) -> int:
+                setup: str, seed: int, k_nearest: bool = True) -> int:
     """RRT* vertices in ``seconds`` on a Dubins space over the field (km): ``project``
     (this package's validator and objective), ``user`` (what an OMPL user would write:
     OMPL's C++ path length and its DiscreteMotionValidator calling the project's checker
@@ -192,6 +192,7 @@ def dubins_tree(field, start, goal, headings, rho_km: float, seconds: float,
     pdef.setOptimizationObjective(obj)
     ou.RNG.setSeed(seed)
     planner = og.RRTstar(si)
+    planner.setKNearest(k_nearest)
     planner.setProblemDefinition(pdef)
     planner.setup()
     planner.solve(ob.timedPlannerTerminationCondition(seconds))
@@ -237,18 +238,20 @@ def curves_main(args) -> None:
     print("|---|---:|---:|")
     for kind in ("straight", "dubins"):
         print(f"| {kind} | {calls[kind]['check']:.2f} | {calls[kind]['cost']:.2f} |")
-    trees = {k: [] for k in ("project", "user", "floor")}
+    trees = {k: [] for k in ("project", "user", "floor", "project r", "floor r")}
     for rep in range(args.repeat):  # alternate so all see the same machine load
         for k in trees:
             trees[k].append(dubins_tree(field, s, g, headings, rho / 1000.0, args.seconds,
-                                        k, rep + 1))
+                                        k.split()[0], rep + 1, k_nearest=" r" not in k))
     print(f"\nDubins RRT* on the whole harbour for {args.seconds:g} s, headings 0 -> 180, "
-          f"seeds 1..{args.repeat}, alternating:")
+          f"seeds 1..{args.repeat}, alternating (k-nearest, OMPL's default, unless 'radius'):")
     print("| set-up | median vertices | per run |")
     print("|---|---:|---|")
     for k, label in (("project", "this package's validator and objective (kernels)"),
                      ("user", "OMPL user's own: C++ length, DiscreteMotionValidator + checker"),
-                     ("floor", "OMPL alone: validity and cost that cost nothing")):
+                     ("floor", "OMPL alone: validity and cost that cost nothing"),
+                     ("project r", "this package, radius RRT* (as plan() runs it)"),
+                     ("floor r", "OMPL alone, radius RRT*")):
         print(f"| {label} | {statistics.median(trees[k]):.0f} | "
               f"{', '.join(map(str, trees[k]))} |")
     ok, verts, walls = 0, [], []
