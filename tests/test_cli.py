@@ -181,6 +181,12 @@ def test_plan_json_and_seeded_runs_are_reproducible(tmp_path, harbour):
     (["plan", "--start", "562200,5930604"], "too close to the shore"),
     (["plan", "--iterations", "2", "--no-corridor"], "no valid path"),
     (["plan", "--start", "562200,5930700,90"], "heading for both"),
+    (["plan", "--reverse"], "--reverse applies with headings"),
+    (["plan", "--turning-radius", "50"], "--turning-radius applies with headings"),
+    (["plan", "--turning-radius", "0.5", "--start", "562200,5930700,0", "--goal",
+      "564200,5930950,180"], "--turning-radius must be from 1 to 10000 m"),
+    (["plan", "--start", "562200,5930700,0", "--goal", "564200,5930950,270", "--iterations",
+      "200", "--seed", "1"], "from the route to the goal at the goal's heading"),
 ])
 def test_plan_bad_input_exit_2(capsys, argv, needle):
     assert main(argv) == 2

@@ -195,7 +195,9 @@ def test_ahead_of_time_and_jit_kernels_agree(tmp_path):
         " 0.0, 0.0, 1.0, (0.1, 4.0, 0.7, 0.3))\n"
         "seg = rng.uniform(-5, 70, (400, 4)).tolist()\n"
         "out = [[kernels.fast.trace_fraction(one, *s), kernels.fast.trace_straight(one, *s),"
-        " kernels.fast.integrate_straight(two, *s), kernels.fast.value_at(one, s[0], s[1], -1.0)]"
+        " kernels.fast.integrate_straight(two, *s), kernels.fast.value_at(one, s[0], s[1], -1.0),"
+        " kernels.fast.trace_curve(one, 0, 3.0, s[0], s[1], 0.5, s[2], s[3], -1.0),"
+        " kernels.fast.integrate_curve(two, 1, 3.0, s[0], s[1], 0.5, s[2], s[3], -1.0)]"
         " for s in seg]\n"
         "print(json.dumps({'engine': kernels.ENGINE, 'out': out}))\n")
     runs = {}

@@ -164,8 +164,8 @@ def build_here(name: str, out_dir: str, kernel_module: str) -> None:
     cc = CC(name)
     cc.output_dir = out_dir
     cc.verbose = False
-    namespace = (kernels.compile_namespace() if hasattr(kernels, "compile_namespace")
-                 else {k: v for k, v in vars(kernels).items() if not k.startswith("__")})
+    namespace = {k: v for k, v in (kernels.compile_namespace() if hasattr(
+        kernels, "compile_namespace") else vars(kernels)).items() if not k.startswith("__")}
     namespace["__builtins__"] = __builtins__
     plain = {n: types.FunctionType(kernels.PYTHON[n].__code__, namespace, n,
                                    kernels.PYTHON[n].__defaults__) for n in signatures}

@@ -319,9 +319,11 @@ def _compiled() -> dict[str, Any] | None:
 
 
 def compile_namespace() -> dict[str, Any]:
-    """The globals the kernels are compiled in: this module's and the curves' (whose
-    functions are compiled with them), without the modules' own dunders."""
-    return {k: v for k, v in {**vars(curves), **globals()}.items() if not k.startswith("__")}
+    """The globals the kernels are compiled in: this module's (its ``__name__`` too, which
+    numba's cache rebuilds a kernel's environment from) and the curves' functions and
+    constants (compiled with them)."""
+    own = {k: v for k, v in vars(curves).items() if not k.startswith("__")}
+    return {**own, **globals()}
 
 
 def _numba_wanted() -> bool:

@@ -29,6 +29,7 @@ objective (their solve holds the GIL across threads) and are refused.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import gc
 import time
 from collections.abc import Iterator
@@ -240,7 +241,7 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
     field, discs = _plan_field(network, route, ship, xi, float(res), request.corridor,
                                request.field_res is not None, c_offer, required)
     timings["field"] = clock() - t0
-    if request.planner == "GARSA" or discs is None:
+    if request.planner == "GARSA" or discs is None or not request.split:
         spans = [(0.0, route.length)]
     else:
         spans = discs.legs()
@@ -274,10 +275,16 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
             xy, dt, n, own = _solve_leg(network, field, route, guide, request, leg, required,
                                         (c_start, c_goal), timings)
         except PlanningError as exc:
-            why = _cannot_turn(network, field, guide, request, required) if (
-                headings is not None) else ""
-            raise PlanningError(str(exc) + (why or _too_tight(network, route, required,
-                                                             field))) from None
+            if headings is None or len(spans) == 1:
+                why = _cannot_turn(network, field, guide, request, required) if (
+                    headings is not None) else ""
+                raise PlanningError(str(exc) + (why or _too_tight(network, route, required,
+                                                                 field))) from None
+            # a leg's window can cut a curve the whole route's water allows: plan it whole
+            # (its curves are the candidate where the planner finds none)
+            left = max(request.solve_limit - solve_time, 0.1 * request.solve_limit)
+            return _solve(network, route, dataclasses.replace(request, split=False,
+                                                              time_limit=left), timings)
         xy_parts.append(xy if k == 0 else xy[1:])
         solve_time += dt
         vertices += n

@@ -118,6 +118,8 @@ class PlanRequest:
     prefer_fairways: bool = False
     lane: str = "centre"
     reverse: bool = False
+    #: plan a long corridor in legs (off: in one piece)
+    split: bool = True
 
     def __post_init__(self) -> None:
         put = object.__setattr__
