@@ -6,12 +6,29 @@ import math
 
 import numpy as np
 import pytest
+import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 from shapely.geometry import box
 
-from garsa_ompl import NoRouteError, ParameterError, Waterway, build_network
-from garsa_ompl.evaluation.baselines import Grid, astar, rasterise
+from garsa_ompl import (
+    NoRouteError,
+    ParameterError,
+    ResourceError,
+    Waterway,
+    assess,
+    build_network,
+)
+from garsa_ompl.evaluation.baselines import (
+    Grid,
+    Window,
+    astar,
+    bounded_astar,
+    grid_resolution,
+    rasterise,
+)
 from garsa_ompl.evaluation.evaluate import evaluate_path
 
 
@@ -90,3 +107,71 @@ def test_astar_kept_to_wide_water_avoids_the_canal(harbour, harbour_net):
     assert wide.length_m > plain.length_m
     with pytest.raises(ParameterError):
         rasterise(harbour, 10.0, min_dwc=need)  # the DWC needs the network
+
+
+# -- bounded baselines (issue 26) ----------------------------------------------------------------
+
+coord = st.floats(-5000, 5000, allow_nan=False)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.tuples(coord, coord), st.tuples(coord, coord),
+       st.lists(st.tuples(coord, coord), min_size=1, max_size=12))
+def test_a_window_holds_its_polylines_and_its_polygon_covers_the_ellipse(s, g, pts):
+    xy = np.asarray(pts, float)
+    w = Window.of_passage(s, g, [xy])
+    poly = w.polygon()
+    assert shapely.covers(poly, shapely.points(xy)).all()
+    a, b = w.axes
+    # the exact ellipse's boundary lies inside the polygon (its edges lie outside)
+    t = np.linspace(0, 2 * math.pi, 400)
+    th = math.atan2(g[1] - s[1], g[0] - s[0])
+    cx, cy = (s[0] + g[0]) / 2, (s[1] + g[1]) / 2
+    ex, ey = a * np.cos(t), b * np.sin(t)
+    bx = cx + ex * math.cos(th) - ey * math.sin(th)
+    by = cy + ex * math.sin(th) + ey * math.cos(th)
+    assert shapely.covers(poly.buffer(1e-6), shapely.points(bx, by)).all()
+    x0, y0, x1, y1 = w.box
+    assert bx.min() >= x0 - 1e-6 and bx.max() <= x1 + 1e-6
+    assert by.min() >= y0 - 1e-6 and by.max() <= y1 + 1e-6
+
+
+def test_rasterised_cells_keep_their_clearance_and_miss_none(harbour):
+    """The grid erodes the water instead of measuring every cell: each free cell's exact
+    clearance is at least the one asked, and a cell with a few mm more is free."""
+    grid = rasterise(harbour, 8.0, min_clearance=7.0)
+    jj, ii = np.mgrid[0:grid.free.shape[0], 0:grid.free.shape[1]]
+    x, y = grid.x0 + ii * grid.res, grid.y0 + jj * grid.res
+    inside = shapely.contains_xy(harbour.water, x, y)
+    d = np.where(inside, harbour.boundary_distance(x, y), -1.0)
+    assert grid.free.sum() > 1000
+    assert (d[grid.free] >= 7.0).all()
+    assert grid.free[d >= 7.0 * 1.004 + 0.01].all()
+
+
+def test_a_grid_stays_within_its_node_budget(harbour):
+    box_m = (0.0, 0.0, 12_345.0, 6_789.0)
+    for nodes in (1_000, 50_000, 4_000_000):
+        res = grid_resolution(box_m, nodes)
+        assert res >= 5.0
+        assert (math.ceil(box_m[2] / res) + 1) * (math.ceil(box_m[3] / res) + 1) <= nodes
+    with pytest.raises(ResourceError, match="cells"):
+        rasterise(harbour, 1.0, max_nodes=10_000)
+
+
+def test_bounded_astar_is_the_whole_maps_astar_in_its_window(harbour, harbour_net):
+    s, g = (tuple(p) for p in harbour.to_local(
+        np.array([harbour.default_start, harbour.default_goal])))
+    route = assess(harbour_net, s, g).routes[0]
+    w = Window.of_passage(s, g, [route.xy])
+    bounded = bounded_astar(harbour, s, g, w, 5.0, route.min_dwc)
+    whole = astar(rasterise(harbour, bounded.grid.res, min_clearance=5.0), s, g)
+    length = lambda xy: float(np.linalg.norm(np.diff(xy, axis=0), axis=1).sum())  # noqa: E731
+    # the window holds every path shorter than the route: the same shortest path, up to
+    # the lattice's offset
+    assert length(bounded.xy) == pytest.approx(length(whole), rel=0.01)
+    assert shapely.covers(w.polygon(), shapely.points(bounded.xy)).all()
+    assert "5 m cells" in bounded.text() and "ellipse" in bounded.text()
+    # too small a budget for the passage's narrowest water: refused up front, in one line
+    with pytest.raises(ResourceError, match="coarser than the .* free width"):
+        bounded_astar(harbour, s, g, w, 5.0, route.min_dwc, nodes=50)

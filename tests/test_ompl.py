@@ -375,3 +375,35 @@ def test_the_fairway_discount_lowers_the_cost_there_and_stops_the_jumps(harbour_
     s1[0], s1[1], s2[0], s2[1] = float(a[0]), float(a[1]), float(b[0]), float(b[1])
     assert cheap.motionCost(s1, s2).value() <= plain.motionCost(s1, s2).value() + 1e-9
     assert cheap.motionCostHeuristic(s1, s2).value() <= cheap.motionCost(s1, s2).value() + 1e-9
+
+
+# -- the plain baseline at chart scale (issue 26) ------------------------------------------------
+
+def test_a_budget_extended_until_solved_runs_on_to_the_first_solution(shortcut_net):
+    """RRT* adds its solution to the problem only when its solve ends: the extension reads
+    its best cost, and stops at the first solution, not at the cap."""
+    s, g = SHORTCUT_START, SHORTCUT_GOAL
+    kw = {"objective": "length", "corridor": False, "seed": 3, "ship": SMALL}
+    with pytest.raises(PlanningError, match="within 3 iterations"):
+        plan(shortcut_net, s, g, iterations=3, **kw)
+    res = plan(shortcut_net, s, g, iterations=3, until_solved=100_000, **kw)
+    checks = res.timings["checks"]
+    assert res.metrics.in_water and 3 < checks < 100_000
+    with pytest.raises(PlanningError, match="extended to 4"):
+        plan(shortcut_net, s, g, iterations=3, until_solved=4, **kw)
+
+
+def test_a_windowed_plain_plan_keeps_to_its_window(shortcut_net):
+    s, g = SHORTCUT_START, SHORTCUT_GOAL
+    window = shapely.box(200.0, 100.0, 1500.0, 300.0)  # the basins and the shortcut only
+    res = plan(shortcut_net, s, g, ship=SMALL, objective="length", corridor=False,
+               iterations=800, seed=1, window=window)
+    whole = plan(shortcut_net, s, g, ship=SMALL, objective="length", corridor=False,
+                 iterations=800, seed=1)
+    assert res.field.nodes < whole.field.nodes / 2
+    assert shapely.covers(window.buffer(4 * res.field.res), shapely.points(res.xy)).all()
+    for bad, why in ((dict(window=window), "without the corridor"),
+                     (dict(window=(0, 0, 1, 1), corridor=False), "shapely polygon"),
+                     (dict(until_solved=0), "positive integer")):
+        with pytest.raises(ParameterError, match=why):
+            plan(shortcut_net, s, g, ship=SMALL, **bad)

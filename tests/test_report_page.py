@@ -8,9 +8,11 @@ Playwright's Python package; they skip, saying why, when either is missing. Scre
 from __future__ import annotations
 
 import json
+import math
 import os
 import re
 import shutil
+import time
 from pathlib import Path
 
 import numpy as np
@@ -299,5 +301,95 @@ def test_traffic_lanes_are_a_layer_that_names_their_rule(tmp_path, browser):
     tip = page.locator("#tip")
     assert tip.is_visible()
     assert "'eastbound' (traffic lane, 090 deg): one way" in tip.inner_text()
+    assert errors == []
+    page.close()
+
+
+# -- a chart page at chart scale (issue 26) -------------------------------------------------------
+
+KACHEMAK_ENDS = ("--start=-151.413568,59.604770", "--goal=-151.72,59.44")
+
+
+@pytest.fixture(scope="module")
+def chart_page(tmp_path_factory):
+    """The Kachemak Bay report (four cells, draft 4 m, Homer Spit -> Seldovia, 40 km)."""
+    from .conftest import SHARED_DATA
+
+    cells = sorted((SHARED_DATA / "noaa_alaska_kachemak_bay").glob("*/*/*.000"))
+    if not cells:
+        pytest.skip(f"the Kachemak Bay cells are not under {SHARED_DATA}")
+    pytest.importorskip("pyogrio")
+    from garsa_ompl.io import read_map
+    from garsa_ompl.ship import ShipProfile
+
+    out = tmp_path_factory.mktemp("chart") / "kachemak"
+    assert main(["report", *map(str, cells), "--draft", "4", *KACHEMAK_ENDS, "--seed", "1",
+                 "--out", str(out)]) == 0
+    index = out / "index.html"
+    page = index.read_text(encoding="utf-8")
+    data = json.loads(re.search(r'<script type="application/json" id="garsa-data">(.*?)'
+                                r"</script>", page, flags=re.S).group(1).replace("<\\/", "</"))
+    return index, data, read_map(cells, ship=ShipProfile(draft=4.0))
+
+
+def _metres_apart(lonlat_a, lonlat_b) -> float:
+    lat = math.radians(lonlat_b[1])
+    return math.hypot((lonlat_a[0] - lonlat_b[0]) * 111_320 * math.cos(lat),
+                      (lonlat_a[1] - lonlat_b[1]) * 110_540)
+
+
+def test_a_chart_page_has_all_three_paths_exact_coordinates_and_answers_fast(chart_page,
+                                                                             browser):
+    index, data, ww = chart_page
+    assert [p["name"] for p in data["paths"]] == ["GARSA + RRT* + ruckig", "RRT* (length)",
+                                                  "A* (grid)"]
+    assert not data.get("missing")
+    page, errors, requests = _open(browser, index)
+    assert requests == [index.as_uri()]
+    box = page.locator("#map").bounding_box()
+    # the cursor's lon/lat against the chart CRS's own inverse, across the chart
+    x0, y0, x1, y1 = data["bounds"]
+    for fx, fy in ((0.02, 0.03), (0.5, 0.5), (0.9, 0.2), (0.3, 0.85), (0.77, 0.61), (1, 1)):
+        px, py = page.evaluate(f"garsa.toScreen({x0 + fx * (x1 - x0)}, {y0 + fy * (y1 - y0)})")
+        page.mouse.move(box["x"] + px, box["y"] + py)
+        lat, lon = (float(v) for v in re.findall(r"-?[0-9.]+",
+                                                 page.locator("#cursor").inner_text()))
+        local = page.evaluate(f"garsa.fromScreen({px}, {py})")
+        true = ww.to_map(np.array([local]))[0]
+        assert _metres_apart((lon, lat), true) <= 1.0
+    # hovering the network names a DWC the data holds, with its position
+    r = data["ridge"]
+    rx, ry, rw = (np.asarray(r[k]) for k in ("x", "y", "w"))
+    j = len(rx) // 3
+    page.evaluate(f"garsa.view.cx = {rx[j]}; garsa.view.cy = {ry[j]}; "
+                  "garsa.view.scale = 2; garsa.state.layers.routes = false; garsa.redraw()")
+    px, py = page.evaluate(f"garsa.toScreen({rx[j]}, {ry[j]})")
+    page.mouse.move(box["x"] + px, box["y"] + py)
+    shown = float(re.search(r"DWC ([0-9.]+) m", page.locator("#tip").inner_text()).group(1))
+    near = np.hypot(rx - rx[j], ry - ry[j]) <= 4.0  # 8 px at 2 px a metre
+    assert np.min(np.abs(rw[near] - shown)) <= 0.05
+    # timings, as a benchmark: printed, not asserted (issue 26: hover <= 30 ms, zoom <= 150)
+    page.locator("#zoom-reset").click()
+    hover = page.evaluate("""() => { const r = [];
+        for (let k = 0; k < 40; k++) { const t = performance.now();
+          garsa.hover(40 + (k * 97) % 1100, 40 + (k * 53) % 600); r.push(performance.now() - t); }
+        r.sort((a, b) => a - b); return [r[20], r[39]]; }""")
+    zoom = page.evaluate("""() => { const r = [], ctx = document.getElementById('map')
+          .getContext('2d');
+        for (const f of [1.25, 1.25, 1.25, 2, 0.5, 0.8, 0.8, 0.8, 4, 0.25]) {
+          const t = performance.now(); garsa.zoom(f, 640, 300); ctx.getImageData(0, 0, 1, 1);
+          r.push(performance.now() - t); }
+        r.sort((a, b) => a - b); return [r[5], r[9]]; }""")
+    moves = []
+    for k in range(20):
+        t0 = time.perf_counter()
+        page.mouse.move(box["x"] + 50 + 40 * k, box["y"] + 100 + 20 * (k % 7))
+        moves.append(1000 * (time.perf_counter() - t0))
+    size = index.stat().st_size / 1e6
+    print(f"\nKachemak page ({size:.1f} MB): hover {hover[0]:.1f} ms median, {hover[1]:.1f} ms "
+          f"max in the page; {sorted(moves)[10]:.1f} ms median a pointer move from Playwright; "
+          f"zoom redraw {zoom[0]:.1f} ms median, {zoom[1]:.1f} ms max")
+    ARTIFACTS.mkdir(parents=True, exist_ok=True)
+    page.screenshot(path=str(ARTIFACTS / "report-kachemak.png"))
     assert errors == []
     page.close()

@@ -51,3 +51,61 @@ def test_plotting_leaves_the_process_matplotlib_state_alone(tmp_path):
     assert out.returncode == 0, out.stderr
     assert out.stdout.split() == ["svg", "False"]
     assert (tmp_path / "n.png").stat().st_size > 10_000
+
+
+def _page_data(index):
+    import json
+
+    page = index.read_text(encoding="utf-8")
+    return json.loads(re.search(r'<script type="application/json" id="garsa-data">(.*?)'
+                                r"</script>", page, flags=re.S).group(1).replace("<\\/", "</"))
+
+
+def test_report_plans_what_plan_plans_and_times_its_stages(tmp_path, capsys):
+    """Issue 26 item 2: the plan's options (here the DWA follower, a seed, keep) reach the
+    page, and --verbose times every stage, the two baselines among them."""
+    assert main(["report", "--out", str(tmp_path / "rep"), "--iterations", "400", "--seed", "2",
+                 "--keep", "0.7", "--follower", "dwa", "--verbose"]) == 0
+    out = capsys.readouterr().out
+    line = next(t for t in out.splitlines() if t.startswith("timings (s):"))
+    for stage in ("read", "network", "assess", "plan", "trajectory", "RRT* baseline",
+                  "A* baseline", "score", "page"):
+        assert re.search(rf"\b{re.escape(stage)} [0-9.]+", line), stage
+    data = _page_data(tmp_path / "rep" / "index.html")
+    names = [p["name"] for p in data["paths"]]
+    assert names == ["GARSA + RRT* + dwa", "RRT* (length)", "A* (grid)"]
+    how = {p["name"]: p["how"] for p in data["paths"]}
+    assert "400 iterations" in how["GARSA + RRT* + dwa"]
+    assert re.search(r"m cells, .* nodes in the .* ellipse", how["A* (grid)"])
+    assert re.search(r"extended until its first solution: [0-9,]+ iterations ran",
+                     how["RRT* (length)"])
+    assert main(["report", "--out", str(tmp_path / "r2"), "--dt", "0"]) == 2  # range checked
+
+
+def test_the_page_lonlat_is_the_crs_inverse_within_a_metre(shared_data):
+    """Issue 26 item 3: the page's cursor lon/lat, interpolated on its grid as the script
+    does, against the chart CRS's own inverse at random points of the chart."""
+    import pytest
+
+    pytest.importorskip("pyogrio")
+    from garsa_ompl import build_network
+    from garsa_ompl.app.report import _frame, interpolate_lonlat
+    from garsa_ompl.io import read_map
+    from garsa_ompl.ship import ShipProfile
+
+    cells = sorted((shared_data / "noaa_alaska_kachemak_bay").glob("*/*/*.000"))
+    if not cells:
+        pytest.skip("the Kachemak Bay cells are not present")
+    ww = read_map(cells, ship=ShipProfile(draft=4.0))
+    frame = _frame(build_network(ww))
+    grid = frame["lonlat"]
+    assert grid is not None and frame["fit_error_m"] <= 1.0
+    rng = np.random.default_rng(7)
+    x0, y0, x1, y1 = ww.water.bounds
+    xy = np.column_stack([x0 + rng.random(5000) * (x1 - x0), y0 + rng.random(5000) * (y1 - y0)])
+    shown = interpolate_lonlat(grid, xy)
+    true = ww.to_map(xy)
+    lat = np.radians(true[:, 1])
+    err = np.hypot((shown[:, 0] - true[:, 0]) * 111_320 * np.cos(lat),
+                   (shown[:, 1] - true[:, 1]) * 110_540)
+    assert err.max() <= 1.0

@@ -282,6 +282,9 @@ def _report_parser(sub: Any) -> None:
     _ship_options(rp)
     _planning_options(rp)
     rp.add_argument("--out", type=_folder, required=True, help="output folder")
+    rp.add_argument("--follower", choices=("ruckig", "dwa"), default="ruckig",
+                    help="ruckig jerk-limited profile (default) or the paper's DWA baseline")
+    rp.add_argument("--dt", type=float, default=1.0, help="trajectory sample step (s)")
 
 
 def _network_parser(sub: Any) -> None:
@@ -524,7 +527,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     with stages("plan"):
         res = plan_request(net, request)
     stages.times.pop("plan")
-    stages.times.update(res.timings or {})
+    stages.times.update({k: v for k, v in (res.timings or {}).items() if k != "checks"})
     m = res.metrics
     print(f"{waterway.name} ({waterway.epsg}): {res.planner} in the corridor of the SPI-best "
           f"route ({res.route.length:.0f} m, min DWC {res.route.min_dwc:.1f} m, SPI "
@@ -643,8 +646,8 @@ def _report(args: argparse.Namespace, write_report: Any, request: Any) -> int:
     stages = Stages(show=True if args.verbose else None)
     waterway, net = _load(args, stages)
     request = _ends_of(args, waterway, request)
-    with stages("report"):
-        index = write_report(net, request.start, request.goal, args.out, request=request)
+    index = write_report(net, request.start, request.goal, args.out, request=request,
+                         follower=args.follower, dt=args.dt, stages=stages)
     if args.verbose:
         print(stages.line())
     print(f"report: {index}")

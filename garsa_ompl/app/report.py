@@ -13,10 +13,12 @@ separation zones as another, each hover naming its rule. The data behind it is e
 
 from __future__ import annotations
 
-import dataclasses
+import contextlib
 import html
 import json
 import math
+from collections.abc import Callable
+from contextlib import AbstractContextManager
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -24,10 +26,10 @@ from typing import Any
 import numpy as np
 import shapely
 
-from ..errors import GarsaError
-from ..evaluation.baselines import astar, rasterise
+from ..errors import GarsaError, ParameterError
+from ..evaluation.baselines import Window, bounded_astar
 from ..evaluation.evaluate import evaluate_path
-from ..geometric import PlanRequest, plan_request
+from ..geometric import PlanRequest, plain_baseline, plain_resolution, plan_request
 from ..io import write_text
 from ..io.records import assessment_json
 from ..network.graph import RouteNetwork
@@ -35,7 +37,7 @@ from ..network.routes import Assessment, assess
 from ..network.spi import DEFAULT_XI_M, spi_text
 from ..polyline import arc_length, resample
 from ..ship import ShipProfile
-from ..trajectory import follow_path, verify
+from ..trajectory import dwa_follow, follow_path, verify
 from ..water.traffic import LANE
 
 #: Most ridge samples put on the page (spacing grows beyond it; the hover reads the nearest).
@@ -89,24 +91,83 @@ def _route(route: Any, rank: int, dominated: bool, variants: int) -> dict[str, A
             "pw": _r([float(pw[b].min()) for b in bins], 2)}
 
 
+#: The page's lon/lat grid: refined until bilinear interpolation between its nodes is
+#: within this many metres of the map CRS's own inverse (checked at every cell's centre and
+#: edge midpoints, and at random points), at most FRAME_MAX_CELLS cells a side.
+FRAME_TOLERANCE_M = 0.5
+FRAME_MAX_CELLS = 512
+
+
+def lonlat_grid(waterway: Any, cells: int) -> dict[str, Any]:
+    """Lon/lat (degrees) of the map CRS at the nodes of a ``cells`` x ``cells`` grid over the
+    water's bounds (local m): what the page interpolates bilinearly."""
+    xmin, ymin, xmax, ymax = waterway.water.bounds
+    xs, ys = np.linspace(xmin, xmax, cells + 1), np.linspace(ymin, ymax, cells + 1)
+    gx, gy = np.meshgrid(xs, ys)
+    mapped = waterway.to_map(np.column_stack([gx.ravel(), gy.ravel()]))
+    return {"x0": float(xmin), "y0": float(ymin), "dx": float(xs[1] - xs[0]) or 1.0,
+            "dy": float(ys[1] - ys[0]) or 1.0, "n": cells,
+            "lon": [round(float(v), 9) for v in mapped[:, 0]],
+            "lat": [round(float(v), 9) for v in mapped[:, 1]]}
+
+
+def interpolate_lonlat(grid: dict[str, Any], xy: np.ndarray) -> np.ndarray:
+    """Lon/lat (degrees) the page shows at local points ``xy`` (m): the bilinear
+    interpolation of :func:`lonlat_grid`, the same arithmetic as the page's script."""
+    n = grid["n"]
+    lon = np.asarray(grid["lon"]).reshape(n + 1, n + 1)
+    lat = np.asarray(grid["lat"]).reshape(n + 1, n + 1)
+    fx = (xy[:, 0] - grid["x0"]) / grid["dx"]  # off the chart: extrapolated
+    fy = (xy[:, 1] - grid["y0"]) / grid["dy"]
+    i = np.clip(np.floor(fx), 0, n - 1).astype(int)
+    j = np.clip(np.floor(fy), 0, n - 1).astype(int)
+    tx, ty = fx - i, fy - j
+    out = []
+    for v in (lon, lat):
+        a, b, c, d = v[j, i], v[j, i + 1], v[j + 1, i], v[j + 1, i + 1]
+        out.append((a + (b - a) * tx) * (1 - ty) + (c + (d - c) * tx) * ty)
+    return np.column_stack(out)
+
+
+def lonlat_error_m(waterway: Any, grid: dict[str, Any], xy: np.ndarray) -> float:
+    """The largest distance (m) between local points ``xy`` and where the page's lon/lat for
+    them lies (mapped back by the CRS's own transform)."""
+    back = waterway.to_local(interpolate_lonlat(grid, xy))
+    return float(np.hypot(*(back - xy).T).max())
+
+
+def _check_points(grid: dict[str, Any], rng: np.random.Generator) -> np.ndarray:
+    n, x0, y0, dx, dy = grid["n"], grid["x0"], grid["y0"], grid["dx"], grid["dy"]
+    k = np.arange(n)
+    cx, cy = np.meshgrid(x0 + (k + 0.5) * dx, y0 + (k + 0.5) * dy)  # cell centres
+    ex, ey = np.meshgrid(x0 + (k + 0.5) * dx, y0 + k * dy)  # bottom edge midpoints
+    fx, fy = np.meshgrid(x0 + k * dx, y0 + (k + 0.5) * dy)  # left edge midpoints
+    pts = [np.column_stack([a.ravel(), b.ravel()]) for a, b in ((cx, cy), (ex, ey), (fx, fy))]
+    pts.append(np.column_stack([x0 + rng.random(2000) * n * dx, y0 + rng.random(2000) * n * dy]))
+    return np.vstack(pts)
+
+
 def _frame(network: RouteNetwork) -> dict[str, Any]:
-    """How the page turns local metres into the map's coordinates: an affine fit to lon/lat
-    for geographic maps (with its largest error in m), else km of the map's own metres."""
+    """How the page turns local metres into the map's coordinates: for geographic maps a
+    lon/lat grid fine enough that its bilinear interpolation is within FRAME_TOLERANCE_M of
+    the CRS's inverse (its measured largest error in m), else km of the map's own metres."""
     ww = network.waterway
     xmin, ymin, xmax, ymax = ww.water.bounds
+    if ww.map_crs.is_geographic:
+        rng = np.random.default_rng(0)
+        cells, err = 8, math.inf
+        while True:
+            grid = lonlat_grid(ww, cells)
+            err = lonlat_error_m(ww, grid, _check_points(grid, rng))
+            if err <= FRAME_TOLERANCE_M or cells >= FRAME_MAX_CELLS:
+                break
+            cells *= 2
+        return {"lonlat": grid, "offset": [0.0, 0.0], "fit_error_m": round(err, 3)}
     gx, gy = np.meshgrid(np.linspace(xmin, xmax, 7), np.linspace(ymin, ymax, 7))
     local = np.column_stack([gx.ravel(), gy.ravel()])
-    mapped = ww.to_map(local)
-    design = np.column_stack([np.ones(len(local)), local])
-    if ww.map_crs.is_geographic:
-        coef, *_ = np.linalg.lstsq(design, mapped, rcond=None)
-        err = design @ coef - mapped
-        lat = math.radians(float(mapped[:, 1].mean()))
-        err_m = float(np.hypot(err[:, 0] * 111_320 * math.cos(lat), err[:, 1] * 110_540).max())
-        return {"lonlat": coef.T.tolist(), "offset": [0.0, 0.0], "fit_error_m": round(err_m, 2)}
-    offset = (mapped - local).mean(axis=0)
+    offset = (ww.to_map(local) - local).mean(axis=0)
     return {"lonlat": None, "offset": [float(offset[0]), float(offset[1])],
-            "fit_error_m": round(float(np.abs(mapped - local - offset).max()), 2)}
+            "fit_error_m": round(float(np.abs(ww.to_map(local) - local - offset).max()), 2)}
 
 
 def page_data(network: RouteNetwork, assessment: Assessment, start: tuple[float, float],
@@ -200,6 +261,8 @@ def render_page(data: dict[str, Any]) -> str:
     paths += "".join(
         f'<tr><td>{html.escape(name)}</td><td colspan="4">no path: {html.escape(why)}</td></tr>'
         for name, why in data.get("missing", {}).items())
+    how = "".join(f"<li>{html.escape(p['name'])}: {html.escape(p['how'])}</li>"
+                  for p in data["paths"] if p.get("how"))
     ship = data["ship"] or {}
     chart = ""
     if data["chart"]:
@@ -213,7 +276,7 @@ def render_page(data: dict[str, Any]) -> str:
     if data.get("traffic"):
         refused_box += ('<label><input type="checkbox" id="layer-traffic" checked> traffic '
                         'lanes</label>')
-    fit = (f"coordinates from an affine fit, within {data['fit_error_m']:g} m"
+    fit = (f"lon/lat within {data['fit_error_m']:g} m of the map's own inverse projection"
            if data["lonlat"] else "map coordinates in km")
     speed = ('<h2>Speed along the trajectory (m/s against time)</h2><canvas id="speed"></canvas>'
              if data["trajectory"] else "")
@@ -253,6 +316,7 @@ margin {ship.get('margin', '-')} m.{html.escape(chart)} Not for navigation.</p><
 <h2 style="margin-top:1em">Paths (one evaluator)</h2>
 <table id="paths"><thead><tr><th>method</th><th>km</th><th>min clear. (m)</th>
 <th>min DWC (m)</th><th>clear. SPI</th></tr></thead><tbody>{paths}</tbody></table>
+<ul class="note" id="path-how">{how}</ul>
 </section></main>
 <script type="application/json" id="garsa-data">{payload}</script>
 <script>{_asset('report_page.js')}</script>
@@ -260,46 +324,99 @@ margin {ship.get('margin', '-')} m.{html.escape(chart)} Not for navigation.</p><
 """
 
 
+#: The plain RRT* baseline's budget goes on until its first solution, up to this many
+#: iterations (a 40 km chart passage needs some 20,000: about a second of solving).
+PLAIN_MAX_ITERATIONS = 200_000
+#: A stage timer: ``with stages("name"): ...`` (the CLI's, printing progress and timings).
+StageTimer = Callable[[str], AbstractContextManager[Any]]
+
+
+def _no_stages(name: str) -> AbstractContextManager[Any]:
+    return contextlib.nullcontext()
+
+
 def write_report(network: RouteNetwork, start: tuple[float, float], goal: tuple[float, float],
                  out_dir: str | Path, ship: ShipProfile | None = None, xi: float = DEFAULT_XI_M,
-                 iterations: int = 1500, request: PlanRequest | None = None) -> Path:
-    """Assess, plan (GARSA + the request's planner + ruckig, plain RRT* on the same budget,
-    grid A*) and write ``index.html`` to ``out_dir`` (start and goal in local m, xi in m);
+                 iterations: int = 1500, request: PlanRequest | None = None,
+                 follower: str = "ruckig", dt: float = 1.0,
+                 stages: StageTimer | None = None) -> Path:
+    """Assess, plan (GARSA + the request's planner + ``follower``: "ruckig", or the paper's
+    "dwa" baseline, sampled every ``dt`` s), plan the plain RRT* baseline on the same budget
+    and grid A*, both in the window round the passage at a resolution within their node
+    budgets, and write ``index.html`` to ``out_dir`` (start and goal in local m, xi in m);
     ``request`` is the plan as ``plan`` would make it (default: RRT* for ``iterations``);
-    returns the page's path."""
+    ``stages`` times each stage; returns the page's path."""
     if request is None:
         request = PlanRequest(start, goal, ship or ShipProfile(), iterations=iterations, xi=xi)
+    if follower not in ("ruckig", "dwa"):
+        raise ParameterError(f"follower must be ruckig or dwa, got {follower!r}")
+    stage = stages or _no_stages
     ship, xi = request.ship, request.xi
     out = Path(out_dir)
-    out.mkdir(exist_ok=True)  # its parent must exist (the CLI says so up front)
     ww = network.waterway
-    result = assess(network, start, goal, xi=xi)
-    planned = plan_request(network, request)
-    _, traj = follow_path(network, planned.xy, ship, xi=xi)
-    verify(traj, ship, ww)
+    with stage("assess"):
+        result = assess(network, start, goal, xi=xi)
+    with stage("plan"):
+        planned = plan_request(network, request)
+    with stage("trajectory"):
+        if follower == "ruckig":
+            _, traj = follow_path(network, planned.xy, ship, xi=xi, dt=dt)
+        else:
+            assert planned.field is not None  # every plan keeps the field it planned on
+            traj = dwa_follow(planned.route.xy, planned.field, ship, dt=dt).trajectory
+        verify(traj, ship, ww)
     label = {"RRTstar": "RRT*", "GARSA": "route"}.get(request.planner, request.planner)
-    paths: dict[str, np.ndarray] = {f"GARSA + {label} + ruckig": traj.xy}
+    name = f"GARSA + {label} + {follower}"
+    paths: dict[str, np.ndarray] = {name: traj.xy}
+    how: dict[str, str] = {name: f"{request.planner}, {_budget(request)}"}
     missing: dict[str, str] = {}
-    # the baselines are for comparison: one that finds nothing is reported, not fatal
-    try:
-        plain = dataclasses.replace(request, planner="RRTstar", objective="length",
-                                    corridor=False, lane="centre", prefer_fairways=False,
-                                    start_heading=None, goal_heading=None)
-        paths["RRT* (length)"] = plan_request(network, plain).xy
-    except GarsaError as exc:
-        missing["RRT* (length)"] = str(exc)
-    try:
-        grid = rasterise(ww, 5.0, min_clearance=ship.min_clearance)
-        paths["A* (grid)"] = astar(grid, start, goal)
-    except GarsaError as exc:
-        missing["A* (grid)"] = str(exc)
-    scored = {name: (np.asarray(xy, float), evaluate_path(network, xy, xi=xi, ds=network.ds))
-              for name, xy in paths.items()}
-    data = page_data(network, result, start, goal, scored, traj, ship)
-    data["missing"] = missing
-    index = out / "index.html"
-    write_text(index, render_page(data))
+    # the baselines plan where the passage is: the ellipse round start and goal that holds
+    # the GARSA route and path; one that finds nothing is reported, not fatal
+    window = Window.of_passage(start, goal, [planned.route.xy, planned.xy])
+    with stage("RRT* baseline"):
+        try:
+            ellipse = window.polygon()
+            area = float(shapely.intersection(ww.water, ellipse).area)
+            assert planned.field is not None
+            spare = min(float(ww.clearance(*p)) for p in (start, goal)) - ship.min_clearance
+            res = plain_resolution(area, planned.field.res, 0.9 * spare)
+            plain = plan_request(network, plain_baseline(request, ellipse, res,
+                                                         PLAIN_MAX_ITERATIONS))
+            paths["RRT* (length)"] = plain.xy
+            checks = int((plain.timings or {}).get("checks", 0))
+            how["RRT* (length)"] = (f"OMPL RRT*, path length, {_budget(request)} (extended "
+                                    f"until its first solution: {checks:,} iterations ran), "
+                                    f"{res:.3g} m field in the {window.text()}")
+        except GarsaError as exc:
+            missing["RRT* (length)"] = str(exc)
+    with stage("A* baseline"):
+        try:
+            grid = bounded_astar(ww, start, goal, window, ship.min_clearance,
+                                 planned.route.min_dwc)
+            paths["A* (grid)"] = grid.xy
+            how["A* (grid)"] = grid.text()
+        except GarsaError as exc:
+            missing["A* (grid)"] = str(exc)
+    with stage("score"):
+        scored = {k: (np.asarray(xy, float), evaluate_path(network, xy, xi=xi, ds=network.ds))
+                  for k, xy in paths.items()}
+    with stage("page"):
+        data = page_data(network, result, start, goal, scored, traj, ship)
+        data["missing"] = missing
+        for p in data["paths"]:
+            p["how"] = how.get(p["name"], "")
+        out.mkdir(exist_ok=True)  # its parent must exist (the CLI says so up front)
+        index = out / "index.html"
+        write_text(index, render_page(data))
     return index
+
+
+def _budget(request: PlanRequest) -> str:
+    its = request.iterations
+    if its is None:
+        return f"{request.solve_limit:g} s"
+    return f"{its} iterations" + ("" if request.solve_limit >= 600 else
+                                  f" or {request.solve_limit:g} s")
 
 
 __all__ = ["page_data", "render_page", "write_report"]

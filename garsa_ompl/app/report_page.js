@@ -38,14 +38,99 @@
     return [view.cx + (px - map.clientWidth / 2) / view.scale,
             view.cy - (py - map.clientHeight / 2) / view.scale];
   }
+  function lonlat(x, y) {  // local metres -> [lon, lat] (degrees), bilinear on the page's grid
+    const g = data.lonlat, n = g.n;
+    const fx = (x - g.x0) / g.dx, fy = (y - g.y0) / g.dy;  // off the chart: extrapolated
+    const i = Math.max(0, Math.min(Math.floor(fx), n - 1));
+    const j = Math.max(0, Math.min(Math.floor(fy), n - 1));
+    const tx = fx - i, ty = fy - j, k = j * (n + 1) + i;
+    const out = [];
+    for (const v of [g.lon, g.lat]) {
+      const a = v[k], b = v[k + 1], c = v[k + n + 1], d = v[k + n + 2];
+      out.push((a + (b - a) * tx) * (1 - ty) + (c + (d - c) * tx) * ty);
+    }
+    return out;
+  }
   function mapCoords(x, y) {  // local metres -> the map's own coordinates, as text
     if (data.lonlat) {
-      const a = data.lonlat;
-      const lon = a[0][0] + a[0][1] * x + a[0][2] * y, lat = a[1][0] + a[1][1] * x + a[1][2] * y;
-      return lat.toFixed(5) + "\u00b0, " + lon.toFixed(5) + "\u00b0";
+      const [lon, lat] = lonlat(x, y);  // 6 decimals: 0.1 m
+      return lat.toFixed(6) + "\u00b0, " + lon.toFixed(6) + "\u00b0";
     }
     return ((x + data.offset[0]) / 1000).toFixed(3) + " km, " +
            ((y + data.offset[1]) / 1000).toFixed(3) + " km";
+  }
+
+  // -- spatial index: points in square buckets (metres), for hover at any zoom -------------
+  function bucketIndex(xs, ys) {
+    const b = data.bounds, span = Math.max(b[2] - b[0], b[3] - b[1], 1);
+    const size = Math.max(span / 512, 1), nx = Math.ceil((b[2] - b[0]) / size) + 1;
+    const ny = Math.ceil((b[3] - b[1]) / size) + 1, buckets = new Map();
+    for (let i = 0; i < xs.length; i++) {
+      const key = Math.floor((ys[i] - b[1]) / size) * nx + Math.floor((xs[i] - b[0]) / size);
+      let list = buckets.get(key);
+      if (!list) { list = []; buckets.set(key, list); }
+      list.push(i);
+    }
+    return { size, nx, ny, buckets, x0: b[0], y0: b[1], xs, ys };
+  }
+  function nearestIndexed(ix, x, y, radius) {  // nearest point within radius (m), or -1
+    const r = Math.ceil(radius / ix.size);
+    const ci = Math.floor((x - ix.x0) / ix.size), cj = Math.floor((y - ix.y0) / ix.size);
+    let best = -1, bd = radius * radius;
+    if ((2 * r + 1) ** 2 > ix.buckets.size) {  // zoomed far out: scan the filled buckets
+      for (const list of ix.buckets.values()) {
+        for (const k of list) {
+          const d = (ix.xs[k] - x) ** 2 + (ix.ys[k] - y) ** 2;
+          if (d <= bd) { bd = d; best = k; }
+        }
+      }
+      return best;
+    }
+    for (let j = Math.max(0, cj - r); j <= Math.min(ix.ny - 1, cj + r); j++) {
+      for (let i = Math.max(0, ci - r); i <= Math.min(ix.nx - 1, ci + r); i++) {
+        const list = ix.buckets.get(j * ix.nx + i);
+        if (!list) continue;
+        for (const k of list) {
+          const d = (ix.xs[k] - x) ** 2 + (ix.ys[k] - y) ** 2;
+          if (d <= bd) { bd = d; best = k; }
+        }
+      }
+    }
+    return best;
+  }
+  function ringsBox(rings) {
+    let x0 = Infinity, y0 = Infinity, x1 = -Infinity, y1 = -Infinity;
+    for (const r of rings) {
+      for (let i = 0; i < r.length; i += 2) {
+        if (r[i] < x0) x0 = r[i]; if (r[i] > x1) x1 = r[i];
+        if (r[i + 1] < y0) y0 = r[i + 1]; if (r[i + 1] > y1) y1 = r[i + 1];
+      }
+    }
+    return [x0, y0, x1, y1];
+  }
+  const ridgeIndex = bucketIndex(data.ridge.x, data.ridge.y), routeIndex = [];
+  const boxes = { water: data.water.map(ringsBox), refused: data.refused.map((a) => ringsBox(a.rings)),
+                  traffic: (data.traffic || []).map((a) => ringsBox(a.rings)) };
+
+  // -- level of detail: the ridge's segments, every 2^k-th sample (each segment the least
+  // DWC it spans), grouped by colour so that one stroke draws a colour -------------------------
+  const BINS = 32, levels = [];
+  function ridgeLevel(k) {
+    if (levels[k]) return levels[k];
+    const r = data.ridge, step = 1 << k, starts = r.brk.concat([r.x.length]);
+    const groups = Array.from({ length: BINS }, () => []);
+    for (let p = 0; p + 1 < starts.length; p++) {
+      const a = starts[p], b = starts[p + 1] - 1;
+      for (let i = a; i < b; i += step) {
+        const j = Math.min(i + step, b);
+        let w = Infinity;
+        for (let m = i; m <= j; m++) if (r.w[m] < w) w = r.w[m];
+        const bin = Math.min(BINS - 1, Math.max(0, Math.floor((w / wmax) * (BINS - 1))));
+        groups[bin].push(r.x[i], r.y[i], r.x[j], r.y[j]);
+      }
+    }
+    levels[k] = groups.map((g) => Float64Array.from(g));
+    return levels[k];
   }
 
   function reset() {
@@ -74,12 +159,22 @@
     ctx.lineTo(p[0] + ux * (L - 9) + uy * 7, p[1] + uy * (L - 9) - ux * 7);
     ctx.stroke();
   }
+  function visible(box) {  // does a box (m) meet the view?
+    const a = fromScreen(0, map.clientHeight), b = fromScreen(map.clientWidth, 0);
+    return box[2] >= a[0] && box[0] <= b[0] && box[3] >= a[1] && box[1] <= b[1];
+  }
   function polygon(ctx, rings) {  // flat [x0, y0, x1, y1, ...] rings, filled even-odd
+    const hw = map.clientWidth / 2, hh = map.clientHeight / 2, s = view.scale;
     ctx.beginPath();
     for (const ring of rings) {
+      let lx = Infinity, ly = Infinity;
       for (let i = 0; i < ring.length; i += 2) {
-        const p = toScreen(ring[i], ring[i + 1]);
-        if (i === 0) ctx.moveTo(p[0], p[1]); else ctx.lineTo(p[0], p[1]);
+        const px = hw + (ring[i] - view.cx) * s, py = hh - (ring[i + 1] - view.cy) * s;
+        if (i === 0) ctx.moveTo(px, py);
+        else if (Math.abs(px - lx) + Math.abs(py - ly) >= 0.5 || i + 2 >= ring.length) {
+          ctx.lineTo(px, py);  // vertices closer than half a pixel to the last one are skipped
+        } else continue;
+        lx = px; ly = py;
       }
       ctx.closePath();
     }
@@ -104,27 +199,37 @@
     ctx.clearRect(0, 0, w, h);
     if (state.layers.water) {
       ctx.fillStyle = "#dcebf7"; ctx.strokeStyle = "#4a6378"; ctx.lineWidth = 0.8;
-      for (const part of data.water) polygon(ctx, part);
+      data.water.forEach((part, k) => { if (visible(boxes.water[k])) polygon(ctx, part); });
     }
     if (state.layers.refused) {
       ctx.fillStyle = "rgba(215,48,39,0.35)"; ctx.strokeStyle = "rgba(150,20,20,0.8)";
       ctx.lineWidth = 0.6;
-      for (const area of data.refused) polygon(ctx, area.rings);
+      data.refused.forEach((a, k) => { if (visible(boxes.refused[k])) polygon(ctx, a.rings); });
     }
     if (state.layers.traffic && data.traffic) {
       ctx.fillStyle = "rgba(77,146,33,0.22)"; ctx.strokeStyle = "rgba(39,100,25,0.9)";
       ctx.lineWidth = 0.8;
-      for (const area of data.traffic) polygon(ctx, area.rings);
+      data.traffic.forEach((a, k) => { if (visible(boxes.traffic[k])) polygon(ctx, a.rings); });
     }
     if (state.layers.ridge) {
-      const r = data.ridge, brk = new Set(r.brk);
+      // the level whose segments are about 2 px long at this zoom
+      const px = Math.max(data.ridge.spacing_m, 1e-3) * view.scale;
+      const k = Math.max(0, Math.min(8, Math.floor(Math.log2(2 / px))));
+      const hw = w / 2, hh = h / 2, s = view.scale;
       ctx.lineWidth = 2.5; ctx.lineCap = "round";
-      for (let i = 1; i < r.x.length; i++) {
-        if (brk.has(i)) continue;
-        ctx.strokeStyle = colour(Math.min(r.w[i - 1], r.w[i]));
-        const a = toScreen(r.x[i - 1], r.y[i - 1]), b = toScreen(r.x[i], r.y[i]);
-        ctx.beginPath(); ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]); ctx.stroke();
-      }
+      ridgeLevel(k).forEach((seg, bin) => {
+        if (!seg.length) return;
+        ctx.strokeStyle = colour(((bin + 0.5) / (BINS - 1)) * wmax);
+        ctx.beginPath();
+        for (let i = 0; i < seg.length; i += 4) {
+          const ax = hw + (seg[i] - view.cx) * s, ay = hh - (seg[i + 1] - view.cy) * s;
+          const bx = hw + (seg[i + 2] - view.cx) * s, by = hh - (seg[i + 3] - view.cy) * s;
+          if ((ax < 0 && bx < 0) || (ax > w && bx > w) || (ay < 0 && by < 0) ||
+              (ay > h && by > h)) continue;  // off the view
+          ctx.moveTo(ax, ay); ctx.lineTo(bx, by);
+        }
+        ctx.stroke();
+      });
     }
     if (state.layers.routes) {
       data.routes.forEach((rt, k) => {
@@ -238,14 +343,6 @@
   }
 
   // -- hover ---------------------------------------------------------------------------------
-  function nearest(xs, ys, px, py) {
-    let best = -1, bd = Infinity;
-    for (let i = 0; i < xs.length; i++) {
-      const p = toScreen(xs[i], ys[i]), d = (p[0] - px) ** 2 + (p[1] - py) ** 2;
-      if (d < bd) { bd = d; best = i; }
-    }
-    return [best, Math.sqrt(bd)];
-  }
   function inside(rings, x, y) {  // even-odd rule over flat [x0, y0, x1, y1, ...] rings
     let odd = false;
     for (const r of rings) {
@@ -265,31 +362,33 @@
   function hover(px, py) {
     const rt = data.routes[state.selected];
     let hit = null;
+    const here = fromScreen(px, py);
     if (rt && state.layers.routes) {
-      const [i, d] = nearest(rt.x, rt.y, px, py);
-      if (i >= 0 && d <= 8) hit = ["route " + rt.rank + ": DWC " + rt.w[i].toFixed(1) + " m", rt.x[i], rt.y[i]];
+      routeIndex[state.selected] = routeIndex[state.selected] || bucketIndex(rt.x, rt.y);
+      const i = nearestIndexed(routeIndex[state.selected], here[0], here[1], 8 / view.scale);
+      if (i >= 0) hit = ["route " + rt.rank + ": DWC " + rt.w[i].toFixed(1) + " m", rt.x[i], rt.y[i]];
     }
     if (!hit && state.layers.ridge) {
-      const r = data.ridge, [i, d] = nearest(r.x, r.y, px, py);
-      if (i >= 0 && d <= 8) hit = ["DWC " + r.w[i].toFixed(1) + " m", r.x[i], r.y[i]];
+      const r = data.ridge, i = nearestIndexed(ridgeIndex, here[0], here[1], 8 / view.scale);
+      if (i >= 0) hit = ["DWC " + r.w[i].toFixed(1) + " m", r.x[i], r.y[i]];
     }
+    const within = (b) => here[0] >= b[0] && here[0] <= b[2] && here[1] >= b[1] && here[1] <= b[3];
     if (!hit && state.layers.traffic && data.traffic) {
-      const p = fromScreen(px, py);
-      const area = data.traffic.find((a) => inside(a.rings, p[0], p[1]));
-      if (area) hit = [area.why, p[0], p[1]];
+      const area = data.traffic.find((a, k) => within(boxes.traffic[k]) &&
+                                               inside(a.rings, here[0], here[1]));
+      if (area) hit = [area.why, here[0], here[1]];
     }
     if (!hit && state.layers.refused) {
-      const p = fromScreen(px, py);
-      const area = data.refused.find((a) => inside(a.rings, p[0], p[1]));
-      if (area) hit = ["not navigable: " + area.why, p[0], p[1]];
+      const area = data.refused.find((a, k) => within(boxes.refused[k]) &&
+                                               inside(a.rings, here[0], here[1]));
+      if (area) hit = ["not navigable: " + area.why, here[0], here[1]];
     }
     if (hit) {
       showTip(hit[0] + " \u00b7 " + mapCoords(hit[1], hit[2]), px, py);
     } else {
       tip.style.display = "none";
     }
-    const p = fromScreen(px, py);
-    $("cursor").textContent = mapCoords(p[0], p[1]);
+    $("cursor").textContent = mapCoords(here[0], here[1]);
   }
 
   // -- interaction ---------------------------------------------------------------------------
@@ -305,6 +404,7 @@
       view.cx = drag[2] - (e.clientX - drag[0]) / view.scale;
       view.cy = drag[3] + (e.clientY - drag[1]) / view.scale;
       drawMap();
+      return;  // no hover while dragging
     }
     hover(e.clientX - r.left, e.clientY - r.top);
   });
@@ -385,6 +485,7 @@
   selectRoute(0);
   drawSpeed();
   drawClearance();
-  window.garsa = { data, view, state, toScreen, fromScreen, selectRoute, redraw,
+  window.garsa = { data, view, state, toScreen, fromScreen, selectRoute, redraw, hover, zoom,
+                   lonlat, drawMap,
                    profileSignature: () => data.routes[state.selected].pw.reduce((a, b) => a + b, 0) };
 })();

@@ -199,7 +199,8 @@ class WidthField:
                      window: tuple[float, float, float, float] | None = None,
                      corridor: CorridorDiscs | None = None,
                      max_nodes: int = MAX_NODES,
-                     saturation: float = math.inf) -> WidthField:
+                     saturation: float = math.inf,
+                     region: Any = None) -> WidthField:
         """The clearance and DWC grids of a network's waterway.
 
         Parameters
@@ -218,6 +219,9 @@ class WidthField:
             A grid of more nodes is refused with a :class:`~garsa_ompl.errors.ResourceError`.
         saturation : float
             Clearances (m) above this are stored as this.
+        region : shapely polygon, optional
+            Without a corridor: store only the tiles that meet it (m), in its bounds (or
+            ``window``); the clearances stay those of the whole water.
 
         Returns
         -------
@@ -228,13 +232,17 @@ class WidthField:
         if not (saturation > 0):
             raise ParameterError(f"saturation must be positive, got {saturation}")
         water = network.waterway.water
+        if region is not None and window is None:
+            rb, wb = region.bounds, water.bounds
+            window = (max(rb[0], wb[0]), max(rb[1], wb[1]), min(rb[2], wb[2]),
+                      min(rb[3], wb[3]))
         res, (xmin, ymin, xmax, ymax) = _window(water, res, window, corridor)
         band = 4.0 * res
         span = TILE * res
         x0, y0 = xmin - band, ymin - band
         ntx = max(1, int(math.ceil((xmax + band - x0) / span)))
         nty = max(1, int(math.ceil((ymax + band - y0) / span)))
-        used = _used_tiles(water, corridor, x0, y0, res, band, ntx, nty, max_nodes)
+        used = _used_tiles(water, corridor, x0, y0, res, band, ntx, nty, max_nodes, region)
         ntiles = int(used.sum())
         n_nodes = ntiles * (TILE + 1) ** 2
         if n_nodes > max_nodes:
@@ -338,9 +346,10 @@ def _window(water: Any, res: float | None, window: tuple[float, float, float, fl
 
 
 def _used_tiles(water: Any, corridor: CorridorDiscs | None, x0: float, y0: float, res: float,
-                band: float, ntx: int, nty: int, max_nodes: int) -> np.ndarray:
+                band: float, ntx: int, nty: int, max_nodes: int,
+                region: Any = None) -> np.ndarray:
     """Which tiles of the window are stored: those the corridor's discs (grown by ``band``
-    m) touch, else those within ``band`` of the water."""
+    m) touch, else those within ``band`` of the water (and of ``region``, where given)."""
     span = TILE * res
     if corridor is not None:
         boxes = _disc_boxes(corridor.xy, corridor.radius + band)
@@ -354,7 +363,11 @@ def _used_tiles(water: Any, corridor: CorridorDiscs | None, x0: float, y0: float
     tb = shapely.box(x0 + ti * span - band, y0 + tj * span - band,
                      x0 + (ti + 1) * span + band, y0 + (tj + 1) * span + band)
     shapely.prepare(water)
-    return np.asarray(shapely.intersects(water, tb))
+    used = np.asarray(shapely.intersects(water, tb))
+    if region is not None:
+        shapely.prepare(region)
+        used &= np.asarray(shapely.intersects(region, tb))
+    return used
 
 
 def _signed_clearance(water: Any, gx: np.ndarray, gy: np.ndarray, depth: np.ndarray | None,

@@ -4,8 +4,18 @@ the motion checks, and the GARSA route as an OMPL planner (:class:`GarsaPlanner`
 
 from .garsa_planner import BestCosts, GarsaPlanner
 from .plan import plan, plan_request
-from .request import KEEP_FRACTION, PLANNERS, REFUSED, PlanRequest, PlanResult, check_planner
+from .request import (
+    KEEP_FRACTION,
+    PLANNERS,
+    REFUSED,
+    PlanRequest,
+    PlanResult,
+    check_planner,
+    plain_baseline,
+    plain_resolution,
+)
 from .simplification import valid_simplification
 
 __all__ = ["KEEP_FRACTION", "GarsaPlanner", "PLANNERS", "PlanRequest", "PlanResult", "REFUSED",
-           "BestCosts", "check_planner", "plan", "plan_request", "valid_simplification"]
+           "BestCosts", "check_planner", "plain_baseline", "plain_resolution", "plan",
+           "plan_request", "valid_simplification"]

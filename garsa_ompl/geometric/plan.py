@@ -31,8 +31,9 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import gc
+import math
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, fields
 from typing import Any
 
@@ -72,15 +73,19 @@ def _make_planner(name: str, si: Any) -> Any:
     return getattr(og, check_planner(name))(si)
 
 
-def _counting_ptc(limit: int, seconds: float) -> Any:
-    """Ends after ``limit`` checks or ``seconds``, whichever comes first."""
-    count = [0]
+def _counting_ptc(limit: int | None, seconds: float, count: list[int],
+                  solved: Callable[[], bool] | None = None, extend: int | None = None) -> Any:
+    """Ends after ``limit`` checks (None: no count limit) or ``seconds``, whichever comes
+    first; with ``extend``, goes on past that until ``solved()``, up to ``extend`` checks in
+    all. ``count[0]`` counts the checks."""
     deadline = time.perf_counter() + seconds
     clock = time.perf_counter
 
     def done() -> bool:
         count[0] += 1
-        return count[0] > limit or clock() > deadline
+        if not ((limit is not None and count[0] > limit) or clock() > deadline):
+            return False
+        return extend is None or solved is None or count[0] > extend or solved()
 
     return ob.PlannerTerminationCondition(done)
 
@@ -187,11 +192,12 @@ def _corridor_cap(xi: float, ship: ShipProfile) -> float:
 
 
 def _plan_field(network: RouteNetwork, route: Route, ship: ShipProfile, xi: float, res: float,
-                use_corridor: bool, fixed: bool, c_offer: float,
-                required: float) -> tuple[WidthField, CorridorDiscs | None]:
+                use_corridor: bool, fixed: bool, c_offer: float, required: float,
+                window: Any = None) -> tuple[WidthField, CorridorDiscs | None]:
     """The width field of a plan: the route's corridor (or the whole waterway); a grid over
     the node limit is retried at coarser resolutions while the resolution stays within a
-    quarter of the clearance the route offers (and RES_MAX), then refused."""
+    quarter of the clearance the route offers (and RES_MAX), then refused; without the
+    corridor, only its tiles meeting the ``window`` polygon (m) are stored."""
     limit = res if fixed else max(res, min(RES_MAX, c_offer / 4.0))
     # the discs sit on the route's vertices: long straight stretches (a start's or goal's
     # attachment to the ridge) get vertices every ds (as the ridge has), their exact
@@ -209,7 +215,8 @@ def _plan_field(network: RouteNetwork, route: Route, ship: ShipProfile, xi: floa
                                                clearance=own)
                 return WidthField.from_network(network, res=res, corridor=discs,
                                                saturation=saturation), discs
-            return WidthField.from_network(network, res=res, saturation=saturation), None
+            return WidthField.from_network(network, res=res, region=window,
+                                           saturation=saturation), None
         except ResourceError:
             if res * 1.5 > limit:
                 raise
@@ -239,7 +246,8 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
                 f"water's edge there: {why}), it needs {required:.1f} m (+{res:.1f} m field "
                 "tolerance)")
     field, discs = _plan_field(network, route, ship, xi, float(res), request.corridor,
-                               request.field_res is not None, c_offer, required)
+                               request.field_res is not None, c_offer, required,
+                               request.window)
     timings["field"] = clock() - t0
     if request.planner == "GARSA" or discs is None or not request.split:
         spans = [(0.0, route.length)]
@@ -651,6 +659,19 @@ def _join_legs(network: RouteNetwork, field: WidthField, route: Route, xy: np.nd
         return xy, False
 
 
+def _solved(planner: Any, pdef: Any) -> Callable[[], bool]:
+    """Whether a running planner has an exact solution: RRT* and its kin add theirs to the
+    problem definition only when the solve ends, but their best cost is finite from the
+    first one on."""
+    best = getattr(planner, "bestCost", None)
+
+    def solved() -> bool:
+        return bool(pdef.hasExactSolution()) or (best is not None
+                                                 and math.isfinite(best().value()))
+
+    return solved
+
+
 def _ompl_solve(si: Any, pdef: Any, objective: Any, request: PlanRequest, leg: _Leg,
                 field: WidthField, timings: dict[str, float]) -> tuple[np.ndarray, float, int]:
     """Run an OMPL planner on a set-up problem; the path (state units), solve time and tree
@@ -668,17 +689,24 @@ def _ompl_solve(si: Any, pdef: Any, objective: Any, request: PlanRequest, leg: _
         planner.setNumSamples(max(100, iterations))
     planner.setProblemDefinition(pdef)
     planner.setup()
-    if iterations is not None:
+    count = [0]
+    extend = request.until_solved
+    if iterations is not None or extend is not None:
         # FMT* draws its samples up front (numSamples = iterations) and checks the condition
         # once per expanded node and neighbour: give it room to finish its batch.
-        ptc = _counting_ptc(iterations * (200 if planner_name == "FMT" else 1), time_limit)
+        limit = None if iterations is None else iterations * (200 if planner_name == "FMT"
+                                                              else 1)
+        ptc = _counting_ptc(limit, time_limit, count, _solved(planner, pdef), extend)
     else:
         ptc = ob.timedPlannerTerminationCondition(float(time_limit))
     t0 = time.perf_counter()
     status = planner.solve(ptc)
     solve_time = time.perf_counter() - t0
+    timings["checks"] = timings.get("checks", 0.0) + count[0]
     if not pdef.hasExactSolution():
         budget = f"{iterations} iterations" if iterations is not None else f"{time_limit:g} s"
+        if extend is not None:
+            budget += f", extended to {extend} until a first solution"
         raise PlanningError(f"{planner_name} found no valid path within {budget} "
                             f"(status: {status})")
     timings["solve"] = timings.get("solve", 0.0) + solve_time

@@ -3,14 +3,17 @@ and :class:`PlanResult`, with the planners a request may name."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from dataclasses import field as dc_field
+from typing import Any
 
 import numpy as np
+import shapely
 
 from ..base.objectives import DEFAULT_LENGTH_WEIGHT, check_objective
-from ..errors import ParameterError, is_int, is_number, point
+from ..errors import ParameterError, ResourceError, is_int, is_number, point
 from ..evaluation.evaluate import PathMetrics
 from ..field.lane import check_lane
 from ..field.width_field import CorridorDiscs, WidthField
@@ -48,7 +51,8 @@ class PlanResult:
     the clearance the route offers and ``required_clearance`` (m) what every state kept;
     ``from_route`` is True when the route's own polyline (with headings, its curves) cost
     less than the planner's path and was returned; ``field`` is the width field planned on;
-    ``timings`` the seconds of each stage (routes, field, setup, solve, simplify, evaluate);
+    ``timings`` the seconds of each stage (routes, field, setup, solve, simplify, evaluate)
+    and, as ``checks``, the termination checks the OMPL solves made (their iterations);
     ``legs`` the number of legs the corridor was planned in; ``request`` the request.
     """
 
@@ -120,6 +124,12 @@ class PlanRequest:
     reverse: bool = False
     #: plan a long corridor in legs (off: in one piece)
     split: bool = True
+    #: without the corridor: the polygon (m, shapely) the field and the states keep to
+    #: (default the whole water)
+    window: Any = None
+    #: go on past the budget until a first exact solution, up to this many termination
+    #: checks in all (OMPL planners; the report's plain baseline: what RRT* needs alone)
+    until_solved: int | None = None
 
     def __post_init__(self) -> None:
         put = object.__setattr__
@@ -168,6 +178,18 @@ class PlanRequest:
             if not (is_number(h) and math.isfinite(h)):
                 raise ParameterError("headings must be finite numbers of radians")
             put(self, name, wrap_heading(float(h)))
+        if self.window is not None:
+            w = self.window
+            if not (isinstance(w, shapely.Geometry) and w.geom_type in (
+                    "Polygon", "MultiPolygon") and not w.is_empty and w.is_valid):
+                raise ParameterError(f"window must be a valid shapely polygon in metres, got "
+                                     f"{type(w).__name__}")
+            if self.corridor:
+                raise ParameterError("a window applies to plans without the corridor (the "
+                                     "corridor is the window of a GARSA plan)")
+        us = self.until_solved
+        if us is not None and not (is_int(us) and us > 0):
+            raise ParameterError(f"until_solved must be a positive integer, got {us!r}")
         if not isinstance(self.reverse, bool):
             raise ParameterError(f"reverse must be True or False, got {self.reverse!r}")
         if self.reverse and self.start_heading is None:
@@ -186,3 +208,34 @@ class PlanRequest:
         """The solve's time limit (s)."""
         assert self.time_limit is not None  # set in __post_init__
         return self.time_limit
+
+
+#: Field nodes the plain RRT* baseline may use (its field is the window's water, not a
+#: corridor: some 60 bytes a node, 0.25 GB at the limit).
+PLAIN_FIELD_NODES = 4_000_000
+
+
+def plain_baseline(request: PlanRequest, window: Any, res: float,
+                   until_solved: int | None = None) -> PlanRequest:
+    """The plain OMPL RRT* baseline of ``request``: what a user would plan without GARSA
+    (RRT*, OMPL's path length, no corridor, lane, fairways or headings) on the same budget
+    and seed, in the ``window`` polygon (m) with a field of ``res`` m (see
+    :func:`plain_resolution`); ``until_solved``: its budget extends until a first solution,
+    up to that many iterations."""
+    return dataclasses.replace(request, planner="RRTstar", objective="length", corridor=False,
+                               lane="centre", prefer_fairways=False, start_heading=None,
+                               goal_heading=None, reverse=False, window=window,
+                               field_res=float(res), until_solved=until_solved)
+
+
+def plain_resolution(area_m2: float, finest: float, coarsest: float,
+                     nodes: int = PLAIN_FIELD_NODES) -> float:
+    """The finest field resolution (m, at least ``finest``) whose grid over ``area_m2`` m2
+    of water (tiles cost some 30 % beyond it) stays within ``nodes`` nodes; a ResourceError
+    when that is coarser than ``coarsest`` m (what the ends' clearance allows)."""
+    res = max(float(finest), math.sqrt(max(area_m2, 0.0) * 1.3 / nodes))
+    if res > coarsest:
+        raise ResourceError(f"RRT*: within {nodes:.2g} field nodes the window's "
+                            f"{area_m2 / 1e6:.0f} km2 of water needs {res:.1f} m nodes, "
+                            f"coarser than the {coarsest:.1f} m its ends' clearance allows")
+    return res
