@@ -5,15 +5,24 @@
 
 Maps: the bundled ones, and (when ../shared/data is there) the Port of Amsterdam from
 OpenStreetMap water areas (ODbL), clipped to a window round each pair: real basins, locks and
-side canals, where the narrow way is sometimes a short cut and sometimes a long one.
+side canals, where the narrow way is sometimes a short cut and sometimes a long one; and two
+chart passages read from NOAA ENC cells as ``plan`` reads them: Tacoma (Commencement Bay ->
+Blair Waterway, draft 8 m) and Kachemak Bay (Homer Spit -> Seldovia, 40 km, draft 4 m).
+
+The baselines are bounded as the report bounds them: every one plans in the ellipse round
+start and goal that holds the GARSA route (``evaluation.baselines.Window``); grid A* at the
+finest cell (>= 5 m) within ``GRID_NODES`` cells; the plain OMPL planners on a field of the
+finest resolution within ``PLAIN_FIELD_NODES`` nodes, their iteration budget extended until
+a first solution (the iterations they ran are a column). The last table says which baseline
+ran at what resolution in what window.
 
 Methods, per map and start/goal pair (PAIRS below) and seed:
-  A* (grid)            8-connected A* on a 5 m raster of the cells with clearance >= the ship's
+  A* (grid)            8-connected A* on a raster (>= 5 m) of the cells with clearance >= the ship's
   A* (DWC >= 2x A*)    the same on the cells whose DWC is at least twice the A* path's minimum:
                        the shortest path with the safety target, the length any method must pay
-  RRT* (length)        OMPL RRT*, path-length objective, whole map, same validity checks
+  RRT* (length)        OMPL RRT*, path-length objective, the window, same validity checks
   BIT* (length)        OMPL BIT*, the same
-  RRT* (DWC)           OMPL RRT*, DynamicWidthObjective, whole map
+  RRT* (DWC)           OMPL RRT*, DynamicWidthObjective, the window
   GARSA route          the SPI-best route the ship fits, as a valid polyline
   GARSA + RRT*         RRT* with the DWC objective in that route's corridor
   GARSA + RRT* + ruckig   ...then smoothed and time-parameterised (travel time reported)
@@ -38,11 +47,11 @@ from pathlib import Path
 import numpy as np
 import shapely
 
-from garsa_ompl import NoRouteError, Waterway, build_network
-from garsa_ompl.evaluation.baselines import astar, rasterise
+from garsa_ompl import NoRouteError, ResourceError, Waterway, build_network
+from garsa_ompl.evaluation.baselines import Window, astar, bounded_astar, rasterise
 from garsa_ompl.evaluation.evaluate import evaluate_path
 from garsa_ompl.field.width_field import WidthField
-from garsa_ompl.geometric import plan
+from garsa_ompl.geometric import PlanRequest, plain_resolution, plan, plan_request
 from garsa_ompl.geometric.garsa import route_headings
 from garsa_ompl.io import read_geojson
 from garsa_ompl.ship import ShipProfile
@@ -68,51 +77,92 @@ PAIRS = {
                                                           (610081.0, 5814100.0)))],
 }
 AMSTERDAM = ROOT.parent / "shared" / "data" / "amsterdam_port_osm" / "water_areas_merged.geojson"
+DATA = ROOT.parent / "shared" / "data"
+#: Chart passages: cells, the ship, and the pair (lon/lat), as the README's plan examples.
+CHARTS = {
+    "tacoma": ([DATA / "noaa_us5wa22m_tacoma" / "ENC_ROOT" / "US5WA22M" / "US5WA22M.000"],
+               8.0, "Commencement Bay -> Blair Waterway", ((-122.45066, 47.2879),
+                                                           (-122.37887, 47.25658))),
+    "kachemak": (sorted((DATA / "noaa_alaska_kachemak_bay").glob("*/*/*.000")), 4.0,
+                 "Homer Spit -> Seldovia", ((-151.413568, 59.604770), (-151.72, 59.44))),
+}
+#: The plain OMPL baselines' budgets extend until a first solution, up to this many.
+UNTIL_SOLVED = 200_000
+
+
+def _passages(maps: list[str] | None):
+    """(map key, pair name, waterway, ship, start, goal in local m) of every pair to run."""
+    geo_ship = ShipProfile(beam=6.0, margin=2.0)  # fits the 30 m shortcut: the honest dilemma
+    for map_name, pairs in PAIRS.items():
+        if (map_name == "amsterdam" and not AMSTERDAM.is_file()) or (maps and map_name not in
+                                                                      maps):
+            continue
+        for pair_name, pair in pairs:
+            ww = (_amsterdam_window(pair) if map_name == "amsterdam"
+                  else read_geojson(ROOT / "maps" / map_name))
+            ends = pair if pair is not None else (ww.default_start, ww.default_goal)
+            s, g = (tuple(p) for p in ww.to_local(np.array(ends)))
+            yield map_name, pair_name, ww, geo_ship, s, g
+    for key, (cells, draft, pair_name, ends) in CHARTS.items():
+        if not cells or not all(c.is_file() for c in cells) or (maps and key not in maps):
+            continue
+        from garsa_ompl.io import read_map
+
+        ship = ShipProfile(draft=draft)
+        ww = read_map(cells if len(cells) > 1 else cells[0], ship=ship)
+        s, g = (tuple(p) for p in ww.to_local(np.array(ends)))
+        yield key, pair_name, ww, ship, s, g
 
 
 def run(seeds: int, iterations: int, maps: list[str] | None = None) -> list[dict]:
     from ompl import util as ou
 
     ou.RNG.setSeed(1)
-    ship = ShipProfile(beam=6.0, margin=2.0)  # fits the 30 m shortcut: the honest dilemma
     rows: list[dict] = []
-    todo = [(m, n, p) for m, ps in PAIRS.items() for n, p in ps
-            if (m != "amsterdam" or AMSTERDAM.is_file()) and (not maps or m in maps)]
-    for (map_name, pair_name, pair) in todo:
-        ww = (_amsterdam_window(pair) if map_name == "amsterdam"
-              else read_geojson(ROOT / "maps" / map_name))
+    for (map_name, pair_name, ww, ship, s, g) in _passages(maps):
         t0 = time.perf_counter()
         net = build_network(ww)
         build_s = time.perf_counter() - t0
-        ends = pair if pair is not None else (ww.default_start, ww.default_goal)
-        s, g = (tuple(p) for p in ww.to_local(np.array(ends)))
         name = f"{Path(map_name).stem}: {pair_name}"
 
         paths: dict[str, np.ndarray] = {}
         record = _Recorder(rows, paths, net, name)
 
         t0 = time.perf_counter()
-        grid = rasterise(ww, 5.0, min_clearance=ship.min_clearance)
-        path = astar(grid, s, g)
-        record("A* (grid)", 0, path, time.perf_counter() - t0)
-        t0 = time.perf_counter()
-        need = 2.0 * evaluate_path(net, path).min_dwc_m
-        wide_grid = rasterise(ww, 5.0, min_clearance=ship.min_clearance, min_dwc=need,
-                              network=net)
-        # the ends are where they are: near them, any water the ship fits will do
-        jj, ii = np.mgrid[0:grid.free.shape[0], 0:grid.free.shape[1]]
-        for p in (s, g):
-            near = np.hypot(grid.x0 + ii * grid.res - p[0], grid.y0 + jj * grid.res - p[1])
-            wide_grid.free[near <= need] |= grid.free[near <= need]
-        try:
-            wide = astar(wide_grid, s, g)
-        except NoRouteError:
-            wide = None
-        record("A* (DWC >= 2x A*)", 0, wide, time.perf_counter() - t0, {"min_dwc_asked_m": need})
-        t0 = time.perf_counter()
         garsa = plan(net, s, g, ship=ship, planner="GARSA")
         record("GARSA route", 0, garsa.xy, time.perf_counter() - t0 + build_s,
                {"assess_s": build_s})
+        # every baseline plans in the ellipse round start and goal that holds the route
+        window = Window.of_passage(s, g, [garsa.route.xy, garsa.xy])
+        t0 = time.perf_counter()
+        try:
+            bounded = bounded_astar(ww, s, g, window, ship.min_clearance, garsa.route.min_dwc)
+            grid, path = bounded.grid, bounded.xy
+            how = bounded.text()
+        except Exception as exc:  # noqa: BLE001 - a refused baseline is a result
+            print("   failed:", exc)
+            grid, path, how = None, None, str(exc)
+        record("A* (grid)", 0, path, time.perf_counter() - t0, {"baseline": how})
+        t0 = time.perf_counter()
+        wide = None
+        need = 2.0 * evaluate_path(net, path).min_dwc_m if path is not None else float("nan")
+        if grid is not None:
+            wide_grid = rasterise(ww, grid.res, min_clearance=ship.min_clearance, min_dwc=need,
+                                  network=net, window=window)
+            # the ends are where they are: near them, any water the ship fits will do
+            jj, ii = np.mgrid[0:grid.free.shape[0], 0:grid.free.shape[1]]
+            for p in (s, g):
+                near = np.hypot(grid.x0 + ii * grid.res - p[0], grid.y0 + jj * grid.res - p[1])
+                wide_grid.free[near <= need] |= grid.free[near <= need]
+            try:
+                wide = astar(wide_grid, s, g)
+            except NoRouteError:
+                wide = None
+        record("A* (DWC >= 2x A*)", 0, wide, time.perf_counter() - t0,
+               {"min_dwc_asked_m": need, "baseline": how})
+        ellipse = window.polygon()
+        area = float(shapely.intersection(ww.water, ellipse).area)
+        spare = min(float(ww.clearance(*p)) for p in (s, g)) - ship.min_clearance
         for seed in range(seeds):
             for method, kw in (("RRT* (length)", {"objective": "length", "corridor": False}),
                                ("BIT* (length)", {"objective": "length", "corridor": False,
@@ -120,14 +170,25 @@ def run(seeds: int, iterations: int, maps: list[str] | None = None) -> list[dict
                                ("RRT* (DWC)", {"objective": "dwc", "corridor": False}),
                                ("GARSA + RRT*", {})):
                 t0 = time.perf_counter()
+                extra: dict = {}
                 try:
                     its = iterations * (4 if kw.get("planner") == "BITstar" else 1)
-                    res = plan(net, s, g, ship=ship, iterations=its, **kw)
+                    if kw.get("corridor") is False:
+                        res_m = plain_resolution(area, garsa.field.res if garsa.field
+                                                 else 1.0, 0.9 * spare)
+                        extra = {"baseline": f"{res_m:.3g} m field in the {window.text()}"}
+                        res = plan_request(net, PlanRequest(
+                            s, g, ship, iterations=its, window=ellipse, field_res=res_m,
+                            until_solved=UNTIL_SOLVED * (4 if kw.get("planner") == "BITstar"
+                                                         else 1), **kw))
+                        extra["iterations_run"] = int((res.timings or {}).get("checks", 0))
+                    else:
+                        res = plan(net, s, g, ship=ship, iterations=its, **kw)
                     xy = res.xy
                 except Exception as exc:  # noqa: BLE001 - a failed run is a result
                     print("   failed:", exc)
                     res, xy = None, None
-                record(method, seed, xy, time.perf_counter() - t0)
+                record(method, seed, xy, time.perf_counter() - t0, extra)
                 offer = {}
                 if res is not None and method == "GARSA + RRT*":
                     offer = {"c_offer_m": res.c_offer, "route_length_m": res.route.length,
@@ -155,7 +216,10 @@ def run(seeds: int, iterations: int, maps: list[str] | None = None) -> list[dict
                 print("   failed:", exc)
                 record("GARSA + Dubins RRT* + ruckig", seed, None, time.perf_counter() - t0)
         lo, hi = garsa.route.xy.min(axis=0) - 300, garsa.route.xy.max(axis=0) + 300
-        field = WidthField.from_network(net, window=(lo[0], lo[1], hi[0], hi[1]))
+        try:
+            field = WidthField.from_network(net, window=(lo[0], lo[1], hi[0], hi[1]))
+        except ResourceError:  # a chart passage's box: the route's own corridor field
+            field = garsa.field
         t0 = time.perf_counter()
         d = dwa_follow(garsa.route.xy, field, ship)
         # a follower that stops short of the goal has not succeeded
@@ -275,6 +339,17 @@ def summarise(rows: list[dict], seeds: int, iterations: int) -> str:
         meets = ratio >= need and (k[1] != "GARSA + RRT*" or longer <= 1.0 + 1e-9)
         lines.append(f"| {k[0]} | {k[1]} | {len(rs)} | {ratio:.2f} | {longer:.3f} | "
                      f"{'yes' if meets else 'no'} |")
+    lines += ["", "Baselines: where and at what resolution each ran (and the median iterations "
+              "the plain OMPL planners ran until their first solution, budget "
+              f"{iterations}).", "", "| map | method | grid or field | iterations run |",
+              "|---|---|---|---:|"]
+    for k in keys:
+        rs = [r for r in rows if (r["map"], r["method"]) == k and r.get("baseline")]
+        if not rs:
+            continue
+        runs = [r["iterations_run"] for r in rs if "iterations_run" in r]
+        lines.append(f"| {k[0]} | {k[1]} | {rs[0]['baseline']} | "
+                     f"{statistics.median(runs) if runs else '-'} |")
     return "\n".join(lines)
 
 
