@@ -1,4 +1,4 @@
-"""Command line: ``garsa-ompl assess | plan | report | network``.
+"""Command line: ``garsa-ompl assess | plan | report | network | fleet``.
 
 Every failure on bad input prints one line ``garsa-ompl: error: ...`` on stderr and exits 2.
 """
@@ -287,6 +287,50 @@ def _report_parser(sub: Any) -> None:
     rp.add_argument("--dt", type=float, default=1.0, help="trajectory sample step (s)")
 
 
+def _fleet_parser(sub: Any) -> None:
+    f = sub.add_parser("fleet", help="which ship classes reach which places: every class of "
+                       "a fleet file against every pair of places (on Dask with --workers or "
+                       "--scheduler)")
+    _map_options(f)
+    f.add_argument("--fleet", required=True, help="ship classes: CSV or JSON, columns name, "
+                   "draft, beam and optionally air_draft, length, ukc, margin, "
+                   "block_coefficient, v_max")
+    f.add_argument("--places", required=True, help="GeoJSON Point features with a unique "
+                   "'name', or 'chart': the charts' named harbour facilities, berths and "
+                   "anchorages (HRBFAC, BERTHS, ACHARE, ACHBRT)")
+    f.add_argument("--out", required=True, help="output folder: access.csv, access.json, "
+                   "index.html")
+    f.add_argument("--workers", type=int, help="worker processes of an embedded Dask "
+                   "LocalCluster (default 1: in this process)")
+    f.add_argument("--scheduler", help="address of a running Dask scheduler "
+                   "(tcp://HOST:PORT): the study runs on its workers")
+    f.add_argument("--xi", type=_xi_arg, default=DEFAULT_XI_M,
+                   help="DWC threshold of the SPI (m, default %(default)s), or 'pianc': each "
+                   "class's own")
+    f.add_argument("--max-routes", type=int, default=20, help="routes enumerated per pair, "
+                   "shortest first (default %(default)s)")
+
+
+def _cmd_fleet(args: argparse.Namespace) -> int:
+    from .fleet_cli import run_fleet
+
+    for name in ("ds", "tolerance", "prune_ratio", "prune_min"):
+        val = getattr(args, name)
+        positive = name in ("ds", "prune_ratio")
+        if not math.isfinite(val) or val < 0 or (val == 0 and positive):
+            raise ParameterError(f"--{name.replace('_', '-')} must be a "
+                                 f"{'positive' if positive else 'non-negative'} number, "
+                                 f"got {val}")
+    read = {"repair": args.repair, "layer": args.layer, "where": args.where,
+            "hazard_buffer": args.hazard_buffer, "structure_buffer": args.structure_buffer,
+            "bridge_openings": args.bridge_openings, "tide": args.tide,
+            "buoy_buffer": args.buoy_buffer, "through_locks": args.through_locks,
+            "assume_depth": args.assume_depth}
+    net = {"ds": args.ds, "tolerance": args.tolerance, "prune_ratio": args.prune_ratio,
+           "prune_min_m": args.prune_min, "method": args.method}
+    return run_fleet(args, read, net)
+
+
 def _network_parser(sub: Any) -> None:
     n = sub.add_parser("network", help="build the route network of a map")
     _map_options(n)
@@ -297,7 +341,7 @@ def _parser() -> argparse.ArgumentParser:
     p = _Parser(prog=PROG, description="Safety-first route assessment in restricted waters "
                 "(GARSA: dynamic width characteristic and SPI).")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    for build in (_assess_parser, _plan_parser, _report_parser, _network_parser):
+    for build in (_assess_parser, _plan_parser, _report_parser, _network_parser, _fleet_parser):
         build(sub)
     options.annotate(p)
     return p
@@ -759,7 +803,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = _parser()
     args = parser.parse_args(_join_negative_points(sys.argv[1:] if argv is None else argv))
     commands = {"assess": _cmd_assess, "plan": _cmd_plan, "report": _cmd_report,
-                "network": _cmd_network}
+                "network": _cmd_network, "fleet": _cmd_fleet}
     try:
         options.check(args)
         options.check_applies(args, _defaults(parser, args.command), _is_chart(args))

@@ -70,6 +70,7 @@ RANGES: dict[str, Range] = {
     "keep": Range(0.0, 0.99),
     "dt": Range(0.01, 3600.0, "s"),
     "turning_radius": Range(1.0, 10_000.0, "m"),
+    "workers": Range(1, 1024, integer=True),
 }
 
 #: Options that mean something on S-57 charts only, with their defaults.

@@ -347,19 +347,25 @@ class Waterway:
         words with map coordinates: on a chart, the barriers that alone would join them
         (lock gates, depth areas too shallow, obstacles' buffers, low structures), nearest the
         straight line between them; else the narrowest gap between the two waters."""
+        return "; or ".join(f"{why} at " + ", ".join(self.where(p) for p in places) + note
+                            for why, places, note in self.barriers(start, goal))
+
+    def barriers(self, start: tuple[float, float], goal: tuple[float, float],
+                 ) -> list[tuple[str, list[tuple[float, float]], str]]:
+        """The barriers :meth:`separation` names: (what it is, where it is in local m, a
+        note), nearest the straight line from ``start`` to ``goal`` first."""
         chart = self.chart
         if chart is not None:
             found = chart.separation(self.water, start, goal)
             if found:
-                return "; or ".join(f"{why} at " + ", ".join(self.where(p) for p in places)
-                                    for why, places in found)
+                return [(why, list(places), "") for why, places in found]
         parts = self.parts()
         a, b = parts[self.part_index(start)], parts[self.part_index(goal)]
         gap = shapely.shortest_line(a, b)
         mid = gap.interpolate(0.5, normalized=True)
         why = self.explain(mid.x, mid.y) if self.explain else None
-        return (f"{why or 'land'} at {self.where((mid.x, mid.y))} (the narrowest gap between "
-                f"the two waters, {gap.length:.0f} m)")
+        return [(why or "land", [(mid.x, mid.y)],
+                 f" (the narrowest gap between the two waters, {gap.length:.0f} m)")]
 
     def locks_on(self, xy: np.ndarray) -> list[str]:
         """The locks a polyline (local m) passes, by name (or kind and place), in order."""

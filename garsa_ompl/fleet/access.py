@@ -1,0 +1,189 @@
+"""One ship class between every pair of places on one waterway: the rows of the access table.
+
+A pair's row is the best route of ``assess`` for that ship and pair that the ship fits (its
+least DWC at least half the beam plus the margin): its rank in ``assess``'s list, SPI, DWC,
+length, least charted depth and lowest overhead structure, the same numbers ``assess --json``
+gives that route. ``limit`` says what binds it, the least spare of width, depth and overhead
+("width 20.8 m at 47.26,-122.38: ...", "charted depth 8.5 m", "bridge 'X': 6.4 m clear"), or,
+for a pair the class cannot make, why not: a place on land or too shallow for it, waters not
+connected (what closes them, where), or no route wide enough (its narrowest point). Every
+row carries the limit's position in the map's CRS.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import shapely
+from pyproj import CRS, Transformer
+
+from ..errors import NoRouteError, PointError
+from ..io.fleet import Place, ShipClass
+from ..io.records import overhead_clearance, route_record
+from ..network.graph import RouteNetwork
+from ..network.routes import Route, assess, route_limit
+from ..water.waterway import Waterway
+
+
+@dataclass
+class AccessRow:
+    """One class and one unordered pair of places (see the module doc); lengths in m, the
+    limit's position in the map's CRS, the route (map CRS) for the JSON."""
+
+    ship: str
+    origin: str
+    destination: str
+    reachable: bool
+    limit: str
+    limit_xy: tuple[float, float] | None
+    spi: float | str | None = None
+    min_dwc_m: float | None = None
+    mean_dwc_m: float | None = None
+    length_m: float | None = None
+    min_depth_m: float | None = None
+    lowest_overhead_m: float | None = None
+    route_rank: int | None = None
+    geometry: list[list[float]] = field(default_factory=list)
+
+    def record(self, with_geometry: bool = False) -> dict[str, Any]:
+        """The row as the table's columns (``limit_lon``/``limit_lat``: the position)."""
+        out: dict[str, Any] = {
+            "ship": self.ship, "origin": self.origin, "destination": self.destination,
+            "reachable": self.reachable, "spi": self.spi, "min_dwc_m": self.min_dwc_m,
+            "mean_dwc_m": self.mean_dwc_m, "length_m": self.length_m,
+            "min_depth_m": self.min_depth_m, "lowest_overhead_m": self.lowest_overhead_m,
+            "limit": self.limit,
+            "limit_lon": None if self.limit_xy is None else self.limit_xy[0],
+            "limit_lat": None if self.limit_xy is None else self.limit_xy[1],
+            "route_rank": self.route_rank}
+        if with_geometry:
+            out["geometry"] = self.geometry
+        return out
+
+
+def places_local(waterway: Waterway, places: list[Place]) -> np.ndarray:
+    """The places' positions in the waterway's local metres (each from its own CRS)."""
+    out = np.empty((len(places), 2))
+    for k, p in enumerate(places):
+        xy = np.asarray([p.xy], float)
+        crs = CRS.from_user_input(p.crs)
+        if not crs.equals(waterway.map_crs, ignore_axis_order=True):
+            t = Transformer.from_crs(crs, waterway.map_crs, always_xy=True)
+            xy = np.column_stack(t.transform(xy[:, 0], xy[:, 1]))
+        out[k] = waterway.to_local(xy)[0]
+    return out
+
+
+def _map_xy(waterway: Waterway, xy: Any) -> tuple[float, float]:
+    m = waterway.to_map(np.asarray(xy, float).reshape(1, 2))[0]
+    digits = 7 if waterway.map_crs.is_geographic else 2
+    return round(float(m[0]), digits), round(float(m[1]), digits)
+
+
+def _place_problem(waterway: Waterway, network: RouteNetwork, xy: np.ndarray,
+                   ) -> str | None:
+    """Why a place (local m) cannot be sailed from or to by this class, or None."""
+    x, y = float(xy[0]), float(xy[1])
+    if bool(waterway.contains(x, y)):
+        return None
+    xmin, ymin, xmax, ymax = waterway.water.bounds
+    where = "outside the map" if not (xmin <= x <= xmax and ymin <= y <= ymax) else "on land"
+    if waterway.explain is not None:
+        where = waterway.explain(x, y) or where
+    return where
+
+
+def access_rows(waterway: Waterway, network: RouteNetwork, ship_class: ShipClass,
+                places: list[Place], xi: float, max_routes: int) -> list[AccessRow]:
+    """The rows of one class: every unordered pair of ``places`` (file order, origin first),
+    assessed on ``network`` (the class's own water) with threshold ``xi`` (m)."""
+    local = places_local(waterway, places)
+    problems = [_place_problem(waterway, network, p) for p in local]
+    rows: list[AccessRow] = []
+    for i in range(len(places)):
+        for j in range(i + 1, len(places)):
+            rows.append(_pair(waterway, network, ship_class, places, local, problems, i, j,
+                              xi, max_routes))
+    return rows
+
+
+def _pair(waterway: Waterway, network: RouteNetwork, ship_class: ShipClass,
+          places: list[Place], local: np.ndarray, problems: list[str | None], i: int, j: int,
+          xi: float, max_routes: int) -> AccessRow:
+    a, b = places[i], places[j]
+    base: dict[str, Any] = {"ship": ship_class.name, "origin": a.name, "destination": b.name}
+    for k in (i, j):
+        if problems[k] is not None:
+            return AccessRow(**base, reachable=False,
+                             limit=f"{places[k].name!r} is {problems[k]} for this class",
+                             limit_xy=_map_xy(waterway, local[k]))
+    s, g = (float(local[i, 0]), float(local[i, 1])), (float(local[j, 0]), float(local[j, 1]))
+    try:
+        result = assess(network, s, g, xi=xi, max_routes=max_routes)
+    except NoRouteError as exc:
+        where = None
+        try:
+            barriers = waterway.barriers(s, g)
+            if barriers and barriers[0][1]:
+                where = _map_xy(waterway, barriers[0][1][0])
+        except PointError:
+            pass
+        return AccessRow(**base, reachable=False, limit=" ".join(str(exc).split()),
+                         limit_xy=where)
+    except PointError as exc:  # a place the network cannot attach (inside a zone, say)
+        return AccessRow(**base, reachable=False, limit=" ".join(str(exc).split()),
+                         limit_xy=_map_xy(waterway, s))
+    need = ship_class.ship.min_clearance
+    fits = [k for k, r in enumerate(result.routes) if r.min_dwc >= need]
+    if not fits:
+        widest = max(result.routes, key=lambda r: r.min_dwc)
+        lim = route_limit(waterway, widest)
+        return AccessRow(**base, reachable=False,
+                         limit=f"width {lim.width:.1f} m, the class needs {need:g} m (half "
+                               f"beam + margin): {lim.text}",
+                         limit_xy=_map_xy(waterway, lim.xy))
+    rank = fits[0]
+    route = result.routes[rank]
+    rec = route_record(waterway, route, rank + 1)
+    text, where = _binding(waterway, route, ship_class, need)
+    return AccessRow(**base, reachable=True, limit=text, limit_xy=_map_xy(waterway, where),
+                     spi=rec["spi"], min_dwc_m=rec["min_dwc_m"], mean_dwc_m=rec["mean_dwc_m"],
+                     length_m=rec["length_m"], min_depth_m=rec.get("min_depth_m"),
+                     lowest_overhead_m=rec.get("overhead_clearance_m"), route_rank=rank + 1,
+                     geometry=rec["geometry"])
+
+
+def _binding(waterway: Waterway, route: Route, ship_class: ShipClass,
+             need: float) -> tuple[str, tuple[float, float]]:
+    """What binds a route the class makes: the least spare (m) of its width over what the
+    class needs, of the charted depth over draft + UKC, and of the lowest overhead structure
+    over air draft + margin; the text and where (local m)."""
+    ship = ship_class.ship
+    lim = route_limit(waterway, route)
+    choices = [(route.min_dwc - need, f"width {lim.width:.1f} m: {lim.text}", lim.xy)]
+    if waterway.has_depths and ship.draft is not None:
+        d = waterway.depth_at(route.xy)
+        if np.isfinite(d).any():
+            k = int(np.nanargmin(d))
+            choices.append((float(d[k]) - (ship.draft + ship.ukc),
+                            f"charted depth {float(d[k]):.1f} m",
+                            (float(route.xy[k, 0]), float(route.xy[k, 1]))))
+    low = overhead_clearance(waterway, route.xy)
+    if low is not None and ship.air_draft is not None:
+        clear, name = low
+        spare = clear - (ship.air_draft + ship.air_margin) if math.isfinite(clear) else 0.0
+        line = shapely.LineString(route.xy)
+        under = [o for o in waterway.overheads if o.name == name and o.geometry.intersects(line)]
+        at = (line.intersection(under[0].geometry).representative_point() if under
+              else line.interpolate(0.5, normalized=True))
+        label = f"{name!r}" if name else "an overhead structure"
+        choices.append((spare, f"{label}: {clear:.1f} m clear" if math.isfinite(clear)
+                        else f"{label}: clearance not charted", (at.x, at.y)))
+    _, text, where = min(choices, key=lambda c: c[0])
+    return text, where
+
+
+__all__ = ["AccessRow", "access_rows", "places_local"]

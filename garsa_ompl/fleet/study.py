@@ -1,0 +1,237 @@
+"""A fleet study: every ship class against every pair of places, one task per (chart set,
+class), run in this process or on a Dask cluster.
+
+A task reads its water (the chart rules for that class: its draft, UKC, air draft) and
+builds its network once, then assesses every pair (:func:`~garsa_ompl.fleet.access.access_rows`).
+Tasks are pure: they read the charts where they are (a path every worker can open) and return
+small results (rows, the route lines, a simplified outline of the water), so a task whose
+worker dies is simply run again elsewhere and no row is lost. Results come back in task order,
+whatever order the workers finish in: a study on N workers equals the serial one.
+
+Memory is bounded before anything runs: a task needs about ``TASK_BYTES_PER_CHART_BYTE``
+times the size of its chart files (measured on the NOAA and Inland ENC cells, see
+benchmarks/RESULTS.md) plus ``TASK_BASE_BYTES``; a study whose task would not fit a worker's
+memory limit is refused.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import resource
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import shapely
+
+from ..errors import GarsaError, ParameterError, ResourceError
+from ..io import read_map
+from ..io.fleet import Place, ShipClass
+from ..network.graph import build_network
+from ..network.spi import DEFAULT_XI_M
+from .access import access_rows
+
+#: A task's memory: a base (the interpreter, numpy, shapely, GDAL) and a multiple of its chart
+#: files' bytes (measured: peak RSS of reading four Kachemak cells and building their network).
+TASK_BASE_BYTES = 400 * 2**20
+TASK_BYTES_PER_CHART_BYTE = 120.0
+#: The outline of each class's water returned for the page, simplified by this (m).
+OUTLINE_TOLERANCE_M = 10.0
+
+
+@dataclass(frozen=True)
+class StudyMap:
+    """The chart set (or map) of a study and how it is read: ``read`` holds
+    :func:`~garsa_ompl.io.read_map`'s options but the ship's, ``network``
+    :func:`~garsa_ompl.network.graph.build_network`'s."""
+
+    paths: tuple[str, ...]
+    read: tuple[tuple[str, Any], ...] = ()
+    network: tuple[tuple[str, Any], ...] = ()
+
+    def files_bytes(self) -> int:
+        """Bytes of the files the map reads (cells with their updates, or the one file)."""
+        total = 0
+        for p in self.paths:
+            path = Path(p)
+            if path.is_dir():
+                total += sum(f.stat().st_size for f in path.rglob("*") if f.is_file())
+            elif path.exists():
+                total += sum(f.stat().st_size for f in path.parent.glob(path.stem + ".*")
+                             if f.is_file())
+        return total
+
+
+@dataclass(frozen=True)
+class Task:
+    """One (chart set, class) task: ``xi`` in m, or "pianc" for the class's own."""
+
+    index: int
+    map: StudyMap
+    ship_class: ShipClass
+    places: tuple[Place, ...]
+    xi: float | str = DEFAULT_XI_M
+    max_routes: int = 20
+
+
+@dataclass
+class TaskResult:
+    """What a task sends back: rows (the table's records with the routes' geometry), the
+    class's water outline (map CRS), its wall time (s) and its worker's peak RSS (kB)."""
+
+    index: int
+    ship: str
+    rows: list[dict[str, Any]]
+    outline: list[list[list[float]]] = field(default_factory=list)
+    seconds: float = 0.0
+    peak_rss_kb: int = 0
+    worker: str = ""
+
+
+def task_bytes(study_map: StudyMap) -> int:
+    """The memory (bytes) one task of this map is expected to need."""
+    return int(TASK_BASE_BYTES + TASK_BYTES_PER_CHART_BYTE * study_map.files_bytes())
+
+
+def run_task(task: Task) -> TaskResult:
+    """Read the class's water, build its network, assess every pair (runs on a worker)."""
+    t0 = time.perf_counter()
+    ship = task.ship_class.ship
+    water = read_map(list(task.map.paths), ship=ship, **dict(task.map.read))
+    net = build_network(water, **dict(task.map.network))
+    xi = ship.pianc_xi() if task.xi == "pianc" else float(task.xi)
+    rows = access_rows(water, net, task.ship_class, list(task.places), xi, task.max_routes)
+    outline = []
+    simple = shapely.simplify(water.water, OUTLINE_TOLERANCE_M)
+    geo = water.map_crs.is_geographic
+    for part in getattr(simple, "geoms", [simple]):
+        for ring in [part.exterior, *part.interiors]:
+            coords = water.to_map(shapely.get_coordinates(ring))
+            outline.append([[round(float(x), 6 if geo else 1), round(float(y), 6 if geo else 1)]
+                            for x, y in coords])
+    return TaskResult(task.index, task.ship_class.name, [r.record(True) for r in rows],
+                      outline, time.perf_counter() - t0,
+                      int(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss), _worker_name())
+
+
+def _worker_name() -> str:
+    try:
+        from distributed import get_worker
+
+        return str(get_worker().address)
+    except (ImportError, ValueError):
+        return f"pid {os.getpid()}"
+
+
+def make_tasks(study_map: StudyMap, classes: Sequence[ShipClass], places: Sequence[Place],
+               xi: float | str = DEFAULT_XI_M, max_routes: int = 20) -> list[Task]:
+    """The study's tasks: one per class, in the fleet file's order."""
+    if len(classes) == 0 or len(places) < 2:
+        raise ParameterError("a study needs at least one ship class and two places")
+    if not (isinstance(max_routes, int) and max_routes >= 1):
+        raise ParameterError(f"max_routes must be a positive integer, got {max_routes!r}")
+    if xi != "pianc" and not (isinstance(xi, (int, float)) and xi > 0 and math.isfinite(xi)):
+        raise ParameterError(f"xi must be a positive number of metres or 'pianc', got {xi!r}")
+    return [Task(k, study_map, c, tuple(places), xi, max_routes) for k, c in enumerate(classes)]
+
+
+Progress = Callable[[int, int], None]
+
+
+def run_study(tasks: Sequence[Task], workers: int = 1, scheduler: str | None = None,
+              progress: Progress | None = None) -> list[TaskResult]:
+    """Run the tasks: in this process (``workers`` 1, no ``scheduler``), on an embedded Dask
+    ``LocalCluster`` of ``workers`` processes, or as a client of the Dask scheduler at
+    ``scheduler`` ("tcp://host:port"); results in task order; ``progress(done, total)`` is
+    called as tasks finish. A worker lost mid-study costs its running tasks a rerun."""
+    if not (isinstance(workers, int) and workers >= 1):
+        raise ParameterError(f"workers must be a positive integer, got {workers!r}")
+    total = len(tasks)
+    if scheduler is None and workers == 1:
+        out = []
+        for k, task in enumerate(tasks):
+            out.append(run_task(task))
+            if progress is not None:
+                progress(k + 1, total)
+        return out
+    dd = _distributed()
+    if scheduler is not None:
+        try:
+            client = dd.Client(scheduler, timeout="10s", set_as_default=False)
+        except (OSError, TimeoutError) as exc:
+            raise ParameterError(f"--scheduler {scheduler}: no Dask scheduler answers there "
+                                 f"({exc.__class__.__name__})") from None
+        with client:
+            return run_on_client(client, tasks, progress)
+    limit = _worker_memory(workers)
+    need = max((task_bytes(t.map) for t in tasks), default=0)
+    if need > limit:
+        raise ResourceError(f"a task would need about {need / 2**30:.1f} GB (its charts' "
+                            f"files times {TASK_BYTES_PER_CHART_BYTE:g}), more than the "
+                            f"{limit / 2**30:.1f} GB each of {workers} workers has here; "
+                            "use fewer workers or a smaller chart set")
+    import logging
+
+    with dd.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                         memory_limit=limit, dashboard_address=None,
+                         silence_logs=logging.ERROR) as cluster, \
+            dd.Client(cluster, set_as_default=False) as client:
+        return run_on_client(client, tasks, progress)
+
+
+def _distributed() -> Any:
+    try:
+        import distributed
+    except ImportError:  # pragma: no cover - depends on the installed extras
+        raise ParameterError("studies on more than one worker need the 'fleet' extra (pip "
+                             "install 'garsa-ompl[fleet]': dask.distributed)") from None
+    return distributed
+
+
+def _worker_memory(workers: int) -> int:
+    """Bytes each of ``workers`` local workers may use: the machine's memory shared out."""
+    try:
+        total = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):  # pragma: no cover - not POSIX
+        total = 8 * 2**30
+    return int(total / workers)
+
+
+def run_on_client(client: Any, tasks: Sequence[Task],
+                  progress: Progress | None = None) -> list[TaskResult]:
+    """Submit every task to a Dask ``client`` and gather the results in task order (a task
+    whose worker is lost is rerun by the scheduler on another)."""
+    dd = _distributed()
+    info = client.scheduler_info()
+    limits = [w.get("memory_limit") or 0 for w in info.get("workers", {}).values()]
+    need = max((task_bytes(t.map) for t in tasks), default=0)
+    if limits and all(0 < lim < need for lim in limits):
+        raise ResourceError(f"a task would need about {need / 2**30:.1f} GB, more than any "
+                            f"of the cluster's workers has ({max(limits) / 2**30:.1f} GB)")
+    futures = client.map(run_task, list(tasks), pure=False,
+                         key=[f"garsa-fleet-{os.getpid()}-{time.time_ns()}-{t.index}"
+                              for t in tasks])
+    results: dict[int, TaskResult] = {}
+    try:
+        for done, fut in enumerate(dd.as_completed(futures, loop=client.loop), start=1):
+            try:
+                res = fut.result()
+            except GarsaError:
+                raise
+            except Exception as exc:
+                raise ResourceError(f"a study task failed on the cluster: "
+                                    f"{exc.__class__.__name__}: {exc}") from None
+            results[res.index] = res
+            if progress is not None:
+                progress(done, len(futures))
+    finally:
+        for fut in futures:
+            fut.release()
+    return [results[t.index] for t in tasks]
+
+
+__all__ = ["StudyMap", "Task", "TaskResult", "make_tasks", "run_on_client", "run_study",
+           "run_task", "task_bytes"]

@@ -1,0 +1,289 @@
+"""The files of a fleet study: ship classes (CSV or JSON), places (GeoJSON points, or a chart's
+named harbour facilities, berths and anchorages), and the access table it writes (CSV).
+
+A fleet file has one row per ship class: ``name``, ``draft`` and ``beam`` (m), and optionally
+``air_draft``, ``length``, ``ukc``, ``margin`` (m), ``block_coefficient`` and ``v_max``
+(m/s): the :class:`~garsa_ompl.ship.ShipProfile` fields, their defaults those of ``assess``.
+A bad row is refused naming its row and column; so is a column nobody knows (a typo would
+otherwise be a default taken silently).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import shapely
+from pyproj import CRS
+
+from ..errors import MapError, ParameterError, shown
+from ..ship import ShipProfile
+from .atomic import write_text
+from .readers import _geojson_crs, _geojson_features
+from .s57 import find_cells, path_list, read_class, read_layer
+
+#: The fleet file's columns: required, then optional (ShipProfile fields of the same name).
+FLEET_REQUIRED = ("name", "draft", "beam")
+FLEET_OPTIONAL = ("air_draft", "length", "ukc", "margin", "block_coefficient", "v_max")
+#: Most ship classes and places a study takes (its table grows with classes x places^2).
+MAX_CLASSES = 1_000
+MAX_PLACES = 5_000
+#: Chart object classes whose named features are places (--places chart).
+PLACE_CLASSES = ("HRBFAC", "BERTHS", "ACHARE", "ACHBRT")
+#: The access table's columns, in order.
+ACCESS_COLUMNS = ("ship", "origin", "destination", "reachable", "spi", "min_dwc_m",
+                  "mean_dwc_m", "length_m", "min_depth_m", "lowest_overhead_m", "limit",
+                  "limit_lon", "limit_lat", "route_rank")
+
+
+@dataclass(frozen=True)
+class ShipClass:
+    """One class of a fleet: its name and its ship (metres, m/s)."""
+
+    name: str
+    ship: ShipProfile
+
+
+@dataclass(frozen=True)
+class Place:
+    """A named place: ``xy`` in ``crs`` (lon/lat for RFC 7946 GeoJSON and for charts);
+    ``source`` says where it came from (a file, or a chart's object class)."""
+
+    name: str
+    xy: tuple[float, float]
+    crs: str = "EPSG:4326"
+    source: str = ""
+
+
+def _read(path: str | Path, what: str) -> str:
+    p = Path(path)
+    try:
+        return p.read_text(encoding="utf-8-sig")
+    except FileNotFoundError:
+        raise MapError(f"{p}: no such {what} file") from None
+    except IsADirectoryError:
+        raise MapError(f"{p}: is a folder, not a {what} file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise MapError(f"{p}: cannot read the {what} file ({exc.__class__.__name__})") from None
+
+
+def read_fleet(path: str | Path, defaults: dict[str, Any] | None = None) -> list[ShipClass]:
+    """The ship classes of a fleet file (``.csv`` with a header row, or ``.json``: a list of
+    objects, or ``{"classes": [...]}``); a ParameterError names the row and column at fault.
+    ``defaults`` (ShipProfile fields, e.g. ``ukc``, ``air_margin``) hold for every class
+    whose row leaves them out."""
+    p = Path(path)
+    text = _read(p, "fleet")
+    rows: list[tuple[int, dict[str, Any]]]
+    if p.suffix.lower() == ".json":
+        try:
+            doc = json.loads(text)
+        except json.JSONDecodeError as exc:
+            raise MapError(f"{p}: not valid JSON (line {exc.lineno}: {exc.msg})") from None
+        items = doc.get("classes") if isinstance(doc, dict) else doc
+        if not isinstance(items, list) or not all(isinstance(r, dict) for r in items):
+            raise ParameterError(f"{p}: a fleet JSON is a list of objects (or "
+                                 "{\"classes\": [...]}), one per ship class")
+        rows = [(k + 1, r) for k, r in enumerate(items)]
+        where = "entry"
+    elif p.suffix.lower() == ".csv":
+        reader = csv.DictReader(io.StringIO(text))
+        if reader.fieldnames is None:
+            raise ParameterError(f"{p}: empty fleet file (a header row {', '.join(FLEET_REQUIRED)} "
+                                 "and one row per ship class)")
+        header = [h.strip() for h in reader.fieldnames]
+        reader.fieldnames = header
+        rows = [(k + 2, r) for k, r in enumerate(reader)]  # line numbers: the header is 1
+        where = "row"
+    else:
+        raise ParameterError(f"{p}: a fleet file ends in .csv or .json")
+    if not rows:
+        raise ParameterError(f"{p}: the fleet file lists no ship class")
+    if len(rows) > MAX_CLASSES:
+        raise ParameterError(f"{p}: {len(rows)} ship classes, more than the {MAX_CLASSES} a "
+                             "study takes")
+    out: list[ShipClass] = []
+    seen: dict[str, int] = {}
+    for line, row in rows:
+        if None in row:  # a CSV row with more cells than the header
+            raise ParameterError(f"{p}: {where} {line} has more values than the header has "
+                                 "columns")
+        unknown = [k for k in row if k not in FLEET_REQUIRED + FLEET_OPTIONAL]
+        if unknown:
+            raise ParameterError(f"{p}: {where} {line}: unknown column {shown(unknown[0])!r} "
+                                 f"(columns: {', '.join(FLEET_REQUIRED + FLEET_OPTIONAL)})")
+        values: dict[str, Any] = {}
+        for col in FLEET_REQUIRED + FLEET_OPTIONAL:
+            raw = row.get(col)
+            if isinstance(raw, str):
+                raw = raw.strip()
+            if raw is None or raw == "":
+                if col in FLEET_REQUIRED:
+                    raise ParameterError(f"{p}: {where} {line}, column {col}: missing (every "
+                                         f"class needs {', '.join(FLEET_REQUIRED)})")
+                continue
+            if col == "name":
+                values[col] = str(raw)
+                continue
+            try:
+                value = float(raw)
+            except (TypeError, ValueError):
+                raise ParameterError(f"{p}: {where} {line}, column {col}: not a number: "
+                                     f"{shown(raw)!r}") from None
+            if not math.isfinite(value):
+                raise ParameterError(f"{p}: {where} {line}, column {col}: not a finite number: "
+                                     f"{shown(raw)!r}")
+            values[col] = value
+        name = values.pop("name")
+        for key, value in (defaults or {}).items():
+            if value is not None:
+                values.setdefault(key, value)
+        if name in seen:
+            raise ParameterError(f"{p}: {where} {line}, column name: {shown(name)!r} is also "
+                                 f"the name of {where} {seen[name]}")
+        seen[name] = line
+        if not values["draft"] <= 30.0 or not values["beam"] <= 100.0:
+            col = "draft" if not values["draft"] <= 30.0 else "beam"
+            raise ParameterError(f"{p}: {where} {line}, column {col}: {values[col]:g} m is "
+                                 "beyond any ship (draft at most 30 m, beam at most 100 m)")
+        try:
+            ship = ShipProfile(**values)
+        except ParameterError as exc:
+            bad = next((c for c in values if f" {c} " in f" {exc} ".replace("ship ", " ")),
+                       None)
+            raise ParameterError(f"{p}: {where} {line}" + (f", column {bad}" if bad else "")
+                                 + f": {exc}") from None
+        out.append(ShipClass(name, ship))
+    return out
+
+
+def read_places(path: str | Path) -> list[Place]:
+    """Named places from GeoJSON Point features (a unique ``name`` property each), in the
+    file's CRS (RFC 7946 lon/lat, or a legacy ``crs`` member)."""
+    p = Path(path)
+    text = _read(p, "places")
+    try:
+        doc = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise MapError(f"{p}: not valid JSON (line {exc.lineno}: {exc.msg})") from None
+    if not isinstance(doc, dict) or "type" not in doc:
+        raise MapError(f"{p}: not a GeoJSON object")
+    crs: CRS = _geojson_crs(doc, p)
+    places: list[Place] = []
+    seen: set[str] = set()
+    for k, feat in enumerate(_geojson_features(doc)):
+        geom = feat.get("geometry") or {}
+        props = feat.get("properties") or {}
+        name = props.get("name") if isinstance(props, dict) else None
+        if geom.get("type") != "Point":
+            raise ParameterError(f"{p}: feature {k + 1} is a {shown(geom.get('type'))}, not a "
+                                 "Point (places are points)")
+        if not isinstance(name, str) or not name.strip():
+            raise ParameterError(f"{p}: feature {k + 1} has no 'name' property")
+        if name in seen:
+            raise ParameterError(f"{p}: feature {k + 1}: the name {shown(name)!r} is used twice "
+                                 "(place names are unique)")
+        seen.add(name)
+        c: Any = geom.get("coordinates")
+        try:
+            x, y = float(c[0]), float(c[1])
+        except (TypeError, ValueError, IndexError):
+            raise ParameterError(f"{p}: feature {k + 1} ({shown(name)}) has no x, y "
+                                 "coordinates") from None
+        if not (math.isfinite(x) and math.isfinite(y)):
+            raise ParameterError(f"{p}: feature {k + 1} ({shown(name)}): coordinates not finite")
+        if crs.is_geographic and not (-180 <= x <= 180 and -90 <= y <= 90):
+            raise ParameterError(f"{p}: feature {k + 1} ({shown(name)}): {x:g},{y:g} is not "
+                                 "lon/lat (RFC 7946); add a 'crs' member naming the CRS")
+        places.append(Place(name, (x, y), crs.to_string(), p.name))
+    if len(places) < 2:
+        raise ParameterError(f"{p}: a study needs at least two places, the file has "
+                             f"{len(places)}")
+    if len(places) > MAX_PLACES:
+        raise ParameterError(f"{p}: {len(places)} places, more than the {MAX_PLACES} a study "
+                             "takes")
+    return places
+
+
+def chart_places(paths: str | Path | Sequence[str | Path]) -> list[Place]:
+    """The named (OBJNAM) harbour facilities, berths, anchorage areas and anchor berths of
+    S-57 cells as places (lon/lat): each feature's representative point, moved to the nearest
+    charted depth area where it lies outside every one (a berth on its quay); a name used
+    twice gets its object class, then a number."""
+    cells = find_cells(path_list(paths))
+    found: list[tuple[str, str, Any]] = []
+    depth: list[Any] = []
+    for cell in cells:
+        for name in ("DEPARE", "DRGARE"):
+            g = read_class(cell.path, name).geometries
+            depth.extend(x for x in g if x is not None and x.geom_type in ("Polygon",
+                                                                             "MultiPolygon"))
+        for cls in PLACE_CLASSES:
+            layer = read_class(cell.path, cls)
+            for geom, objnam in zip(layer.geometries, layer.column("OBJNAM"), strict=True):
+                if geom is None or geom.is_empty or not isinstance(objnam, str):
+                    continue
+                if objnam.strip():
+                    found.append((objnam.strip(), cls, geom))
+    water = shapely.union_all(depth) if depth else None
+    places: list[Place] = []
+    taken: set[str] = set()
+    for name, cls, geom in found:
+        point = geom.representative_point() if geom.geom_type != "Point" else geom
+        if water is not None and not water.covers(point):
+            near = shapely.shortest_line(point, water)
+            a, b = np.asarray(near.coords[0]), np.asarray(near.coords[1])
+            step = b - a
+            n = float(np.hypot(*step)) or 1.0
+            point = shapely.Point(b + step / n * 2e-5)  # ~2 m into the depth area
+        label, k = name, 1
+        while label in taken:  # the same name twice: its class, then a number
+            k += 1
+            label = f"{name} ({cls})" if k == 2 else f"{name} ({cls} {k - 1})"
+        taken.add(label)
+        places.append(Place(label, (float(point.x), float(point.y)), "EPSG:4326",
+                            f"{cls} of the chart"))
+    if len(places) < 2:
+        raise ParameterError("--places chart: the cells name "
+                             f"{len(places)} harbour facilities, berths or anchorages "
+                             f"({', '.join(PLACE_CLASSES)}); a study needs two or more: give a "
+                             "places file")
+    return places
+
+
+def chart_coverage(paths: str | Path | Sequence[str | Path]) -> Any:
+    """The area (lon/lat polygon) the cells' data cover (M_COVR with CATCOV 1)."""
+    parts = []
+    for cell in find_cells(path_list(paths)):
+        cov = read_layer(cell.path, "M_COVR")
+        for g, c in zip(cov.geometries, cov.numbers("CATCOV"), strict=True):
+            if g is not None and c == 1:
+                parts.append(g)
+    return shapely.union_all(parts) if parts else None
+
+
+def access_csv(rows: Sequence[dict[str, Any]]) -> str:
+    """The access table as CSV text: :data:`ACCESS_COLUMNS`, one row per class and pair."""
+    buf = io.StringIO()
+    writer = csv.DictWriter(buf, fieldnames=list(ACCESS_COLUMNS), extrasaction="ignore",
+                            lineterminator="\n")
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: ("" if row.get(k) is None else row.get(k)) for k in ACCESS_COLUMNS})
+    return buf.getvalue()
+
+
+def write_access_csv(path: str | Path, rows: Sequence[dict[str, Any]]) -> Path:
+    """Write the access table (see :func:`access_csv`) atomically."""
+    return write_text(path, access_csv(rows))
+
+
+__all__ = ["ACCESS_COLUMNS", "Place", "ShipClass", "access_csv", "chart_coverage",
+           "chart_places", "read_fleet", "read_places", "write_access_csv"]
