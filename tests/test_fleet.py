@@ -12,6 +12,7 @@ import time
 from pathlib import Path
 
 import pytest
+import shapely
 
 from garsa_ompl import bundled_map
 from garsa_ompl.app.cli import main
@@ -96,7 +97,10 @@ def test_a_row_is_what_assess_reports_for_that_ship_and_pair(serial, tmp_path, c
     route = json.loads(out.read_text())["routes"][row["route_rank"] - 1]
     for key in ("spi", "min_dwc_m", "mean_dwc_m", "length_m"):
         assert row[key] == route[key], key
-    assert row["geometry"] == route["geometry"]
+    # the row's line is the route simplified by 2 m
+    line, full = shapely.LineString(row["geometry"]), shapely.LineString(route["geometry"])
+    assert line.hausdorff_distance(full) <= 2.0 + 0.01
+    assert row["geometry"][0] == pytest.approx(route["geometry"][0], abs=0.01)
 
 
 def test_the_cli_writes_the_table_the_json_and_the_page(files, serial, tmp_path, capsys):

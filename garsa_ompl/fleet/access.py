@@ -24,14 +24,20 @@ from ..errors import NoRouteError, PointError
 from ..io.fleet import Place, ShipClass
 from ..io.records import overhead_clearance, route_record
 from ..network.graph import RouteNetwork
+from ..network.attach import anchor
 from ..network.routes import Route, assess, route_limit
 from ..water.waterway import Waterway
+
+#: A row's route line is the route simplified by this (m): a study's results stay small
+#: (55 kB a row unsimplified on Tacoma) and the line stays within it of the route.
+ROUTE_TOLERANCE_M = 2.0
 
 
 @dataclass
 class AccessRow:
     """One class and one unordered pair of places (see the module doc); lengths in m, the
-    limit's position in the map's CRS, the route (map CRS) for the JSON."""
+    limit's position in the map's CRS, the route (map CRS, simplified by ROUTE_TOLERANCE_M)
+    for the JSON."""
 
     ship: str
     origin: str
@@ -99,71 +105,115 @@ def _place_problem(waterway: Waterway, network: RouteNetwork, xy: np.ndarray,
 def access_rows(waterway: Waterway, network: RouteNetwork, ship_class: ShipClass,
                 places: list[Place], xi: float, max_routes: int) -> list[AccessRow]:
     """The rows of one class: every unordered pair of ``places`` (file order, origin first),
-    assessed on ``network`` (the class's own water) with threshold ``xi`` (m)."""
+    assessed on ``network`` (the class's own water) with threshold ``xi`` (m). Each place is
+    attached to the network once, and the barriers between two waters found once."""
     local = places_local(waterway, places)
-    problems = [_place_problem(waterway, network, p) for p in local]
-    rows: list[AccessRow] = []
-    for i in range(len(places)):
-        for j in range(i + 1, len(places)):
-            rows.append(_pair(waterway, network, ship_class, places, local, problems, i, j,
-                              xi, max_routes))
-    return rows
+    problems: list[str | None] = []
+    anchors: list[Any] = []
+    for p in local:
+        why = _place_problem(waterway, network, p)
+        a = None
+        if why is None:
+            try:
+                a = anchor(network, (float(p[0]), float(p[1])))
+            except PointError as exc:  # inside a separation zone, say
+                why = " ".join(str(exc).split())
+        problems.append(why)
+        anchors.append(a)
+    study = _Pairs(waterway, network, ship_class, places, local, problems, anchors, xi,
+                   max_routes)
+    return [study.row(i, j) for i in range(len(places)) for j in range(i + 1, len(places))]
 
 
-def _pair(waterway: Waterway, network: RouteNetwork, ship_class: ShipClass,
-          places: list[Place], local: np.ndarray, problems: list[str | None], i: int, j: int,
-          xi: float, max_routes: int) -> AccessRow:
-    a, b = places[i], places[j]
-    base: dict[str, Any] = {"ship": ship_class.name, "origin": a.name, "destination": b.name}
-    for k in (i, j):
-        if problems[k] is not None:
-            return AccessRow(**base, reachable=False,
-                             limit=f"{places[k].name!r} is {problems[k]} for this class",
-                             limit_xy=_map_xy(waterway, local[k]))
-    s, g = (float(local[i, 0]), float(local[i, 1])), (float(local[j, 0]), float(local[j, 1]))
-    try:
-        result = assess(network, s, g, xi=xi, max_routes=max_routes)
-    except NoRouteError as exc:
-        where = None
+@dataclass
+class _Pairs:
+    """One class's places, attached, and the barriers found between its waters so far."""
+
+    waterway: Waterway
+    network: RouteNetwork
+    ship_class: ShipClass
+    places: list[Place]
+    local: np.ndarray
+    problems: list[str | None]
+    anchors: list[Any]
+    xi: float
+    max_routes: int
+    barriers: dict[tuple[int, int], tuple[float, float] | None] = field(default_factory=dict)
+
+    def row(self, i: int, j: int) -> AccessRow:
+        ww, places, local = self.waterway, self.places, self.local
+        a, b = places[i], places[j]
+        base: dict[str, Any] = {"ship": self.ship_class.name, "origin": a.name,
+                                "destination": b.name}
+        for k in (i, j):
+            if self.problems[k] is not None:
+                return AccessRow(**base, reachable=False,
+                                 limit=f"{places[k].name!r} is {self.problems[k]} for this "
+                                       "class", limit_xy=_map_xy(ww, local[k]))
+        s = (float(local[i, 0]), float(local[i, 1]))
+        g = (float(local[j, 0]), float(local[j, 1]))
         try:
-            barriers = waterway.barriers(s, g)
-            if barriers and barriers[0][1]:
-                where = _map_xy(waterway, barriers[0][1][0])
-        except PointError:
-            pass
-        return AccessRow(**base, reachable=False, limit=" ".join(str(exc).split()),
-                         limit_xy=where)
-    except PointError as exc:  # a place the network cannot attach (inside a zone, say)
-        return AccessRow(**base, reachable=False, limit=" ".join(str(exc).split()),
-                         limit_xy=_map_xy(waterway, s))
-    need = ship_class.ship.min_clearance
-    fits = [k for k, r in enumerate(result.routes) if r.min_dwc >= need]
-    if not fits:
-        widest = max(result.routes, key=lambda r: r.min_dwc)
-        lim = route_limit(waterway, widest)
-        return AccessRow(**base, reachable=False,
-                         limit=f"width {lim.width:.1f} m, the class needs {need:g} m (half "
-                               f"beam + margin): {lim.text}",
-                         limit_xy=_map_xy(waterway, lim.xy))
-    rank = fits[0]
-    route = result.routes[rank]
-    rec = route_record(waterway, route, rank + 1)
-    text, where = _binding(waterway, route, ship_class, need)
-    return AccessRow(**base, reachable=True, limit=text, limit_xy=_map_xy(waterway, where),
-                     spi=rec["spi"], min_dwc_m=rec["min_dwc_m"], mean_dwc_m=rec["mean_dwc_m"],
-                     length_m=rec["length_m"], min_depth_m=rec.get("min_depth_m"),
-                     lowest_overhead_m=rec.get("overhead_clearance_m"), route_rank=rank + 1,
-                     geometry=rec["geometry"])
+            result = assess(self.network, s, g, xi=self.xi, max_routes=self.max_routes,
+                            anchors=(self.anchors[i], self.anchors[j]))
+        except NoRouteError as exc:
+            return AccessRow(**base, reachable=False, limit=" ".join(str(exc).split()),
+                             limit_xy=self._barrier(i, j))
+        need = self.ship_class.ship.min_clearance
+        fits = [k for k, r in enumerate(result.routes) if r.min_dwc >= need]
+        if not fits:
+            widest = max(result.routes, key=lambda r: r.min_dwc)
+            lim = route_limit(ww, widest)
+            return AccessRow(**base, reachable=False,
+                             limit=f"width {lim.width:.1f} m, the class needs {need:g} m (half "
+                                   f"beam + margin): {lim.text}",
+                             limit_xy=_map_xy(ww, lim.xy))
+        rank = fits[0]
+        route = result.routes[rank]
+        rec = route_record(ww, route, rank + 1)
+        text, where = _binding(ww, route, self.ship_class, need, rec)
+        return AccessRow(**base, reachable=True, limit=text, limit_xy=_map_xy(ww, where),
+                         spi=rec["spi"], min_dwc_m=rec["min_dwc_m"],
+                         mean_dwc_m=rec["mean_dwc_m"], length_m=rec["length_m"],
+                         min_depth_m=rec.get("min_depth_m"),
+                         lowest_overhead_m=rec.get("overhead_clearance_m"),
+                         route_rank=rank + 1, geometry=_line(ww, route.xy))
+
+    def _barrier(self, i: int, j: int) -> tuple[float, float] | None:
+        """Where the first barrier between the waters of places i and j lies (map CRS),
+        found once per pair of waters."""
+        ww = self.waterway
+        pi = ww.part_index(self.anchors[i].point)
+        pj = ww.part_index(self.anchors[j].point)
+        key = (min(pi, pj), max(pi, pj))
+        if key not in self.barriers:
+            where = None
+            found = ww.barriers(self.anchors[i].point, self.anchors[j].point)
+            if found and found[0][1]:
+                where = _map_xy(ww, found[0][1][0])
+            self.barriers[key] = where
+        return self.barriers[key]
 
 
-def _binding(waterway: Waterway, route: Route, ship_class: ShipClass,
-             need: float) -> tuple[str, tuple[float, float]]:
+def _line(waterway: Waterway, xy: np.ndarray) -> list[list[float]]:
+    """A route (local m) simplified by ROUTE_TOLERANCE_M, in the map's CRS."""
+    simple = shapely.get_coordinates(shapely.simplify(shapely.LineString(xy),
+                                                      ROUTE_TOLERANCE_M))
+    digits = 7 if waterway.map_crs.is_geographic else 2
+    return np.round(waterway.to_map(simple), digits).tolist()
+
+
+def _binding(waterway: Waterway, route: Route, ship_class: ShipClass, need: float,
+             record: dict[str, Any]) -> tuple[str, tuple[float, float]]:
     """What binds a route the class makes: the least spare (m) of its width over what the
     class needs, of the charted depth over draft + UKC, and of the lowest overhead structure
-    over air draft + margin; the text and where (local m)."""
+    over air draft + margin; the text and where (local m). ``record``: the route's
+    ``route_record`` (its narrowest point and why)."""
     ship = ship_class.ship
-    lim = route_limit(waterway, route)
-    choices = [(route.min_dwc - need, f"width {lim.width:.1f} m: {lim.text}", lim.xy)]
+    narrow = record.get("limit_xy")
+    at = (waterway.to_local(np.array([narrow]))[0] if narrow is not None
+          else route.xy[int(np.argmin(route.width))])
+    choices = [(route.min_dwc - need, f"width {route.min_dwc:.1f} m: {record.get('limit', '')}",
+                (float(at[0]), float(at[1])))]
     if waterway.has_depths and ship.draft is not None:
         d = waterway.depth_at(route.xy)
         if np.isfinite(d).any():

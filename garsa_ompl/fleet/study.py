@@ -175,9 +175,14 @@ def run_study(tasks: Sequence[Task], workers: int = 1, scheduler: str | None = N
                             "use fewer workers or a smaller chart set")
     import logging
 
-    with dd.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                         memory_limit=limit, dashboard_address=None,
-                         silence_logs=logging.ERROR) as cluster, \
+    import dask
+
+    # A worker holds one task at a time (Dask's default lets it queue a second behind a long
+    # one while another worker idles): tasks differ tenfold in cost, by the class's water.
+    with dask.config.set({"distributed.scheduler.worker-saturation": 1.0}), \
+            dd.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                            memory_limit=limit, dashboard_address=None,
+                            silence_logs=logging.ERROR) as cluster, \
             dd.Client(cluster, set_as_default=False) as client:
         return run_on_client(client, tasks, progress)
 

@@ -158,6 +158,7 @@ def assess(
     xi: float = DEFAULT_XI_M,
     max_routes: int = DEFAULT_MAX_ROUTES,
     all_variants: bool = False,
+    anchors: tuple[Anchor, Anchor] | None = None,
 ) -> Assessment:
     """Every candidate route from ``start`` to ``goal``, ranked by SPI (see the module doc).
 
@@ -171,6 +172,9 @@ def assess(
         Cap on the enumerated routes, shortest first.
     all_variants : bool
         Report every route, not one per family.
+    anchors : (Anchor, Anchor), optional
+        ``attach.anchor(network, start)`` and ``(network, goal)`` where the caller has them
+        (a fleet study attaches each of its places once, not once per pair).
 
     Returns
     -------
@@ -189,7 +193,8 @@ def assess(
     if math.hypot(float(start[0]) - float(goal[0]), float(start[1]) - float(goal[1])) < 1.0:
         raise ParameterError("start and goal are the same point (less than 1 m apart): "
                              "there is no passage to assess")
-    a_start, a_goal = anchor(network, start), anchor(network, goal)
+    a_start, a_goal = anchors if anchors is not None else (anchor(network, start),
+                                                             anchor(network, goal))
     if ww.part_index(a_start.point) != ww.part_index(a_goal.point):
         raise NoRouteError(_not_connected(ww, a_start.point, a_goal.point))
     g = attach(network, [(START, a_start), (GOAL, a_goal)])
