@@ -23,8 +23,8 @@ from pyproj import CRS, Transformer
 from ..errors import NoRouteError, PointError
 from ..io.fleet import Place, ShipClass
 from ..io.records import overhead_clearance, route_record
-from ..network.graph import RouteNetwork
 from ..network.attach import anchor
+from ..network.graph import RouteNetwork
 from ..network.routes import Route, assess, route_limit
 from ..water.waterway import Waterway
 
