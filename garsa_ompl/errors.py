@@ -22,6 +22,11 @@ class GeometryError(GarsaError):
     """The water geometry is invalid (self-intersecting, empty, zero area)."""
 
 
+class NoWaterError(GeometryError):
+    """A chart leaves no water for this ship: none is deep enough for its draft and UKC, or
+    what is lies within the safety buffers (a fleet study makes this a row per pair)."""
+
+
 class ParameterError(GarsaError, ValueError):
     """A parameter is out of its meaningful range (xi <= 0, ds <= 0, ...). ``field`` names
     the parameter where one is at fault (a :class:`~garsa_ompl.geometric.PlanRequest` field,
@@ -70,6 +75,11 @@ def shown(value: Any, limit: int = 60) -> str:
         return f"{float(value):.6g}"
     text = str(value)
     return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def article(word: str) -> str:
+    """"a" or "an" before ``word`` in a message ("an overhead cable", "a bridge")."""
+    return "an" if word[:1].lower() in "aeiou" and word[:1] else "a"
 
 
 def is_int(value: Any) -> bool:

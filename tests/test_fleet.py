@@ -16,7 +16,7 @@ import shapely
 
 from garsa_ompl import bundled_map
 from garsa_ompl.app.cli import main
-from garsa_ompl.errors import MapError
+from garsa_ompl.errors import MapError, ParameterError
 from garsa_ompl.fleet import StudyMap, make_tasks, run_study
 from garsa_ompl.io.fleet import ACCESS_COLUMNS, read_fleet, read_places
 
@@ -336,3 +336,57 @@ def test_the_study_page_works_offline_in_a_browser(files, tmp_path, capsys):
         assert errors == [] and requests == [index.as_uri()]
         page.screenshot(path=str(tmp_path / "fleet.png"), full_page=True)
         browser.close()
+
+
+def test_a_class_the_chart_leaves_no_water_and_two_names_for_one_place_are_rows(shared_data,
+                                                                                tmp_path,
+                                                                                capsys):
+    """Found running the study on every cell set: the Inland ENC's berths (whose depth areas
+    hold a bow-tie) crashed --places chart, a class with no water failed the whole study,
+    and two places at one point failed it too."""
+    pytest.importorskip("pyogrio")
+    cells = sorted((shared_data / "ienc_nl_lauwersmeer").rglob("*.000"))
+    if not cells:
+        pytest.skip("the Lauwersmeer Inland ENC cell is not present")
+    from garsa_ompl.io.fleet import chart_places
+
+    places = chart_places(cells)
+    assert len(places) >= 10 and all(5.9 < p.xy[0] < 6.5 and 53.2 < p.xy[1] < 53.6
+                                      for p in places)
+    doc = {"type": "FeatureCollection", "features": [
+        {"type": "Feature", "properties": {"name": n},
+         "geometry": {"type": "Point", "coordinates": list(places[k].xy)}}
+        for n, k in (("a", 0), ("a again", 0), ("b", 1))]}
+    (tmp_path / "p.geojson").write_text(json.dumps(doc))
+    (tmp_path / "f.csv").write_text("name,draft,beam,ukc,margin\nyacht,0.3,3,0.1,1\n"
+                                    "liner,20,30,1,5\n")
+    out = tmp_path / "o"
+    assert main(["fleet", *map(str, cells), "--fleet", str(tmp_path / "f.csv"), "--places",
+                 str(tmp_path / "p.geojson"), "--out", str(out)]) == 0
+    rows = json.loads((out / "access.json").read_text())["rows"]
+    liner = [r for r in rows if r["ship"] == "liner"]
+    assert len(liner) == 3 and all(not r["reachable"] and "no charted water for this class: "
+                                   "no water is deep enough for draft 20 m" in r["limit"]
+                                   for r in liner)
+    same = next(r for r in rows if r["ship"] == "yacht" and r["destination"] == "a again")
+    assert same["reachable"] and same["length_m"] == 0.0 and "less than 1 m apart" in same["limit"]
+
+
+def test_a_json_fleet_and_a_task_too_big_for_a_worker(tmp_path, files, monkeypatch):
+    (tmp_path / "fleet.json").write_text(json.dumps({"classes": [
+        {"name": "launch", "draft": 2, "beam": 6, "margin": 2},
+        {"name": "coaster", "draft": 5, "beam": 20, "air_draft": 30}]}))
+    classes = read_fleet(tmp_path / "fleet.json")
+    assert [c.name for c in classes] == ["launch", "coaster"]
+    assert classes[1].ship.air_draft == 30 and classes[0].ship.min_clearance == 5
+    (tmp_path / "bad.json").write_text(json.dumps([{"name": "x", "draft": 2, "beam": "wide"}]))
+    with pytest.raises(ParameterError, match="entry 1, column beam: not a number"):
+        read_fleet(tmp_path / "bad.json")
+    # memory is bounded before any worker starts: a task larger than a worker is refused
+    from garsa_ompl.errors import ResourceError
+    from garsa_ompl.fleet import study
+
+    monkeypatch.setattr(study, "TASK_BASE_BYTES", 2**50)
+    tasks = make_tasks(StudyMap((HARBOUR,)), classes, read_places(files[1]))
+    with pytest.raises(ResourceError, match="a task would need about"):
+        run_study(tasks, workers=2)

@@ -26,16 +26,18 @@ from pathlib import Path
 from typing import Any
 
 import shapely
+from pyproj import CRS, Transformer
 
-from ..errors import GarsaError, ParameterError, ResourceError
+from ..errors import GarsaError, NoWaterError, ParameterError, ResourceError
 from ..io import read_map
 from ..io.fleet import Place, ShipClass
 from ..network.graph import build_network
 from ..network.spi import DEFAULT_XI_M
-from .access import access_rows
+from .access import AccessRow, access_rows
 
 #: A task's memory: a base (the interpreter, numpy, shapely, GDAL) and a multiple of its chart
-#: files' bytes (measured: peak RSS of reading four Kachemak cells and building their network).
+#: files' bytes. Measured on the seven cell sets of ../shared/data (benchmarks/fleet_charts.py):
+#: a worker's peak RSS stays within 150 MB + 64 x its charts' bytes; the bound is generous.
 TASK_BASE_BYTES = 400 * 2**20
 TASK_BYTES_PER_CHART_BYTE = 120.0
 #: The outline of each class's water returned for the page, simplified by this (m).
@@ -100,7 +102,16 @@ def run_task(task: Task) -> TaskResult:
     """Read the class's water, build its network, assess every pair (runs on a worker)."""
     t0 = time.perf_counter()
     ship = task.ship_class.ship
-    water = read_map(list(task.map.paths), ship=ship, **dict(task.map.read))
+    try:
+        water = read_map(list(task.map.paths), ship=ship, **dict(task.map.read))
+    except NoWaterError as exc:  # the chart leaves this class no water: every pair says so
+        dry = [AccessRow(task.ship_class.name, a.name, b.name, False,
+                         f"no charted water for this class: {exc}", _lonlat(a)).record(True)
+               for i, a in enumerate(task.places) for b in task.places[i + 1:]]
+        return TaskResult(task.index, task.ship_class.name, dry, [],
+                          time.perf_counter() - t0,
+                          int(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss),
+                          _worker_name())
     net = build_network(water, **dict(task.map.network))
     xi = ship.pianc_xi() if task.xi == "pianc" else float(task.xi)
     rows = access_rows(water, net, task.ship_class, list(task.places), xi, task.max_routes)
@@ -115,6 +126,19 @@ def run_task(task: Task) -> TaskResult:
     return TaskResult(task.index, task.ship_class.name, [r.record(True) for r in rows],
                       outline, time.perf_counter() - t0,
                       int(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss), _worker_name())
+
+
+def _lonlat(place: Place) -> tuple[float, float] | None:
+    """A place's lon/lat (a chart's map CRS), or None where it cannot be had."""
+    try:
+        crs = CRS.from_user_input(place.crs)
+        if crs.equals(CRS.from_epsg(4326), ignore_axis_order=True):
+            return place.xy
+        x, y = Transformer.from_crs(crs, CRS.from_epsg(4326), always_xy=True).transform(
+            *place.xy)
+        return float(x), float(y)
+    except Exception:  # noqa: BLE001 - a position is a courtesy here, not a result
+        return None
 
 
 def _worker_name() -> str:
@@ -182,7 +206,7 @@ def run_study(tasks: Sequence[Task], workers: int = 1, scheduler: str | None = N
     with dask.config.set({"distributed.scheduler.worker-saturation": 1.0}), \
             dd.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                             memory_limit=limit, dashboard_address=None,
-                            silence_logs=logging.ERROR) as cluster, \
+                            silence_logs=logging.CRITICAL) as cluster, \
             dd.Client(cluster, set_as_default=False) as client:
         return run_on_client(client, tasks, progress)
 

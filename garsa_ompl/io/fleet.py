@@ -214,17 +214,26 @@ def read_places(path: str | Path) -> list[Place]:
 
 def chart_places(paths: str | Path | Sequence[str | Path]) -> list[Place]:
     """The named (OBJNAM) harbour facilities, berths, anchorage areas and anchor berths of
-    S-57 cells as places (lon/lat): each feature's representative point, moved to the nearest
-    charted depth area where it lies outside every one (a berth on its quay); a name used
-    twice gets its object class, then a number."""
+    S-57 cells as places (lon/lat): an area's deepest charted part, a point's own position
+    where it lies in water that does not dry, else the nearest such water (a berth on its
+    quay, a yacht club on its shore); a name used twice gets its object class, then a
+    number."""
     cells = find_cells(path_list(paths))
     found: list[tuple[str, str, Any]] = []
     depth: list[Any] = []
+    depth_min: list[float] = []
     for cell in cells:
         for name in ("DEPARE", "DRGARE"):
-            g = read_class(cell.path, name).geometries
-            depth.extend(x for x in g if x is not None and x.geom_type in ("Polygon",
-                                                                             "MultiPolygon"))
+            layer = read_class(cell.path, name)
+            for g, d in zip(layer.geometries, layer.numbers("DRVAL1"), strict=True):
+                if g is None or g.geom_type not in ("Polygon", "MultiPolygon"):
+                    continue
+                if not g.is_valid:  # charts hold bow-ties: keep the polygonal parts
+                    g = shapely.union_all([q for q in shapely.get_parts(shapely.make_valid(g))
+                                           if q.geom_type == "Polygon"])
+                if not g.is_empty:
+                    depth.append(g)
+                    depth_min.append(float(d) if math.isfinite(d) else 0.0)
         for cls in PLACE_CLASSES:
             layer = read_class(cell.path, cls)
             for geom, objnam in zip(layer.geometries, layer.column("OBJNAM"), strict=True):
@@ -232,17 +241,14 @@ def chart_places(paths: str | Path | Sequence[str | Path]) -> list[Place]:
                     continue
                 if objnam.strip():
                     found.append((objnam.strip(), cls, geom))
-    water = shapely.union_all(depth) if depth else None
+    areas = np.asarray(depth, dtype=object)
+    mins = np.asarray(depth_min, dtype=float)
+    wet = shapely.union_all(areas[mins > 0]) if (mins > 0).any() else None  # not drying
+    tree = shapely.STRtree(areas) if len(areas) else None
     places: list[Place] = []
     taken: set[str] = set()
     for name, cls, geom in found:
-        point = geom.representative_point() if geom.geom_type != "Point" else geom
-        if water is not None and not water.covers(point):
-            near = shapely.shortest_line(point, water)
-            a, b = np.asarray(near.coords[0]), np.asarray(near.coords[1])
-            step = b - a
-            n = float(np.hypot(*step)) or 1.0
-            point = shapely.Point(b + step / n * 2e-5)  # ~2 m into the depth area
+        point = _place_point(geom, areas, mins, wet, tree)
         label, k = name, 1
         while label in taken:  # the same name twice: its class, then a number
             k += 1
@@ -256,6 +262,29 @@ def chart_places(paths: str | Path | Sequence[str | Path]) -> list[Place]:
                              f"({', '.join(PLACE_CLASSES)}); a study needs two or more: give a "
                              "places file")
     return places
+
+
+def _place_point(geom: Any, areas: np.ndarray, mins: np.ndarray, wet: Any,
+                 tree: Any) -> Any:
+    """Where a charted place is sailed to (lon/lat): in an area (an anchorage), a point of
+    its deepest charted part; a point or line (a facility, a berth) where it lies in water
+    that does not dry, else the nearest such water, 2 m in."""
+    if geom.geom_type in ("Polygon", "MultiPolygon") and tree is not None:
+        best = None
+        for k in tree.query(geom, predicate="intersects"):
+            part = shapely.intersection(geom, areas[k])
+            if part.area > 0 and (best is None or mins[k] > best[0]):
+                best = (mins[k], part)
+        if best is not None:
+            return best[1].representative_point()
+    point = geom.representative_point() if geom.geom_type != "Point" else geom
+    if wet is None or wet.covers(point):
+        return point
+    near = shapely.shortest_line(point, wet)
+    a, b = np.asarray(near.coords[0]), np.asarray(near.coords[1])
+    step = b - a
+    n = float(np.hypot(*step)) or 1.0
+    return shapely.Point(b + step / n * 2e-5)  # ~2 m into the water
 
 
 def chart_coverage(paths: str | Path | Sequence[str | Path]) -> Any:

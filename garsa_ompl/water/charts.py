@@ -29,7 +29,7 @@ import numpy as np
 import shapely
 from shapely.errors import GEOSException
 
-from ..errors import GeometryError, ParameterError
+from ..errors import GeometryError, NoWaterError, ParameterError, article
 from ..ship import DEFAULT_AIR_MARGIN_M, DEFAULT_UKC_M
 from .structures import Barrier, Lock, Overhead
 from .traffic import ZONE, TrafficArea, bearing_direction, zone_direction
@@ -332,7 +332,7 @@ class _Repairs:
 
 
 def _obstacle_reason(label: str, name: str | None, option: str, radius: float) -> str:
-    what = f"a {label}" + (f" '{name}'" if name else "")
+    what = f"{article(label)} {label}" + (f" '{name}'" if name else "")
     return f"within the {radius:g} m {option} of {what}" if radius > 0 else f"on {what}"
 
 
@@ -596,7 +596,7 @@ def _chart_water(cells: Sequence[CellLayers], rules: ChartRules) -> Waterway:
     if merged is not None and len(waters) > 1:
         merged = _close_seams(merged, build.higher[:-1])
     if merged is None or merged.is_empty:
-        raise GeometryError(_no_water(rules, build))
+        raise NoWaterError(_no_water(rules, build))
     merged = merged if merged.is_valid else polygonal_part(shapely.make_valid(merged))
     name = "+".join(c.name for c in cells)
     depth_polys = repairs.polygons(loc([g for c in cells for g in c.depth_areas]))

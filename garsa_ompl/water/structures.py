@@ -8,6 +8,8 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from ..errors import article
+
 
 @dataclass(frozen=True)
 class Overhead:
@@ -27,7 +29,7 @@ class Overhead:
 
     def describe(self, air_draft: float, margin: float) -> str:
         """"'Hylebos Bridge East 11th Street' (bridge): 6.4 m clear, air draft 10 m + 1 m"."""
-        label = f"'{self.name}' ({self.kind})" if self.name else f"a {self.kind}"
+        label = f"'{self.name}' ({self.kind})" if self.name else f"{article(self.kind)} {self.kind}"
         clear = (f"{self.clearance:g} m clear" if math.isfinite(self.clearance)
                  else "vertical clearance not charted")
         text = f"{label}: {clear}, air draft {air_draft:g} m + {margin:g} m"

@@ -33,6 +33,8 @@ from typing import Any
 import numpy as np
 import shapely
 
+from ..errors import article
+
 #: Largest deviation (rad) of a motion's heading from a lane's direction (90 degrees).
 TSS_MAX_DEVIATION = math.radians(90.0)
 #: "At right angles" holds within this (rad): a lane's direction is charted to a tenth of a
@@ -70,7 +72,7 @@ class TrafficArea:
         """"'Northbound Puget Sound Traffic Lane' (traffic lane, 050 deg)"."""
         what = self.kind + (f", {self.orient_deg:03.0f} deg" if self.orient_deg is not None
                             else "")
-        return f"'{self.name}' ({what})" if self.name else f"a {what}"
+        return f"'{self.name}' ({what})" if self.name else f"{article(what)} {what}"
 
     def allows(self, heading: float) -> bool:
         """Whether a motion with ``heading`` (rad) may run inside this area."""
