@@ -105,9 +105,14 @@ def test_a_row_is_what_assess_reports_for_that_ship_and_pair(serial, tmp_path, c
 
 def test_the_cli_writes_the_table_the_json_and_the_page(files, serial, tmp_path, capsys):
     fleet, places = files
+    from garsa_ompl.app.fleet_cli import default_workers
+
     out = tmp_path / "study"
+    # by default: a LocalCluster of one worker a core (in this process without Dask)
     assert main(["fleet", HARBOUR, "--fleet", str(fleet), "--places", str(places), "--out",
-                 str(out)]) == 0
+                 str(out), "--verbose"]) == 0
+    n = default_workers()
+    assert f"on {n} worker{'s' if n > 1 else ''}" in capsys.readouterr().out
     assert sorted(p.name for p in out.iterdir()) == ["access.csv", "access.json", "index.html"]
     lines = (out / "access.csv").read_text().splitlines()
     assert lines[0].split(",") == list(ACCESS_COLUMNS)
@@ -284,6 +289,14 @@ def test_a_chart_study_names_depths_bridges_and_equals_assess(shared_data, tmp_p
     route = json.loads((tmp_path / "a.json").read_text())["routes"][row["route_rank"] - 1]
     for key in ("spi", "min_dwc_m", "mean_dwc_m", "length_m", "min_depth_m"):
         assert row[key] == route[key], key
+    # a place off every chart of the study is bad input: one line, no outputs
+    doc = json.loads(places.read_text())
+    doc["features"][0]["geometry"]["coordinates"] = [-122.9, 47.6]
+    places.write_text(json.dumps(doc))
+    assert main(["fleet", str(cell), "--fleet", str(tmp_path / "fleet.csv"), "--places",
+                 str(places), "--out", str(tmp_path / "off")]) == 2
+    assert "lies off every chart of the study" in capsys.readouterr().err
+    assert not (tmp_path / "off").exists()
 
 
 def test_places_from_a_charts_named_facilities_and_anchorages(shared_data):
@@ -309,7 +322,7 @@ def test_the_study_page_works_offline_in_a_browser(files, tmp_path, capsys):
     fleet, places = files
     out = tmp_path / "page"
     assert main(["fleet", HARBOUR, "--fleet", str(fleet), "--places", str(places), "--out",
-                 str(out)]) == 0
+                 str(out), "--workers", "1"]) == 0
     doc = json.loads((out / "access.json").read_text())
     index = out / "index.html"
     with sync_playwright() as p:
@@ -362,7 +375,7 @@ def test_a_class_the_chart_leaves_no_water_and_two_names_for_one_place_are_rows(
                                     "liner,20,30,1,5\n")
     out = tmp_path / "o"
     assert main(["fleet", *map(str, cells), "--fleet", str(tmp_path / "f.csv"), "--places",
-                 str(tmp_path / "p.geojson"), "--out", str(out)]) == 0
+                 str(tmp_path / "p.geojson"), "--out", str(out), "--workers", "1"]) == 0
     rows = json.loads((out / "access.json").read_text())["rows"]
     liner = [r for r in rows if r["ship"] == "liner"]
     assert len(liner) == 3 and all(not r["reachable"] and "no charted water for this class: "

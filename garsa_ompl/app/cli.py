@@ -301,7 +301,8 @@ def _fleet_parser(sub: Any) -> None:
     f.add_argument("--out", required=True, help="output folder: access.csv, access.json, "
                    "index.html")
     f.add_argument("--workers", type=int, help="worker processes of an embedded Dask "
-                   "LocalCluster (default 1: in this process)")
+                   "LocalCluster (default: one per core; 1: in this process, as without the "
+                   "'fleet' extra)")
     f.add_argument("--scheduler", help="address of a running Dask scheduler "
                    "(tcp://HOST:PORT): the study runs on its workers")
     f.add_argument("--xi", type=_xi_arg, default=DEFAULT_XI_M,

@@ -1,7 +1,10 @@
 """``garsa-ompl fleet``: every ship class of a fleet file against every pair of places, on
 Dask when asked, written as ``DIR/access.csv``, ``DIR/access.json`` and ``DIR/index.html``.
 
-Everything the study needs is checked before a worker starts: the fleet and places files
+By default the study runs on an embedded Dask LocalCluster of one worker process per core
+(``--workers 1``: in this process, as it does where Dask is not installed); ``--scheduler``
+makes it a client of a running cluster. Everything the study needs is checked before a
+worker starts: the fleet and places files
 (row and column named), places off every chart, the output folder, the memory of a task. An
 unreachable pair, or a place a class cannot use, is a row of the result. The three outputs
 appear together when the study succeeds, or not at all.
@@ -10,6 +13,7 @@ appear together when the study succeeds, or not at all.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 from pathlib import Path
@@ -36,6 +40,19 @@ from .fleet_page import fleet_page
 
 #: What a study refuses on its command line: these come from the fleet file.
 PER_CLASS = {"draft": None, "air_draft": None, "beam": None, "margin": None, "length": None}
+
+
+def default_workers() -> int:
+    """Without --workers or --scheduler: one worker process per core this process may use
+    on an embedded LocalCluster, or this process alone where Dask is not installed."""
+    try:
+        import distributed  # noqa: F401
+    except ImportError:
+        return 1
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):  # pragma: no cover - not Linux
+        return max(1, os.cpu_count() or 1)
 
 
 def _chart_set(paths: list[str]) -> bool:
@@ -106,7 +123,7 @@ def run_fleet(args: argparse.Namespace, read_options: dict[str, Any],
         raise ParameterError("--geojson: a study writes its routes to DIR/access.json")
     if args.workers is not None and args.scheduler is not None:
         raise ParameterError("give --workers or --scheduler, not both")
-    workers = 1 if args.workers is None else args.workers
+    workers = default_workers() if args.workers is None else args.workers
     if not (1 <= workers <= 1024):
         raise ParameterError(f"--workers must be from 1 to 1024, got {workers}")
     if args.max_routes < 1 or args.max_routes > 1000:
