@@ -136,7 +136,11 @@ def plan(
         water in fairways and along recommended tracks costs
         ``base.objectives.FAIRWAY_DISCOUNT`` of elsewhere),
         ``lane`` ("centre", the paper's, or "starboard": keep to the starboard half where
-        the cross-section is narrower than 2 xi, COLREG Rule 9; see ``field.lane``).
+        the cross-section is narrower than 2 xi, COLREG Rule 9; see ``field.lane``),
+        ``window`` (without the corridor: a shapely polygon, m, the field and the states keep
+        to; the baselines' window round a passage), ``until_solved`` (the budget goes on until
+        a first exact solution, up to this many iterations; ``timings["checks"]`` says how
+        many ran).
 
     Returns
     -------
