@@ -403,3 +403,24 @@ def test_a_json_fleet_and_a_task_too_big_for_a_worker(tmp_path, files, monkeypat
     tasks = make_tasks(StudyMap((HARBOUR,)), classes, read_places(files[1]))
     with pytest.raises(ResourceError, match="a task would need about"):
         run_study(tasks, workers=2)
+
+
+def test_the_page_leaves_the_routes_to_the_json_past_its_limit(files, serial, monkeypatch):
+    import re
+
+    from garsa_ompl.app import fleet_page as page
+    from garsa_ompl.app.fleet_cli import study_document
+    from garsa_ompl.io.fleet import read_fleet, read_places
+
+    fleet, places = files
+    doc = study_document(serial, read_fleet(fleet), read_places(places), "EPSG:32632", 70.0,
+                         "harbour")
+    def embedded(html: str) -> dict:
+        return json.loads(re.search(r'id="garsa-fleet">(.*?)</script>', html, re.S).group(1)
+                          .replace("<\\/", "</"))
+    assert any(r["geometry"] for r in embedded(page.fleet_page(doc))["rows"])
+    monkeypatch.setattr(page, "PAGE_ROUTES_MAX", 10)
+    html = page.fleet_page(doc)
+    assert all("geometry" not in r for r in embedded(html)["rows"])
+    assert "they are in access.json" in html
+    assert len(embedded(html)["rows"]) == len(doc["rows"])

@@ -38,8 +38,16 @@
     return [ctx, w, h];
   }
   const layout = { x0: 0, y0: 0, cell: 1 };
+  let painted = null;  // the class's matrix, drawn once: a hover only adds its outline
   function drawMatrix() {
     const [ctx, w, h] = size(matrix);
+    const key = state.cls + ":" + matrix.width + "x" + matrix.height;
+    if (painted && painted.key === key) {
+      ctx.save(); ctx.setTransform(1, 0, 0, 1, 0, 0); ctx.drawImage(painted.canvas, 0, 0);
+      ctx.restore();
+      outline(ctx);
+      return;
+    }
     ctx.clearRect(0, 0, w, h);
     const label = n <= 60 ? 130 : 8;
     const cell = Math.max(0.5, Math.min((w - label - 8) / n, (h - label - 8) / n));
@@ -63,11 +71,17 @@
         ctx.textAlign = "left"; ctx.fillText(name, 0, 0); ctx.restore();
       });
     }
-    if (state.hover) {
-      const [i, j] = state.hover;
-      ctx.strokeStyle = "#e0731e"; ctx.lineWidth = 2;
-      ctx.strokeRect(label + j * cell, label + i * cell, cell - 1, cell - 1);
-    }
+    const copy = document.createElement("canvas");
+    copy.width = matrix.width; copy.height = matrix.height;
+    copy.getContext("2d").drawImage(matrix, 0, 0);
+    painted = { key, canvas: copy };
+    outline(ctx);
+  }
+  function outline(ctx) {
+    if (!state.hover) return;
+    const [i, j] = state.hover, c = layout.cell;
+    ctx.strokeStyle = "#e0731e"; ctx.lineWidth = 2;
+    ctx.strokeRect(layout.x0 + j * c, layout.y0 + i * c, Math.max(c - 1, 2), Math.max(c - 1, 2));
   }
   function cellAt(px, py) {
     const j = Math.floor((px - layout.x0) / layout.cell), i = Math.floor((py - layout.y0) / layout.cell);
@@ -97,8 +111,16 @@
     const ox = w / 2 - s * cosLat * (ext[0] + ext[2]) / 2, oy = h / 2 + s * (ext[1] + ext[3]) / 2;
     return (x, y) => [ox + s * cosLat * x, oy - s * y];
   }
+  let mapPainted = null;  // the class's water, limits and places, drawn once a class
   function drawMap() {
     const [ctx, w, h] = size(fmap), P = project(w, h), c = doc.classes[state.cls];
+    const key = state.cls + ":" + fmap.width + "x" + fmap.height;
+    if (mapPainted && mapPainted.key === key) {
+      ctx.save(); ctx.setTransform(1, 0, 0, 1, 0, 0); ctx.drawImage(mapPainted.canvas, 0, 0);
+      ctx.restore();
+      routeOf(ctx, P);
+      return;
+    }
     ctx.clearRect(0, 0, w, h);
     ctx.fillStyle = "#dcebf7"; ctx.strokeStyle = "#4a6378"; ctx.lineWidth = 0.7;
     ctx.beginPath();
@@ -108,20 +130,16 @@
     }
     ctx.fill("evenodd"); ctx.stroke();
     const grid = cells[state.cls];
-    for (const r of new Set(grid)) {  // the class's limits: red where a pair is not made
+    const drawn = new Set();
+    for (const r of grid) {  // the class's limits, each place once: red where not made
       if (!r || r.limit_lon == null) continue;
+      const at = r.limit_lon + "," + r.limit_lat + "," + r.reachable;
+      if (drawn.has(at)) continue;
+      drawn.add(at);
       const q = P(r.limit_lon, r.limit_lat);
       ctx.strokeStyle = r.reachable ? "#e0731e" : "#c62828"; ctx.lineWidth = 2;
       ctx.beginPath(); ctx.moveTo(q[0] - 4, q[1] - 4); ctx.lineTo(q[0] + 4, q[1] + 4);
       ctx.moveTo(q[0] + 4, q[1] - 4); ctx.lineTo(q[0] - 4, q[1] + 4); ctx.stroke();
-    }
-    if (state.hover) {
-      const r = grid[state.hover[0] * n + state.hover[1]];
-      if (r && r.geometry && r.geometry.length) {
-        ctx.strokeStyle = "#7b2cbf"; ctx.lineWidth = 3; ctx.beginPath();
-        r.geometry.forEach((p, k) => { const q = P(p[0], p[1]); if (k === 0) ctx.moveTo(q[0], q[1]); else ctx.lineTo(q[0], q[1]); });
-        ctx.stroke();
-      }
     }
     ctx.font = "11px sans-serif"; ctx.textBaseline = "bottom";
     doc.places.forEach((p) => {
@@ -129,6 +147,19 @@
       ctx.fillStyle = "#1a4f7a"; ctx.beginPath(); ctx.arc(q[0], q[1], 4, 0, 2 * Math.PI); ctx.fill();
       if (n <= 40) { ctx.fillStyle = "#111"; ctx.fillText(p.name, q[0] + 5, q[1] - 2); }
     });
+    const copy = document.createElement("canvas");
+    copy.width = fmap.width; copy.height = fmap.height;
+    copy.getContext("2d").drawImage(fmap, 0, 0);
+    mapPainted = { key, canvas: copy };
+    routeOf(ctx, P);
+  }
+  function routeOf(ctx, P) {  // the hovered pair's route, over the painted map
+    if (!state.hover) return;
+    const r = cells[state.cls][state.hover[0] * n + state.hover[1]];
+    if (!r || !r.geometry || !r.geometry.length) return;
+    ctx.strokeStyle = "#7b2cbf"; ctx.lineWidth = 3; ctx.beginPath();
+    r.geometry.forEach((p, k) => { const q = P(p[0], p[1]); if (k === 0) ctx.moveTo(q[0], q[1]); else ctx.lineTo(q[0], q[1]); });
+    ctx.stroke();
   }
   function select(k) {
     state.cls = k; state.hover = null;

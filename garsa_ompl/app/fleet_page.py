@@ -22,9 +22,17 @@ def _asset(name: str) -> str:
     return (resources.files("garsa_ompl.app") / name).read_text(encoding="utf-8")
 
 
+#: Rows whose routes the page embeds at most (each about 0.9 kB): past it the map shows the
+#: limits and places only, and the routes are in access.json.
+PAGE_ROUTES_MAX = 20_000
+
+
 def fleet_page(doc: dict[str, Any]) -> str:
     """The page's HTML for an ``access.json`` document (see :mod:`garsa_ompl.app.cli`)."""
-    payload = json.dumps(doc, separators=(",", ":")).replace("</", "<\\/")
+    routes = len(doc["rows"]) <= PAGE_ROUTES_MAX
+    page_doc = doc if routes else {**doc, "rows": [{k: v for k, v in r.items()
+                                                     if k != "geometry"} for r in doc["rows"]]}
+    payload = json.dumps(page_doc, separators=(",", ":")).replace("</", "<\\/")
     classes = doc["classes"]
     buttons = "".join(f'<button type="button" aria-pressed="{"true" if k == 0 else "false"}" '
                       f'data-class="{k}">{html.escape(c["name"])}</button>'
@@ -54,7 +62,8 @@ def fleet_page(doc: dict[str, Any]) -> str:
 columns"></canvas><div id="tip" role="status"></div>
 <p class="note" id="matrix-read">Hover a cell: the pair, its best route and what limits it.
 Colour: SPI (dark: narrow, bright: every section at least xi); grey: not reachable.</p>
-<h2>Map of the class's water, places and limits</h2>
+<h2>Map of the class's water, places and limits{'' if routes else
+ ' (routes: too many to embed; they are in access.json)'}</h2>
 <canvas id="fleetmap" aria-label="map of the places and limits"></canvas>
 </section>
 <section aria-label="classes">
