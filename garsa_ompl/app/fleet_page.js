@@ -92,7 +92,8 @@
     const head = r.origin + " \u2013 " + r.destination + ": ";
     const at = r.limit_lon == null ? "" : " (at " + r.limit_lat.toFixed(5) + ", " + r.limit_lon.toFixed(5) + ")";
     if (!r.reachable) return head + "not reachable: " + r.limit + at;
-    return head + "route " + r.route_rank + ", SPI " + r.spi + ", min DWC " + r.min_dwc_m.toFixed(1) +
+    const spi = typeof r.spi === "number" ? r.spi.toFixed(2) : r.spi;
+    return head + "route " + r.route_rank + ", SPI " + spi + ", min DWC " + r.min_dwc_m.toFixed(1) +
       " m, " + (r.length_m / 1000).toFixed(2) + " km; limit: " + r.limit + at;
   }
   // -- the map: an equirectangular view of lon/lat (or the map's metres) --------------------
