@@ -19,7 +19,7 @@
     return grid;
   });
   const finite = doc.rows.filter((r) => typeof r.spi === "number").map((r) => r.spi);
-  const spiTop = Math.max(1, ...finite);
+  const spiTop = finite.reduce((a, b) => (b > a ? b : a), 1);  // no spread: rows can be millions
 
   function colour(r) {
     if (!r || !r.reachable) return "#c9ced4";
