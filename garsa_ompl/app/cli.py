@@ -292,6 +292,15 @@ def _fleet_parser(sub: Any) -> None:
                        "a fleet file against every pair of places (on Dask with --workers or "
                        "--scheduler)")
     _map_options(f)
+    for action in f._actions:  # the ship's own sizes come from the fleet file's rows
+        if action.dest in ("draft", "air_draft", "geojson"):
+            action.help = argparse.SUPPRESS
+        elif action.dest == "ukc":
+            action.help = ("ENC: under-keel clearance of the classes whose row gives none "
+                           "(m, default %(default)s)")
+        elif action.dest == "air_margin":
+            action.help = ("ENC: clearance kept under overhead structures beyond each "
+                           "class's air draft (m, default %(default)s)")
     f.add_argument("--fleet", required=True, help="ship classes: CSV or JSON, columns name, "
                    "draft, beam and optionally air_draft, length, ukc, margin, "
                    "block_coefficient, v_max")

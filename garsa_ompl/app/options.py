@@ -93,7 +93,8 @@ def annotate(parser: argparse.ArgumentParser) -> None:
         if isinstance(action, argparse._SubParsersAction):
             for sub in action.choices.values():
                 annotate(sub)
-        elif action.dest in RANGES and action.help and "range:" not in action.help:
+        elif (action.dest in RANGES and action.help and action.help != argparse.SUPPRESS
+              and "range:" not in action.help):
             action.help += f" (range: {RANGES[action.dest].text()})"
 
 
