@@ -21,10 +21,10 @@ from typing import Any, NoReturn
 
 import numpy as np
 
-from ..errors import GarsaError, OutputError, ParameterError
+from ..errors import GarsaError, ParameterError
 from ..field.lane import LANES
 from ..io import Outputs, read_map, write_gpx, write_json, write_rtz, write_trajectory
-from ..io.atomic import output_target
+from ..io.atomic import output_folder, output_target
 from ..io.bundled import bundled_map
 from ..io.records import (
     assessment_json,
@@ -324,21 +324,12 @@ def _fleet_parser(sub: Any) -> None:
 def _cmd_fleet(args: argparse.Namespace) -> int:
     from .fleet_cli import run_fleet
 
-    for name in ("ds", "tolerance", "prune_ratio", "prune_min"):
-        val = getattr(args, name)
-        positive = name in ("ds", "prune_ratio")
-        if not math.isfinite(val) or val < 0 or (val == 0 and positive):
-            raise ParameterError(f"--{name.replace('_', '-')} must be a "
-                                 f"{'positive' if positive else 'non-negative'} number, "
-                                 f"got {val}")
     read = {"repair": args.repair, "layer": args.layer, "where": args.where,
             "hazard_buffer": args.hazard_buffer, "structure_buffer": args.structure_buffer,
             "bridge_openings": args.bridge_openings, "tide": args.tide,
             "buoy_buffer": args.buoy_buffer, "through_locks": args.through_locks,
             "assume_depth": args.assume_depth}
-    net = {"ds": args.ds, "tolerance": args.tolerance, "prune_ratio": args.prune_ratio,
-           "prune_min_m": args.prune_min, "method": args.method}
-    return run_fleet(args, read, net)
+    return run_fleet(args, read, _network_options(args))
 
 
 def _network_parser(sub: Any) -> None:
@@ -357,9 +348,9 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
-def _load(args: argparse.Namespace, stages: Stages | None = None) -> tuple[Waterway,
-                                                                         RouteNetwork]:
-    stages = stages or Stages()
+def _network_options(args: argparse.Namespace) -> dict[str, Any]:
+    """build_network's options from --ds, --tolerance, --prune-ratio, --prune-min, --method,
+    each checked."""
     for name in ("ds", "tolerance", "prune_ratio", "prune_min"):
         val = getattr(args, name)
         positive = name in ("ds", "prune_ratio")
@@ -367,6 +358,14 @@ def _load(args: argparse.Namespace, stages: Stages | None = None) -> tuple[Water
             raise ParameterError(f"--{name.replace('_', '-')} must be a "
                                  f"{'positive' if positive else 'non-negative'} number, "
                                  f"got {val}")
+    return {"ds": args.ds, "tolerance": args.tolerance, "prune_ratio": args.prune_ratio,
+            "prune_min_m": args.prune_min, "method": args.method}
+
+
+def _load(args: argparse.Namespace, stages: Stages | None = None) -> tuple[Waterway,
+                                                                         RouteNetwork]:
+    stages = stages or Stages()
+    network_options = _network_options(args)
     paths = [Path(p) for p in args.map] or [bundled_map()]
     with stages("read"):
         waterway = read_map(paths, ship=_ship(args), repair=args.repair, layer=args.layer,
@@ -379,9 +378,7 @@ def _load(args: argparse.Namespace, stages: Stages | None = None) -> tuple[Water
     if args.verbose and chart is not None and chart.summary():
         print(f"{PROG}: chart: {chart.summary()}", file=sys.stderr)
     with stages("network"):
-        net = build_network(waterway, ds=args.ds, tolerance=args.tolerance,
-                            prune_ratio=args.prune_ratio, prune_min_m=args.prune_min,
-                            method=args.method)
+        net = build_network(waterway, **network_options)
     return waterway, net
 
 
@@ -676,18 +673,7 @@ def _cmd_report(args: argparse.Namespace) -> int:
     if args.time is None and args.iterations is None:
         args.iterations = REPORT_ITERATIONS
     request = _plan_request(args, _ship(args), _xi(args))  # refused before the folder is made
-    if args.out == "":
-        raise OutputError("'': no folder name given for --out")
-    out = args.out
-    if out.exists() and not out.is_dir():
-        raise OutputError(f"{out}: exists and is not a folder")
-    parent = out.parent if str(out.parent) else Path(".")
-    if not out.exists() and not parent.is_dir():
-        raise OutputError(f"{out}: the output folder's parent does not exist (only the last "
-                          "folder of --out is made)")
-    if out.is_dir():
-        output_target(out / "index.html")  # a read-only or odd index.html, up front
-    made = not out.exists()
+    made = not output_folder(args.out, ("index.html",)).exists()
     try:
         return _report(args, write_report, request)
     except BaseException:

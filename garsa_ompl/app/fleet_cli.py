@@ -20,12 +20,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from pyproj import CRS, Transformer
+from pyproj import CRS
 
-from ..errors import OutputError, ParameterError
+from ..errors import ParameterError
 from ..fleet.study import StudyMap, TaskResult, make_tasks, run_study
 from ..io import read_map, write_json, write_text
-from ..io.atomic import output_target
+from ..io.atomic import output_folder
 from ..io.fleet import (
     Place,
     ShipClass,
@@ -71,7 +71,7 @@ def _check_places(paths: list[str], places: list[Place], chart: bool) -> str:
 
         shapely.prepare(cover)
         for p in places:
-            lon, lat = _to(p, crs)
+            lon, lat = p.in_crs(crs)
             if not cover.covers(shapely.Point(lon, lat)):
                 raise ParameterError(f"place {p.name!r} ({lon:.6f},{lat:.6f}) lies off every "
                                      "chart of the study (outside the cells' coverage)")
@@ -79,36 +79,11 @@ def _check_places(paths: list[str], places: list[Place], chart: bool) -> str:
     ww = read_map(paths)
     xmin, ymin, xmax, ymax = ww.water.bounds
     for p in places:
-        x, y = ww.to_local(np.array([_to(p, ww.map_crs)]))[0]
+        x, y = ww.to_local(np.array([p.in_crs(ww.map_crs)]))[0]
         if not (xmin <= x <= xmax and ymin <= y <= ymax):
             raise ParameterError(f"place {p.name!r} lies off the map (outside its water's "
                                  "bounds)")
     return ww.epsg
-
-
-def _to(place: Place, crs: CRS) -> tuple[float, float]:
-    src = CRS.from_user_input(place.crs)
-    if src.equals(crs, ignore_axis_order=True):
-        return place.xy
-    t = Transformer.from_crs(src, crs, always_xy=True)
-    x, y = t.transform(place.xy[0], place.xy[1])
-    return float(x), float(y)
-
-
-def _out_dir(text: str) -> Path:
-    if text == "":
-        raise OutputError("'': no folder name given for --out")
-    out = Path(text)
-    if out.exists() and not out.is_dir():
-        raise OutputError(f"{out}: exists and is not a folder")
-    parent = out.parent if str(out.parent) else Path(".")
-    if not out.exists() and not parent.is_dir():
-        raise OutputError(f"{out}: the output folder's parent does not exist (only the last "
-                          "folder of --out is made)")
-    if out.is_dir():
-        for name in ("access.csv", "access.json", "index.html"):
-            output_target(out / name)  # a read-only or odd output, refused up front
-    return out
 
 
 def run_fleet(args: argparse.Namespace, read_options: dict[str, Any],
@@ -130,7 +105,7 @@ def run_fleet(args: argparse.Namespace, read_options: dict[str, Any],
         raise ParameterError(f"--max-routes must be from 1 to 1000, got {args.max_routes}")
     if not args.map:
         raise ParameterError("give the study's charts (S-57 cells or folders) or map")
-    out = _out_dir(args.out)
+    out = output_folder(args.out, ("access.csv", "access.json", "index.html"))
     # --ukc and --air-margin: for every class whose row does not give its own
     classes: list[ShipClass] = read_fleet(args.fleet, defaults={
         "ukc": args.ukc, "air_margin": args.air_margin})
@@ -198,8 +173,8 @@ def study_document(results: list[TaskResult], classes: list[ShipClass], places: 
                      "ukc": c.ship.ukc, "margin": c.ship.margin,
                      "outline": res.outline, "task_s": round(res.seconds, 3)}
                     for c, res in zip(classes, results, strict=True)],
-        "places": [{"name": p.name, "x": _to(p, map_crs)[0], "y": _to(p, map_crs)[1],
-                    "source": p.source} for p in places],
+        "places": [{"name": p.name, "x": x, "y": y, "source": p.source}
+                   for p in places for x, y in [p.in_crs(map_crs)]],
         "rows": rows,
     }
 

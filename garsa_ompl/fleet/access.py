@@ -18,12 +18,11 @@ from typing import Any
 
 import numpy as np
 import shapely
-from pyproj import CRS, Transformer
 
 from ..errors import NoRouteError, PointError
 from ..io.fleet import Place, ShipClass
 from ..io.records import overhead_clearance, route_record
-from ..network.attach import anchor
+from ..network.attach import anchor, off_water
 from ..network.graph import RouteNetwork
 from ..network.routes import Route, assess, route_limit
 from ..water.waterway import Waterway
@@ -72,34 +71,15 @@ class AccessRow:
 
 def places_local(waterway: Waterway, places: list[Place]) -> np.ndarray:
     """The places' positions in the waterway's local metres (each from its own CRS)."""
-    out = np.empty((len(places), 2))
-    for k, p in enumerate(places):
-        xy = np.asarray([p.xy], float)
-        crs = CRS.from_user_input(p.crs)
-        if not crs.equals(waterway.map_crs, ignore_axis_order=True):
-            t = Transformer.from_crs(crs, waterway.map_crs, always_xy=True)
-            xy = np.column_stack(t.transform(xy[:, 0], xy[:, 1]))
-        out[k] = waterway.to_local(xy)[0]
-    return out
+    if not places:
+        return np.empty((0, 2))
+    return waterway.to_local(np.array([p.in_crs(waterway.map_crs) for p in places]))
 
 
 def _map_xy(waterway: Waterway, xy: Any) -> tuple[float, float]:
     m = waterway.to_map(np.asarray(xy, float).reshape(1, 2))[0]
     digits = 7 if waterway.map_crs.is_geographic else 2
     return round(float(m[0]), digits), round(float(m[1]), digits)
-
-
-def _place_problem(waterway: Waterway, network: RouteNetwork, xy: np.ndarray,
-                   ) -> str | None:
-    """Why a place (local m) cannot be sailed from or to by this class, or None."""
-    x, y = float(xy[0]), float(xy[1])
-    if bool(waterway.contains(x, y)):
-        return None
-    xmin, ymin, xmax, ymax = waterway.water.bounds
-    where = "outside the map" if not (xmin <= x <= xmax and ymin <= y <= ymax) else "on land"
-    if waterway.explain is not None:
-        where = waterway.explain(x, y) or where
-    return where
 
 
 def access_rows(waterway: Waterway, network: RouteNetwork, ship_class: ShipClass,
@@ -111,7 +91,7 @@ def access_rows(waterway: Waterway, network: RouteNetwork, ship_class: ShipClass
     problems: list[str | None] = []
     anchors: list[Any] = []
     for p in local:
-        why = _place_problem(waterway, network, p)
+        why = off_water(waterway, float(p[0]), float(p[1]))
         a = None
         if why is None:
             try:

@@ -26,7 +26,6 @@ from pathlib import Path
 from typing import Any
 
 import shapely
-from pyproj import CRS, Transformer
 
 from ..errors import GarsaError, NoWaterError, ParameterError, ResourceError
 from ..io import read_map
@@ -131,12 +130,7 @@ def run_task(task: Task) -> TaskResult:
 def _lonlat(place: Place) -> tuple[float, float] | None:
     """A place's lon/lat (a chart's map CRS), or None where it cannot be had."""
     try:
-        crs = CRS.from_user_input(place.crs)
-        if crs.equals(CRS.from_epsg(4326), ignore_axis_order=True):
-            return place.xy
-        x, y = Transformer.from_crs(crs, CRS.from_epsg(4326), always_xy=True).transform(
-            *place.xy)
-        return float(x), float(y)
+        return place.in_crs("EPSG:4326")
     except Exception:  # noqa: BLE001 - a position is a courtesy here, not a result
         return None
 

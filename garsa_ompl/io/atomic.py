@@ -80,6 +80,25 @@ def output_target(path: str | Path) -> Target:
     return Target(real, mode=stat.S_IMODE(st.st_mode))
 
 
+def output_folder(folder: str | Path, names: tuple[str, ...]) -> Path:
+    """The folder a run writes ``names`` into, checked up front: a name given, not a file,
+    and its parent there where it is still to be made (only the last folder is made); the
+    files already in it pass :func:`output_target`."""
+    if str(folder) == "":
+        raise OutputError("'': no folder name given for --out")
+    out = Path(folder)
+    if out.exists() and not out.is_dir():
+        raise OutputError(f"{out}: exists and is not a folder")
+    parent = out.parent if str(out.parent) else Path(".")
+    if not out.exists() and not parent.is_dir():
+        raise OutputError(f"{out}: the output folder's parent does not exist (only the last "
+                          "folder of --out is made)")
+    if out.is_dir():
+        for name in names:
+            output_target(out / name)  # a read-only or odd output, refused up front
+    return out
+
+
 class Outputs:
     """All-or-nothing writing of a run's outputs: inside ``with Outputs():`` every write goes
     to a temporary file (beside its target, or in the temporary folder for a device), and the

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import csv
 import io
-import json
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -21,12 +20,12 @@ from typing import Any
 
 import numpy as np
 import shapely
-from pyproj import CRS
+from pyproj import CRS, Transformer
 
 from ..errors import MapError, ParameterError, shown
 from ..ship import ShipProfile
 from .atomic import write_text
-from .readers import _geojson_crs, _geojson_features
+from .readers import _geojson_crs, _geojson_features, parse_json
 from .s57 import find_cells, path_list, read_class, read_layer
 
 #: The fleet file's columns: required, then optional (ShipProfile fields of the same name).
@@ -61,6 +60,14 @@ class Place:
     crs: str = "EPSG:4326"
     source: str = ""
 
+    def in_crs(self, crs: Any) -> tuple[float, float]:
+        """The place's x, y in ``crs`` (a pyproj CRS or anything it reads)."""
+        src, dst = CRS.from_user_input(self.crs), CRS.from_user_input(crs)
+        if src.equals(dst, ignore_axis_order=True):
+            return self.xy
+        x, y = Transformer.from_crs(src, dst, always_xy=True).transform(*self.xy)
+        return float(x), float(y)
+
 
 def _read(path: str | Path, what: str) -> str:
     p = Path(path)
@@ -83,10 +90,7 @@ def read_fleet(path: str | Path, defaults: dict[str, Any] | None = None) -> list
     text = _read(p, "fleet")
     rows: list[tuple[int, dict[str, Any]]]
     if p.suffix.lower() == ".json":
-        try:
-            doc = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise MapError(f"{p}: not valid JSON (line {exc.lineno}: {exc.msg})") from None
+        doc = parse_json(text, p)
         items = doc.get("classes") if isinstance(doc, dict) else doc
         if not isinstance(items, list) or not all(isinstance(r, dict) for r in items):
             raise ParameterError(f"{p}: a fleet JSON is a list of objects (or "
@@ -168,11 +172,7 @@ def read_places(path: str | Path) -> list[Place]:
     """Named places from GeoJSON Point features (a unique ``name`` property each), in the
     file's CRS (RFC 7946 lon/lat, or a legacy ``crs`` member)."""
     p = Path(path)
-    text = _read(p, "places")
-    try:
-        doc = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise MapError(f"{p}: not valid JSON (line {exc.lineno}: {exc.msg})") from None
+    doc = parse_json(_read(p, "places"), p)
     if not isinstance(doc, dict) or "type" not in doc:
         raise MapError(f"{p}: not a GeoJSON object")
     crs: CRS = _geojson_crs(doc, p)

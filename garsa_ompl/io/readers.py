@@ -128,10 +128,7 @@ def read_geojson(path: str | Path, *, repair: bool = False) -> Waterway:
         raise MapError(f"{path}: no such file") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise MapError(f"{path}: cannot read the file ({exc.__class__.__name__})") from None
-    try:
-        doc = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise MapError(f"{path}: not valid JSON (line {exc.lineno}: {exc.msg})") from None
+    doc = parse_json(text, path)
     if not isinstance(doc, dict) or "type" not in doc:
         raise MapError(f"{path}: not a GeoJSON object")
     crs = _geojson_crs(doc, path)
@@ -264,6 +261,14 @@ def read_rtz(path: str | Path) -> dict[str, Any]:
                     "lat": float(pos.get("lat", "nan")), "lon": float(pos.get("lon", "nan")),
                     "leg": dict(leg.attrib) if leg is not None else None})
     return {"name": info.get("routeName") if info is not None else None, "waypoints": wps}
+
+
+def parse_json(text: str, path: Path) -> Any:
+    """A file's JSON text parsed, or a MapError naming the file and the line at fault."""
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise MapError(f"{path}: not valid JSON (line {exc.lineno}: {exc.msg})") from None
 
 
 def _geojson_crs(doc: dict[str, Any], path: Path) -> CRS:

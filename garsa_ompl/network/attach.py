@@ -38,18 +38,27 @@ class Anchor:
     connector: Pathway
 
 
+def off_water(waterway: Any, x: float, y: float) -> str | None:
+    """Where a local point (m) lies when it is not in the water ("outside the map", "on
+    land", or a chart's reason: "in water charted 3.6 m deep, too shallow for ..."); None
+    in water."""
+    if bool(waterway.contains(x, y)):
+        return None
+    xmin, ymin, xmax, ymax = waterway.water.bounds
+    where = "outside the map" if not (xmin <= x <= xmax and ymin <= y <= ymax) else "on land"
+    if waterway.explain is not None:
+        where = waterway.explain(x, y) or where
+    return str(where)
+
+
 def anchor(network: RouteNetwork, point: tuple[float, float]) -> Anchor:
     """Attach a local point (m) the way the paper's virtual ship moves; see module doc."""
     x, y = float(point[0]), float(point[1])
     if not (math.isfinite(x) and math.isfinite(y)):
         raise PointError(f"point {x},{y} is not a finite coordinate")
     ww = network.waterway
-    if not bool(ww.contains(x, y)):
-        xmin, ymin, xmax, ymax = ww.water.bounds
-        where = "outside the map" if not (xmin <= x <= xmax and ymin <= y <= ymax) else (
-            "on land")
-        if ww.explain is not None:
-            where = ww.explain(x, y) or where
+    where = off_water(ww, x, y)
+    if where is not None:
         raise PointError(f"point {_fmt(ww, (x, y))} is {where}")
     for area in ww.traffic:
         if area.kind == ZONE and area.geometry.contains(shapely.Point(x, y)):
