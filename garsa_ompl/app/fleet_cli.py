@@ -38,8 +38,9 @@ from ..io.fleet import (
 from ..io.s57 import is_s57
 from .fleet_page import fleet_page
 
-#: What a study refuses on its command line: these come from the fleet file.
-PER_CLASS = {"draft": None, "air_draft": None, "beam": None, "margin": None, "length": None}
+#: Ship options a study refuses on its command line (map options every command has): each
+#: class's come from the fleet file.
+PER_CLASS = ("draft", "air_draft")
 
 
 def default_workers() -> int:
