@@ -213,7 +213,7 @@ class _Free(ob.MotionValidator):
 
 def curves_main(args) -> None:
     """The ``--curves`` tables."""
-    from garsa_ompl.geometric.plan import plan as plan_fn
+    from garsa_ompl.geometric.pipeline import plan as plan_fn
 
     ww = read_geojson(bundled_map())
     net = build_network(ww)

@@ -6,9 +6,9 @@ Pipeline, in the order data flows: :func:`read_map` (GeoJSON, GIS files, S-57 ch
 by :func:`spi`) -> :class:`WidthField` and :func:`plan` (OMPL in the corridor of the best route)
 -> :mod:`garsa_ompl.trajectory`.
 
-``plan``, ``plan_request``, ``PlanRequest``, ``PlanResult`` and ``GarsaPlanner`` need the
-'plan' extra (OMPL): they are imported on first use, so the names in ``__all__`` (and
-``from garsa_ompl import *``) work without OMPL.
+``plan``, ``plan_request``, ``PlanningSetup`` and ``GarsaPlanner`` need the 'plan' extra
+(OMPL): they are imported on first use, so the names in ``__all__`` (and ``from garsa_ompl
+import *``) work without OMPL; ``PlanRequest`` and ``PlanResult`` are plain data.
 """
 
 from __future__ import annotations
@@ -28,6 +28,7 @@ from .errors import (
     TrajectoryError,
 )
 from .field.width_field import WidthField
+from .geometric.request import PlanRequest, PlanResult
 from .io.bundled import bundled_map
 from .io.readers import read_geojson, read_map
 from .network.graph import Pathway, RouteNetwork, build_network
@@ -39,13 +40,12 @@ from .width.medial_axis import MedialAxis, medial_axis
 
 if TYPE_CHECKING:  # re-exported, loaded on first use (see __getattr__)
     from .geometric import GarsaPlanner as GarsaPlanner
-    from .geometric import PlanRequest as PlanRequest
-    from .geometric import PlanResult as PlanResult
+    from .geometric import PlanningSetup as PlanningSetup
     from .geometric import plan as plan
     from .geometric import plan_request as plan_request
 
 #: Names that need OMPL, loaded on first use.
-_WITH_OMPL = ("GarsaPlanner", "PlanRequest", "PlanResult", "plan", "plan_request")
+_WITH_OMPL = ("GarsaPlanner", "PlanningSetup", "plan", "plan_request")
 
 
 def __getattr__(name: str) -> Any:
@@ -71,6 +71,8 @@ __all__ = [
     "OutputError",
     "ParameterError",
     "Pathway",
+    "PlanRequest",
+    "PlanResult",
     "PlanningError",
     "PointError",
     "ResourceError",

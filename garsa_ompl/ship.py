@@ -1,8 +1,12 @@
-"""ShipProfile: the ship's size and limits, its clearance and depth needs, a PIANC-derived xi.
+"""The ship and the safety policy: :class:`ShipProfile` (size, limits, clearance and depth
+needs, a PIANC-derived xi), the SPI's threshold xi, and what clearance a plan keeps.
 
 The one description of the ship: chart loading reads its draft and under-keel clearance, the
 planner its minimum clearance, the trajectory its speed, turn-rate, acceleration and jerk
-limits, the RTZ export its beam, and ``--xi pianc`` its PIANC channel width.
+limits, the RTZ export its beam, and ``--xi pianc`` its PIANC channel width. The policy (the
+paper's xi, the share of the offered clearance a path keeps, :func:`offered_clearance` and
+:func:`required_clearance`) lives here too, so that every stage that applies it imports it from
+one place.
 """
 
 from __future__ import annotations
@@ -10,7 +14,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .errors import ParameterError, is_number
+from .errors import ParameterError
+from .validate import is_number
+
+#: The paper's DWC threshold xi (m): cross-sections narrower than this are penalised.
+DEFAULT_XI_M = 70.0
+#: Fraction of the clearance the route offers that every state of a planned path keeps.
+KEEP_FRACTION = 0.8
 
 #: Under-keel clearance (m) kept below the keel by default over the charted depth.
 DEFAULT_UKC_M = 1.0
@@ -85,3 +95,24 @@ class ShipProfile:
         """
         width = (PIANC_MANOEUVRING[self.manoeuvrability] + additional + 2 * bank) * self.beam
         return 0.5 * width
+
+
+def check_xi(xi: float) -> None:
+    """A ParameterError unless ``xi`` is a positive, finite number of metres."""
+    if not (is_number(xi) and xi > 0 and math.isfinite(xi)):
+        raise ParameterError(f"xi must be a positive number of metres, got {xi}")
+
+
+def offered_clearance(xi: float, route_min_dwc: float, *end_clearances: float) -> float:
+    """What a route offers a ship (m): its narrowest DWC, capped at ``xi`` (past it the
+    paper counts no section narrow) and at the clearance of the passage's ends."""
+    return float(min(xi, route_min_dwc, *end_clearances))
+
+
+def required_clearance(ship: ShipProfile, offered: float, keep: float = KEEP_FRACTION,
+                       in_corridor: bool = True) -> float:
+    """The clearance (m) every state of a plan keeps: the ship's own need (half beam +
+    margin), and in a route's corridor ``keep`` of what the route ``offered`` too, so the
+    path keeps the clearance its route offers (outside a corridor, the plain baselines, the
+    ship's need alone)."""
+    return float(max(ship.min_clearance, keep * offered if in_corridor else 0.0))

@@ -320,7 +320,7 @@ HYLEBOS = (-122.38154, 47.27396)  # Hylebos Waterway, dredged to 8.5 m (DRGARE)
 
 def test_squat_limits_the_speed_in_the_shallow_dredged_channel_not_in_the_bay(tacoma_dir):
     from garsa_ompl import plan
-    from garsa_ompl.field.width_field import ridge_dwc
+    from garsa_ompl.field.axis import ridge_dwc
     from garsa_ompl.ship import ShipProfile
     from garsa_ompl.trajectory import follow_path
 

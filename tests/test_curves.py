@@ -137,7 +137,7 @@ def test_trace_curve_is_conservative_and_integral_matches_dense_sampling(harbour
     si.setMotionValidator(validator)
     si.setup()
     obj = DynamicWidthObjective(si, field)
-    table, itable = validator._table, obj._table
+    table, itable = validator.table, obj._table
     rng = np.random.default_rng(kind)
     x0, y0, x1, y1 = field.bounds
     passed = refused = 0

@@ -21,7 +21,7 @@ from garsa_ompl import (
     assess,
     build_network,
 )
-from garsa_ompl.evaluation.baselines import (
+from garsa_ompl.baselines.grid_astar import (
     Grid,
     Window,
     astar,

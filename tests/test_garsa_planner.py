@@ -94,7 +94,7 @@ def test_garsa_planner_in_simple_setup_and_benchmark(tmp_path):
     # refine mode: a path of its own (not the route's polyline) inside the route's corridor
     refined = np.asarray(doc["refined"])
     assert not np.array_equal(refined, first)
-    from garsa_ompl.field.width_field import CorridorDiscs
+    from garsa_ompl.field.corridor import CorridorDiscs
 
     discs = CorridorDiscs.of_route(np.asarray(doc["route"]), np.asarray(doc["width"]), 6.0,
                                    280.0, 4.0)

@@ -62,7 +62,7 @@ def test_compiled_kernels_compute_what_the_python_ones_do(harbour_si, harbour_fi
     si, space, checker = harbour_si
     obj = DynamicWidthObjective(si, harbour_field)
     validator = ClearanceMotionValidator(si, checker)
-    f_table, m_table = obj._table, validator._table
+    f_table, m_table = obj._table, validator.table
     f_list, m_list = f_table.tolist(), m_table.tolist()
     py = kernels.PYTHON
     segs = _segments(harbour_field, 3000, 1)
@@ -144,7 +144,8 @@ def test_tiles_exist_only_round_the_corridor(harbour_net):
     """A corridor field stores the tiles its discs touch, not the window: off them the
     field is off the grid (invalid), and the stored nodes are far fewer than the window's."""
     from garsa_ompl import assess
-    from garsa_ompl.field.width_field import TILE, CorridorDiscs
+    from garsa_ompl.field.width_field import TILE
+    from garsa_ompl.field.corridor import CorridorDiscs
 
     ww = harbour_net.waterway
     s, g = ww.to_local(np.array([ww.default_start, ww.default_goal]))

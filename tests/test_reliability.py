@@ -223,7 +223,8 @@ def test_wrong_types_raise_the_projects_errors(harbour, harbour_net, harbour_poi
     TypeError/AttributeError/numpy error."""
     from garsa_ompl import GarsaError, assess, medial_axis, spi
     from garsa_ompl.evaluation.evaluate import evaluate_path
-    from garsa_ompl.field.width_field import WidthField, ridge_dwc
+    from garsa_ompl.field.width_field import WidthField
+    from garsa_ompl.field.axis import ridge_dwc
     from garsa_ompl.io import read_map
     from garsa_ompl.ship import ShipProfile
     from garsa_ompl.trajectory import follow_path, smooth_path

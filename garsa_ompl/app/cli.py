@@ -41,8 +41,8 @@ from ..io.records import (
 )
 from ..network.graph import DEFAULT_PRUNE_MIN_M, DEFAULT_PRUNE_RATIO, RouteNetwork, build_network
 from ..network.routes import DEFAULT_MAX_ROUTES, Assessment, assess, route_limit
-from ..network.spi import DEFAULT_XI_M, check_xi, spi_text
-from ..ship import DEFAULT_AIR_MARGIN_M, DEFAULT_UKC_M, ShipProfile
+from ..network.spi import spi_text
+from ..ship import DEFAULT_AIR_MARGIN_M, DEFAULT_UKC_M, DEFAULT_XI_M, ShipProfile, check_xi
 from ..water.charts import (
     DEFAULT_BUOY_BUFFER_M,
     DEFAULT_HAZARD_BUFFER_M,
@@ -128,8 +128,9 @@ def _plan_library() -> tuple[tuple[str, ...], tuple[str, ...], float] | None:
     """The planners, the registered objectives and the default kept fraction, from the
     library; None without the 'plan' extra (``plan`` then refuses to run, naming it)."""
     try:
-        from ..base.objectives import objective_names
-        from ..geometric.request import KEEP_FRACTION, PLANNERS
+        from ..base.registry import objective_names
+        from ..geometric.request import PLANNERS
+        from ..ship import KEEP_FRACTION
     except ImportError:
         return None
     return PLANNERS, objective_names(), KEEP_FRACTION
@@ -644,7 +645,8 @@ def _trajectory(args: argparse.Namespace, waterway: Waterway, net: RouteNetwork,
                 res: Any, ship: ShipProfile) -> tuple[Any, dict[str, Any]]:
     """Time-parameterise a plan (ruckig along the smoothed path, or the DWA baseline) and
     report it; the smoothing keeps the path's own clearance less 1 m."""
-    from ..trajectory import dwa_follow, follow_path, verify
+    from ..baselines import dwa_follow
+    from ..trajectory import follow_path, verify
 
     if args.follower == "ruckig":
         smooth, traj = follow_path(net, res.xy, ship, xi=res.request.xi, dt=args.dt)

@@ -112,7 +112,7 @@ def plot_comparison(network: RouteNetwork, paths: dict[str, np.ndarray],
     (the paper's Fig. 10), and below it the ship's clearance along each path against the DWC
     of the cross-sections it passes; PNG to ``out``."""
     from ..evaluation.evaluate import resample
-    from ..field.width_field import ridge_dwc
+    from ..field.axis import ridge_dwc
 
     fig = _figure(figsize=(11, 9), dpi=110)
     ax, cax = fig.subplots(2, 1, gridspec_kw={"height_ratios": [3, 1.2]})

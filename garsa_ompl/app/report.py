@@ -26,18 +26,19 @@ from typing import Any
 import numpy as np
 import shapely
 
+from ..baselines import dwa_follow, plain_baseline, plain_resolution
+from ..baselines.grid_astar import Window, bounded_astar
 from ..errors import GarsaError, ParameterError
-from ..evaluation.baselines import Window, bounded_astar
 from ..evaluation.evaluate import evaluate_path
-from ..geometric import PlanRequest, plain_baseline, plain_resolution, plan_request
+from ..geometric import PlanRequest, plan_request
 from ..io import write_text
 from ..io.records import assessment_json
 from ..network.graph import RouteNetwork
 from ..network.routes import Assessment, assess
-from ..network.spi import DEFAULT_XI_M, spi_text
+from ..network.spi import spi_text
 from ..polyline import arc_length, resample
-from ..ship import ShipProfile
-from ..trajectory import dwa_follow, follow_path, verify
+from ..ship import DEFAULT_XI_M, ShipProfile
+from ..trajectory import follow_path, verify
 from ..water.traffic import LANE
 
 #: Most ridge samples put on the page (spacing grows beyond it; the hover reads the nearest).

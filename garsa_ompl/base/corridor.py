@@ -26,11 +26,13 @@ class CorridorValidityChecker(WidthValidityChecker):
     corridor (the field must have been built with one)."""
 
     def __init__(self, si: Any, field: WidthField, min_clearance: float,
-                 unit: float = 1.0) -> None:
+                 unit: float = 1.0, **obstacles: Any) -> None:
+        """``obstacles``: as :class:`WidthValidityChecker` takes them (``obstacles``,
+        ``obstacle_need``, ``clock``)."""
         if field.corridor_tiles is None:
             raise ParameterError("this field has no corridor: build it with "
                                  "WidthField.from_network(net, corridor=CorridorDiscs...)")
-        super().__init__(si, field, min_clearance, unit)
+        super().__init__(si, field, min_clearance, unit, **obstacles)
         # valid where both the shore margin and the depth into the corridor are >= 0
         corridor = field.corridor_tiles
         self._set_margin(field.cached(

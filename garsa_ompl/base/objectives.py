@@ -33,13 +33,12 @@ from ompl import base as ob
 from ..errors import ParameterError
 from ..field import kernels
 from ..field.width_field import WidthField
-from ..network.spi import DEFAULT_XI_M, narrowness_penalty
+from ..network.spi import narrowness_penalty
+from ..ship import DEFAULT_XI_M
+from .registry import DEFAULT_LENGTH_WEIGHT, factory_of, set_factory
 from .spaces import Motions, pose_of
 from .validity import xy_reader
 
-#: Default weight of length against narrowness (per metre): 10 m of extra length cost as much
-#: as one metre where c = xi * 10**-0.1 = 0.79 xi.
-DEFAULT_LENGTH_WEIGHT = 0.1
 #: Clearances below ``xi * CLEARANCE_FLOOR`` cost as much as that (p <= 3).
 CLEARANCE_FLOOR = 1e-3
 #: Integrand above the length weight on land and off the grid (more than p's maximum, 3).
@@ -223,15 +222,6 @@ def _length_objective(si: Any, field: WidthField, xi: float, length_weight: floa
     return ob.PathLengthOptimizationObjective(si)
 
 
-class ObjectiveFactory(Protocol):
-    """Makes an ``ob.OptimizationObjective`` for space information ``si`` over ``field``:
-    ``xi`` (m), ``length_weight`` (per m), ``unit`` (metres per state coordinate); ``extra``
-    holds ``discount`` and ``clearance`` per field node, which a factory may ignore."""
-
-    def __call__(self, si: Any, field: WidthField, xi: float, length_weight: float,
-                 unit: float, **extra: Any) -> Any: ...
-
-
 @runtime_checkable
 class PathCostObjective(Protocol):
     """An objective that can also price a polyline in local metres: ``plan()`` then judges
@@ -245,43 +235,9 @@ class PathCostObjective(Protocol):
     def release(self) -> None: ...
 
 
-_OBJECTIVES: dict[str, ObjectiveFactory] = {
-    "dwc": _width_objective,      # DynamicWidthObjective: clearance and DWC (the default)
-    "length": _length_objective,  # OMPL's path length (the plain baseline)
-}
-
-
-def register_objective(name: str, factory: ObjectiveFactory, *,
-                       replace: bool = False) -> None:
-    """Make ``factory`` the objective ``name`` of ``plan(objective=name)`` and
-    ``--objective name``; an existing name is refused unless ``replace``."""
-    if not isinstance(name, str) or not name.isidentifier():
-        raise ParameterError(f"an objective's name must be an identifier, got {name!r}")
-    if not callable(factory):
-        raise ParameterError(f"objective {name!r}: the factory must be callable")
-    if name in _OBJECTIVES and not replace:
-        raise ParameterError(f"objective {name!r} is registered already (replace=True)")
-    _OBJECTIVES[name] = factory
-
-
-def unregister_objective(name: str) -> None:
-    """Forget objective ``name`` (the built-in "dwc" and "length" stay)."""
-    if name in ("dwc", "length"):
-        raise ParameterError(f"objective {name!r} is built in")
-    _OBJECTIVES.pop(name, None)
-
-
-def objective_names() -> tuple[str, ...]:
-    """The registered objectives' names, the built-in ones first."""
-    return tuple(_OBJECTIVES)
-
-
-def check_objective(name: object) -> str:
-    """``name`` if an objective is registered under it, else a ParameterError."""
-    if not isinstance(name, str) or name not in _OBJECTIVES:
-        raise ParameterError(f"unknown objective {name!r}; choose one of "
-                             f"{', '.join(_OBJECTIVES)}")
-    return name
+# the built-in objectives' factories (their names are registered in .registry, without OMPL)
+set_factory("dwc", _width_objective)      # DynamicWidthObjective: clearance and DWC (default)
+set_factory("length", _length_objective)  # OMPL's path length (the plain baseline)
 
 
 def make_objective(name: str, si: Any, field: WidthField, xi: float = DEFAULT_XI_M,
@@ -290,4 +246,4 @@ def make_objective(name: str, si: Any, field: WidthField, xi: float = DEFAULT_XI
     """The registered objective ``name`` (see :func:`register_objective`) for space
     information ``si`` over ``field``; ``xi`` in m, ``unit`` metres per state coordinate;
     ``extra`` (e.g. ``discount``) goes to the factory, which may ignore it."""
-    return _OBJECTIVES[check_objective(name)](si, field, xi, length_weight, unit, **extra)
+    return factory_of(name)(si, field, xi, length_weight, unit, **extra)

@@ -16,11 +16,12 @@ from dataclasses import asdict, dataclass
 import numpy as np
 import shapely
 
-from ..errors import of_type, polyline
-from ..field.width_field import ridge_dwc
+from ..field.axis import ridge_dwc
 from ..network.graph import RouteNetwork
-from ..network.spi import DEFAULT_XI_M, spi, spi_json
+from ..network.spi import spi, spi_json
 from ..polyline import arc_length
+from ..ship import DEFAULT_XI_M
+from ..validate import of_type, polyline
 
 
 @dataclass(frozen=True)

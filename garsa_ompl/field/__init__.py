@@ -3,6 +3,7 @@
 (:mod:`~garsa_ompl.field.kernels`, built ahead of time by :mod:`~garsa_ompl.field.aot`), and the
 clearance a starboard-keeping ship sees (:mod:`~garsa_ompl.field.lane`). No OMPL here."""
 
-from .width_field import CorridorDiscs, WidthField
+from .corridor import CorridorDiscs
+from .width_field import WidthField
 
 __all__ = ["CorridorDiscs", "WidthField"]

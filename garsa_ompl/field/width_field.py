@@ -33,11 +33,13 @@ from typing import Any
 import numpy as np
 import shapely
 
-from ..errors import ParameterError, ResourceError, of_type, polyline
+from ..errors import ParameterError, ResourceError
 from ..network.graph import RouteNetwork
-from ..polyline import arc_length
+from ..validate import of_type
 from ..water.waterway import boundary_features
 from . import kernels
+from .axis import axis_discs, disc_boxes
+from .corridor import CorridorDiscs
 
 #: Cells per tile side.
 TILE = 32
@@ -46,84 +48,8 @@ TILE = 32
 MAX_NODES = 12_000_000
 #: Resolution limits (m) when it is chosen automatically.
 RES_MIN, RES_MAX = 0.5, 5.0
-#: Corridor discs are capped at this many xi: past it a ship has room enough, and the corridor
-#: (and its grids) stays a band along the route, not the whole bay.
-CORRIDOR_CAP_XI = 4.0
 
 
-@dataclass(frozen=True)
-class CorridorDiscs:
-    """Discs along a route: centres ``xy`` (n, 2) m, corridor radius ``radius`` (n,) m (the
-    room of the ship's centre: the disc's radius, capped, less the half beam), the disc's
-    true inscribed radius ``dwc`` (n,) m and its arc position ``s`` (n,) m along the route."""
-
-    xy: np.ndarray
-    radius: np.ndarray
-    dwc: np.ndarray
-    s: np.ndarray
-
-    @classmethod
-    def of_route(cls, xy: np.ndarray, width: np.ndarray, half_beam: float, cap: float,
-                 res: float, clearance: np.ndarray | None = None) -> CorridorDiscs:
-        """Discs of a route polyline ``xy`` (m) with exact clearances ``width`` (m), thinned
-        to at most one per ``max(res, radius / 4)`` metres of route (a subset of the route's
-        discs: the union's edge dips by at most 1/128 of a radius between kept discs).
-        The widths are lower bounds against the original water (the network's), so every
-        disc lies in it; ``clearance`` (m), the exact clearance of each route point against the
-        original water, caps them too (at a start or goal the route's width is its
-        cross-section's DWC, not the point's own clearance)."""
-        w = np.asarray(width, float)
-        if clearance is not None:
-            w = np.minimum(w, np.asarray(clearance, float))
-        radius = np.minimum(w, cap) - half_beam
-        seg = arc_length(xy)
-        keep = np.zeros(len(xy), bool)
-        last = -math.inf
-        gap = np.maximum(res, radius / 4.0)
-        for i in range(len(xy)):  # one pass; routes have at most a few 1e5 samples
-            if seg[i] - last >= gap[i] or i == len(xy) - 1:
-                keep[i] = True
-                last = seg[i]
-        keep &= radius > 0
-        return cls(xy[keep], radius[keep], w[keep], seg[keep])
-
-    def window(self, band: float, s0: float = -math.inf,
-               s1: float = math.inf) -> tuple[float, float, float, float]:
-        """Bounding box (m) of the discs (those between arc positions ``s0`` and ``s1`` m)
-        grown by ``band`` m."""
-        sel = (self.s >= s0) & (self.s <= s1)
-        if not sel.any():
-            raise ParameterError("the route's corridor is empty: no stretch of it has room "
-                                 "for the ship's half beam")
-        xy, r = self.xy[sel], self.radius[sel] + band
-        return (float((xy[:, 0] - r).min()), float((xy[:, 1] - r).min()),
-                float((xy[:, 0] + r).max()), float((xy[:, 1] + r).max()))
-
-    def legs(self, min_fill: float = 0.2, min_leg: float = 2000.0) -> list[tuple[float, float]]:
-        """Arc ranges (s0, s1) m that split the route where its corridor fills less than
-        ``min_fill`` of its bounding box (a long or winding corridor, where a planner sampling
-        the box would mostly miss it): halved until each leg fills enough or is shorter than
-        ``max(min_leg, 8 corridor radii)`` m."""
-        out: list[tuple[float, float]] = []
-        todo = [(float(self.s[0]), float(self.s[-1]))]
-        while todo:
-            s0, s1 = todo.pop()
-            sel = (self.s >= s0) & (self.s <= s1)
-            r = float(self.radius[sel].mean())
-            x0, y0, x1, y1 = self.window(0.0, s0, s1)
-            fill = (s1 - s0 + 2 * r) * 2 * r / max((x1 - x0) * (y1 - y0), 1e-9)
-            inner = self.s[sel][1:-1]
-            if fill >= min_fill or s1 - s0 < max(min_leg, 8 * r) or len(inner) == 0:
-                out.append((s0, s1))
-                continue
-            mid = float(inner[np.argmin(np.abs(inner - 0.5 * (s0 + s1)))])
-            todo += [(mid, s1), (s0, mid)]
-        return sorted(out)
-
-    def polygon(self) -> Any:
-        """The corridor as a polygon (local m): the union of the discs."""
-        return shapely.union_all(shapely.buffer(shapely.points(self.xy), self.radius,
-                                                quad_segs=8))
 
 
 @dataclass
@@ -352,7 +278,7 @@ def _used_tiles(water: Any, corridor: CorridorDiscs | None, x0: float, y0: float
     m) touch, else those within ``band`` of the water (and of ``region``, where given)."""
     span = TILE * res
     if corridor is not None:
-        boxes = _disc_boxes(corridor.xy, corridor.radius + band)
+        boxes = disc_boxes(corridor.xy, corridor.radius + band)
         used = np.zeros((nty, ntx), bool)
         _, tiles = _box_tiles(boxes, x0, y0, span, ntx, nty)
         used.ravel()[tiles] = True
@@ -419,8 +345,6 @@ def _node_xy(tile_index: np.ndarray, t: int, x0: float, y0: float,
     return np.ascontiguousarray(gx), np.ascontiguousarray(gy)
 
 
-def _disc_boxes(xy: np.ndarray, r: np.ndarray) -> np.ndarray:
-    return np.column_stack([xy[:, 0] - r, xy[:, 1] - r, xy[:, 0] + r, xy[:, 1] + r])
 
 
 def _box_tiles(boxes: np.ndarray, x0: float, y0: float, span: float, ntx: int,
@@ -454,7 +378,7 @@ def _paint(tile_index: np.ndarray, x0: float, y0: float, res: float, cxy: np.nda
     if len(cxy) == 0:
         return depth, best
     span = TILE * res
-    disc, pos = _box_tiles(_disc_boxes(cxy, radius), x0, y0, span, ntx, nty)
+    disc, pos = _box_tiles(disc_boxes(cxy, radius), x0, y0, span, ntx, nty)
     tile = tile_index.ravel()[pos]
     keep = tile >= 0
     disc, pos, tile = disc[keep], pos[keep], tile[keep]
@@ -479,87 +403,12 @@ def _paint(tile_index: np.ndarray, x0: float, y0: float, res: float, cxy: np.nda
     return depth, best
 
 
-@dataclass(frozen=True)
-class AxisDiscs:
-    """Maximal discs of a network's whole medial axis, thinned (see :func:`axis_discs`):
-    centres (n, 2) and radii (m), with an R-tree of their boxes."""
-
-    xy: np.ndarray
-    r: np.ndarray
-    tree: shapely.STRtree
-
-    @classmethod
-    def of(cls, network: RouteNetwork, spacing: float) -> AxisDiscs:
-        """Sample the axis every ``spacing`` m and keep one disc per cell and radius octave."""
-        samples = network.axis.sample(ds=spacing)
-        r = samples.r - network.deviation
-        keep = r > 0
-        xy, r = samples.xy[keep], r[keep]
-        cell = np.maximum(spacing, 2.0 ** np.floor(np.log2(np.maximum(r, 1e-9))) / 8.0)
-        key_xy = np.floor(xy / cell[:, None]).astype(np.int64)
-        octave = np.floor(np.log2(np.maximum(r, 1e-9))).astype(np.int64)
-        keys = np.column_stack([octave, key_xy])
-        order = np.lexsort((-r, *keys.T[::-1]))
-        ks = keys[order]
-        first = np.r_[True, np.any(ks[1:] != ks[:-1], axis=1)]
-        chosen = order[first]
-        xy, r = xy[chosen], r[chosen]
-        return cls(xy, r, shapely.STRtree(shapely.box(*_disc_boxes(xy, r).T)))
 
 
-def _axis_discs(network: RouteNetwork, spacing: float) -> AxisDiscs:
-    return network.indexes.get(AxisDiscs, round(spacing, 6),
-                               lambda: AxisDiscs.of(network, spacing))
 
 
-def axis_discs(network: RouteNetwork, spacing: float,
-                window: tuple[float, float, float, float] | None = None
-                ) -> tuple[np.ndarray, np.ndarray]:
-    """Centres (n, 2) and radii (m) of maximal discs of the whole medial axis (pruned branches
-    included: a corner's discs are real inscribed circles), thinned to one per
-    ``max(spacing, r / 8)`` m cell and per radius octave, and shrunk by the network's
-    simplification tolerance so that they lie in the original water; with ``window``
-    (xmin, ymin, xmax, ymax), only discs that reach into it."""
-    discs = _axis_discs(network, spacing)
-    xy, r = discs.xy, discs.r
-    if window is not None:
-        x0, y0, x1, y1 = window
-        near = ((xy[:, 0] + r >= x0) & (xy[:, 0] - r <= x1) & (xy[:, 1] + r >= y0)
-                & (xy[:, 1] - r <= y1))
-        xy, r = xy[near], r[near]
-    return xy, r
 
 
-def ridge_dwc(network: RouteNetwork, pts: np.ndarray, own: np.ndarray,
-              spacing: float = 2.0, chunk: int = 20_000) -> np.ndarray:
-    """DWC (m) at points in water: the radius of the largest maximal disc of the medial axis
-    (thinned, see :func:`axis_discs`) that contains each point, at least its own clearance
-    ``own`` (m). The search is bounded: an R-tree of the discs' boxes gives each point only
-    the discs whose box holds it."""
-    pts = polyline(pts, "pts", min_points=0)
-    try:
-        out = np.asarray(own, float).reshape(-1).copy()
-    except (TypeError, ValueError):
-        raise ParameterError("own must be the points' clearances in metres") from None
-    if len(out) != len(pts):
-        raise ParameterError(f"own has {len(out)} values for {len(pts)} points")
-    if len(pts) == 0:
-        return out
-    discs = _axis_discs(network, spacing)
-    cxy, cr, tree = discs.xy, discs.r, discs.tree
-    if len(cr) == 0:
-        return out
-    for a in range(0, len(pts), chunk):
-        p = pts[a:a + chunk]
-        who, idx = tree.query(shapely.points(p))
-        if len(who) == 0:
-            continue
-        d2 = (cxy[idx, 0] - p[who, 0]) ** 2 + (cxy[idx, 1] - p[who, 1]) ** 2
-        val = np.where(d2 <= cr[idx] ** 2, cr[idx], 0.0)
-        best = np.zeros(len(p))
-        np.maximum.at(best, who, val)
-        out[a:a + chunk] = np.maximum(out[a:a + chunk], best)
-    return out
 
 
 def _segments_near(segments: np.ndarray, window: tuple[float, float, float, float],

@@ -1,4 +1,4 @@
-"""The GARSA answer, one implementation for :func:`~garsa_ompl.geometric.plan.plan` and
+"""The GARSA answer, one implementation for :func:`~garsa_ompl.geometric.pipeline.plan` and
 :class:`~garsa_ompl.geometric.garsa_planner.GarsaPlanner`: the best-ranked route the ship fits,
 and that route as a polyline whose legs pass the motion checks, or, for a ship with a turning
 radius, as poses joined by the space's curves that pass them."""

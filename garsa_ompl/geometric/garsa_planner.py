@@ -24,10 +24,9 @@ from ..base.validity import xy_reader
 from ..errors import GarsaError, ParameterError
 from ..network.graph import RouteNetwork
 from ..network.routes import Route
-from ..network.spi import DEFAULT_XI_M
-from ..ship import ShipProfile
+from ..ship import DEFAULT_XI_M, ShipProfile
 from .garsa import route_polyline, ship_route
-from .plan import plan
+from .pipeline import plan
 from .simplification import legs_valid, set_xy
 
 

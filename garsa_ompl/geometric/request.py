@@ -3,7 +3,6 @@ and :class:`PlanResult`, with the planners a request may name."""
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass
 from dataclasses import field as dc_field
@@ -12,14 +11,16 @@ from typing import Any
 import numpy as np
 import shapely
 
-from ..base.objectives import DEFAULT_LENGTH_WEIGHT, check_objective
-from ..errors import ParameterError, ResourceError, is_int, is_number, point
+from ..base.registry import DEFAULT_LENGTH_WEIGHT, check_objective
+from ..errors import ParameterError
 from ..evaluation.evaluate import PathMetrics
+from ..field.corridor import CorridorDiscs
 from ..field.lane import check_lane
-from ..field.width_field import CorridorDiscs, WidthField
+from ..field.obstacles import Obstacles
+from ..field.width_field import WidthField
 from ..network.routes import Route
-from ..network.spi import DEFAULT_XI_M, check_xi
-from ..ship import ShipProfile
+from ..ship import DEFAULT_XI_M, KEEP_FRACTION, ShipProfile, check_xi
+from ..validate import is_int, is_number, point
 
 #: Planners that work with a Python objective (each tested) and the GARSA planner itself.
 PLANNERS = ("RRTstar", "InformedRRTstar", "SORRTstar", "BITstar", "AORRTC", "FMT", "RRT",
@@ -33,8 +34,6 @@ REFUSED = {"PRM": "deadlocks with a Python objective", "PRMstar":
            "CForest": _UNBOUND}
 #: Metres per OMPL state coordinate in plan(): states are in km.
 UNIT = 1000.0
-#: Fraction of the clearance the route offers that every state of the path keeps.
-KEEP_FRACTION = 0.8
 #: plan() picks the SPI-best of this many shortest candidate routes (Yen's enumeration is
 #: the cost on charts with many islets).
 PLAN_MAX_ROUTES = 100
@@ -42,7 +41,7 @@ PLAN_MAX_ROUTES = 100
 MAX_SOLVE_S = 600.0
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class PlanResult:
     """A planned path (local m) with the route it refines and the evaluator's scores.
 
@@ -74,6 +73,19 @@ class PlanResult:
     #: with ``lane="starboard"``: the share (0-1) of the path, 2 xi from its ends, on the
     #: starboard half where the route is narrower than 2 xi (NaN: nowhere that narrow)
     starboard_share: float | None = None
+
+    def __repr__(self) -> str:
+        """A short summary, not the arrays: planner, lengths, clearances, time."""
+        m = self.metrics
+        own = ", the route's own line" if self.from_route else ""
+        return (f"PlanResult({self.planner}{own}: path {m.length_m:.0f} m along a "
+                f"{self.route.length:.0f} m route, {len(self.xy)} vertices, min clearance "
+                f"{m.min_clearance_m:.1f} m (offered {self.c_offer:.1f} m, kept "
+                f"{self.required_clearance:.1f} m), {self.legs} leg"
+                f"{'s' if self.legs != 1 else ''}, solved in {self.solve_time_s:.2f} s, "
+                f"{self.vertices} planner vertices)")
+
+    __str__ = __repr__
 
 
 
@@ -130,6 +142,10 @@ class PlanRequest:
     #: go on past the budget until a first exact solution, up to this many termination
     #: checks in all (OMPL planners; the report's plain baseline: what RRT* needs alone)
     until_solved: int | None = None
+    #: obstacles in time (:mod:`garsa_ompl.field.obstacles`) every state and motion keeps the
+    #: ship's own clearance need from; the plan's states carry no clock, so a moving one is
+    #: kept clear of at every time it exists
+    obstacles: Obstacles | None = None
 
     def __post_init__(self) -> None:
         put = object.__setattr__
@@ -190,6 +206,7 @@ class PlanRequest:
         us = self.until_solved
         if us is not None and not (is_int(us) and us > 0):
             raise ParameterError(f"until_solved must be a positive integer, got {us!r}")
+        put(self, "obstacles", Obstacles.of(self.obstacles) or None)
         if not isinstance(self.reverse, bool):
             raise ParameterError(f"reverse must be True or False, got {self.reverse!r}")
         if self.reverse and self.start_heading is None:
@@ -210,32 +227,7 @@ class PlanRequest:
         return self.time_limit
 
 
-#: Field nodes the plain RRT* baseline may use (its field is the window's water, not a
-#: corridor: some 60 bytes a node, 0.25 GB at the limit).
-PLAIN_FIELD_NODES = 4_000_000
 
 
-def plain_baseline(request: PlanRequest, window: Any, res: float,
-                   until_solved: int | None = None) -> PlanRequest:
-    """The plain OMPL RRT* baseline of ``request``: what a user would plan without GARSA
-    (RRT*, OMPL's path length, no corridor, lane, fairways or headings) on the same budget
-    and seed, in the ``window`` polygon (m) with a field of ``res`` m (see
-    :func:`plain_resolution`); ``until_solved``: its budget extends until a first solution,
-    up to that many iterations."""
-    return dataclasses.replace(request, planner="RRTstar", objective="length", corridor=False,
-                               lane="centre", prefer_fairways=False, start_heading=None,
-                               goal_heading=None, reverse=False, window=window,
-                               field_res=float(res), until_solved=until_solved)
 
 
-def plain_resolution(area_m2: float, finest: float, coarsest: float,
-                     nodes: int = PLAIN_FIELD_NODES) -> float:
-    """The finest field resolution (m, at least ``finest``) whose grid over ``area_m2`` m2
-    of water (tiles cost some 30 % beyond it) stays within ``nodes`` nodes; a ResourceError
-    when that is coarser than ``coarsest`` m (what the ends' clearance allows)."""
-    res = max(float(finest), math.sqrt(max(area_m2, 0.0) * 1.3 / nodes))
-    if res > coarsest:
-        raise ResourceError(f"RRT*: within {nodes:.2g} field nodes the window's "
-                            f"{area_m2 / 1e6:.0f} km2 of water needs {res:.1f} m nodes, "
-                            f"coarser than the {coarsest:.1f} m its ends' clearance allows")
-    return res

@@ -17,8 +17,9 @@ import shapely
 from pyproj import CRS
 from shapely.geometry import shape
 
-from ..errors import MapError, ParameterError, is_number, shown
+from ..errors import MapError, ParameterError, shown
 from ..ship import DEFAULT_AIR_MARGIN_M, DEFAULT_UKC_M
+from ..validate import is_number
 from ..water.charts import (
     DEFAULT_BUOY_BUFFER_M,
     DEFAULT_HAZARD_BUFFER_M,

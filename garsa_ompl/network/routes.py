@@ -26,14 +26,16 @@ from typing import Any
 import networkx as nx
 import numpy as np
 
-from ..errors import NoRouteError, ParameterError, is_int, point
+from ..errors import NoRouteError, ParameterError
 from ..polyline import arc_length
+from ..ship import DEFAULT_XI_M, check_xi
+from ..validate import is_int, point
 from ..water.traffic import TrafficRules
 from ..water.waterway import Waterway
 from .attach import Anchor, anchor, attach
 from .graph import Pathway, RouteNetwork
 from .simple_paths import BACKWARD, FORWARD, shortest_simple_paths
-from .spi import DEFAULT_XI_M, check_xi, spi
+from .spi import spi
 
 DEFAULT_MAX_ROUTES = 1000
 #: Islands smaller than this (m2, 1 ha: a rock or wreck cluster under the default 20 m hazard

@@ -6,10 +6,8 @@ import math
 
 import numpy as np
 
-from ..errors import ParameterError, is_number
-
-#: The paper's DWC threshold xi (m): cross-sections narrower than this are penalised.
-DEFAULT_XI_M = 70.0
+from ..errors import ParameterError
+from ..ship import DEFAULT_XI_M, check_xi
 
 
 def narrowness_penalty(width: np.ndarray, xi: float = DEFAULT_XI_M) -> np.ndarray:
@@ -50,11 +48,6 @@ def spi(width: np.ndarray, xi: float = DEFAULT_XI_M) -> float:
     if pen == 0.0:
         return math.inf
     return float(w.mean()) / pen
-
-
-def check_xi(xi: float) -> None:
-    if not (is_number(xi) and xi > 0 and math.isfinite(xi)):
-        raise ParameterError(f"xi must be a positive number of metres, got {xi}")
 
 
 def spi_text(value: float) -> str:

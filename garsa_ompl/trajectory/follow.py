@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import polyline
-from ..field.width_field import ridge_dwc
+from ..field.axis import ridge_dwc
 from ..network.graph import RouteNetwork
-from ..network.spi import DEFAULT_XI_M
 from ..polyline import arc_length, resample
-from ..ship import ShipProfile
+from ..ship import DEFAULT_XI_M, ShipProfile
+from ..validate import polyline
 from .ruckig_profile import TimedTrajectory, time_parameterise
 from .smoothing import SmoothPath, smooth_path
 

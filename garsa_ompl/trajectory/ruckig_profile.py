@@ -30,8 +30,7 @@ import numpy as np
 from ruckig import InputParameter, Result, Ruckig, Trajectory
 
 from ..errors import ParameterError, ResourceError, TrajectoryError
-from ..network.spi import DEFAULT_XI_M
-from ..ship import ShipProfile
+from ..ship import DEFAULT_XI_M, ShipProfile
 from .smoothing import SmoothPath
 from .squat import squat_speed_limit
 

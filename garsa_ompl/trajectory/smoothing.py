@@ -14,8 +14,8 @@ import numpy as np
 import shapely
 from scipy.interpolate import splev, splprep
 
-from ..errors import polyline
 from ..polyline import arc_length, resample
+from ..validate import polyline
 from ..water.waterway import Waterway
 
 

@@ -19,7 +19,7 @@ import shapely
 from ..field.width_field import WidthField
 from ..polyline import arc_length, resample
 from ..ship import ShipProfile
-from .ruckig_profile import TimedTrajectory, check_samples
+from ..trajectory.ruckig_profile import TimedTrajectory, check_samples
 
 #: seconds to reach the full turn rate from rest (the turn-rate acceleration is r_max / this)
 TURN_RATE_RISE_S = 10.0

@@ -26,7 +26,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
 from ..errors import NoRouteError, ParameterError, PointError, ResourceError
-from ..field.width_field import axis_discs
+from ..field.axis import axis_discs
 from ..network.graph import RouteNetwork
 from ..water.waterway import Waterway
 
