@@ -48,16 +48,15 @@ import numpy as np
 import shapely
 
 from garsa_ompl import NoRouteError, ResourceError, Waterway, build_network
+from garsa_ompl.baselines import dwa_follow, plain_resolution
 from garsa_ompl.baselines.grid_astar import Window, astar, bounded_astar, rasterise
 from garsa_ompl.evaluation.evaluate import evaluate_path
 from garsa_ompl.field.width_field import WidthField
 from garsa_ompl.geometric import PlanRequest, plan, plan_request
-from garsa_ompl.baselines import plain_resolution
 from garsa_ompl.geometric.garsa import route_headings
 from garsa_ompl.io import read_geojson
 from garsa_ompl.ship import ShipProfile
 from garsa_ompl.trajectory import follow_path, verify
-from garsa_ompl.baselines import dwa_follow
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT = ROOT / "benchmarks" / "results"

@@ -30,12 +30,11 @@ from garsa_ompl.base import (
     DynamicWidthObjective,
     bounded,
 )
-from garsa_ompl.field.width_field import WidthField
 from garsa_ompl.field.corridor import CORRIDOR_CAP_XI, CorridorDiscs
+from garsa_ompl.field.width_field import WidthField
 from garsa_ompl.geometric import BestCosts, GarsaPlanner
 from garsa_ompl.io import read_geojson
-from garsa_ompl.ship import DEFAULT_XI_M
-from garsa_ompl.ship import ShipProfile
+from garsa_ompl.ship import DEFAULT_XI_M, ShipProfile
 
 OUT = Path(__file__).resolve().parent / "results"
 

@@ -97,6 +97,14 @@ class ShipProfile:
         return 0.5 * width
 
 
+@dataclass(frozen=True)
+class ShipClass:
+    """One class of a fleet: its name and its ship (metres, m/s)."""
+
+    name: str
+    ship: ShipProfile
+
+
 def check_xi(xi: float) -> None:
     """A ParameterError unless ``xi`` is a positive, finite number of metres."""
     if not (is_number(xi) and xi > 0 and math.isfinite(xi)):

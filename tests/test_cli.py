@@ -141,9 +141,9 @@ def test_nothing_half_written_on_failure(tmp_path):
 
 
 def test_negative_coordinates_need_no_equals_sign():
-    from garsa_ompl.app.cli import _join_negative_points
+    from garsa_ompl.app.cli import join_negative_points
 
-    assert _join_negative_points(["assess", "--start", "-122.4,47.2", "--goal", "-1,-2"]) == [
+    assert join_negative_points(["assess", "--start", "-122.4,47.2", "--goal", "-1,-2"]) == [
         "assess", "--start=-122.4,47.2", "--goal=-1,-2"]
 
 

@@ -144,8 +144,8 @@ def test_tiles_exist_only_round_the_corridor(harbour_net):
     """A corridor field stores the tiles its discs touch, not the window: off them the
     field is off the grid (invalid), and the stored nodes are far fewer than the window's."""
     from garsa_ompl import assess
-    from garsa_ompl.field.width_field import TILE
     from garsa_ompl.field.corridor import CorridorDiscs
+    from garsa_ompl.field.width_field import TILE
 
     ww = harbour_net.waterway
     s, g = ww.to_local(np.array([ww.default_start, ww.default_goal]))

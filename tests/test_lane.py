@@ -120,9 +120,9 @@ def test_objective_prefers_the_starboard_half(channel):
     from ompl import base as ob
 
     from garsa_ompl.base import bounded, make_objective
+    from garsa_ompl.field.corridor import CorridorDiscs
     from garsa_ompl.field.lane import starboard_clearance
     from garsa_ompl.field.width_field import WidthField
-    from garsa_ompl.field.corridor import CorridorDiscs
     from garsa_ompl.network.routes import assess
 
     ww, net = channel

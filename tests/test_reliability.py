@@ -15,7 +15,7 @@ from shapely.geometry import box, mapping
 pytest.importorskip("ompl", reason="needs the 'plan' extra (ompl)")
 
 from garsa_ompl import ParameterError, Waterway, build_network, bundled_map
-from garsa_ompl.app import cli as cli_module
+from garsa_ompl.app import commands as commands_module
 from garsa_ompl.app.cli import main
 from garsa_ompl.geometric import plan
 from garsa_ompl.io import read_geojson
@@ -63,7 +63,7 @@ def test_a_failed_multi_output_run_leaves_earlier_outputs_untouched(capsys, tmp_
     def full_disk(path, *args, **kwargs):
         raise OSError(28, "No space left on device", str(path))
 
-    monkeypatch.setattr(cli_module, "write_gpx", full_disk)
+    monkeypatch.setattr(commands_module, "write_gpx", full_disk)
     gpx = tmp_path / "r.gpx"
     assert main(["assess", "--json", str(prev), "--gpx", str(gpx)]) == 2
     err = _one_line(capsys)
@@ -77,7 +77,7 @@ def test_ctrl_c_prints_one_line_exits_130_and_writes_nothing(capsys, tmp_path, m
         raise KeyboardInterrupt
 
     out = tmp_path / "a.json"
-    monkeypatch.setattr(cli_module, "assess", interrupted)
+    monkeypatch.setattr(commands_module, "assess", interrupted)
     assert main(["assess", "--json", str(out)]) == 130
     assert _one_line(capsys) == "garsa-ompl: interrupted"
     assert list(tmp_path.iterdir()) == []
@@ -223,8 +223,8 @@ def test_wrong_types_raise_the_projects_errors(harbour, harbour_net, harbour_poi
     TypeError/AttributeError/numpy error."""
     from garsa_ompl import GarsaError, assess, medial_axis, spi
     from garsa_ompl.evaluation.evaluate import evaluate_path
-    from garsa_ompl.field.width_field import WidthField
     from garsa_ompl.field.axis import ridge_dwc
+    from garsa_ompl.field.width_field import WidthField
     from garsa_ompl.io import read_map
     from garsa_ompl.ship import ShipProfile
     from garsa_ompl.trajectory import follow_path, smooth_path

@@ -58,9 +58,9 @@ def test_a_tiny_trajectory_step_is_one_line_before_any_allocation(capsys, tmp_pa
 def test_dwa_decides_at_its_own_period_whatever_the_sample_step(harbour_net, harbour):
     """Item 6: the DWA's time grew as 1/dt^2; it now decides every 0.5 s at least and a
     finer --dt only samples the same trajectory more densely."""
+    from garsa_ompl.baselines import dwa_follow
     from garsa_ompl.field.width_field import WidthField
     from garsa_ompl.ship import ShipProfile
-    from garsa_ompl.baselines import dwa_follow
 
     s, g = harbour.to_local(np.array([harbour.default_start, harbour.default_goal]))
     route = np.array([s, (s + g) / 2 + (0.0, 40.0), g])

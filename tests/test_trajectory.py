@@ -13,12 +13,12 @@ pytest.importorskip("ompl", reason="needs the 'plan' extra (ompl)")
 pytest.importorskip("ruckig", reason="needs the 'plan' extra (ruckig)")
 
 from garsa_ompl import Waterway, build_network
-from garsa_ompl.field.width_field import WidthField
+from garsa_ompl.baselines import dwa_follow
 from garsa_ompl.field.axis import ridge_dwc
+from garsa_ompl.field.width_field import WidthField
 from garsa_ompl.geometric import plan
 from garsa_ompl.ship import ShipProfile
 from garsa_ompl.trajectory import smooth_path, speed_limit, time_parameterise, verify
-from garsa_ompl.baselines import dwa_follow
 
 SHIP = ShipProfile()
 

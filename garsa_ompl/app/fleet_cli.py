@@ -26,16 +26,10 @@ from ..errors import ParameterError
 from ..fleet.study import StudyMap, TaskResult, make_tasks, run_study
 from ..io import read_map, write_json, write_text
 from ..io.atomic import output_folder
-from ..io.fleet import (
-    Place,
-    ShipClass,
-    chart_coverage,
-    chart_places,
-    read_fleet,
-    read_places,
-    write_access_csv,
-)
+from ..io.fleet import chart_coverage, chart_places, read_fleet, read_places, write_access_csv
 from ..io.s57 import is_s57
+from ..ship import ShipClass
+from ..water.places import Place
 from .fleet_page import fleet_page
 
 #: Ship options a study refuses on its command line (map options every command has): each

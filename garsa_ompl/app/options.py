@@ -10,38 +10,11 @@ are refused too, so nobody believes a check was made that was not.
 from __future__ import annotations
 
 import argparse
-import math
 import re
-from dataclasses import dataclass
 from typing import Any
 
 from ..errors import ParameterError, shown
-
-
-@dataclass(frozen=True)
-class Range:
-    """Allowed values ``lo..hi`` (``lo`` itself excluded where ``above``), in ``unit``."""
-
-    lo: float
-    hi: float
-    unit: str = ""
-    above: bool = False
-    integer: bool = False
-
-    def text(self) -> str:
-        unit = f" {self.unit}" if self.unit else ""
-        lo, hi = (f"{int(v):d}" if self.integer else f"{v:g}" for v in (self.lo, self.hi))
-        if self.above:
-            return f"more than {lo} and at most {hi}{unit}"
-        return f"from {lo} to {hi}{unit}"
-
-    def holds(self, value: float) -> bool:
-        if not math.isfinite(value):
-            return False
-        if self.integer and value != int(value):
-            return False
-        return (value > self.lo if self.above else value >= self.lo) and value <= self.hi
-
+from ..validate import Range
 
 #: Every numeric option's range, by its argparse name.
 RANGES: dict[str, Range] = {
@@ -64,14 +37,21 @@ RANGES: dict[str, Range] = {
     "xi": Range(0.0, 10_000.0, "m", above=True),
     "max_routes": Range(1, 100_000, integer=True),
     "speed": Range(0.0, 50.0, "kn", above=True),
-    "time": Range(0.0, 600.0, "s", above=True),
-    "iterations": Range(1, 100_000_000, integer=True),
-    "seed": Range(0, 2**32 - 1, integer=True),
-    "keep": Range(0.0, 0.99),
     "dt": Range(0.01, 3600.0, "s"),
     "turning_radius": Range(1.0, 10_000.0, "m"),
     "workers": Range(1, 1024, integer=True),
 }
+
+
+def _request_ranges() -> dict[str, Range]:
+    """The ranges the plan's request declares on its options (``--time``, ``--seed``, ...)."""
+    from ..geometric.request import request_options
+
+    return {dest: opt.range for dest, (_, opt) in request_options().items()
+            if opt.range is not None}
+
+
+RANGES.update(_request_ranges())
 
 #: Options that mean something on S-57 charts only, with their defaults.
 CHART_ONLY = {"draft": None, "ukc": None, "air_draft": None, "air_margin": None, "tide": 0.0,

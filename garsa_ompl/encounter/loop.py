@@ -85,7 +85,8 @@ def plan_in_time(network: RouteNetwork, request: PlanRequest,
     taken = list(Obstacles.of(request.obstacles))
     need = request.ship.min_clearance
     for rounds in range(1, int(max_rounds) + 1):
-        res = replan(network, dataclasses.replace(request, obstacles=tuple(taken) or None))
+        with_taken = dataclasses.replace(request, obstacles=Obstacles(tuple(taken)) or None)
+        res = replan(network, with_taken)
         _, traj = follow_path(network, res.xy, request.ship, xi=request.xi, dt=dt)
         met = conflicts(traj, pending, need)
         if not met:

@@ -20,11 +20,12 @@ import numpy as np
 import shapely
 
 from ..errors import NoRouteError, PointError
-from ..io.fleet import Place, ShipClass
 from ..io.records import overhead_clearance, route_record
 from ..network.attach import anchor, off_water
 from ..network.graph import RouteNetwork
 from ..network.routes import Route, assess, route_limit
+from ..ship import ShipClass
+from ..water.places import Place
 from ..water.waterway import Waterway
 
 #: A row's route line is the route simplified by this (m): a study's results stay small

@@ -29,9 +29,9 @@ import shapely
 
 from ..errors import GarsaError, NoWaterError, ParameterError, ResourceError
 from ..io import read_map
-from ..io.fleet import Place, ShipClass
 from ..network.graph import build_network
-from ..ship import DEFAULT_XI_M
+from ..ship import DEFAULT_XI_M, ShipClass
+from ..water.places import Place
 from .access import AccessRow, access_rows
 
 #: A task's memory: a base (the interpreter, numpy, shapely, GDAL) and a multiple of its chart

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
 
@@ -24,9 +25,11 @@ from ..base.validity import xy_reader
 from ..errors import GarsaError, ParameterError
 from ..network.graph import RouteNetwork
 from ..network.routes import Route
-from ..ship import DEFAULT_XI_M, ShipProfile
+from ..ship import DEFAULT_XI_M, ShipProfile, offered_clearance, required_clearance
+from .corridor_field import plan_field, plan_resolution
 from .garsa import route_polyline, ship_route
-from .pipeline import plan
+from .request import UNIT, check_planner
+from .setup import PlanningSetup, ompl_log_level, state_space
 from .simplification import legs_valid, set_xy
 
 
@@ -35,11 +38,13 @@ class GarsaPlanner(ob.Planner):
     in units of ``unit`` metres, RealVector(2)). ``ship`` decides which routes fit (min DWC
     at least its ``min_clearance``); ``xi`` (m) is the SPI's threshold.
 
-    With ``refine`` (an OMPL planner's name, e.g. ``"RRTstar"``) the route is refined by
-    :func:`~garsa_ompl.geometric.plan` inside its corridor for ``refine_time`` s (the
+    With ``refine`` (an OMPL planner's name, e.g. ``"RRTstar"``) the route is refined by that
+    planner inside its corridor for ``refine_time`` s, set up as a plan sets up a leg (the
+    corridor's field, the DWC objective, :class:`~garsa_ompl.geometric.PlanningSetup`; the
     termination condition OMPL passes cannot be read for a time, so the budget is set here),
     and the refined path is returned where every leg passes this planner's own motion checks,
-    the route otherwise: "GARSA + RRT*" as one planner in a Benchmark.
+    the route otherwise: "GARSA + RRT*" as one planner in a Benchmark. The planner is a leaf:
+    it calls the building blocks of a plan, never the whole of :func:`plan`.
     """
 
     def __init__(self, si: Any, network: RouteNetwork, ship: ShipProfile | None = None,
@@ -86,13 +91,11 @@ class GarsaPlanner(ob.Planner):
             return ob.PlannerStatus(ob.PlannerStatus.INFEASIBLE)
         if self.refine is not None:
             try:
-                refined = plan(self.network, (sx * u, sy * u), (gx * u, gy * u),
-                               ship=self.ship, planner=self.refine, xi=self.xi,
-                               time_limit=self.refine_time).xy / u
+                refined = self._refined(self.route, (sx * u, sy * u), (gx * u, gy * u))
             except GarsaError:
                 refined = None
-            if refined is not None and legs_valid(si, refined):
-                xy = refined
+            if refined is not None and legs_valid(si, refined / u):
+                xy = refined / u
         path = og.PathGeometric(si)
         scratch = si.allocState()  # Python owns it (never si.freeState it: a double free)
         for x, y in xy:
@@ -103,6 +106,36 @@ class GarsaPlanner(ob.Planner):
         self.best_cost = None if objective is None else float(path.cost(objective).value())
         pdef.addSolutionPath(path, False, 0.0, self.getName())
         return ob.PlannerStatus(ob.PlannerStatus.EXACT_SOLUTION)
+
+
+    def _refined(self, route: Route, start: tuple[float, float],
+                 goal: tuple[float, float]) -> np.ndarray | None:
+        """The route refined by the OMPL planner ``refine`` for ``refine_time`` s in its own
+        corridor (local m), with the DWC objective, as a plan sets it up (the corridor's
+        field, the clearance the route offers, :class:`PlanningSetup`); None where it finds
+        no path."""
+        ww, ship, xi = self.network.waterway, self.ship, self.xi
+        c_start, c_goal = (float(ww.clearance(*p)) for p in (start, goal))
+        offer = offered_clearance(xi, route.min_dwc, c_start, c_goal)
+        need = required_clearance(ship, offer)
+        res = plan_resolution(offer, min(c_start, c_goal) - need)
+        field, _ = plan_field(self.network, route, ship, xi, res, True, False, offer, need)
+        space = state_space(unit=UNIT)
+        with ompl_log_level(), PlanningSetup(space, field, need, corridor=True,
+                                             unit=UNIT) as setup:
+            setup.set_objective("dwc", xi=xi)
+            pdef = setup.problem(start, goal)
+            planner = getattr(og, check_planner(self.refine))(setup.si)
+            planner.setProblemDefinition(pdef)
+            planner.setup()
+            planner.solve(ob.timedPlannerTerminationCondition(self.refine_time))
+            if not pdef.hasExactSolution():
+                return None
+            path = pdef.getSolutionPath()
+            xy = np.array([(path.getState(i)[0], path.getState(i)[1])
+                           for i in range(path.getStateCount())]) * UNIT
+            del planner, path, pdef
+        return xy
 
 
 #: The run property OMPL's Benchmark and Planner Arena read a run's best cost from.

@@ -36,15 +36,14 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import ParameterError, PlanningError, PointError, ResourceError
+from ..errors import ParameterError, PlanningError, PointError
 from ..evaluation.evaluate import evaluate_path
-from ..field.corridor import CORRIDOR_CAP_XI, CorridorDiscs
 from ..field.lane import starboard_line, starboard_offer, starboard_share
-from ..field.width_field import RES_MAX, RES_MIN, WidthField
 from ..network.graph import RouteNetwork
 from ..network.routes import Route
 from ..polyline import densify, point_at
 from ..ship import ShipProfile, offered_clearance, required_clearance
+from .corridor_field import plan_field, plan_resolution
 from .diagnosis import _cannot_turn, _too_tight
 from .garsa import (
     route_headings,
@@ -114,54 +113,12 @@ def plan_request(network: RouteNetwork, request: PlanRequest) -> PlanResult:
     return out
 
 
-def plan_resolution(c_offer: float, spare: float) -> float:
-    """Field resolution (m) for a plan: a tenth of the clearance the route offers, and at most
-    half the ``spare`` clearance (m) start and goal have beyond the required one, within
-    [RES_MIN, RES_MAX]."""
-    return float(np.clip(min(c_offer / 10.0, max(spare, 0.0) / 2.0), RES_MIN, RES_MAX))
 
 
-#: Clearance (in field resolutions, beyond xi or the required clearance) the plan's field
-#: saturates at: the objective and the checks are flat beyond it.
-SATURATION_CELLS = 40
 
 
-def _corridor_cap(xi: float, ship: ShipProfile) -> float:
-    """The corridor discs' radius cap (m): CORRIDOR_CAP_XI times xi, and never less than
-    twice the ship's own clearance need (a tiny xi would leave the ship no corridor)."""
-    return max(CORRIDOR_CAP_XI * xi, 2.0 * ship.min_clearance)
 
 
-def _plan_field(network: RouteNetwork, route: Route, ship: ShipProfile, xi: float, res: float,
-                use_corridor: bool, fixed: bool, c_offer: float, required: float,
-                window: Any = None) -> tuple[WidthField, CorridorDiscs | None]:
-    """The width field of a plan: the route's corridor (or the whole waterway); a grid over
-    the node limit is retried at coarser resolutions while the resolution stays within a
-    quarter of the clearance the route offers (and RES_MAX), then refused; without the
-    corridor, only its tiles meeting the ``window`` polygon (m) are stored."""
-    limit = res if fixed else max(res, min(RES_MAX, c_offer / 4.0))
-    # the discs sit on the route's vertices: long straight stretches (a start's or goal's
-    # attachment to the ridge) get vertices every ds (as the ridge has), their exact
-    # clearance capping the widths interpolated along them, so the corridor has no gaps
-    xy, s = densify(route.xy, max(RES_MIN, network.ds))
-    width = np.interp(s, route.s, route.width)
-    own = network.waterway.clearance(xy[:, 0], xy[:, 1]) if use_corridor else None
-    while True:
-        discs = None
-        saturation = max(xi, required) + SATURATION_CELLS * res
-        try:
-            if use_corridor:
-                discs = CorridorDiscs.of_route(xy, width, 0.5 * ship.beam,
-                                               _corridor_cap(xi, ship), res,
-                                               clearance=own)
-                return WidthField.from_network(network, res=res, corridor=discs,
-                                               saturation=saturation), discs
-            return WidthField.from_network(network, res=res, region=window,
-                                           saturation=saturation), None
-        except ResourceError:
-            if res * 1.5 > limit:
-                raise
-            res *= 1.5
 
 
 def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
@@ -187,7 +144,7 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
                 f"{name} is too close to the shore for this ship: clearance {c:.1f} m (the "
                 f"water's edge there: {why}), it needs {required:.1f} m (+{res:.1f} m field "
                 "tolerance)")
-    field, discs = _plan_field(network, route, ship, xi, float(res), request.corridor,
+    field, discs = plan_field(network, route, ship, xi, float(res), request.corridor,
                                request.field_res is not None, c_offer, required,
                                request.window)
     timings["field"] = clock() - t0

@@ -3,6 +3,7 @@ and :class:`PlanResult`, with the planners a request may name."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from dataclasses import field as dc_field
@@ -15,12 +16,12 @@ from ..base.registry import DEFAULT_LENGTH_WEIGHT, check_objective
 from ..errors import ParameterError
 from ..evaluation.evaluate import PathMetrics
 from ..field.corridor import CorridorDiscs
-from ..field.lane import check_lane
+from ..field.lane import LANES, check_lane
 from ..field.obstacles import Obstacles
 from ..field.width_field import WidthField
 from ..network.routes import Route
 from ..ship import DEFAULT_XI_M, KEEP_FRACTION, ShipProfile, check_xi
-from ..validate import is_int, is_number, point
+from ..validate import Range, is_int, is_number, option, point
 
 #: Planners that work with a Python objective (each tested) and the GARSA planner itself.
 PLANNERS = ("RRTstar", "InformedRRTstar", "SORRTstar", "BITstar", "AORRTC", "FMT", "RRT",
@@ -118,22 +119,42 @@ class PlanRequest:
     start: tuple[float, float]
     goal: tuple[float, float]
     ship: ShipProfile = dc_field(default_factory=ShipProfile)
-    planner: str = "RRTstar"
-    time_limit: float | None = None
-    iterations: int | None = None
-    seed: int | None = None
+    planner: str = dc_field(default="RRTstar", metadata=option(
+        "--planner", "OMPL planner, or GARSA (the route itself): {planners} (default "
+        "{default_planner})"))
+    time_limit: float | None = dc_field(default=None, metadata=option(
+        "--time", "planning time (s, default 1; with --iterations, whichever ends first)",
+        type=float, range=Range(0.0, MAX_SOLVE_S, "s", above=True)))
+    iterations: int | None = dc_field(default=None, metadata=option(
+        "--iterations", "planner iterations (reproducible with --seed; bounded by --time "
+        "too, 600 s when --time is not given)", type=int,
+        range=Range(1, 100_000_000, integer=True)))
+    seed: int | None = dc_field(default=None, metadata=option(
+        "--seed", "OMPL random seed", type=int, range=Range(0, 2**32 - 1, integer=True)))
     xi: float = DEFAULT_XI_M
-    corridor: bool = True
+    corridor: bool = dc_field(default=True, metadata=option(
+        "--no-corridor", "plan in the whole waterway", action="store_false"))
     length_weight: float = DEFAULT_LENGTH_WEIGHT
     field_res: float | None = None
     simplify: bool = True
-    objective: str = "dwc"
+    objective: str = dc_field(default="dwc", metadata=option(
+        "--objective", "optimisation objective: dwc (clearance and DWC, default) or length "
+        "(OMPL's path length, the plain baseline; with --no-corridor), or one registered with "
+        "base.register_objective", choices=("{objectives}",)))
     start_heading: float | None = None
     goal_heading: float | None = None
-    keep: float = KEEP_FRACTION
-    prefer_fairways: bool = False
-    lane: str = "centre"
-    reverse: bool = False
+    keep: float = dc_field(default=KEEP_FRACTION, metadata=option(
+        "--keep", "fraction of the clearance the route offers that every point of the path "
+        "keeps (default {keep})", type=float, range=Range(0.0, 0.99)))
+    prefer_fairways: bool = dc_field(default=False, metadata=option(
+        "--prefer-fairways", "ENC: water in fairways and along recommended tracks costs less "
+        "(the planner leans towards them)", action="store_true"))
+    lane: str = dc_field(default="centre", metadata=option(
+        "--lane", "centre (the paper's, default) or starboard: keep to the starboard half "
+        "where the channel is narrower than 2 xi (COLREG Rule 9)", choices=LANES))
+    reverse: bool = dc_field(default=False, metadata=option(
+        "--reverse", "with headings: Reeds-Shepp curves, astern allowed (berthing); off by "
+        "default", action="store_true"))
     #: plan a long corridor in legs (off: in one piece)
     split: bool = True
     #: without the corridor: the polygon (m, shapely) the field and the states keep to
@@ -227,7 +248,12 @@ class PlanRequest:
         return self.time_limit
 
 
-
-
-
-
+def request_options() -> dict[str, tuple[str, Any]]:
+    """The request's command-line options: argparse name -> (field name, its
+    :class:`~garsa_ompl.validate.Option`), in the fields' order."""
+    out = {}
+    for f in dataclasses.fields(PlanRequest):
+        opt = f.metadata.get("option")
+        if opt is not None:
+            out[opt.dest] = (f.name, opt)
+    return out

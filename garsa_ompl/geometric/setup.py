@@ -119,10 +119,10 @@ class PlanningSetup:
                                         length_weight=length_weight, unit=self.unit, **extra)
         return self.objective
 
-    def problem(self, start: tuple[float, float], goal: tuple[float, float],
+    def problem(self, start: Any, goal: Any,
                 start_yaw: float | None = None, goal_yaw: float | None = None,
                 threshold: float = 1e-9) -> Any:
-        """A problem definition from ``start`` to ``goal`` (local m; with headings, yaws in
+        """A problem definition from ``start`` to ``goal`` ((x, y) local m; with headings, yaws in
         rad counter-clockwise from +x) with this set-up's objective, where one is set."""
         u, space = self.unit, self.space
         s_state, g_state = space.allocState(), space.allocState()

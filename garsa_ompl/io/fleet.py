@@ -14,16 +14,15 @@ import csv
 import io
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import shapely
-from pyproj import CRS, Transformer
+from pyproj import CRS
 
 from ..errors import MapError, ParameterError, shown
-from ..ship import ShipProfile
+from ..ship import ShipClass, ShipProfile
+from ..water.places import Place, charted_places
 from .atomic import write_text
 from .readers import _geojson_crs, _geojson_features, parse_json
 from .s57 import find_cells, path_list, read_class, read_layer
@@ -40,33 +39,6 @@ PLACE_CLASSES = ("HRBFAC", "BERTHS", "ACHARE", "ACHBRT")
 ACCESS_COLUMNS = ("ship", "origin", "destination", "reachable", "spi", "min_dwc_m",
                   "mean_dwc_m", "length_m", "min_depth_m", "lowest_overhead_m", "limit",
                   "limit_lon", "limit_lat", "route_rank")
-
-
-@dataclass(frozen=True)
-class ShipClass:
-    """One class of a fleet: its name and its ship (metres, m/s)."""
-
-    name: str
-    ship: ShipProfile
-
-
-@dataclass(frozen=True)
-class Place:
-    """A named place: ``xy`` in ``crs`` (lon/lat for RFC 7946 GeoJSON and for charts);
-    ``source`` says where it came from (a file, or a chart's object class)."""
-
-    name: str
-    xy: tuple[float, float]
-    crs: str = "EPSG:4326"
-    source: str = ""
-
-    def in_crs(self, crs: Any) -> tuple[float, float]:
-        """The place's x, y in ``crs`` (a pyproj CRS or anything it reads)."""
-        src, dst = CRS.from_user_input(self.crs), CRS.from_user_input(crs)
-        if src.equals(dst, ignore_axis_order=True):
-            return self.xy
-        x, y = Transformer.from_crs(src, dst, always_xy=True).transform(*self.xy)
-        return float(x), float(y)
 
 
 def _read(path: str | Path, what: str) -> str:
@@ -241,50 +213,13 @@ def chart_places(paths: str | Path | Sequence[str | Path]) -> list[Place]:
                     continue
                 if objnam.strip():
                     found.append((objnam.strip(), cls, geom))
-    areas = np.asarray(depth, dtype=object)
-    mins = np.asarray(depth_min, dtype=float)
-    wet = shapely.union_all(areas[mins > 0]) if (mins > 0).any() else None  # not drying
-    tree = shapely.STRtree(areas) if len(areas) else None
-    places: list[Place] = []
-    taken: set[str] = set()
-    for name, cls, geom in found:
-        point = _place_point(geom, areas, mins, wet, tree)
-        label, k = name, 1
-        while label in taken:  # the same name twice: its class, then a number
-            k += 1
-            label = f"{name} ({cls})" if k == 2 else f"{name} ({cls} {k - 1})"
-        taken.add(label)
-        places.append(Place(label, (float(point.x), float(point.y)), "EPSG:4326",
-                            f"{cls} of the chart"))
+    places = charted_places(found, depth, depth_min)
     if len(places) < 2:
         raise ParameterError("--places chart: the cells name "
                              f"{len(places)} harbour facilities, berths or anchorages "
                              f"({', '.join(PLACE_CLASSES)}); a study needs two or more: give a "
                              "places file")
     return places
-
-
-def _place_point(geom: Any, areas: np.ndarray, mins: np.ndarray, wet: Any,
-                 tree: Any) -> Any:
-    """Where a charted place is sailed to (lon/lat): in an area (an anchorage), a point of
-    its deepest charted part; a point or line (a facility, a berth) where it lies in water
-    that does not dry, else the nearest such water, 2 m in."""
-    if geom.geom_type in ("Polygon", "MultiPolygon") and tree is not None:
-        best = None
-        for k in tree.query(geom, predicate="intersects"):
-            part = shapely.intersection(geom, areas[k])
-            if part.area > 0 and (best is None or mins[k] > best[0]):
-                best = (mins[k], part)
-        if best is not None:
-            return best[1].representative_point()
-    point = geom.representative_point() if geom.geom_type != "Point" else geom
-    if wet is None or wet.covers(point):
-        return point
-    near = shapely.shortest_line(point, wet)
-    a, b = np.asarray(near.coords[0]), np.asarray(near.coords[1])
-    step = b - a
-    n = float(np.hypot(*step)) or 1.0
-    return shapely.Point(b + step / n * 2e-5)  # ~2 m into the water
 
 
 def chart_coverage(paths: str | Path | Sequence[str | Path]) -> Any:
