@@ -9,8 +9,8 @@ import pytest
 import shapely
 from shapely.geometry import LineString, Polygon, box, mapping
 
-from garsa_ompl import GeometryError, MapError, ParameterError, Waterway, bundled_map
-from garsa_ompl.io import read_geojson
+from garsa_ompl import GeometryError, MapError, ParameterError, Waterway, bundled_map, read_geojson
+from garsa_ompl.app.cli import main
 
 
 def _write(tmp_path, doc, name="map.geojson"):
@@ -133,3 +133,30 @@ def test_bundled_map_is_found():
     assert bundled_map().name == "harbour.geojson"
     with pytest.raises(MapError):
         bundled_map("no-such-map.geojson")
+
+
+def test_another_geographic_datum_is_transformed_not_relabelled(capsys, tmp_path):
+    """Item 10: EPSG:4267 (NAD27) was read as WGS84: outputs about 100 m off at Tacoma."""
+    from pyproj import Transformer
+
+    ring = box(-122.47, 47.27, -122.40, 47.31)
+    doc = {"type": "FeatureCollection",
+           "crs": {"type": "name", "properties": {"name": "EPSG:4267"}},
+           "features": [{"type": "Feature", "properties": {}, "geometry": mapping(ring)}]}
+    path = tmp_path / "nad27.geojson"
+    path.write_text(json.dumps(doc))
+    ww = read_geojson(path)
+    assert ww.epsg == "EPSG:4267"
+    corner = np.array([[-122.47, 47.27]])
+    wgs = np.column_stack(Transformer.from_crs(4267, 4326, always_xy=True).transform(
+        *corner.T))
+    from garsa_ompl.water.waterway import to_lonlat
+
+    ours = to_lonlat(ww, ww.to_local(corner))
+    assert np.allclose(ours, wgs, atol=1e-7)
+    shift = np.hypot((wgs[0, 0] - corner[0, 0]) * 75_000, (wgs[0, 1] - corner[0, 1]) * 111_000)
+    assert shift > 50.0  # the datum shift is there (about 94 m)
+    gpx = tmp_path / "r.gpx"
+    assert main(["assess", str(path), "--start", "-122.46,47.28", "--goal", "-122.41,47.30",
+                 "--gpx", str(gpx)]) == 0
+    assert "(EPSG:4267)" in capsys.readouterr().out

@@ -18,8 +18,7 @@ from shapely.geometry import LineString, Point, Polygon, box
 from garsa_ompl import GeometryError, NoRouteError, assess, build_network
 from garsa_ompl.app.cli import main
 from garsa_ompl.water.charts import CellLayers, ChartRules, chart_water
-
-from .conftest import SHARED_DATA
+from tests.conftest import SHARED_DATA
 
 pyogrio = pytest.importorskip("pyogrio")
 

@@ -3,19 +3,18 @@
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 
 import numpy as np
 import pytest
 
-pytest.importorskip("ompl")
-
-from ompl import base as ob
-
-from garsa_ompl import PlanRequest, ShipProfile, plan
+from garsa_ompl import ParameterError, PlanRequest, ShipProfile, plan
 from garsa_ompl.app.cli import main
-from garsa_ompl.base import objective_names, register_objective, unregister_objective  # noqa: E501
-from garsa_ompl.errors import ParameterError
+from garsa_ompl.base import objective_names, register_objective, unregister_objective
+
+pytest.importorskip("ompl", reason="needs the 'plan' extra (ompl)")
+from ompl import base as ob
 
 
 def _ends(ww):
@@ -71,7 +70,8 @@ def test_cli_objective_and_pianc_xi(capsys, tmp_path):
     out = tmp_path / "p.json"
     assert main(["plan", "--objective", "length", "--no-corridor", "--iterations", "1500",
                  "--seed", "2", "--json", str(out)]) == 0
-    assert out.stat().st_size > 0
+    doc = json.loads(out.read_text())
+    assert doc["path"]["planner"] == "RRTstar" and len(doc["path"]["geometry"]) >= 2
     capsys.readouterr()
     assert main(["assess", "--xi", "pianc", "--beam", "20"]) == 0
     expected = ShipProfile(beam=20.0).pianc_xi()
@@ -104,3 +104,29 @@ def test_one_arc_length_and_one_spi_text():
     assert point_at(xy, s, 8.0).tolist() == [3.0, 7.0]
     assert spi_text(math.inf) == "inf" and spi_text(1.23456) == "1.23"
     assert spi_json(math.inf) == "inf" and spi_json(1.23456789) == 1.234568
+
+
+@pytest.fixture(scope="module")
+def harbour_points(harbour):
+    s, g = harbour.to_local(np.array([harbour.default_start, harbour.default_goal]))
+    return tuple(s), tuple(g)
+
+
+def test_plan_parameters_are_checked(harbour_net, harbour_points):
+    s, g = harbour_points
+    for kw, needle in ((dict(seed=-1), "seed"), (dict(seed=True), "seed"),
+                       (dict(iterations=True), "iterations"), (dict(keep=1.5), "keep"),
+                       (dict(time_limit=-1.0), "time limit"), (dict(field_res=0.0), "field_res"),
+                       (dict(length_weight=-1.0), "length_weight")):
+        with pytest.raises(ParameterError, match=needle):
+            plan(harbour_net, s, g, **{"iterations": 10, **kw})
+    assert plan(harbour_net, s, g, iterations=np.int64(50)).xy.shape[1] == 2
+
+
+def test_compass_headings_are_wrapped(harbour_net, harbour_points):
+    s, g = harbour_points
+    # a heading 4 pi past north-up and one below -pi: wrapped, not refused as invalid states
+    res = plan(harbour_net, s, g, planner="RRT", iterations=6000, simplify=False, keep=0.0,
+               start_heading=math.pi / 2 + 4 * math.pi, goal_heading=-math.pi / 2 - 2 * math.pi)
+    first = res.xy[1] - res.xy[0]
+    assert abs(math.atan2(first[1], first[0]) - math.pi / 2) < 0.2

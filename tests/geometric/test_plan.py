@@ -7,13 +7,15 @@ import numpy as np
 import pytest
 import shapely
 
-pytest.importorskip("ompl", reason="needs the 'plan' extra (ompl)")
-pytest.importorskip("ruckig", reason="needs the 'plan' extra (ruckig)")
-
 from garsa_ompl import Waterway, build_network
+from garsa_ompl.app.cli import main
 from garsa_ompl.geometric import plan
 from garsa_ompl.ship import ShipProfile
 from garsa_ompl.trajectory import smooth_path
+
+pytest.importorskip("ompl", reason="needs the 'plan' extra (ompl)")
+pytest.importorskip("ruckig", reason="needs the 'plan' extra (ruckig)")
+
 
 SHIP = ShipProfile(beam=12.0, margin=5.0)
 
@@ -88,3 +90,34 @@ def test_a_goal_far_off_the_ridge_is_inside_the_corridor():
     assert res.route.xy[-2][1] < 800 and gap.length > 450  # the straight attachment
     assert res.corridor.polygon().buffer(1e-6).contains(gap)
     assert res.metrics.min_clearance_m >= res.required_clearance
+
+
+@pytest.fixture(scope="module")
+def harbour_points(harbour):
+    s, g = harbour.to_local(np.array([harbour.default_start, harbour.default_goal]))
+    return tuple(s), tuple(g)
+
+
+def test_iterations_and_time_both_bound_the_solve(harbour_net, harbour_points):
+    s, g = harbour_points
+    res = plan(harbour_net, s, g, iterations=10**8, time_limit=0.3)
+    assert res.solve_time_s < 1.5  # the time limit ended it, not the 1e8 iterations
+
+
+@pytest.mark.parametrize("xi", ["1", "0.1"])
+def test_a_tiny_xi_plans(capsys, xi):
+    """Item 3: the corridor discs' cap fell below the half beam and left no corridor."""
+    assert main(["plan", "--xi", xi, "--iterations", "300", "--seed", "1"]) == 0
+
+
+def test_a_seeded_request_is_reproducible_in_one_process(harbour_net, harbour):
+    """Item 14: OMPL's seed took effect once per process."""
+    from garsa_ompl import PlanRequest, plan, plan_request
+
+    s, g = (tuple(p) for p in harbour.to_local(np.array([harbour.default_start,
+                                                        harbour.default_goal])))
+    first = plan(harbour_net, s, g, iterations=2000, seed=11)
+    other = plan(harbour_net, s, g, iterations=2000, seed=12)
+    again = plan_request(harbour_net, PlanRequest(s, g, iterations=2000, seed=11))
+    assert np.array_equal(first.xy, again.xy) and first.vertices == again.vertices
+    assert not np.array_equal(first.xy, other.xy) or first.vertices != other.vertices

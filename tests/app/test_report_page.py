@@ -19,10 +19,11 @@ import numpy as np
 import pytest
 
 from garsa_ompl.app.cli import main
+from tests.oracles import colour_share
 
 pytestmark = pytest.mark.slow  # a browser
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 CHROMIUM = os.environ.get("GARSA_CHROMIUM") or shutil.which("chromium") or "/usr/bin/chromium"
 ARTIFACTS = Path(os.environ.get("GARSA_ARTIFACTS", ROOT / "artifacts"))
 FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
@@ -102,7 +103,10 @@ def test_page_loads_offline_with_no_error_and_a_screenshot(report, browser):
     ARTIFACTS.mkdir(parents=True, exist_ok=True)
     shot = ARTIFACTS / "report-1280x800.png"
     page.screenshot(path=str(shot), full_page=True)
-    assert shot.stat().st_size > 20_000
+    # the map is drawn: the water, the selected route in its colour, start and goal marks
+    assert colour_share(shot, "#dcebf7", rows=(0.08, 0.5)) > 0.05
+    assert colour_share(shot, "#e0731e", tol=30, rows=(0.08, 0.5)) > 1e-4
+    assert colour_share(shot, "#1a9850", tol=30) > 0 and colour_share(shot, "#d73027", tol=30) > 0
     page.close()
 
 
@@ -211,8 +215,7 @@ def test_a_chart_page_has_its_refused_areas_with_reasons():
     from garsa_ompl.app.report import page_data, render_page
     from garsa_ompl.io import read_map
     from garsa_ompl.ship import ShipProfile
-
-    from .conftest import SHARED_DATA
+    from tests.conftest import SHARED_DATA
 
     cell = SHARED_DATA / "noaa_us5wa22m_tacoma" / "ENC_ROOT"
     if not cell.exists():
@@ -281,7 +284,7 @@ def test_traffic_lanes_are_a_layer_that_names_their_rule(tmp_path, browser):
     from garsa_ompl.app.report import page_data, render_page
     from garsa_ompl.io import read_map, write_text
 
-    from .test_traffic import _scheme
+    from tests.water.test_traffic import _scheme
 
     ww = read_map(_scheme(tmp_path))
     net = build_network(ww)
@@ -313,7 +316,7 @@ KACHEMAK_ENDS = ("--start=-151.413568,59.604770", "--goal=-151.72,59.44")
 @pytest.fixture(scope="module")
 def chart_page(tmp_path_factory):
     """The Kachemak Bay report (four cells, draft 4 m, Homer Spit -> Seldovia, 40 km)."""
-    from .conftest import SHARED_DATA
+    from tests.conftest import SHARED_DATA
 
     cells = sorted((SHARED_DATA / "noaa_alaska_kachemak_bay").glob("*/*/*.000"))
     if not cells:

@@ -32,9 +32,8 @@ from garsa_ompl.field.width_field import WidthField
 from garsa_ompl.geometric import plan
 from garsa_ompl.network.spi import narrowness_penalty
 from garsa_ompl.ship import ShipProfile
+from tests.conftest import SHORTCUT_GOAL, SHORTCUT_START, shortcut_map
 from tests.oracles import exact_clearance
-
-from .conftest import SHORTCUT_GOAL, SHORTCUT_START, shortcut_map
 
 SMALL = ShipProfile(beam=6.0, margin=2.0)
 

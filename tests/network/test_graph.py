@@ -13,8 +13,7 @@ from shapely.geometry import MultiPolygon, Point, Polygon, box
 from garsa_ompl import ParameterError, PointError, Waterway, build_network
 from garsa_ompl.network.attach import anchor
 from garsa_ompl.network.graph import prune
-
-from .conftest import island_basin, y_junction
+from tests.conftest import island_basin, y_junction
 
 
 def _net(geom, **kw):

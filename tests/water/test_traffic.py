@@ -11,21 +11,22 @@ import pytest
 import shapely
 from shapely.geometry import box, mapping
 
-pytest.importorskip("ompl", reason="needs the 'plan' extra (ompl)")
-
-from ompl import base as ob
-
+from garsa_ompl import build_network
+from garsa_ompl.app.cli import main
 from garsa_ompl.base import ClearanceMotionValidator, WidthValidityChecker
 from garsa_ompl.errors import MapError, NoRouteError, PointError
 from garsa_ompl.field.width_field import WidthField
 from garsa_ompl.geometric import plan
 from garsa_ompl.io import read_map
-from garsa_ompl.network.graph import build_network
 from garsa_ompl.network.routes import assess
 from garsa_ompl.network.simple_paths import BACKWARD, BOTH, FORWARD, NEITHER
 from garsa_ompl.water.traffic import LANE, ZONE, TrafficArea, TrafficRules
+from tests.conftest import SHARED_DATA
+from tests.oracles import one_line
 
-from .conftest import SHARED_DATA
+pytest.importorskip("ompl", reason="needs the 'plan' extra (ompl)")
+pytest.importorskip("ruckig", reason="needs the 'plan' extra (ruckig)")
+from ompl import base as ob
 
 E0, N0 = 500_000.0, 5_000_000.0
 START, GOAL = (300.0, 200.0), (3700.0, 200.0)
@@ -313,3 +314,28 @@ def test_a_standard_scheme_may_be_crossed_at_right_angles(tmp_path):
     assert rules.violations(res.xy) == [] and res.metrics.in_water
     with pytest.raises(PointError, match="separation zone"):
         assess(build_network(ww), (E0 + 5000, N0 + 1500), b)
+
+
+def _lane_map(tmp_path, orient, lane_geometry):
+    water = box(562000, 5930000, 566000, 5934000)
+    doc = {"type": "FeatureCollection",
+           "crs": {"type": "name", "properties": {"name": "EPSG:32632"}},
+           "features": [{"type": "Feature", "properties": {}, "geometry": mapping(water)},
+                        {"type": "Feature", "properties": {"rule": "traffic lane",
+                                                           "orient": orient},
+                         "geometry": lane_geometry}]}
+    path = tmp_path / "lane.geojson"
+    path.write_text(json.dumps(doc))
+    return str(path)
+
+
+def test_odd_traffic_features_are_one_line_or_nothing(capsys, tmp_path):
+    """Item 8: a 401-digit orient raised OverflowError, a lane without coordinates a GEOS
+    error."""
+    lane = mapping(box(563000, 5931000, 565000, 5932000))
+    ends = ["--start", "562500,5930500", "--goal", "565500,5933500"]
+    assert main(["assess", _lane_map(tmp_path, int("9" * 401), lane), *ends]) == 2
+    err = one_line(capsys)
+    assert "orient" in err and len(err) < 300
+    assert main(["assess", _lane_map(tmp_path, 90, {"type": "Polygon", "coordinates": []}),
+                 *ends]) == 0

@@ -2,14 +2,23 @@
 
 from __future__ import annotations
 
+import json
 import re
+import subprocess
+import sys
+import time
 
 import matplotlib
 import numpy as np
+import pytest
 
-from garsa_ompl import assess
+from garsa_ompl import assess, build_network
 from garsa_ompl.app.cli import main
 from garsa_ompl.app.plot import plot_assessment, plot_comparison
+from tests.oracles import colour_share, one_line
+
+pytest.importorskip("ompl", reason="needs the 'plan' extra (ompl)")
+pytest.importorskip("ruckig", reason="needs the 'plan' extra (ruckig)")
 
 
 def test_plots_render_headless(tmp_path, harbour, harbour_net):
@@ -19,7 +28,17 @@ def test_plots_render_headless(tmp_path, harbour, harbour_net):
     b = plot_comparison(harbour_net, {"route": res.routes[0].xy}, tmp_path / "b.png")
     assert matplotlib.get_backend().lower() == "agg"
     for p in (a, b):
-        assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and p.stat().st_size > 20_000
+        assert p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    # the assessment: the water drawn, the network's narrow (red) and wide (blue) ends of the
+    # DWC scale both on it (the 30 m canal, the basin), and route 1's W(s) in the profiles
+    # panel below the map
+    assert colour_share(a, "#dcebf7", rows=(0.0, 0.6)) > 0.05
+    assert colour_share(a, "#b2182b", tol=40, rows=(0.0, 0.6)) > 1e-4
+    assert colour_share(a, "#2166ac", tol=40, rows=(0.0, 0.6)) > 1e-4
+    assert colour_share(a, "#1b9e77", tol=30, rows=(0.65, 1.0)) > 1e-4
+    # the comparison: the path drawn on the map and its clearance along it below
+    assert colour_share(b, "#d95f02", tol=30, rows=(0.0, 0.65)) > 1e-4
+    assert colour_share(b, "#d95f02", tol=30, rows=(0.7, 1.0)) > 1e-4
 
 
 def test_report_is_self_contained(tmp_path, capsys):
@@ -36,8 +55,6 @@ def test_report_is_self_contained(tmp_path, capsys):
 
 def test_plotting_leaves_the_process_matplotlib_state_alone(tmp_path):
     """No pyplot, no backend switched: a user's interactive session is left as it was."""
-    import subprocess
-    import sys
 
     code = ("import sys, matplotlib; matplotlib.use('svg'); "
             "from garsa_ompl import build_network, read_geojson; "
@@ -50,11 +67,13 @@ def test_plotting_leaves_the_process_matplotlib_state_alone(tmp_path):
                          timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.split() == ["svg", "False"]
-    assert (tmp_path / "n.png").stat().st_size > 10_000
+    # the network alone: the water and the ridge coloured by DWC, no routes
+    assert colour_share(tmp_path / "n.png", "#dcebf7") > 0.05
+    assert colour_share(tmp_path / "n.png", "#b2182b", tol=40) > 1e-4
+    assert colour_share(tmp_path / "n.png", "#1b9e77", tol=10) == 0.0
 
 
 def _page_data(index):
-    import json
 
     page = index.read_text(encoding="utf-8")
     return json.loads(re.search(r'<script type="application/json" id="garsa-data">(.*?)'
@@ -88,7 +107,6 @@ def test_the_page_lonlat_is_the_crs_inverse_within_a_metre(shared_data):
     import pytest
 
     pytest.importorskip("pyogrio")
-    from garsa_ompl import build_network
     from garsa_ompl.app.report import _frame, interpolate_lonlat
     from garsa_ompl.io import read_map
     from garsa_ompl.ship import ShipProfile
@@ -109,3 +127,31 @@ def test_the_page_lonlat_is_the_crs_inverse_within_a_metre(shared_data):
     err = np.hypot((shown[:, 0] - true[:, 0]) * 111_320 * np.cos(lat),
                    (shown[:, 1] - true[:, 1]) * 110_540)
     assert err.max() <= 1.0
+
+
+def _one_line(capsys) -> str:
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "Traceback" not in err, err
+    return err
+
+
+def test_failed_report_leaves_no_folder(capsys, tmp_path):
+    out = tmp_path / "rep"
+    assert main(["report", "--out", str(out), "--start", "1,1", "--goal", "2,2"]) == 2
+    _one_line(capsys)
+    assert not out.exists()
+
+
+def test_report_takes_the_plans_budget(capsys, tmp_path):
+    """Item 7: report had only --iterations (two solves of up to 600 s each)."""
+    assert main(["report", "--iterations", "100000000000", "--out", str(tmp_path / "r")]) == 2
+    assert "--iterations must be from 1 to" in one_line(capsys)
+    assert not (tmp_path / "r").exists()
+    t0 = time.perf_counter()
+    assert main(["report", "--time", "0.2", "--planner", "GARSA", "--seed", "1", "--out",
+                 str(tmp_path / "r")]) == 0
+    page = (tmp_path / "r" / "index.html").read_text()
+    data = json.loads(page.split('<script type="application/json" id="garsa-data">')[1]
+                      .split("</script>", 1)[0])
+    assert data["assessment"]["routes"] and "Candidate routes" in page
+    assert time.perf_counter() - t0 < 120  # bounded (not a speed target)

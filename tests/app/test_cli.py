@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 
@@ -12,7 +13,10 @@ import shapely
 from shapely.geometry import box, mapping
 
 from garsa_ompl import bundled_map
+from garsa_ompl.app import commands as commands_module
 from garsa_ompl.app.cli import main
+
+pytest.importorskip("ompl", reason="needs the 'plan' extra (ompl)")
 
 
 def test_default_run_prints_a_ranking(capsys):
@@ -241,7 +245,6 @@ def test_first_plan_on_a_fresh_numba_cache_succeeds_within_the_default_budget(tm
     cache the default 1 s plan still solves, and its solve time is the budget, not the
     compilation on top. Outside the corridor, where no route polyline stands in for a
     planner that found nothing, so a compilation eating the budget fails the run."""
-    import os
 
     env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba")}
     out = tmp_path / "p.json"
@@ -255,3 +258,20 @@ def test_first_plan_on_a_fresh_numba_cache_succeeds_within_the_default_budget(tm
     # cache where no C compiler could build that
     cache = tmp_path / "numba"
     assert any(cache.rglob("_garsa_kernels_*")) or any(cache.rglob("*.nbi"))
+
+
+def _one_line(capsys) -> str:
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "Traceback" not in err, err
+    return err
+
+
+def test_ctrl_c_prints_one_line_exits_130_and_writes_nothing(capsys, tmp_path, monkeypatch):
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    out = tmp_path / "a.json"
+    monkeypatch.setattr(commands_module, "assess", interrupted)
+    assert main(["assess", "--json", str(out)]) == 130
+    assert _one_line(capsys) == "garsa-ompl: interrupted"
+    assert list(tmp_path.iterdir()) == []

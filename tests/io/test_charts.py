@@ -30,7 +30,7 @@ CHES_CREEK = (-76.36057, 38.67105)  # charted 1.8 m
 
 @pytest.fixture(scope="module")
 def tacoma_dir(request):
-    from .conftest import SHARED_DATA
+    from tests.conftest import SHARED_DATA
 
     d = SHARED_DATA / TACOMA
     if not d.is_dir():
@@ -40,7 +40,7 @@ def tacoma_dir(request):
 
 @pytest.fixture(scope="module")
 def chesapeake_cell():
-    from .conftest import SHARED_DATA
+    from tests.conftest import SHARED_DATA
 
     p = SHARED_DATA / CHESAPEAKE / "US4MD81M.000"
     if not p.is_file():
@@ -196,7 +196,7 @@ def test_gis_files_through_pyogrio(harbour, tmp_path):
 
 
 def test_several_cells_merge_with_the_larger_scale_cell_winning():
-    from .conftest import SHARED_DATA
+    from tests.conftest import SHARED_DATA
 
     root = SHARED_DATA / "noaa_alaska_kachemak_bay"
     if not root.is_dir():
@@ -233,7 +233,7 @@ def test_merged_cells_leave_no_slit_along_their_coverage_seams():
     """Four Kachemak Bay cells: where a harbour cell's coverage meets the approach cell's
     water the merge left a zero-area hole 1 km long; no hole may be under 5 m2 or thinner
     than 1 m, and no charted land away from the seams is lost."""
-    from .conftest import SHARED_DATA
+    from tests.conftest import SHARED_DATA
 
     root = SHARED_DATA / "noaa_alaska_kachemak_bay"
     if not root.is_dir():
@@ -250,7 +250,7 @@ def test_refusals_on_merged_cells_say_what_the_chart_says(capsys):
     the map'); where the harbour cell charts a drying bank (-5.3 m) over the approach cell's
     5.4 m, the reason quotes the harbour cell; a hazard buffer that eats all the water says
     so rather than blaming the depth."""
-    from .conftest import SHARED_DATA
+    from tests.conftest import SHARED_DATA
 
     root = SHARED_DATA / "noaa_alaska_kachemak_bay"
     if not root.is_dir():

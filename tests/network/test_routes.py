@@ -19,8 +19,7 @@ from garsa_ompl import (
     spi,
 )
 from garsa_ompl.network.routes import Route, dominated, rank_key
-
-from .conftest import island_basin
+from tests.conftest import island_basin
 
 
 def test_spi_by_hand():

@@ -9,9 +9,11 @@ from pathlib import Path
 
 import pytest
 
+from garsa_ompl.app import commands as commands_module
 from garsa_ompl.app.cli import main
+from tests.oracles import one_line
 
-from .oracles import one_line
+pytest.importorskip("ompl", reason="needs the 'plan' extra (ompl)")
 
 
 def test_a_character_device_is_written_to_not_replaced(capsys):
@@ -77,3 +79,41 @@ def test_one_rule_for_every_output_folder(capsys, argv, needle):
     assert main(argv) == 2
     assert needle in one_line(capsys)
     assert not Path("/nonexistent").exists()
+
+
+def _one_line(capsys) -> str:
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "Traceback" not in err, err
+    return err
+
+
+def test_a_failed_multi_output_run_leaves_earlier_outputs_untouched(capsys, tmp_path,
+                                                                    monkeypatch):
+    prev = tmp_path / "prev.json"
+    prev.write_text('{"earlier": "run"}\n')
+    before = prev.read_bytes()
+
+    def full_disk(path, *args, **kwargs):
+        raise OSError(28, "No space left on device", str(path))
+
+    monkeypatch.setattr(commands_module, "write_gpx", full_disk)
+    gpx = tmp_path / "r.gpx"
+    assert main(["assess", "--json", str(prev), "--gpx", str(gpx)]) == 2
+    err = _one_line(capsys)
+    assert "r.gpx" in err and ".prev.json." not in err
+    assert prev.read_bytes() == before and not gpx.exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["prev.json"]  # no temporaries
+
+
+def test_outputs_get_the_users_umask_and_errors_name_the_users_path(capsys, tmp_path):
+    out = tmp_path / "a.json"
+    old = os.umask(0o022)
+    try:
+        assert main(["assess", "--json", str(out)]) == 0
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE(out.stat().st_mode) == 0o644
+    capsys.readouterr()
+    assert main(["assess", "--json", "/proc/self/x.json"]) == 2
+    err = _one_line(capsys)
+    assert "/proc/self/x.json" in err and ".x.json." not in err

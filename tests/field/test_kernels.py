@@ -22,8 +22,7 @@ from garsa_ompl.base import (
 )
 from garsa_ompl.field import kernels
 from garsa_ompl.field.width_field import WidthField
-
-from .test_ompl import SMALL
+from tests.base.test_ompl_plugin import SMALL
 
 
 @pytest.fixture(scope="module")

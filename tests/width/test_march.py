@@ -13,8 +13,7 @@ from garsa_ompl import ParameterError, Waterway, assess, build_network
 from garsa_ompl.app.cli import main
 from garsa_ompl.errors import MarchStallError
 from garsa_ompl.width.march import march_axis
-
-from .conftest import SHORTCUT_GOAL, SHORTCUT_START, island_basin, shortcut_map, y_junction
+from tests.conftest import SHORTCUT_GOAL, SHORTCUT_START, island_basin, shortcut_map, y_junction
 
 CASES = {
     "straight": (box(0, 0, 1500, 80), (100.0, 20.0), (1400.0, 60.0)),

@@ -26,8 +26,7 @@ from garsa_ompl.field import curves, kernels
 from garsa_ompl.field.width_field import WidthField
 from garsa_ompl.geometric import plan
 from garsa_ompl.ship import ShipProfile
-
-from .oracles import exact_clearance
+from tests.oracles import exact_clearance
 
 RHO = 0.08  # km, as plan() has it (80 m in a km state space)
 SPACES = {curves.DUBINS: ob.DubinsStateSpace, curves.REEDS_SHEPP: ob.ReedsSheppStateSpace}
