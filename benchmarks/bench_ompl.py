@@ -30,6 +30,7 @@ from garsa_ompl.base import (
 from garsa_ompl.field import kernels
 from garsa_ompl.field.width_field import WidthField
 from garsa_ompl.geometric import plan
+from garsa_ompl.geometric.setup import PlanningSetup
 from garsa_ompl.io import read_geojson
 from garsa_ompl.ship import ShipProfile
 
@@ -126,12 +127,8 @@ def per_call(field, pairs_xy, yaws, rho_km: float, repeat: int) -> dict:
         space = (ob.RealVectorStateSpace(2) if kind == "straight"
                  else ob.DubinsStateSpace(rho_km))
         bounded(space, field, 1000.0)
-        si = ob.SpaceInformation(space)
-        checker = WidthValidityChecker(si, field, ship.min_clearance, unit=1000.0)
-        si.setStateValidityChecker(checker)
-        validator = ClearanceMotionValidator(si, checker)
-        si.setMotionValidator(validator)
-        si.setup()
+        setup = PlanningSetup(space, field, ship.min_clearance, unit=1000.0)
+        si, checker, validator = setup.si, setup.checker, setup.validator
         obj = DynamicWidthObjective(si, field, unit=1000.0)
         states = []
         for (x1, y1, x2, y2), (h1, h2) in zip(pairs_xy / 1000.0, yaws, strict=True):

@@ -283,7 +283,6 @@ def test_traffic_lanes_are_a_layer_that_names_their_rule(tmp_path, browser):
     from garsa_ompl import assess, build_network
     from garsa_ompl.app.report import page_data, render_page
     from garsa_ompl.io import read_map, write_text
-
     from tests.water.test_traffic import _scheme
 
     ww = read_map(_scheme(tmp_path))

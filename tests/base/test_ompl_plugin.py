@@ -22,14 +22,13 @@ from garsa_ompl import (
     build_network,
 )
 from garsa_ompl.base import (
-    ClearanceMotionValidator,
     DynamicWidthObjective,
-    WidthValidityChecker,
     bounded,
 )
 from garsa_ompl.errors import PlanningError
 from garsa_ompl.field.width_field import WidthField
 from garsa_ompl.geometric import plan
+from garsa_ompl.geometric.setup import PlanningSetup
 from garsa_ompl.network.spi import narrowness_penalty
 from garsa_ompl.ship import ShipProfile
 from tests.conftest import SHORTCUT_GOAL, SHORTCUT_START, shortcut_map
@@ -79,11 +78,8 @@ def test_field_clearance_is_within_its_error_bound(shortcut_net):
 def test_validity_and_motion_checks_are_conservative(shortcut_net):
     field = WidthField.from_network(shortcut_net, res=2.0)
     space = _space(field)
-    si = ob.SpaceInformation(space)
-    checker = WidthValidityChecker(si, field, 10.0)
-    si.setStateValidityChecker(checker)
-    si.setMotionValidator(ClearanceMotionValidator(si, checker))
-    si.setup()
+    setup = PlanningSetup(space, field, 10.0, unit=1.0)
+    si, checker = setup.si, setup.checker
     water = shortcut_net.waterway.water
     a, b = space.allocState(), space.allocState()
     rng = np.random.default_rng(1)
@@ -223,11 +219,8 @@ def test_objective_on_the_ridge_is_the_spi_summand_and_land_costs_more(harbour_n
 def test_objective_combines_with_ompl_objectives(shortcut_net):
     field = WidthField.from_network(shortcut_net, res=2.0)
     space = _space(field)
-    si = ob.SpaceInformation(space)
-    checker = WidthValidityChecker(si, field, SMALL.min_clearance)
-    si.setStateValidityChecker(checker)
-    si.setMotionValidator(ClearanceMotionValidator(si, checker))
-    si.setup()
+    setup = PlanningSetup(space, field, SMALL.min_clearance, unit=1.0)
+    si = setup.si
     multi = ob.MultiOptimizationObjective(si)
     width = DynamicWidthObjective(si, field)
     multi.addObjective(width, 1.0)
@@ -300,11 +293,8 @@ def test_dubins_plan_with_headings(harbour_net, harbour_points):
 def test_checker_and_validator_on_se2_dubins_reeds_shepp(shortcut_net, make):
     field = WidthField.from_network(shortcut_net, res=2.0)
     space = bounded(make(), field)
-    si = ob.SpaceInformation(space)
-    checker = WidthValidityChecker(si, field, 10.0)
-    si.setStateValidityChecker(checker)
-    si.setMotionValidator(ClearanceMotionValidator(si, checker))
-    si.setup()
+    setup = PlanningSetup(space, field, 10.0, unit=1.0)
+    si, checker = setup.si, setup.checker
     a, c, land = space.allocState(), space.allocState(), space.allocState()
     a.setXY(300.0, 200.0)
     a.setYaw(0.0)
@@ -324,12 +314,8 @@ def test_motion_validator_reports_the_last_valid_point(shortcut_net):
     so it serves Python callers)."""
     field = WidthField.from_network(shortcut_net, res=2.0)
     space = _space(field)
-    si = ob.SpaceInformation(space)
-    checker = WidthValidityChecker(si, field, 10.0)
-    si.setStateValidityChecker(checker)
-    validator = ClearanceMotionValidator(si, checker)
-    si.setMotionValidator(validator)
-    si.setup()
+    setup = PlanningSetup(space, field, 10.0, unit=1.0)
+    checker, validator = setup.checker, setup.validator
     a, b = space.allocState(), space.allocState()
     a[0], a[1], b[0], b[1] = 300.0, 200.0, 850.0, 320.0  # from the basin onto land
     last = [space.allocState(), -1.0]

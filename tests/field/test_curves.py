@@ -25,6 +25,7 @@ from garsa_ompl.errors import PlanningError
 from garsa_ompl.field import curves, kernels
 from garsa_ompl.field.width_field import WidthField
 from garsa_ompl.geometric import plan
+from garsa_ompl.geometric.setup import PlanningSetup
 from garsa_ompl.ship import ShipProfile
 from tests.oracles import exact_clearance
 
@@ -129,12 +130,8 @@ def test_trace_curve_is_conservative_and_integral_matches_dense_sampling(harbour
     integral equals a dense midpoint sum along the same curve."""
     field = harbour_field
     space = bounded(SPACES[kind](80.0), field)
-    si = ob.SpaceInformation(space)
-    checker = WidthValidityChecker(si, field, 11.0)
-    si.setStateValidityChecker(checker)
-    validator = ClearanceMotionValidator(si, checker)
-    si.setMotionValidator(validator)
-    si.setup()
+    setup = PlanningSetup(space, field, 11.0, unit=1.0)
+    si, checker, validator = setup.si, setup.checker, setup.validator
     obj = DynamicWidthObjective(si, field)
     table, itable = validator.table, obj._table
     rng = np.random.default_rng(kind)
@@ -178,12 +175,8 @@ def test_trace_curve_is_conservative_and_integral_matches_dense_sampling(harbour
 def test_last_valid_lies_on_the_checked_curve(harbour_field):
     field = harbour_field
     space = bounded(ob.DubinsStateSpace(80.0), field)
-    si = ob.SpaceInformation(space)
-    checker = WidthValidityChecker(si, field, 11.0)
-    si.setStateValidityChecker(checker)
-    validator = ClearanceMotionValidator(si, checker)
-    si.setMotionValidator(validator)
-    si.setup()
+    setup = PlanningSetup(space, field, 11.0, unit=1.0)
+    si, checker, validator = setup.si, setup.checker, setup.validator
     rng = np.random.default_rng(5)
     x0, y0, x1, y1 = field.bounds
     a, b = space.allocState(), space.allocState()

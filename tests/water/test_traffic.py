@@ -13,10 +13,11 @@ from shapely.geometry import box, mapping
 
 from garsa_ompl import build_network
 from garsa_ompl.app.cli import main
-from garsa_ompl.base import ClearanceMotionValidator, WidthValidityChecker
+from garsa_ompl.base import ClearanceMotionValidator
 from garsa_ompl.errors import MapError, NoRouteError, PointError
 from garsa_ompl.field.width_field import WidthField
 from garsa_ompl.geometric import plan
+from garsa_ompl.geometric.setup import PlanningSetup
 from garsa_ompl.io import read_map
 from garsa_ompl.network.routes import assess
 from garsa_ompl.network.simple_paths import BACKWARD, BOTH, FORWARD, NEITHER
@@ -151,12 +152,8 @@ def _validated(tmp_path, space):
     ww = read_map(_scheme(tmp_path))
     field = WidthField.from_network(build_network(ww), res=5.0)
     bounded(space, field)
-    si = ob.SpaceInformation(space)
-    checker = WidthValidityChecker(si, field, 10.0)
-    si.setStateValidityChecker(checker)
-    validator = ClearanceMotionValidator(si, checker, traffic=ww.traffic_rules)
-    si.setMotionValidator(validator)
-    si.setup()
+    setup = PlanningSetup(space, field, 10.0, traffic=ww.traffic_rules, unit=1.0)
+    si, checker, validator = setup.si, setup.checker, setup.validator
     return si, checker, validator
 
 
