@@ -7,6 +7,7 @@ import math
 from typing import Any
 
 from ..errors import ParameterError
+from ..geometric.request import PlanRequest, PlanResult
 from ..io import Outputs, write_gpx, write_json, write_rtz, write_trajectory
 from ..io.atomic import output_folder
 from ..io.records import (
@@ -170,12 +171,13 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
 
 def _trajectory(args: argparse.Namespace, waterway: Waterway, net: RouteNetwork,
-                res: Any, ship: ShipProfile) -> tuple[Any, dict[str, Any]]:
+                res: PlanResult, ship: ShipProfile) -> tuple[Any, dict[str, Any]]:
     """Time-parameterise a plan (ruckig along the smoothed path, or the DWA baseline) and
     report it; the smoothing keeps the path's own clearance less 1 m."""
     from ..baselines import dwa_follow
     from ..trajectory import follow_path, verify
 
+    assert res.request is not None and res.field is not None  # plan() sets both
     if args.follower == "ruckig":
         smooth, traj = follow_path(net, res.xy, ship, xi=res.request.xi, dt=args.dt)
         status = f"smoothed, max curvature {smooth.max_curvature:.4f} 1/m"
@@ -212,7 +214,7 @@ def cmd_report(args: argparse.Namespace) -> int:
         raise
 
 
-def _report(args: argparse.Namespace, write_report: Any, request: Any) -> int:
+def _report(args: argparse.Namespace, write_report: Any, request: PlanRequest) -> int:
     stages = Stages(show=True if args.verbose else None)
     waterway, net = load_network(args, stages)
     request = with_ends(args, waterway, request)

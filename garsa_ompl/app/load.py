@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import ParameterError
+from ..geometric.request import PlanRequest
 from ..io import read_map
 from ..io.atomic import output_target
 from ..io.bundled import bundled_map
@@ -131,10 +132,10 @@ def check_outputs(paths: Sequence[Path | None], plot: Path | None = None) -> Non
 _WITH_ENDS = ("reverse",)
 
 
-def plan_request_of(args: argparse.Namespace, ship: ShipProfile, xi: float) -> Any:
+def plan_request_of(args: argparse.Namespace, ship: ShipProfile, xi: float) -> PlanRequest:
     """The plan's options as one PlanRequest (validated once, before the map is read), its
     ends still to be set: every option the request declares (``request_options``)."""
-    from ..geometric.request import PlanRequest, request_options
+    from ..geometric.request import request_options
 
     fields = request_options()
     given = {name: getattr(args, dest) for dest, (name, _) in fields.items()
@@ -160,7 +161,8 @@ def _headings(start: tuple[float, ...], goal: tuple[float, ...]) -> dict[str, fl
             "goal_heading": math.radians(90.0 - float(goal[2]))}
 
 
-def with_ends(args: argparse.Namespace, waterway: Waterway, request: Any) -> Any:
+def with_ends(args: argparse.Namespace, waterway: Waterway,
+              request: PlanRequest) -> PlanRequest:
     """The request with --start/--goal (or the map's defaults) in local metres and their
     headings."""
     start: tuple[float, ...] | None = args.start or waterway.default_start
@@ -174,8 +176,11 @@ def with_ends(args: argparse.Namespace, waterway: Waterway, request: Any) -> Any
             if getattr(args, dest, None):
                 raise ParameterError(f"{options.option(dest)} applies with headings (give "
                                      "--start X,Y,HEADING and --goal X,Y,HEADING)")
-    return dataclasses.replace(request, start=tuple(s_local), goal=tuple(g_local),
-                               reverse=bool(getattr(args, "reverse", False)), **headings)
+    return dataclasses.replace(request, start=(float(s_local[0]), float(s_local[1])),
+                               goal=(float(g_local[0]), float(g_local[1])),
+                               reverse=bool(getattr(args, "reverse", False)),
+                               start_heading=headings.get("start_heading"),
+                               goal_heading=headings.get("goal_heading"))
 
 
 def is_chart(args: argparse.Namespace) -> bool:

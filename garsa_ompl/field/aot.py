@@ -9,9 +9,13 @@ version and Python ABI and kept in a cache folder. Later runs import it in under
 without importing numba, and each call costs less than a call through numba's dispatcher (0.31
 against 0.54 us for one motion's integral, measured here).
 
-The build (6-7 s) runs in a child process on the first run that needs the kernels. It runs
-outside any planning budget, as the JIT compilation it replaces did. When it cannot be done
-(numba.pycc or a C compiler missing, or a failed build) a marker file
+The build (6-12 s) runs in a detached background process, started by the first run that
+needs the kernels; that run (and any other before the build is done) uses numba's JIT, which
+compiles only what it calls (about a second), so a newcomer's first ``plan`` is not held up
+by the build. A lock file ``_garsa_kernels_*.building`` keeps concurrent runs from building
+twice (one older than ``BUILD_TIMEOUT_S`` is stale). ``GARSA_OMPL_AOT_WAIT=1`` builds in the
+foreground instead and waits for it (for a test or an image that wants the module now). When
+the build cannot be done (numba.pycc or a C compiler missing, or a failed build) a marker file
 ``_garsa_kernels_*.failed`` in the cache folder records why (delete it to try again), and the
 kernels run through numba's JIT as before.
 
@@ -46,6 +50,7 @@ import subprocess
 import sys
 import sysconfig
 import tempfile
+import time
 from pathlib import Path
 from typing import Any
 
@@ -104,6 +109,9 @@ def load(kernel_module: str, source: str, signatures: dict[str, str]) -> dict[st
             folder.mkdir(parents=True, exist_ok=True)
         except OSError:
             return None
+        if not _wait_for_build():
+            start_build(name, kernel_module, folder)
+            return None  # this run uses the JIT; later ones load the module
         if not _build(name, kernel_module, folder, failed):
             return None
     try:
@@ -118,6 +126,72 @@ def load(kernel_module: str, source: str, signatures: dict[str, str]) -> dict[st
         return {k: getattr(module, k) for k in signatures}
     except AttributeError:
         return None
+
+
+def _wait_for_build() -> bool:
+    """Whether to build in the foreground and wait (GARSA_OMPL_AOT_WAIT=1)."""
+    return os.environ.get("GARSA_OMPL_AOT_WAIT", "") not in ("", "0")
+
+
+def start_build(name: str, kernel_module: str, folder: Path) -> bool:
+    """Start building module ``name`` in a detached process (it outlives this one) unless a
+    build of it is under way; whether one was started. The lock file holds the builder's
+    start time; one older than ``BUILD_TIMEOUT_S`` is taken over."""
+    lock = folder / (name + ".building")
+    try:
+        fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+    except FileExistsError:
+        try:
+            if time.time() - lock.stat().st_mtime < BUILD_TIMEOUT_S:
+                return False
+            lock.unlink()
+            fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o644)
+        except OSError:
+            return False
+    except OSError:
+        return False
+    os.close(fd)
+    builder = (f"import sys; from {__name__} import build_detached; "
+               "build_detached(sys.argv[1], sys.argv[2], sys.argv[3])")
+    # a launcher that starts the builder in a session of its own and returns at once: the
+    # builder is nobody's child here, so this process neither waits for it nor leaves a
+    # zombie, and a Ctrl-C at the terminal does not reach it
+    launcher = ("import subprocess, sys; subprocess.Popen(sys.argv[1:], "
+                "start_new_session=True, stdin=subprocess.DEVNULL, "
+                "stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)")
+    try:
+        subprocess.run([sys.executable, "-c", launcher, sys.executable, "-c", builder, name,
+                        str(folder), kernel_module], timeout=60, check=True,
+                       env={**os.environ, "GARSA_OMPL_NO_AOT": "1"},
+                       stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                       stderr=subprocess.DEVNULL)
+    except (OSError, subprocess.SubprocessError):
+        lock.unlink(missing_ok=True)
+        return False
+    return True
+
+
+def build_detached(name: str, folder: str, kernel_module: str) -> None:
+    """The background builder's body: build into a temporary folder, move the module into
+    place (or write the failure marker), and drop the lock."""
+    where = Path(folder)
+    failed = where / (name + ".failed")
+    try:
+        with tempfile.TemporaryDirectory(dir=where) as tmp:
+            try:
+                build_here(name, tmp, kernel_module)
+            except Exception as exc:  # noqa: BLE001 - any failure is recorded, not raised
+                _mark(failed, f"{type(exc).__name__}: {exc}"[-4000:])
+                return
+            built = Path(tmp) / (name + _suffix())
+            if built.is_file():
+                os.replace(built, where / built.name)
+            else:
+                _mark(failed, "the build wrote no module")
+    except OSError:
+        pass  # the cache folder went away (a test's temporary one): nothing to record
+    finally:
+        (where / (name + ".building")).unlink(missing_ok=True)
 
 
 def _build(name: str, kernel_module: str, folder: Path, failed: Path) -> bool:

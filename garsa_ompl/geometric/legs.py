@@ -270,17 +270,23 @@ def _join_legs(network: RouteNetwork, field: WidthField, route: Route, xy: np.nd
         return xy, False
 
 
-def _solved(planner: Any, pdef: Any) -> Callable[[], bool]:
+def _solved(planner: Any, pdef: Any) -> tuple[Callable[[], bool], list[Any]]:
     """Whether a running planner has an exact solution: RRT* and its kin add theirs to the
     problem definition only when the solve ends, but their best cost is finite from the
-    first one on."""
-    best = getattr(planner, "bestCost", None)
+    first one on. With the test, the cell it reads the planner and problem from: clear it
+    after the solve, since a planner may keep its termination condition (AORRTC does), and a
+    condition that holds the planner would keep both alive through C++ for good (nanobind's
+    leak report at exit)."""
+    cell: list[Any] = [getattr(planner, "bestCost", None), pdef]
 
     def solved() -> bool:
-        return bool(pdef.hasExactSolution()) or (best is not None
-                                                 and math.isfinite(best().value()))
+        if not cell:
+            return True
+        best, problem = cell
+        return bool(problem.hasExactSolution()) or (best is not None
+                                                    and math.isfinite(best().value()))
 
-    return solved
+    return solved, cell
 
 
 def _ompl_solve(si: Any, pdef: Any, objective: Any, request: PlanRequest, leg: _Leg,
@@ -301,17 +307,20 @@ def _ompl_solve(si: Any, pdef: Any, objective: Any, request: PlanRequest, leg: _
     planner.setProblemDefinition(pdef)
     planner.setup()
     count = [0]
+    held: list[Any] = []
     extend = request.until_solved
     if iterations is not None or extend is not None:
         # FMT* draws its samples up front (numSamples = iterations) and checks the condition
         # once per expanded node and neighbour: give it room to finish its batch.
         limit = None if iterations is None else iterations * (200 if planner_name == "FMT"
                                                               else 1)
-        ptc = _counting_ptc(limit, time_limit, count, _solved(planner, pdef), extend)
+        solved, held = _solved(planner, pdef)
+        ptc = _counting_ptc(limit, time_limit, count, solved, extend)
     else:
         ptc = ob.timedPlannerTerminationCondition(float(time_limit))
     t0 = time.perf_counter()
     status = planner.solve(ptc)
+    held.clear()
     solve_time = time.perf_counter() - t0
     timings["checks"] = timings.get("checks", 0.0) + count[0]
     if not pdef.hasExactSolution():

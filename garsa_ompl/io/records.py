@@ -10,6 +10,7 @@ from typing import Any
 
 import numpy as np
 
+from ..geometric.request import PlanResult
 from ..network.graph import RouteNetwork
 from ..network.routes import Assessment, Route, route_limit
 from ..network.spi import spi_json
@@ -190,7 +191,7 @@ def _vertex_index(xy: np.ndarray, subset: np.ndarray) -> np.ndarray:
     return np.asarray(out)
 
 
-def path_record(waterway: Waterway, result: Any) -> dict[str, Any]:
+def path_record(waterway: Waterway, result: PlanResult) -> dict[str, Any]:
     """A planned path (a ``PlanResult``) as a JSON-able record: geometry in map coordinates,
     length and clearances (m), clearance SPI, offered and required clearance (m), whether the
     route's own polyline won, the DWC and SPI it passes, solve time (s)."""
@@ -222,7 +223,7 @@ def traffic_passages(waterway: Waterway, xy: np.ndarray) -> list[dict[str, Any]]
             for a, dev in waterway.traffic_rules.passages(xy)]
 
 
-def plan_features(waterway: Waterway, result: Any,
+def plan_features(waterway: Waterway, result: PlanResult,
                   path_rec: dict[str, Any] | None = None) -> list[dict[str, Any]]:
     """GeoJSON features of a plan: its route and its path, each with its record's fields."""
     path_rec = path_rec if path_rec is not None else path_record(waterway, result)

@@ -201,7 +201,7 @@ def test_ahead_of_time_and_jit_kernels_agree(tmp_path):
         " for s in seg]\n"
         "print(json.dumps({'engine': kernels.ENGINE, 'out': out}))\n")
     runs = {}
-    for name, extra in (("aot", {}), ("jit", {"GARSA_OMPL_NO_AOT": "1"})):
+    for name, extra in (("aot", {"GARSA_OMPL_AOT_WAIT": "1"}), ("jit", {"GARSA_OMPL_NO_AOT": "1"})):
         env = {**os.environ, **extra}
         proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                               timeout=600, env=env)
@@ -233,6 +233,7 @@ def test_kernels_fall_back_to_the_jit_when_numba_pycc_is_gone(tmp_path):
     env = {**os.environ, "NUMBA_CACHE_DIR": str(cache),
            "PYTHONPATH": os.pathsep.join([str(hide), os.environ.get("PYTHONPATH", "")])}
     env.pop("GARSA_OMPL_NO_AOT", None)
+    env["GARSA_OMPL_AOT_WAIT"] = "1"  # the build in the foreground: its marker is there after
     code = (
         "import json, numpy as np\n"
         "from garsa_ompl.field import kernels\n"
@@ -251,3 +252,40 @@ def test_kernels_fall_back_to_the_jit_when_numba_pycc_is_gone(tmp_path):
     np.testing.assert_allclose(out["fast"], out["pure"], rtol=1e-12)
     (marker,) = (cache / "garsa_ompl").glob("_garsa_kernels_*.failed")
     assert "pycc" in marker.read_text()
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not kernels.COMPILED, reason="numba (the `fast` extra) is not installed")
+def test_the_first_run_uses_the_jit_while_the_module_builds_in_the_background(tmp_path):
+    """On an empty cache the first run does not wait for the ahead-of-time build: it runs
+    the JIT and leaves the build to a detached process; once that is done, a run loads the
+    module."""
+    import os
+    import subprocess
+    import sys
+    import time
+
+    cache = tmp_path / "cache"
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(cache)}
+    for k in ("GARSA_OMPL_NO_AOT", "GARSA_OMPL_AOT_WAIT"):
+        env.pop(k, None)
+    code = "from garsa_ompl.field import kernels; kernels.warm_up(); print(kernels.ENGINE)"
+
+    def engine() -> str:
+        proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                              timeout=300, env=env)
+        assert proc.returncode == 0, proc.stderr
+        return proc.stdout.strip()
+
+    assert engine() == "jit"
+    folder = cache / "garsa_ompl"
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline and (list(folder.glob("*.building"))
+                                           or not list(folder.glob("_garsa_kernels_*.*"))):
+        time.sleep(0.5)
+    built = list(folder.glob("_garsa_kernels_*.so")) + list(folder.glob("_garsa_kernels_*.pyd"))
+    if not built:
+        (marker,) = folder.glob("_garsa_kernels_*.failed")  # it says why
+        pytest.skip(f"the ahead-of-time module could not be built here: {marker.read_text()}")
+    assert not list(folder.glob("*.building"))
+    assert engine() == "aot"
