@@ -45,7 +45,8 @@ SETS = [
      [("-122.45066,47.2879", "-122.37887,47.25658")], []),
     ("chesapeake", "noaa_us4md81m_chesapeake", 3.0,
      [("-76.42998,38.69888", "-76.33821,38.82381")], []),
-    ("kachemak", "noaa_alaska_kachemak_bay", 4.0, [("-151.414,59.605", "-151.72,59.44")], []),
+    ("kachemak", "noaa_alaska_kachemak_bay", 4.0, [("-151.413568,59.604770", "-151.72,59.44")],
+     []),
     ("boston", "noaa_us5bosbe_boston_weymouth", 3.0,
      [("-70.918170,42.298672", "-70.931403,42.271331")], []),
     ("skidaway", "noaa_us5ga1ki_skidaway_icw", 3.0,
@@ -148,7 +149,8 @@ def measure(name: str, folder: str, draft: float, dev, extra, n_held: int, seed:
             route = np.asarray(ww.to_local(np.asarray(rec["doc"]["route"]["geometry"])))
             window = Window.of_passage(tuple(ends[0]), tuple(ends[1]), [route, path])
             t0 = time.perf_counter()
-            best = shortest_passage(ww, tuple(ends[0]), tuple(ends[1]), need, window)
+            best = shortest_passage(ww, tuple(ends[0]), tuple(ends[1]), need, window,
+                                    guides=[route])
             dense, _ = densify(path, 1.0)
             clear = ww.clearance(dense[:, 0], dense[:, 1])
             row.update({

@@ -62,7 +62,8 @@ def cmd_assess(args: argparse.Namespace) -> int:
     waterway, net = load_network(args)
     s_local, g_local = endpoints(args, waterway)
     result = assess(net, s_local, g_local, xi=xi, max_routes=args.max_routes,
-                    all_variants=args.all_variants)
+                    all_variants=args.all_variants, ship=ship_of(args),
+                    max_detour=args.max_detour)
     print_table(waterway, net, result, xi)
     if args.json:
         write_json(args.json, assessment_json(net, result))

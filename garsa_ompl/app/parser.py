@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from ..network.graph import DEFAULT_PRUNE_MIN_M, DEFAULT_PRUNE_RATIO
+from ..network.ranking import MAX_DETOUR
 from ..network.routes import DEFAULT_MAX_ROUTES
 from ..ship import DEFAULT_AIR_MARGIN_M, DEFAULT_UKC_M, DEFAULT_XI_M, ShipProfile
 from ..water.charts import (
@@ -154,6 +155,10 @@ def _assess_parser(sub: Any) -> None:
                    help="cap on enumerated routes, shortest first (default %(default)s)")
     a.add_argument("--all-variants", action="store_true", help="list every route, also those "
                    "that differ only by the side of islands under 1 ha they pass")
+    a.add_argument("--max-detour", type=float, default=MAX_DETOUR,
+                   help="the largest ratio of a route's taut length to the shortest route the "
+                   "ship fits (and that is not narrower than half its PIANC width) before "
+                   "SPI stops buying the detour (default %(default)s)")
     a.add_argument("--json", type=_output, help="write the ranking as JSON")
     a.add_argument("--plot", type=_output, help="write a PNG: network heat map, routes, W(s)")
     a.add_argument("--gpx", type=_output, help="write the best route as GPX (WGS84 waypoints)")
@@ -175,7 +180,8 @@ def _planning_options(pl: argparse.ArgumentParser) -> None:
                     "radius (m; default v_max / r_max = "
                     f"{ShipProfile.v_max / ShipProfile.r_max:.0f} m)")
     fill = {"planners": ", ".join(planners), "default_planner": planners[0] if planners
-            else "RRTstar", "objectives": ", ".join(objectives), "keep": keep}
+            else "RRTstar", "objectives": ", ".join(objectives), "keep": keep,
+            "max_detour": MAX_DETOUR}
     from ..geometric.request import PlanRequest, request_options
 
     defaults = {f.name: f.default for f in dataclasses.fields(PlanRequest)}

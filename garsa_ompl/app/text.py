@@ -17,6 +17,7 @@ from ..io.records import (
     overhead_clearance,
 )
 from ..network.graph import RouteNetwork
+from ..network.ranking import explain_choice
 from ..network.routes import Assessment, route_limit
 from ..network.spi import spi_text
 from ..water.waterway import Waterway
@@ -73,6 +74,9 @@ def print_table(waterway: Waterway, net: RouteNetwork, result: Assessment, xi: f
     more = f" (capped at {result.max_routes}: more exist)" if result.truncated else ""
     fam = "" if sum(result.variants) == len(result.routes) else (
         f" (one per family of {sum(result.variants)} variants round islets under 1 ha)")
+    if result.families_left_out:
+        fam += (f" ({result.families_left_out} more families, ranked after these, not "
+                "shown)")
     print(f"{len(result.routes)} candidate routes{more}{fam}, best first "
           "(* dominated: another is at least as safe and shorter):")
     lows = [overhead_clearance(waterway, r.xy) for r in result.routes]
@@ -82,8 +86,10 @@ def print_table(waterway: Waterway, net: RouteNetwork, result: Assessment, xi: f
     lanes = any(v is not None for v in shares)
     depths = [float(np.nanmin(waterway.depth_at(r.xy))) if charted else math.nan
               for r in result.routes]
+    rk = result.ranking
     print(f"{'route':>5}  {'mean DWC (m)':>12}  {'min DWC (m)':>11}  {'length (m)':>10}  "
-          f"{'SPI':>9}  {'variants':>8}" + (f"  {'depth (m)':>9}" if charted else "")
+          f"{'taut (m)':>9}  {'SPI':>9}  {'variants':>8}"
+          + (f"  {'depth (m)':>9}" if charted else "")
           + (f"  {'under (m)':>9}" if under else "") + (f"  {'fairway':>7}" if lanes else ""))
     for i, r in enumerate(result.routes):
         spi = spi_text(r.spi)
@@ -94,9 +100,21 @@ def print_table(waterway: Waterway, net: RouteNetwork, result: Assessment, xi: f
             low = lows[i]
             extra += "  " + ("-" if low is None else "n/c" if not math.isfinite(low[0])
                             else f"{low[0]:.1f}").rjust(9)
+        taut = "-" if rk is None or math.isnan(rk.taut_m[i]) else f"{rk.taut_m[i]:.0f}"
+        flag = "" if rk is None else ("x" if not rk.fits[i] else "!" if rk.tight[i] else
+                                      "+" if rk.beyond(i) else "")
         print(f"{i + 1:>5}  {r.mean_dwc:>12.0f}  {r.min_dwc:>11.0f}  {r.length:>10.0f}  "
-              f"{spi:>9}{mark} {n:>8}{extra}"
+              f"{taut:>9}{flag:1} {spi:>9}{mark} {n:>8}{extra}"
               + (f"  {100 * (shares[i] or 0.0):>6.0f}%" if lanes else ""))
+    if rk is not None:
+        print("taut: the shortest path in the route's channel keeping the ship's need" + (
+            f"; x: the ship does not fit; !: narrower than half the ship's PIANC one-way width "
+            f"({rk.pianc_xi:.1f} m); +: more than {rk.max_detour:g} x the shortest suitable "
+            "route's taut length (ranked after those within it)" if rk.pianc_xi is not None
+            else ""))
+        why = explain_choice(result.routes, rk, waterway.where)
+        if why is not None:
+            print(why)
     if charted:
         print("depth: the least charted depth under the route (DRVAL1, plus --tide)")
     if lanes:

@@ -10,11 +10,13 @@ judged by its length against this one's.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 import shapely
 
+from ..errors import GarsaError, NoRouteError
 from ..network.taut import shortest_homotopic
 from ..polyline import arc_length
 from ..water.waterway import Waterway
@@ -34,13 +36,12 @@ class Passage:
 
 def shortest_passage(waterway: Waterway, start: tuple[float, float],
                      goal: tuple[float, float], clearance: float, window: Window,
-                     nodes: int = GRID_NODES) -> Passage:
+                     guides: Sequence[np.ndarray] = (), nodes: int = GRID_NODES) -> Passage:
     """The shortest passage from ``start`` to ``goal`` (local m) keeping ``clearance`` m in
-    ``window`` (which must hold it: every path shorter than the window's string does)."""
-    res = grid_resolution(window_box(window, waterway.water.bounds), nodes)
-    grid = rasterise(waterway, res, clearance, window=window, max_nodes=nodes)
-    found = astar(grid, start, goal, limit_m=window.string_m + 4 * res)
-    guide = np.vstack([np.asarray(start, float), found[1:-1], np.asarray(goal, float)])
+    ``window`` (which must hold it: every path shorter than the window's string does): the
+    shortest of the taut strings in the topologies of grid A*'s path and of each of
+    ``guides`` (paths from start to goal that keep the clearance, e.g. a planned route),
+    so that a grid too coarse for a narrow passage does not make the yardstick fail."""
     area = shapely.intersection(waterway.water, shapely.buffer(window.polygon(),
                                                               clearance + 1.0))
     region = shapely.buffer(area, -clearance)
@@ -48,6 +49,21 @@ def shortest_passage(waterway: Waterway, start: tuple[float, float],
     # region takes them in with a disc each
     ends = shapely.union_all(shapely.buffer(shapely.points([start, goal]), clearance))
     region = shapely.union_all([region, shapely.intersection(area, ends)])
-    taut = shortest_homotopic(region, guide)
-    xy = guide if taut is None else taut
-    return Passage(xy, float(arc_length(xy)[-1]), found, res)
+    res = grid_resolution(window_box(window, waterway.water.bounds), nodes)
+    tops: list[np.ndarray] = [np.asarray(g, float) for g in guides]
+    grid_xy = np.zeros((0, 2))
+    try:
+        grid = rasterise(waterway, res, clearance, window=window, max_nodes=nodes)
+        grid_xy = astar(grid, start, goal, limit_m=window.string_m + 4 * res)
+        tops.insert(0, np.vstack([np.asarray(start, float), grid_xy[1:-1],
+                                  np.asarray(goal, float)]))
+    except GarsaError:  # the grid cannot see the passage: the guides' topologies stand
+        pass
+    best: np.ndarray | None = None
+    for guide in tops:
+        taut = shortest_homotopic(region, guide)
+        if taut is not None and (best is None or arc_length(taut)[-1] < arc_length(best)[-1]):
+            best = taut
+    if best is None:
+        raise NoRouteError("no passage keeping the clearance was found for the yardstick")
+    return Passage(best, float(arc_length(best)[-1]), grid_xy, res)

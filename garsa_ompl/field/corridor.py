@@ -12,11 +12,8 @@ import numpy as np
 import shapely
 
 from ..errors import ParameterError
+from ..network.taut import thin_discs
 from ..polyline import arc_length
-
-#: Corridor discs are capped at this many xi: past it a ship has room enough, and the corridor
-#: (and its grids) stays a band along the route, not the whole bay.
-CORRIDOR_CAP_XI = 4.0
 
 
 @dataclass(frozen=True)
@@ -44,16 +41,8 @@ class CorridorDiscs:
         if clearance is not None:
             w = np.minimum(w, np.asarray(clearance, float))
         radius = np.minimum(w, cap) - half_beam
-        seg = arc_length(xy)
-        keep = np.zeros(len(xy), bool)
-        last = -math.inf
-        gap = np.maximum(res, radius / 4.0)
-        for i in range(len(xy)):  # one pass; routes have at most a few 1e5 samples
-            if seg[i] - last >= gap[i] or i == len(xy) - 1:
-                keep[i] = True
-                last = seg[i]
-        keep &= radius > 0
-        return cls(xy[keep], radius[keep], w[keep], seg[keep])
+        keep = thin_discs(xy, radius, res)
+        return cls(xy[keep], radius[keep], w[keep], arc_length(xy)[keep])
 
     def window(self, band: float, s0: float = -math.inf,
                s1: float = math.inf) -> tuple[float, float, float, float]:

@@ -70,12 +70,12 @@ class WidthField:
     corridor_tiles: np.ndarray | None = None
     corridor: CorridorDiscs | None = None
     saturation: float = math.inf
+    #: grid tiles that share the one stored tile at index 0 (see ``from_network``)
+    flat_tiles: int = 0
     _tables: dict[Any, Any] = field(default_factory=dict, repr=False)
 
     def __post_init__(self) -> None:
         self._kernels = kernels
-        self._tables["clearance"] = self.table(self.clearance_tiles)
-        self._tables["dwc"] = self.table(self.dwc_tiles)
 
     # -- geometry ---------------------------------------------------------------------------
     @property
@@ -101,8 +101,14 @@ class WidthField:
         return (self.x0, self.y0, self.x0 + ntx * span, self.y0 + nty * span)
 
     def node_xy(self) -> tuple[np.ndarray, np.ndarray]:
-        """Coordinates (m) of every stored node: two (tiles, T + 1, T + 1) arrays."""
-        return _node_xy(self.tile_index, self.tile, self.x0, self.y0, self.res)
+        """Coordinates (m) of every stored node: two (tiles, T + 1, T + 1) arrays (NaN for
+        the shared tile of flat open water, which has no place of its own)."""
+        if not self.flat_tiles:
+            return _node_xy(self.tile_index, self.tile, self.x0, self.y0, self.res)
+        own = np.where(self.tile_index > 0, self.tile_index - 1, -1)
+        gx, gy = _node_xy(own, self.tile, self.x0, self.y0, self.res)
+        nan = np.full((1, self.tile + 1, self.tile + 1), np.nan)
+        return np.concatenate([nan, gx]), np.concatenate([nan, gy])
 
     def cached(self, key: tuple[Any, ...], make: Any) -> Any:
         """``make()`` once per ``key`` for this field (tables shared by the checkers,
@@ -126,7 +132,7 @@ class WidthField:
                      corridor: CorridorDiscs | None = None,
                      max_nodes: int = MAX_NODES,
                      saturation: float = math.inf,
-                     region: Any = None) -> WidthField:
+                     region: Any = None, flat_tiles: bool = False) -> WidthField:
         """The clearance and DWC grids of a network's waterway.
 
         Parameters
@@ -148,6 +154,12 @@ class WidthField:
         region : shapely polygon, optional
             Without a corridor: store only the tiles that meet it (m), in its bounds (or
             ``window``); the clearances stay those of the whole water.
+        flat_tiles : bool
+            With a corridor and a finite ``saturation``: tiles whose every node is further
+            than the saturation from the shore and that deep in the corridor hold one value
+            throughout, and share one stored tile (open water costs no memory). Their nodes
+            have no coordinates of their own, so per-node extras (a fairway discount, a
+            starboard lane) need a field without them.
 
         Returns
         -------
@@ -169,43 +181,65 @@ class WidthField:
         ntx = max(1, int(math.ceil((xmax + band - x0) / span)))
         nty = max(1, int(math.ceil((ymax + band - y0) / span)))
         used = _used_tiles(water, corridor, x0, y0, res, band, ntx, nty, max_nodes, region)
-        ntiles = int(used.sum())
-        n_nodes = ntiles * (TILE + 1) ** 2
-        if n_nodes > max_nodes:
-            raise _too_big(n_nodes, res)
-        tile_index = np.full((nty, ntx), -1, dtype=np.int64)
-        tile_index[used] = np.arange(ntiles)
-        far = _far_corner(tile_index, x0, y0, span)
-        # paint the discs: corridor depth (corridor) and the DWC lower bound
+        # a node lies within c_rad of a disc centre whose clearance is at most dwc + the
+        # simplification tolerance: its nearest boundary point is within this reach
         if corridor is not None:
             cxy, c_rad, c_dwc = corridor.xy, corridor.radius + band, corridor.dwc
         else:
+            far = _far_corner(np.zeros((nty, ntx)), x0, y0, span)
             cxy, c_dwc = axis_discs(network, res, (x0, y0, *far))
             c_rad = c_dwc
-        depth, dwc = _paint(tile_index, x0, y0, res, cxy, c_rad, c_dwc,
-                            with_depth=corridor is not None)
-        # a node lies within c_rad of a disc centre whose clearance is at most dwc + the
-        # simplification tolerance: its nearest boundary point is within this reach
         reach = (float(c_dwc.max() + c_rad.max()) + network.deviation + 2 * res
                  if len(c_dwc) else math.inf)
+        window_box = (x0, y0, x0 + ntx * span, y0 + nty * span)
+        flat = np.zeros_like(used)
+        if corridor is not None and flat_tiles and math.isfinite(saturation):
+            flat = _flat_tiles(water, corridor, used, x0, y0, res, band, float(saturation),
+                               window_box, reach)
+        stored = used & ~flat
+        ntiles = int(stored.sum())
+        n_nodes = (ntiles + bool(flat.any())) * (TILE + 1) ** 2
+        if n_nodes > max_nodes:
+            raise _too_big(n_nodes, res)
+        tile_index = np.full((nty, ntx), -1, dtype=np.int64)
+        tile_index[stored] = np.arange(ntiles)
+        # paint the discs: corridor depth (corridor) and the DWC lower bound
+        depth, dwc = _paint(tile_index, x0, y0, res, cxy, c_rad, c_dwc,
+                            with_depth=corridor is not None)
         gx, gy = _node_xy(tile_index, TILE, x0, y0, res)
-        clear, inside = _signed_clearance(water, gx, gy, depth, band, res, (x0, y0, *far),
+        clear, inside = _signed_clearance(water, gx, gy, depth, band, res, window_box,
                                           reach, float(saturation))
         dwc = np.where(inside, np.maximum(dwc, clear), 0.0)
         corridor_tiles = None
         if depth is not None:
-            corridor_tiles = np.maximum(depth - band, -band)
+            # capped at the saturation: the checks' margin is the least of the shore's
+            # (saturated there) and the corridor's, so it does not change, and tiles deep
+            # in open water are one value throughout
+            corridor_tiles = np.minimum(np.maximum(depth - band, -band), float(saturation))
+        n_flat = int(flat.sum())
+        if n_flat:
+            # every flat tile shares one stored tile: the clearance saturated, the corridor
+            # capped, the DWC its lower bound (the clearance)
+            one = np.full((1, TILE + 1, TILE + 1), float(saturation))
+            clear = np.concatenate([one, clear])
+            dwc = np.concatenate([one, dwc])
+            if corridor_tiles is not None:
+                corridor_tiles = np.concatenate([one, corridor_tiles])
+            tile_index[stored] += 1
+            tile_index[flat] = 0
         return cls(float(x0), float(y0), res, tile_index, clear, dwc, corridor_tiles, corridor,
-                   float(saturation))
+                   float(saturation), flat_tiles=n_flat)
 
     # -- scalar queries (OMPL callbacks) ------------------------------------------------------
     def clearance(self, x: float, y: float) -> float:
         """Interpolated signed clearance (m) at local point (x, y); -inf off the grid."""
-        return float(self._kernels.fast.value_at(self._tables["clearance"], x, y, -math.inf))
+        table = self.cached(("clearance",), lambda: self.table(self.clearance_tiles))
+        return float(self._kernels.fast.value_at(table, x, y, -math.inf))
 
     def dwc(self, x: float, y: float) -> float:
         """Interpolated DWC (m) at local point (x, y); 0 off the grid."""
-        return float(self._kernels.fast.value_at(self._tables["dwc"], x, y, 0.0))
+        table = self.cached(("dwc",), lambda: self.table(self.dwc_tiles))
+        return float(self._kernels.fast.value_at(table, x, y, 0.0))
 
     # -- vectorised queries ----------------------------------------------------------------------
     def clearance_many(self, xy: np.ndarray) -> np.ndarray:
@@ -294,6 +328,47 @@ def _used_tiles(water: Any, corridor: CorridorDiscs | None, x0: float, y0: float
         shapely.prepare(region)
         used &= np.asarray(shapely.intersects(region, tb))
     return used
+
+
+def _flat_tiles(water: Any, corridor: CorridorDiscs, used: np.ndarray, x0: float, y0: float,
+                res: float, band: float, saturation: float,
+                window: tuple[float, float, float, float], reach: float) -> np.ndarray:
+    """Which used tiles hold one value throughout: their centre is in the water, further than
+    ``saturation`` plus the half diagonal (and the distance's error) from the shore, and as
+    deep in one corridor disc (the distance is 1-Lipschitz, so every node of the tile is
+    saturated in both)."""
+    span = TILE * res
+    half = 0.5 * math.sqrt(2.0) * span + res  # half the tile's diagonal, and the error
+    tj, ti = np.nonzero(used)
+    cx, cy = x0 + (ti + 0.5) * span, y0 + (tj + 0.5) * span
+    flat = np.zeros_like(used)
+    if len(ti) == 0:
+        return flat
+    # corridor depth at the centres, disc by disc over the tiles in each disc's box
+    need = saturation + half
+    deep = np.zeros(len(ti), bool)
+    rad = corridor.radius
+    big = rad > need
+    if not big.any():
+        return flat
+    order = np.argsort(cx)
+    xs = cx[order]
+    for (dx, dy), r in zip(corridor.xy[big], rad[big], strict=True):
+        a, b = np.searchsorted(xs, [dx - r, dx + r])
+        k = order[a:b]
+        k = k[~deep[k]]
+        inside = np.hypot(cx[k] - dx, cy[k] - dy) <= r - need
+        deep[k[inside]] = True
+    if not deep.any():
+        return flat
+    k = np.flatnonzero(deep)
+    segs = _segments_near(boundary_features(water).segments, window, reach)
+    d = _boundary_distance(segs, np.column_stack([cx[k], cy[k]]), res / 2,
+                           upper=need + res)
+    wet = shapely.contains_xy(water, cx[k], cy[k])
+    far = wet & (d >= need)
+    flat[tj[k[far]], ti[k[far]]] = True
+    return flat
 
 
 def _signed_clearance(water: Any, gx: np.ndarray, gy: np.ndarray, depth: np.ndarray | None,

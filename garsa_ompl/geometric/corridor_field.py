@@ -4,12 +4,13 @@ refused), or the whole water within a window for the plain baselines."""
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
 
 from ..errors import ResourceError
-from ..field.corridor import CORRIDOR_CAP_XI, CorridorDiscs
+from ..field.corridor import CorridorDiscs
 from ..field.width_field import RES_MAX, RES_MIN, WidthField
 from ..network.graph import RouteNetwork
 from ..network.routes import Route
@@ -26,18 +27,20 @@ def plan_resolution(c_offer: float, spare: float) -> float:
 
 #: Clearance (in field resolutions, beyond xi or the required clearance) the plan's field
 #: saturates at: the objective and the checks are flat beyond it.
-SATURATION_CELLS = 40
+SATURATION_CELLS = 6
 
 
 def corridor_cap(xi: float, ship: ShipProfile) -> float:
-    """The corridor discs' radius cap (m): CORRIDOR_CAP_XI times xi, and never less than
-    twice the ship's own clearance need (a tiny xi would leave the ship no corridor)."""
-    return max(CORRIDOR_CAP_XI * xi, 2.0 * ship.min_clearance)
+    """The corridor discs' radius cap (m): none. The corridor is the route's whole channel
+    (every inscribed disc at its full radius), so that in wide water the path can take the
+    shortest line the clearance allows instead of a band round the ridge; the field's tiles
+    in open water are flat (one shared tile), so memory follows the shore, not the channel."""
+    return math.inf
 
 
 def plan_field(network: RouteNetwork, route: Route, ship: ShipProfile, xi: float, res: float,
                 use_corridor: bool, fixed: bool, c_offer: float, required: float,
-                window: Any = None) -> tuple[WidthField, CorridorDiscs | None]:
+                window: Any = None, flat: bool = True) -> tuple[WidthField, CorridorDiscs | None]:
     """The width field of a plan: the route's corridor (or the whole waterway); a grid over
     the node limit is retried at coarser resolutions while the resolution stays within a
     quarter of the clearance the route offers (and RES_MAX), then refused; without the
@@ -58,7 +61,7 @@ def plan_field(network: RouteNetwork, route: Route, ship: ShipProfile, xi: float
                                                corridor_cap(xi, ship), res,
                                                clearance=own)
                 return WidthField.from_network(network, res=res, corridor=discs,
-                                               saturation=saturation), discs
+                                               saturation=saturation, flat_tiles=flat), discs
             return WidthField.from_network(network, res=res, region=window,
                                            saturation=saturation), None
         except ResourceError:

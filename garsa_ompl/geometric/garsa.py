@@ -12,6 +12,7 @@ import numpy as np
 from ..base.spaces import set_pose
 from ..errors import NoRouteError
 from ..network.graph import RouteNetwork
+from ..network.ranking import MAX_DETOUR
 from ..network.routes import Route, assess, route_limit
 from ..polyline import arc_length
 from ..ship import ShipProfile
@@ -22,10 +23,13 @@ ROUTE_TOLERANCE_M = 20.0
 
 
 def ship_route(network: RouteNetwork, start: tuple[float, float], goal: tuple[float, float],
-               ship: ShipProfile, xi: float, max_routes: int) -> Route:
-    """The SPI-best of the ``max_routes`` shortest routes from ``start`` to ``goal`` (local m)
-    whose min DWC is at least the ship's ``min_clearance`` (m); a NoRouteError when none is."""
-    routes = assess(network, start, goal, xi=xi, max_routes=max_routes).routes
+               ship: ShipProfile, xi: float, max_routes: int,
+               max_detour: float = MAX_DETOUR) -> Route:
+    """The best-ranked of the ``max_routes`` shortest routes from ``start`` to ``goal``
+    (local m; ranked by the navigator's rule, :mod:`garsa_ompl.network.ranking`) whose min DWC
+    is at least the ship's ``min_clearance`` (m); a NoRouteError when none is."""
+    routes = assess(network, start, goal, xi=xi, max_routes=max_routes, ship=ship,
+                    max_detour=max_detour).routes
     need = ship.min_clearance
     for route in routes:
         if route.min_dwc >= need:

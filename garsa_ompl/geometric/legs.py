@@ -33,7 +33,7 @@ from .garsa import (
 )
 from .request import UNIT, PlanRequest, check_planner
 from .setup import PlanningSetup, state_space
-from .simplification import valid_simplification
+from .simplification import legs_valid, valid_simplification, without_hairpins
 
 
 def _make_planner(name: str, si: Any) -> Any:
@@ -252,11 +252,13 @@ def _extra(network: RouteNetwork, field: WidthField, route: Route,
     return out
 
 
-def _join_legs(network: RouteNetwork, field: WidthField, route: Route, xy: np.ndarray,
-               request: PlanRequest, required: float) -> tuple[np.ndarray, bool]:
-    """Smooth the joins of a path planned leg by leg: the whole path's fewest-vertex valid
-    simplification, kept where it does not cost more under the objective (objectives that
-    cannot price a polyline keep the joins)."""
+def _best_path(network: RouteNetwork, field: WidthField, route: Route, xy: np.ndarray,
+               request: PlanRequest, required: float, candidates: list[np.ndarray],
+               joins: bool) -> tuple[np.ndarray, bool]:
+    """The whole path the plan answers with: the legs' path (with ``joins``, its fewest-vertex
+    valid simplification where that costs no more), or the cheapest of the ``candidates``
+    (the route's taut strings, m) that passes the motion checks; whether a candidate won.
+    Objectives that cannot price a polyline keep the legs' path."""
     with leg_setup(field, None, request.ship, required, True, None,
                    traffic_near(network, field), obstacles=request.obstacles) as problem:
         objective = problem.set_objective(request.objective, xi=request.xi,
@@ -264,10 +266,16 @@ def _join_legs(network: RouteNetwork, field: WidthField, route: Route, xy: np.nd
                                           **_extra(network, field, route, request))
         if not isinstance(objective, PathCostObjective):
             return xy, False
-        fewer = valid_simplification(problem.si, xy / UNIT, tolerance=field.res / UNIT)
-        if fewer is not None and objective.path_cost(fewer * UNIT) <= objective.path_cost(xy):
-            return fewer * UNIT, True
-        return xy, False
+        best, cost, won = xy, objective.path_cost(xy), False
+        if joins:
+            fewer = valid_simplification(problem.si, xy / UNIT, tolerance=field.res / UNIT)
+            if fewer is not None and objective.path_cost(fewer * UNIT) <= cost:
+                best, cost = fewer * UNIT, objective.path_cost(fewer * UNIT)
+        for cand in candidates:
+            c = objective.path_cost(cand)
+            if c < cost and legs_valid(problem.si, cand / UNIT):
+                best, cost, won = cand, c, True
+        return without_hairpins(problem.si, best), won
 
 
 def _solved(planner: Any, pdef: Any) -> tuple[Callable[[], bool], list[Any]]:

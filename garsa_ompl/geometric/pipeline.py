@@ -49,9 +49,10 @@ from .garsa import (
     route_headings,
     ship_route,
 )
-from .legs import _join_legs, _Leg, _solve_leg, _yaw_at, heading_reach, traffic_near
+from .legs import _best_path, _Leg, _solve_leg, _yaw_at, heading_reach, traffic_near
 from .request import PLAN_MAX_ROUTES, PlanRequest, PlanResult
 from .setup import ompl_log_level
+from .taut import levels, taut_candidates
 
 
 def plan(
@@ -106,7 +107,8 @@ def plan_request(network: RouteNetwork, request: PlanRequest) -> PlanResult:
     with ompl_log_level():  # every failure is told in our own words
         t0 = time.perf_counter()
         route = ship_route(network, request.start, request.goal, request.ship, request.xi,
-                           PLAN_MAX_ROUTES)
+                           PLAN_MAX_ROUTES,
+                           request.max_detour)
         timings = {"routes": time.perf_counter() - t0}
         out = _solve(network, route, request, timings)
     gc.collect()  # OMPL objects die here, not at interpreter exit (nanobind's leak report)
@@ -146,7 +148,8 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
                 "tolerance)")
     field, discs = plan_field(network, route, ship, xi, float(res), request.corridor,
                                request.field_res is not None, c_offer, required,
-                               request.window)
+                              request.window,
+                              flat=not (request.prefer_fairways or request.lane != "centre"))
     timings["field"] = clock() - t0
     if request.planner == "GARSA" or discs is None or not request.split:
         spans = [(0.0, route.length)]
@@ -197,9 +200,17 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
         vertices += n
         from_route = from_route or own
     xy = np.concatenate(xy_parts)
-    if len(spans) > 1 and request.corridor and headings is None:
+    from_taut = False
+    if request.corridor and headings is None and discs is not None:
         # (with headings the legs meet at a shared pose: the curves join smoothly there)
-        xy, _ = _join_legs(network, field, route, xy, request, required)
+        t1 = clock()
+        tauts = [] if request.planner == "GARSA" else taut_candidates(
+            network, guide, discs, field,
+            levels(required, c_offer, xi, field.error_m))
+        xy, from_taut = _best_path(network, field, route, xy, request, required, tauts,
+                                   joins=len(spans) > 1)
+        from_route = from_route and not from_taut
+        timings["taut"] = clock() - t1
     t0 = clock()
     metrics = evaluate_path(network, xy, xi=xi, ds=network.ds)
     timings["evaluate"] = clock() - t0
@@ -218,6 +229,7 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
         route.xy, route.width, xi, xy, skip_m=2 * xi)
     return PlanResult(route, xy, request.planner, metrics, solve_time, vertices, discs,
                       c_offer=c_offer, required_clearance=required, from_route=from_route,
+                      from_taut=from_taut,
                       field=field, timings=timings, legs=len(spans), request=request,
                       starboard_share=on_starboard)
 

@@ -19,6 +19,7 @@ from ..field.corridor import CorridorDiscs
 from ..field.lane import LANES, check_lane
 from ..field.obstacles import Obstacles
 from ..field.width_field import WidthField
+from ..network.ranking import MAX_DETOUR, check_max_detour
 from ..network.routes import Route
 from ..ship import DEFAULT_XI_M, KEEP_FRACTION, ShipProfile, check_xi
 from ..validate import Range, is_int, is_number, option, point
@@ -74,11 +75,15 @@ class PlanResult:
     #: with ``lane="starboard"``: the share (0-1) of the path, 2 xi from its ends, on the
     #: starboard half where the route is narrower than 2 xi (NaN: nowhere that narrow)
     starboard_share: float | None = None
+    #: the route's taut string (the shortest path in its channel at a clearance level) cost
+    #: less than the planner's path and is returned
+    from_taut: bool = False
 
     def __repr__(self) -> str:
         """A short summary, not the arrays: planner, lengths, clearances, time."""
         m = self.metrics
-        own = ", the route's own line" if self.from_route else ""
+        own = (", the route's own line" if self.from_route else
+               ", the route's taut string" if self.from_taut else "")
         return (f"PlanResult({self.planner}{own}: path {m.length_m:.0f} m along a "
                 f"{self.route.length:.0f} m route, {len(self.xy)} vertices, min clearance "
                 f"{m.min_clearance_m:.1f} m (offered {self.c_offer:.1f} m, kept "
@@ -152,6 +157,10 @@ class PlanRequest:
     lane: str = dc_field(default="centre", metadata=option(
         "--lane", "centre (the paper's, default) or starboard: keep to the starboard half "
         "where the channel is narrower than 2 xi (COLREG Rule 9)", choices=LANES))
+    max_detour: float = dc_field(default=MAX_DETOUR, metadata=option(
+        "--max-detour", "with the ship's PIANC width, the largest ratio of a route's taut "
+        "length to the shortest suitable route's before SPI stops buying it (default "
+        "{max_detour}; see network.ranking)", type=float, range=Range(1.0, 100.0)))
     reverse: bool = dc_field(default=False, metadata=option(
         "--reverse", "with headings: Reeds-Shepp curves, astern allowed (berthing); off by "
         "default", action="store_true"))
@@ -200,6 +209,7 @@ class PlanRequest:
         lw = self.length_weight
         if not (is_number(lw) and lw > 0 and math.isfinite(lw)):
             raise ParameterError(f"length_weight must be a positive number, got {lw!r}")
+        put(self, "max_detour", check_max_detour(self.max_detour))
         check_planner(self.planner)
         check_objective(self.objective)
         check_lane(self.lane)

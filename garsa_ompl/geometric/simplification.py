@@ -26,6 +26,36 @@ def valid_simplification(si: Any, xy: np.ndarray, tolerance: float = 20.0) -> np
     return path_xy if legs_valid(si, path_xy, scratch) else None
 
 
+#: The largest turn (deg) between consecutive legs a returned path keeps, away from its ends.
+MAX_TURN_DEG = 150.0
+
+
+def without_hairpins(si: Any, xy: np.ndarray, unit: float = 1000.0,
+                     max_turn_deg: float = MAX_TURN_DEG) -> np.ndarray:
+    """``xy`` (local m) with every inner vertex where the path turns by more than
+    ``max_turn_deg`` removed wherever the leg that replaces it passes ``si``'s motion checks
+    (states in units of ``unit`` m): a path never doubles back on itself where the water
+    lets it go straight on; a hairpin the water forces stays."""
+    xy = np.asarray(xy, float)
+    limit = np.radians(max_turn_deg)
+    scratch = [si.allocState(), si.allocState()]
+    changed = True
+    while changed and len(xy) > 2:
+        changed = False
+        d = np.diff(xy, axis=0)
+        h = np.arctan2(d[:, 1], d[:, 0])
+        turn = np.abs((np.diff(h) + np.pi) % (2 * np.pi) - np.pi)
+        for k in np.argsort(-turn):
+            if turn[k] <= limit:
+                break
+            i = int(k) + 1  # the vertex between legs k and k + 1
+            if legs_valid(si, xy[[i - 1, i + 1]] / unit, scratch):
+                xy = np.delete(xy, i, axis=0)
+                changed = True
+                break
+    return xy
+
+
 def legs_valid(si: Any, xy: np.ndarray, scratch: list[Any] | None = None) -> bool:
     """Whether every straight leg of polyline ``xy`` (space units) is a valid motion of
     ``si`` (``scratch``: two states to reuse; Python owns them)."""

@@ -12,6 +12,7 @@ import numpy as np
 
 from ..geometric.request import PlanResult
 from ..network.graph import RouteNetwork
+from ..network.ranking import explain_choice
 from ..network.routes import Assessment, Route, route_limit
 from ..network.spi import spi_json
 from ..polyline import arc_length
@@ -62,9 +63,39 @@ def assessment_json(network: RouteNetwork, assessment: Assessment) -> dict[str, 
         "network": network.summary(),
         "routes": [{**route_record(ww, r, i + 1),
                     "dominated": bool(assessment.dominated[i]) if assessment.dominated else False,
-                    "variants": int(assessment.variants[i]) if assessment.variants else 1}
+                    "variants": int(assessment.variants[i]) if assessment.variants else 1,
+                    **_ranking_fields(assessment, i)}
                    for i, r in enumerate(assessment.routes)],
+        **_choice_field(ww, assessment),
+        **({"families_left_out": assessment.families_left_out}
+           if assessment.families_left_out else {}),
     }
+
+
+def _ranking_fields(assessment: Assessment, k: int) -> dict[str, Any]:
+    """The navigator's rule for route ``k``: its taut length (m, null where not computed),
+    whether the ship fits it and whether it is tight (narrower than half the ship's PIANC
+    width), its detour against the shortest suitable route."""
+    rk = assessment.ranking
+    if rk is None or k >= len(rk.taut_m):
+        return {}
+    t = rk.taut_m[k]
+    return {"taut_length_m": None if math.isnan(t) else round(t, 3), "fits": rk.fits[k],
+            "tight": rk.tight[k], "detour": round(rk.detour[k], 4)}
+
+
+def _choice_field(waterway: Waterway, assessment: Assessment) -> dict[str, Any]:
+    """Why the first route beats a shorter one (``choice``), with the rule's parameters."""
+    rk = assessment.ranking
+    if rk is None:
+        return {}
+    out: dict[str, Any] = {"max_detour": None if math.isinf(rk.max_detour)
+                           else rk.max_detour,
+                           "pianc_xi_m": None if rk.pianc_xi is None else round(rk.pianc_xi, 3)}
+    text = explain_choice(assessment.routes, rk, waterway.where)
+    if text is not None:
+        out["choice"] = text
+    return out
 
 
 def network_features(network: RouteNetwork) -> list[dict[str, Any]]:

@@ -28,16 +28,20 @@ import numpy as np
 
 from ..errors import NoRouteError, ParameterError
 from ..polyline import arc_length
-from ..ship import DEFAULT_XI_M, check_xi
+from ..ship import DEFAULT_XI_M, ShipProfile, check_xi
 from ..validate import is_int, point
 from ..water.traffic import TrafficRules
 from ..water.waterway import Waterway
 from .attach import Anchor, anchor, attach
 from .graph import Pathway, RouteNetwork
+from .ranking import MAX_DETOUR, Ranking, rank
 from .simple_paths import BACKWARD, FORWARD, shortest_simple_paths
 from .spi import spi
 
 DEFAULT_MAX_ROUTES = 1000
+#: Families reported at most (the best by SPI and length; the others are counted): a coastal
+#: cell's islets make thousands, and each kept route holds its whole geometry.
+MAX_FAMILIES = 20
 #: Islands smaller than this (m2, 1 ha: a rock or wreck cluster under the default 20 m hazard
 #: buffer) do not make route families of their own.
 FAMILY_ISLAND_M2 = 10_000.0
@@ -103,6 +107,11 @@ class Assessment:
     variants: tuple[int, ...] = ()
     #: the SPI's DWC threshold (m) the routes were ranked with
     xi: float = DEFAULT_XI_M
+    #: the navigator's rule per route (taut lengths, fit, tight, detour), in this order
+    ranking: Ranking | None = None
+    #: families found beyond the ``MAX_FAMILIES`` best, not reported (their variants not
+    #: counted in ``variants``)
+    families_left_out: int = 0
 
 
 def rank_key(route: Route) -> tuple[int, float, float]:
@@ -112,11 +121,12 @@ def rank_key(route: Route) -> tuple[int, float, float]:
             route.length)
 
 
-def dominated(routes: list[Route]) -> np.ndarray:
-    """Per route: another route has at least its SPI and min DWC and is shorter."""
+def dominated(routes: list[Route], lengths: list[float] | None = None) -> np.ndarray:
+    """Per route: another route has at least its SPI and min DWC and is shorter (by
+    ``lengths``, m: the taut lengths where known; default the ridge lengths)."""
     spi_v = np.array([r.spi for r in routes])
     mind = np.array([r.min_dwc for r in routes])
-    length = np.array([r.length for r in routes])
+    length = np.array(lengths if lengths is not None else [r.length for r in routes])
     better = ((spi_v[None, :] >= spi_v[:, None]) & (mind[None, :] >= mind[:, None])
               & (length[None, :] < length[:, None] - 1e-9))
     return np.asarray(better.any(axis=1), dtype=bool)
@@ -137,12 +147,16 @@ def island_points(network: RouteNetwork, min_area: float = FAMILY_ISLAND_M2) -> 
     return np.asarray(pts, float).reshape(-1, 2)
 
 
-def winding_angles(xy: np.ndarray, points: np.ndarray, chunk: int = 4096) -> np.ndarray:
+def winding_angles(xy: np.ndarray, points: np.ndarray, chunk: int | None = None) -> np.ndarray:
     """Signed angle (rad) a polyline ``xy`` (m) sweeps round each of ``points`` (m); additive
-    along the polyline, so a route's winding is the sum of its pathways'."""
+    along the polyline, so a route's winding is the sum of its pathways'. Worked in chunks of
+    segments sized so that a chunk's arrays stay near 2 M values whatever the number of
+    islands (a coastal cell has thousands)."""
     total = np.zeros(len(points))
     if len(points) == 0 or len(xy) < 2:
         return total
+    if chunk is None:
+        chunk = max(16, 2_000_000 // len(points))
     for i in range(0, len(xy) - 1, chunk):
         part = xy[i:i + chunk + 1]
         a = part[:-1, None, :] - points[None, :, :]
@@ -161,6 +175,8 @@ def assess(
     max_routes: int = DEFAULT_MAX_ROUTES,
     all_variants: bool = False,
     anchors: tuple[Anchor, Anchor] | None = None,
+    ship: ShipProfile | None = None,
+    max_detour: float = MAX_DETOUR,
 ) -> Assessment:
     """Every candidate route from ``start`` to ``goal``, ranked by SPI (see the module doc).
 
@@ -177,6 +193,13 @@ def assess(
     anchors : (Anchor, Anchor), optional
         ``attach.anchor(network, start)`` and ``(network, goal)`` where the caller has them
         (a fleet study attaches each of its places once, not once per pair).
+    ship : ShipProfile, optional
+        The ship: with it the routes rank by the navigator's rule of
+        :mod:`garsa_ompl.network.ranking` (fit, the ship's PIANC width, the detour, then
+        SPI); without it by SPI, ties by the taut length.
+    max_detour : float
+        With a ship: the largest ratio of a route's taut length to the shortest suitable
+        route's before SPI stops buying it (default 1.25).
 
     Returns
     -------
@@ -201,7 +224,14 @@ def assess(
         raise NoRouteError(_not_connected(ww, a_start.point, a_goal.point))
     g = attach(network, [(START, a_start), (GOAL, a_goal)])
     rules = ww.traffic_rules if ww.traffic else None
-    names, edge_keys, found = _enumerate(g, START, GOAL, max_routes + 1, rules)
+    found: list[tuple[list[int], list[int]]] = []
+    if ship is not None:
+        # only the pathways the ship fits: on a coastal cell the shortest routes are
+        # thousands of squeezes between islets no ship passes
+        names, edge_keys, found = _enumerate(_fitting(g, ship.min_clearance), START, GOAL,
+                                             max_routes + 1, rules)
+    if not found:  # no ship, or it fits no route: every route, each marked
+        names, edge_keys, found = _enumerate(g, START, GOAL, max_routes + 1, rules)
     if not found and rules:
         plain_names, plain_keys, plain = _enumerate(g, START, GOAL, 1)
         if plain:
@@ -212,23 +242,34 @@ def assess(
                 + "; ".join(rules.describe(xy)))
     if not found:
         raise NoRouteError("start and goal lie in waters that are not connected")
-    routes, variants = _families(network, g, names, edge_keys, found[:max_routes], xi,
-                                 all_variants)
+    routes, variants, left_out = _families(network, g, names, edge_keys, found[:max_routes],
+                                           xi, all_variants)
+    order, ranking = rank(network, routes, ship,
+                          max_detour if ship is not None else math.inf)
+    routes = [routes[k] for k in order]
+    variants = [variants[k] for k in order]
+    lengths = [ranking.length(k, r.length) for k, r in enumerate(routes)]
     return Assessment(routes, len(found) > max_routes, a_start, a_goal, max_routes,
-                      tuple(bool(d) for d in dominated(routes)), tuple(variants), float(xi))
+                      tuple(bool(d) for d in dominated(routes, lengths)), tuple(variants),
+                      float(xi), ranking, left_out)
 
 
 def _families(network: RouteNetwork, g: nx.MultiGraph, names: list[Any],
               edge_keys: list[tuple[Any, Any, int]], found: list[tuple[list[int], list[int]]],
-              xi: float, all_variants: bool) -> tuple[list[Route], list[int]]:
+              xi: float, all_variants: bool,
+              max_families: int = MAX_FAMILIES) -> tuple[list[Route], list[int], int]:
     """The routes of ``found`` (node and edge ids, shortest first), one per family (the same
     winding round every island of a hectare or more) unless ``all_variants``, best first,
-    with each family's number of variants. Streamed: each route is built, scored and
-    assigned to its family, and only each family's best-ranked variant keeps its geometry."""
+    with each family's number of variants, and how many families beyond the
+    ``max_families`` best were left out. Streamed: each route is built, scored and assigned
+    to its family; only the best ``max_families`` families' best variants keep their
+    geometry (the rest keep a rank key and a count), so memory stays bounded however many
+    families the islets of a coastal cell make."""
     points = island_points(network) if not all_variants else np.zeros((0, 2))
     ref: np.ndarray | None = None
     winding: dict[int, np.ndarray] = {}  # per edge id: its pathway's winding, tail to head
     best: dict[Any, Route] = {}
+    key_of: dict[Any, tuple[int, float, float]] = {}
     count: dict[Any, int] = {}
     for n_found, (path_nodes, path_edges) in enumerate(found):
         pieces: list[Pathway] = []
@@ -242,7 +283,7 @@ def _families(network: RouteNetwork, g: nx.MultiGraph, names: list[Any],
             nodes.append(names[b])
             if len(points):
                 if e not in winding:
-                    winding[e] = winding_angles(pw.xy, points)
+                    winding[e] = winding_angles(_coarse(pw), points)
                 angles += winding[e] if forward else -winding[e]
         xy = np.concatenate([pieces[0].xy] + [p.xy[1:] for p in pieces[1:]])
         w = np.concatenate([pieces[0].width] + [p.width[1:] for p in pieces[1:]])
@@ -253,10 +294,40 @@ def _families(network: RouteNetwork, g: nx.MultiGraph, names: list[Any],
             ref = angles if ref is None else ref
             fam = tuple(int(v) for v in np.rint((angles - ref) / (2 * math.pi)))
         count[fam] = count.get(fam, 0) + 1
-        if fam not in best or rank_key(route) < rank_key(best[fam]):
-            best[fam] = route
-    order = sorted(best, key=lambda f: rank_key(best[f]))
-    return [best[f] for f in order], [count[f] for f in order]
+        key = rank_key(route)
+        if fam in key_of and key >= key_of[fam]:
+            continue
+        key_of[fam] = key
+        best[fam] = route
+        if len(best) > max_families:  # drop the geometry of the worst kept family
+            worst = max(best, key=lambda f: key_of[f])
+            del best[worst]
+    order = sorted(best, key=lambda f: key_of[f])
+    return [best[f] for f in order], [count[f] for f in order], len(count) - len(best)
+
+
+def _coarse(pw: Pathway) -> np.ndarray:
+    """A pathway's polyline simplified within half its least width: every island point lies
+    further from the pathway than its width (the ridge keeps its DWC from every shore), so
+    the simplified line winds round each exactly as the ridge does, with far fewer segments
+    (the winding is what families compare)."""
+    import shapely
+
+    tol = 0.5 * float(np.min(pw.width))
+    if len(pw.xy) < 3 or not tol > 0:
+        return pw.xy
+    return shapely.get_coordinates(shapely.simplify(shapely.LineString(pw.xy), tol,
+                                                    preserve_topology=False))
+
+
+def _fitting(g: nx.MultiGraph, need: float) -> nx.MultiGraph:
+    """``g`` without the pathways narrower than ``need`` m somewhere (no ship that needs it
+    passes them)."""
+    out = g.copy()
+    narrow = [(a, b, k) for a, b, k, pw in g.edges(keys=True, data="pathway")
+              if float(np.min(pw.width)) < need]
+    out.remove_edges_from(narrow)
+    return out
 
 
 def _route_xy(g: nx.MultiGraph, names: list[Any], keys: list[tuple[Any, Any, int]],
@@ -313,7 +384,7 @@ def _enumerate(g: nx.MultiGraph, source: Any, target: Any, limit: int,
     paths = shortest_simple_paths(len(names), [index[a] for a, _, _ in keys],
                                   [index[b] for _, b, _ in keys], lengths,
                                   index[source], index[target],
-                                  direction=_directions(g, keys, rules))
+                                  direction=_directions(g, keys, rules), limit=limit)
     return names, keys, [(nodes, edges) for _, nodes, edges in itertools.islice(paths, limit)]
 
 

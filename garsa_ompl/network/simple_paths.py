@@ -72,6 +72,7 @@ def shortest_simple_paths(
     source: int,
     target: int,
     direction: Sequence[int] | np.ndarray | None = None,
+    limit: int | None = None,
 ) -> Iterator[tuple[float, list[int], list[int]]]:
     """The simple paths from ``source`` to ``target``, shortest first, lazily.
 
@@ -83,6 +84,11 @@ def shortest_simple_paths(
     source, target : the end nodes (distinct).
     direction : per edge, BOTH (the default), FORWARD (u to v only), BACKWARD (v to u only)
         or NEITHER (closed): one-way pathways, e.g. through a traffic lane.
+    limit : the most paths the caller will take (None: all). The candidates waiting are then
+        pruned to the ``limit`` minus those yielded shortest ones, which are all that can
+        still be yielded: memory stays that of ``limit`` paths, however many candidates the
+        spur searches find (on a coastal cell, Yen's candidates outgrow the accepted paths
+        by the paths' lengths squared).
 
     Yields
     ------
@@ -146,8 +152,10 @@ def shortest_simple_paths(
     seen: set[tuple[int, ...]] = {tuple(edges0)}
     heap: list[tuple[float, int, list[int], list[int], int]] = [(h[source], 0, nodes0, edges0, 0)]
     counter = 1
-    while heap:
+    left = math.inf if limit is None else int(limit)
+    while heap and left > 0:
         total, _, nodes, edges, deviation = heapq.heappop(heap)
+        left -= 1
         yield total, nodes, edges
         at = trie
         for e in edges:
@@ -169,3 +177,8 @@ def shortest_simple_paths(
                         counter += 1
             at = at[edges[i]]
             root_len += float(ww[edges[i]])
+        if len(heap) > 4 * left + 4096:  # prune to what can still be yielded
+            heap.sort()
+            for cand in heap[int(left):]:
+                seen.discard(tuple(cand[3]))  # a pruned path may come back: it is no worse
+            del heap[int(left):]

@@ -36,7 +36,23 @@ from ..polyline import arc_length, densify
 #: 1 / cos(pi / (4 QUAD_SEGS)) so that the chords of its arcs keep the clearance asked.
 QUAD_SEGS = 8
 #: Spacing (m, at most) of the guide's samples located in the triangulation.
-GUIDE_STEP_M = 2.0
+GUIDE_STEP_M = 5.0
+
+
+def thin_discs(xy: np.ndarray, radius: np.ndarray, spacing: float) -> np.ndarray:
+    """Which of a route's discs (centres ``xy`` along it, radii ``radius``, m) to keep: at most
+    one per ``max(spacing, radius / 4)`` metres of route, the last one always, none without
+    room (radius <= 0). The union's edge dips by at most 1/128 of a radius between kept
+    discs."""
+    seg = arc_length(np.asarray(xy, float))
+    keep = np.zeros(len(seg), bool)
+    last = -math.inf
+    gap = np.maximum(spacing, np.asarray(radius, float) / 4.0)
+    for i in range(len(seg)):  # one pass; routes have at most a few 1e5 samples
+        if seg[i] - last >= gap[i] or i == len(seg) - 1:
+            keep[i] = True
+            last = seg[i]
+    return keep & (np.asarray(radius, float) > 0)
 
 
 def conservative_radius(clearance: float, quad_segs: int = QUAD_SEGS) -> float:
@@ -249,6 +265,33 @@ def shortest_homotopic(region: Any, guide: np.ndarray) -> np.ndarray | None:
     if sleeve is None:
         return None
     return _funnel(dense[0], dense[-1], _portals(vertices, tris, sleeve))
+
+
+def route_taut_length(water: Any, xy: np.ndarray, width: np.ndarray, clearance: float,
+                      half_beam: float, spacing: float = 1.0) -> float:
+    """The length (m) of a route's taut string: the shortest path homotopic to the route
+    (``xy``, its W(s) ``width``, m) in its channel (its discs at full radius less
+    ``half_beam``) where the water keeps ``clearance`` m; the route's own length where the
+    route itself leaves that region (a stretch narrower than the clearance)."""
+    xy = np.asarray(xy, float)
+    radius = np.asarray(width, float) - half_beam
+    keep = thin_discs(xy, radius, spacing)
+    region = with_ends(channel_region(water, xy[keep], radius[keep], clearance), xy)
+    return taut_length(region, xy)
+
+
+def with_ends(region: Any, guide: np.ndarray) -> Any:
+    """``region`` and the guide's own line from its start until it first lies in the region,
+    and from where it last does to its goal (as thin strips): start and goal may lie closer
+    to the shore than the region's clearance (a berth), and the route's line joins them."""
+    dense, _ = densify(np.asarray(guide, float), 1.0)
+    inside = np.asarray(shapely.contains_xy(region, dense[:, 0], dense[:, 1]))
+    if not inside.any():
+        return region
+    first, last = int(np.argmax(inside)), len(inside) - 1 - int(np.argmax(inside[::-1]))
+    strips = [shapely.buffer(shapely.LineString(piece), 0.05, quad_segs=2)
+              for piece in (dense[:first + 2], dense[last - 1:]) if len(piece) >= 2]
+    return shapely.union_all([region, *strips])
 
 
 def taut_length(region: Any, guide: np.ndarray) -> float:

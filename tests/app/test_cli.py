@@ -12,7 +12,7 @@ import pytest
 import shapely
 from shapely.geometry import box, mapping
 
-from garsa_ompl import bundled_map
+from garsa_ompl import ShipProfile, bundled_map
 from garsa_ompl.app import commands as commands_module
 from garsa_ompl.app.cli import main
 
@@ -24,15 +24,25 @@ def test_default_run_prints_a_ranking(capsys):
     out = capsys.readouterr().out
     assert "candidate routes" in out and "SPI" in out
     lines = [ln.split() for ln in out.splitlines()]
-    lines = [t for t in lines if len(t) == 6 and t[0].isdigit() and t[1].isdigit()]
+    lines = [t for t in lines if len(t) == 7 and t[0].isdigit() and t[1].isdigit()]
     assert len(lines) >= 4 and lines[0][0] == "1"
+    # the taut length column: never longer than the ridge's; the canal's route is marked
+    # narrower than half the ship's PIANC width and ranked last
+    for t in lines:
+        assert float(t[4].rstrip("+!x")) <= float(t[3])
+    assert lines[-1][4].endswith("!") and "route 1 is 43% longer than route 5" in out
 
 
 def test_assess_json_has_the_documented_shape(tmp_path, harbour):
     out = tmp_path / "a.json"
     assert main(["assess", str(bundled_map()), "--json", str(out), "--xi", "70"]) == 0
     doc = json.loads(out.read_text())
-    assert set(doc) == {"crs", "xi_m", "ds_m", "network", "routes"}
+    assert set(doc) == {"crs", "xi_m", "ds_m", "network", "routes", "max_detour", "pianc_xi_m",
+                        "choice"}
+    # the canal's route is the shortest the ship fits, and narrower than half its PIANC
+    # width: the choice says so
+    assert doc["pianc_xi_m"] == pytest.approx(ShipProfile().pianc_xi(), abs=1e-3)
+    assert "narrower than half the ship's PIANC one-way channel width" in doc["choice"]
     assert doc["crs"] == "EPSG:32632" and doc["xi_m"] == 70 and doc["ds_m"] == 1
     assert set(doc["network"]) == {"junctions", "dead_ends", "edges", "length_m"}
     assert isinstance(doc["network"]["junctions"], int)
@@ -40,7 +50,9 @@ def test_assess_json_has_the_documented_shape(tmp_path, harbour):
     assert ranks == list(range(1, len(ranks) + 1))
     for r in doc["routes"]:
         assert set(r) == {"rank", "length_m", "mean_dwc_m", "min_dwc_m", "spi", "geometry",
-                          "dominated", "variants", "limit", "limit_xy"}
+                          "dominated", "variants", "limit", "limit_xy", "taut_length_m",
+                          "fits", "tight", "detour"}
+        assert r["taut_length_m"] <= r["length_m"] and r["fits"]
         assert r["spi"] == "inf" or isinstance(r["spi"], float)
         # where the route is narrowest (map CRS) and what bounds the water there
         assert isinstance(r["limit"], str) and r["limit"]

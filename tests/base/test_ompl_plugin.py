@@ -103,7 +103,10 @@ def test_validity_and_motion_checks_are_conservative(shortcut_net):
 
 @pytest.mark.slow
 def test_plain_rrtstar_takes_the_shortcut_garsa_does_not(shortcut_net):
-    kw = dict(ship=SMALL, iterations=4000, field_res=2.0)
+    """The 30 m shortcut (DWC 15 m) is narrower than half the PIANC one-way width of a 12 m
+    beam (17.4 m): GARSA goes round by the detour, plain RRT* through it."""
+    ship = ShipProfile(beam=12.0, margin=2.0)
+    kw = dict(ship=ship, iterations=4000, field_res=2.0)
     plain = plan(shortcut_net, SHORTCUT_START, SHORTCUT_GOAL, objective="length",
                  corridor=False, **kw)
     width = plan(shortcut_net, SHORTCUT_START, SHORTCUT_GOAL, objective="dwc", corridor=False,
@@ -115,6 +118,19 @@ def test_plain_rrtstar_takes_the_shortcut_garsa_does_not(shortcut_net):
         assert res.metrics.length_m > 1800  # round by the detour
     for res in (plain, width, corr):
         assert res.metrics.in_water
+        assert exact_clearance(shortcut_net, res.xy, 0.25) >= ship.min_clearance
+
+
+def test_a_ship_the_shortcut_suits_takes_it_unless_the_detour_is_allowed(shortcut_net):
+    """For a 6 m beam the shortcut is wide enough (PIANC half-width 8.7 m < its 15 m DWC) and
+    the detour is more than 1.25 times as long: GARSA takes the shortcut; with the paper's
+    ranking (any detour allowed) it goes round."""
+    kw = dict(ship=SMALL, iterations=2000, field_res=2.0, seed=1)
+    direct = plan(shortcut_net, SHORTCUT_START, SHORTCUT_GOAL, **kw)
+    paper = plan(shortcut_net, SHORTCUT_START, SHORTCUT_GOAL, max_detour=100.0, **kw)
+    assert direct.route.min_dwc < 20.0 and direct.metrics.length_m < 1300
+    assert paper.route.min_dwc > 60.0 and paper.metrics.length_m > 1800
+    for res in (direct, paper):
         assert exact_clearance(shortcut_net, res.xy, 0.25) >= SMALL.min_clearance
 
 
@@ -259,7 +275,9 @@ def test_bad_planner_requests_fail_clearly(harbour_net, harbour_points):
         plan(harbour_net, s, g, planner="RRTstar", iterations=3, corridor=False)
     # in the corridor the route itself answers when the planner's budget finds nothing
     short = plan(harbour_net, s, g, planner="RRTstar", iterations=3)
-    assert short.from_route and short.metrics.min_clearance_m >= short.required_clearance
+    # nothing from the planner: the route's own line or its taut string answers
+    assert (short.from_route or short.from_taut) and (short.metrics.min_clearance_m
+                                                      >= short.required_clearance)
     with pytest.raises(NoRouteError, match="wide enough"):
         plan(harbour_net, s, g, ship=ShipProfile(beam=300.0), iterations=10)
     near_quay = (s[0], 605.0 + 5_930_000.0)  # 5 m from the dock head
@@ -382,9 +400,9 @@ def test_a_windowed_plain_plan_keeps_to_its_window(shortcut_net):
     s, g = SHORTCUT_START, SHORTCUT_GOAL
     window = shapely.box(200.0, 100.0, 1500.0, 300.0)  # the basins and the shortcut only
     res = plan(shortcut_net, s, g, ship=SMALL, objective="length", corridor=False,
-               iterations=800, seed=1, window=window)
+               iterations=3000, seed=1, window=window)
     whole = plan(shortcut_net, s, g, ship=SMALL, objective="length", corridor=False,
-                 iterations=800, seed=1)
+                 iterations=3000, seed=1)
     assert res.field.nodes < whole.field.nodes / 2
     assert shapely.covers(window.buffer(4 * res.field.res), shapely.points(res.xy)).all()
     for bad, why in ((dict(window=window), "without the corridor"),

@@ -124,7 +124,8 @@ def test_small_rocks_make_one_family_of_eight_variants():
     assert len(full.routes) == 8 and full.variants == (1,) * 8
     one = assess(net, (100.0, 200.0), (2900.0, 200.0))
     assert len(one.routes) == 1 and one.variants == (8,)
-    assert one.routes[0] is not None and rank_key(one.routes[0]) == rank_key(full.routes[0])
+    assert one.routes[0] is not None and rank_key(one.routes[0]) == pytest.approx(
+        rank_key(full.routes[0]), rel=1e-12)
     big = basin.difference(shapely.union_all([Point(1500, 200).buffer(120)] + rocks[:1]))
     net2 = build_network(Waterway.from_geometry(big))
     fam = assess(net2, (100.0, 200.0), (2900.0, 200.0))
