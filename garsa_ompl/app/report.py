@@ -356,7 +356,8 @@ def write_report(network: RouteNetwork, start: tuple[float, float], goal: tuple[
     out = Path(out_dir)
     ww = network.waterway
     with stage("assess"):
-        result = assess(network, start, goal, xi=xi)
+        result = assess(network, start, goal, xi=xi, ship=ship,
+                        max_detour=request.max_detour)
     with stage("plan"):
         planned = plan_request(network, request)
     with stage("trajectory"):

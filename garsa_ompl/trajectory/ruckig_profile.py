@@ -239,6 +239,11 @@ def time_parameterise(path: SmoothPath, width: np.ndarray, ship: ShipProfile,
     heading = np.interp(s_out, path.s, path.heading)
     kappa = np.interp(s_out, path.s, path.curvature)
     near = np.clip(np.searchsorted(path.s, s_out), 0, len(path.s) - 1)
+    before = np.maximum(near - 1, 0)
+    # a sample between two path vertices gets the lesser of their depths and speed limits:
+    # where the vertices straddle the edge of a depth area the sample may lie on either side
+    # of it, and the shallower side's is the figure that does not flatter
     return TimedTrajectory(t, s_out, x, y, heading, v_out, a_out, jerk, kappa * v_out,
-                           np.interp(s_out, path.s, lim), bind[near],
-                           None if depth is None else np.asarray(depth, float)[near])
+                           np.minimum(lim[before], lim[near]), bind[near],
+                           None if depth is None else np.minimum(
+                               np.asarray(depth, float)[before], np.asarray(depth, float)[near]))

@@ -331,7 +331,10 @@ def test_squat_limits_the_speed_in_the_shallow_dredged_channel_not_in_the_bay(ta
     res = plan(net, s, g, ship=ship, iterations=3000, seed=1)
     _, tr = follow_path(net, res.xy, ship, xi=ship.pianc_xi())
     assert tr.depth is not None and np.isfinite(tr.depth).all()
-    assert np.allclose(tr.depth, ww.depth_at(tr.xy))
+    # the samples' depth is the charted one, or where a sample lies by the edge of a depth
+    # area between two path vertices, the shallower side's: never deeper than the chart
+    charted = ww.depth_at(tr.xy)
+    assert np.all(tr.depth <= charted + 1e-9) and np.isclose(tr.depth, charted).mean() > 0.99
     # independent recomputation of Barrass's squat at every sample
     w = ridge_dwc(net, tr.xy, ww.boundary_distance(tr.x, tr.y))
     block = ship.beam * ship.draft / (2.0 * w * tr.depth)
