@@ -15,7 +15,7 @@ import math
 from dataclasses import dataclass
 
 from .errors import ParameterError
-from .validate import is_number
+from .validate import Range, is_number
 
 #: The paper's DWC threshold xi (m): cross-sections narrower than this are penalised.
 DEFAULT_XI_M = 70.0
@@ -26,6 +26,20 @@ KEEP_FRACTION = 0.8
 DEFAULT_UKC_M = 1.0
 #: Clearance (m) kept below overhead structures beyond the air draft, by default.
 DEFAULT_AIR_MARGIN_M = 1.0
+
+#: The ranges a ship's sizes and needs can have (m; v_max m/s), the same for the command line
+#: and for every file that describes ships (fleet files): values outside are refused.
+SHIP_RANGES: dict[str, Range] = {
+    "draft": Range(0.0, 30.0, "m", above=True),
+    "ukc": Range(0.0, 10.0, "m"),
+    "air_draft": Range(0.0, 100.0, "m", above=True),
+    "air_margin": Range(0.0, 20.0, "m"),
+    "beam": Range(0.0, 100.0, "m", above=True),
+    "margin": Range(0.0, 500.0, "m"),
+    "length": Range(0.0, 500.0, "m", above=True),
+    "block_coefficient": Range(0.3, 1.0),
+    "v_max": Range(0.0, 25.7, "m/s", above=True),
+}
 
 #: PIANC WG 121 (2014) concept design, basic manoeuvring lane W_BM as a multiple of the beam B.
 PIANC_MANOEUVRING = {"good": 1.3, "moderate": 1.5, "poor": 1.8}

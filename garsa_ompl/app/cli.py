@@ -10,9 +10,11 @@ import os
 import sys
 import warnings
 from collections.abc import Sequence
+from pathlib import Path
 
 from ..errors import GarsaError
 from ..io import Outputs
+from ..io.readers import map_file
 from . import options
 from .commands import (
     cmd_assess,
@@ -30,16 +32,30 @@ from .parser import (
     defaults_of,
     join_negative_points,
 )
+from .terminal import SafeStream
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point; returns the exit status (0 ok, 2 bad input)."""
+    """Entry point; returns the exit status (0 ok, 2 bad input, 130 interrupted). What it
+    prints goes through :class:`~garsa_ompl.app.terminal.SafeStream`: a name's control
+    characters reach the terminal escaped."""
+    out, err = sys.stdout, sys.stderr
+    sys.stdout, sys.stderr = SafeStream(out), SafeStream(err)  # type: ignore[assignment]
+    try:
+        return _main(argv)
+    finally:
+        sys.stdout, sys.stderr = out, err
+
+
+def _main(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     args = parser.parse_args(join_negative_points(sys.argv[1:] if argv is None else argv))
     commands = {"assess": cmd_assess, "plan": cmd_plan, "report": cmd_report,
                 "network": cmd_network, "fleet": cmd_fleet}
     try:
         options.check(args)
+        for path in getattr(args, "map", []):  # the file's own fault first, named
+            map_file(Path(path))
         options.check_applies(args, defaults_of(parser, args.command), is_chart(args))
         # all outputs of a run appear together, or none does
         with warnings.catch_warnings(), Outputs():
@@ -52,7 +68,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"{PROG}: error: {options.one_line(str(exc))}", file=sys.stderr)
         return 2
     except OSError as exc:
-        print(f"{PROG}: error: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"{PROG}: error: {where}{exc.strerror or exc}", file=sys.stderr)
         return 2
     except ImportError as exc:  # an optional extra is missing
         print(f"{PROG}: error: {exc.name or exc} is not installed (pip install "

@@ -23,9 +23,9 @@ import numpy as np
 from pyproj import CRS
 
 from ..errors import ParameterError
-from ..fleet.study import StudyMap, TaskResult, make_tasks, run_study
+from ..fleet.study import StudyMap, TaskResult, make_tasks, probe_scheduler, run_study
 from ..io import read_map, write_json, write_text
-from ..io.atomic import output_folder
+from ..io.atomic import Outputs, output_folder
 from ..io.fleet import chart_coverage, chart_places, read_fleet, read_places, write_access_csv
 from ..io.s57 import is_s57
 from ..ship import ShipClass
@@ -93,6 +93,8 @@ def run_fleet(args: argparse.Namespace, read_options: dict[str, Any],
         raise ParameterError("--geojson: a study writes its routes to DIR/access.json")
     if args.workers is not None and args.scheduler is not None:
         raise ParameterError("give --workers or --scheduler, not both")
+    if args.scheduler is not None:  # what is there, before any chart is read
+        probe_scheduler(args.scheduler)
     workers = default_workers() if args.workers is None else args.workers
     if not (1 <= workers <= 1024):
         raise ParameterError(f"--workers must be from 1 to 1024, got {workers}")
@@ -131,12 +133,20 @@ def run_fleet(args: argparse.Namespace, read_options: dict[str, Any],
     wall = time.perf_counter() - t0
     doc = study_document(results, classes, places, crs, xi, "+".join(Path(p).name
                                                                        for p in paths))
-    out.mkdir(exist_ok=True)
-    write_access_csv(out / "access.csv", doc["rows"])
-    write_json(out / "access.json", doc)
-    write_text(out / "index.html", fleet_page(doc))
-    made = sum(1 for r in doc["rows"] if r["reachable"])
-    print(f"fleet: {len(classes)} classes x {len(places)} places: {made} of {len(doc['rows'])} "
+    made = not out.exists()
+    try:
+        out.mkdir(exist_ok=True)
+        write_access_csv(out / "access.csv", doc["rows"])
+        write_json(out / "access.json", doc)
+        write_text(out / "index.html", fleet_page(doc))
+        Outputs.flush()  # all three in place, or none, before the summary says so
+    except BaseException:
+        if made and out.is_dir() and not any(out.iterdir()):
+            out.rmdir()  # a failed run leaves no empty folder behind
+        raise
+    reached = sum(1 for r in doc["rows"] if r["reachable"])
+    print(f"fleet: {len(classes)} classes x {len(places)} places: {reached} of "
+          f"{len(doc['rows'])} "
           f"class-pairs reachable; {out / 'access.csv'}, {out / 'access.json'}, "
           f"{out / 'index.html'}")
     for c in doc["classes"]:

@@ -11,11 +11,11 @@ route. The data behind it is embedded as JSON (``<script id="garsa-fleet">``): t
 from __future__ import annotations
 
 import html
-import json
 from importlib import resources
 from typing import Any
 
 from ..network.spi import spi_text
+from .embed import embedded_json
 
 
 def _asset(name: str) -> str:
@@ -32,7 +32,7 @@ def fleet_page(doc: dict[str, Any]) -> str:
     routes = len(doc["rows"]) <= PAGE_ROUTES_MAX
     page_doc = doc if routes else {**doc, "rows": [{k: v for k, v in r.items()
                                                      if k != "geometry"} for r in doc["rows"]]}
-    payload = json.dumps(page_doc, separators=(",", ":")).replace("</", "<\\/")
+    payload = embedded_json(page_doc)
     classes = doc["classes"]
     buttons = "".join(f'<button type="button" aria-pressed="{"true" if k == 0 else "false"}" '
                       f'data-class="{k}">{html.escape(c["name"])}</button>'

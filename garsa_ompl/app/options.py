@@ -14,14 +14,12 @@ import re
 from typing import Any
 
 from ..errors import ParameterError, shown
+from ..ship import SHIP_RANGES
 from ..validate import Range
 
 #: Every numeric option's range, by its argparse name.
 RANGES: dict[str, Range] = {
-    "draft": Range(0.0, 30.0, "m", above=True),
-    "ukc": Range(0.0, 10.0, "m"),
-    "air_draft": Range(0.0, 100.0, "m", above=True),
-    "air_margin": Range(0.0, 20.0, "m"),
+    **{k: v for k, v in SHIP_RANGES.items() if k not in ("block_coefficient", "v_max")},
     "tide": Range(-20.0, 20.0, "m"),
     "hazard_buffer": Range(0.0, 5000.0, "m"),
     "structure_buffer": Range(0.0, 1000.0, "m"),
@@ -31,9 +29,6 @@ RANGES: dict[str, Range] = {
     "tolerance": Range(0.0, 50.0, "m"),
     "prune_ratio": Range(0.0, 10.0, above=True),
     "prune_min": Range(0.0, 1000.0, "m"),
-    "beam": Range(0.0, 100.0, "m", above=True),
-    "margin": Range(0.0, 500.0, "m"),
-    "length": Range(0.0, 500.0, "m", above=True),
     "xi": Range(0.0, 10_000.0, "m", above=True),
     "max_routes": Range(1, 100_000, integer=True),
     "speed": Range(0.0, 50.0, "kn", above=True),
@@ -67,20 +62,32 @@ def option(dest: str) -> str:
     return "--" + dest.replace("_", "-")
 
 
-def annotate(parser: argparse.ArgumentParser) -> None:
+#: Ranges that differ for one subcommand (a study enumerates fewer routes per pair).
+COMMAND_RANGES: dict[str, dict[str, Range]] = {
+    "fleet": {"max_routes": Range(1, 1000, integer=True)},
+}
+
+
+def ranges(command: str | None) -> dict[str, Range]:
+    """The numeric options' ranges in subcommand ``command``."""
+    return {**RANGES, **COMMAND_RANGES.get(command or "", {})}
+
+
+def annotate(parser: argparse.ArgumentParser, command: str | None = None) -> None:
     """Append each numeric option's range to its help, in every subcommand."""
+    table = ranges(command)
     for action in parser._actions:
         if isinstance(action, argparse._SubParsersAction):
-            for sub in action.choices.values():
-                annotate(sub)
-        elif (action.dest in RANGES and action.help and action.help != argparse.SUPPRESS
+            for name, sub in action.choices.items():
+                annotate(sub, name)
+        elif (action.dest in table and action.help and action.help != argparse.SUPPRESS
               and "range:" not in action.help):
-            action.help += f" (range: {RANGES[action.dest].text()})"
+            action.help += f" (range: {table[action.dest].text()})"
 
 
 def check(args: argparse.Namespace) -> None:
     """A ParameterError for the first numeric option outside its range."""
-    for dest, rng in RANGES.items():
+    for dest, rng in ranges(getattr(args, "command", None)).items():
         value = getattr(args, dest, None)
         if value is None or isinstance(value, str):  # not given, or --xi pianc
             continue
@@ -90,7 +97,12 @@ def check(args: argparse.Namespace) -> None:
 
 def check_applies(args: argparse.Namespace, defaults: dict[str, Any], is_chart: bool) -> None:
     """A ParameterError for an option given that does not apply to this map: a chart option
-    on a map that is not an S-57 chart, ``--layer``/``--where`` on a chart."""
+    on a map that is not an S-57 chart, ``--layer``/``--where`` on a chart, ``--air-margin``
+    without ``--air-draft`` (where the command takes the air draft)."""
+    if (hasattr(args, "air_draft") and args.air_draft is None and args.command != "fleet"
+            and getattr(args, "air_margin", None) != defaults.get("air_margin")):
+        raise ParameterError("--air-margin applies with --air-draft (the clearance kept above "
+                             "the ship's air draft under bridges and cables)")
     if is_chart:
         for dest in GIS_ONLY:
             if getattr(args, dest, None) is not None:

@@ -233,7 +233,10 @@ def _fleet_parser(sub: Any) -> None:
                        "--scheduler)")
     _map_options(f)
     for action in f._actions:  # the ship's own sizes come from the fleet file's rows
-        if action.dest in ("draft", "air_draft", "geojson"):
+        if action.dest == "map":
+            action.help = ("the study's charts (S-57 cells or ENC folders) or water map: "
+                           "required (a study has no default map)")
+        elif action.dest in ("draft", "air_draft", "geojson"):
             action.help = argparse.SUPPRESS
         elif action.dest == "ukc":
             action.help = ("ENC: under-keel clearance of the classes whose row gives none "

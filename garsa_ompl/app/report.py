@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import contextlib
 import html
-import json
 import math
 from collections.abc import Callable
 from contextlib import AbstractContextManager
@@ -40,6 +39,7 @@ from ..polyline import arc_length, resample
 from ..ship import DEFAULT_XI_M, ShipProfile
 from ..trajectory import follow_path, verify
 from ..water.traffic import LANE
+from .embed import embedded_json
 
 #: Most ridge samples put on the page (spacing grows beyond it; the hover reads the nearest).
 PAGE_RIDGE_SAMPLES = 60_000
@@ -249,7 +249,7 @@ def _asset(name: str) -> str:
 
 def render_page(data: dict[str, Any]) -> str:
     """The page's HTML: template, inlined style and script, and the embedded data."""
-    payload = json.dumps(data, separators=(",", ":")).replace("</", "<\\/")
+    payload = embedded_json(data)
     rows = "".join(
         f'<tr><td><button type="button" aria-pressed="false">Route {r["rank"]}'
         f'{" *" if r["dominated"] else ""}</button></td><td>{r["spi"]}</td>'

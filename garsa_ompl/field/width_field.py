@@ -396,8 +396,7 @@ def _signed_clearance(water: Any, gx: np.ndarray, gy: np.ndarray, depth: np.ndar
 def _too_big(nodes: int, res: float) -> ResourceError:
     return ResourceError(
         f"the planning grid would need {nodes:.2g} nodes at {res:g} m resolution (limit "
-        f"{MAX_NODES:.2g}); plan a shorter leg, keep the corridor (no --no-corridor) or "
-        "raise the resolution")
+        f"{MAX_NODES:.2g})")
 
 
 def _far_corner(tile_index: np.ndarray, x0: float, y0: float, span: float) -> tuple[float,

@@ -135,7 +135,8 @@ class _Pairs:
         g = (float(local[j, 0]), float(local[j, 1]))
         if math.dist(s, g) < 1.0:  # two names for one place: nothing to sail
             return AccessRow(**base, reachable=True, length_m=0.0,
-                             limit="the two places are less than 1 m apart: no passage",
+                             limit="the same place: the two are less than 1 m apart, "
+                                   "nothing to sail",
                              limit_xy=_map_xy(ww, s))
         try:
             result = assess(self.network, s, g, xi=self.xi, max_routes=self.max_routes,

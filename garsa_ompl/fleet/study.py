@@ -19,6 +19,8 @@ from __future__ import annotations
 import math
 import os
 import resource
+import signal
+import threading
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -27,7 +29,7 @@ from typing import Any
 
 import shapely
 
-from ..errors import GarsaError, NoWaterError, ParameterError, ResourceError
+from ..errors import GarsaError, NoWaterError, ParameterError, ResourceError, shown
 from ..io import read_map
 from ..network.graph import build_network
 from ..ship import DEFAULT_XI_M, ShipClass
@@ -177,8 +179,9 @@ def run_study(tasks: Sequence[Task], workers: int = 1, scheduler: str | None = N
         return out
     dd = _distributed()
     if scheduler is not None:
+        address = probe_scheduler(scheduler)
         try:
-            client = dd.Client(scheduler, timeout="10s", set_as_default=False)
+            client = dd.Client(address, timeout="10s", set_as_default=False)
         except (OSError, TimeoutError) as exc:
             raise ParameterError(f"--scheduler {scheduler}: no Dask scheduler answers there "
                                  f"({exc.__class__.__name__})") from None
@@ -197,12 +200,121 @@ def run_study(tasks: Sequence[Task], workers: int = 1, scheduler: str | None = N
 
     # A worker holds one task at a time (Dask's default lets it queue a second behind a long
     # one while another worker idles): tasks differ tenfold in cost, by the class's water.
-    with dask.config.set({"distributed.scheduler.worker-saturation": 1.0}), \
-            dd.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                            memory_limit=limit, dashboard_address=None,
-                            silence_logs=logging.CRITICAL) as cluster, \
-            dd.Client(cluster, set_as_default=False) as client:
-        return run_on_client(client, tasks, progress)
+    previous = signal.getsignal(signal.SIGINT)
+    try:
+        # the workers start with Ctrl-C ignored (a terminal's interrupt reaches the whole
+        # process group): this process ends the study and shuts them down in order
+        saturation = dask.config.set({"distributed.scheduler.worker-saturation": 1.0})
+        _ignore_interrupts()
+        try:
+            with saturation:
+                cluster = dd.LocalCluster(n_workers=workers, threads_per_worker=1,
+                                          processes=True, memory_limit=limit,
+                                          dashboard_address=None,
+                                          silence_logs=logging.CRITICAL)
+        finally:
+            _restore_interrupts(previous)
+        with cluster, dd.Client(cluster, set_as_default=False) as client:
+            try:
+                return run_on_client(client, tasks, progress)
+            except KeyboardInterrupt:
+                # the first Ctrl-C ends the study; the cluster then shuts its workers down
+                # whole (a second Ctrl-C would cut that short: leaked semaphores, a
+                # traceback), so further ones are ignored until it has
+                _ignore_interrupts()
+                raise
+    finally:
+        _restore_interrupts(previous)
+
+
+#: Seconds a scheduler's address has to accept a connection, and then to greet it.
+PROBE_TIMEOUT_S = 5.0
+
+
+def scheduler_address(text: object) -> tuple[str, int]:
+    """The host and port of a Dask scheduler address ``tcp://HOST:PORT`` (or ``HOST:PORT``),
+    or a ParameterError saying what is wrong with it: another scheme (``tls://`` needs
+    security settings, ``inproc://`` and ``ucx://`` do not reach another process or need
+    UCX; this command connects over TCP), no host, no port, a port out of range."""
+    if not isinstance(text, str) or not text.strip():
+        raise ParameterError("--scheduler: no address given (tcp://HOST:PORT)")
+    raw = text.strip()
+    scheme, sep, rest = raw.partition("://")
+    if not sep:
+        scheme, rest = "tcp", raw
+    if scheme != "tcp":
+        why = {"tls": "needs TLS certificates this command does not take",
+               "inproc": "reaches only the same process", "ucx": "needs UCX",
+               "http": "is a web address", "https": "is a web address",
+               "ws": "is a WebSocket address", "wss": "is a WebSocket address"}.get(
+                   scheme, "is not a Dask scheme")
+        raise ParameterError(f"--scheduler {shown(raw)}: {scheme}:// {why}; give the "
+                             "scheduler's tcp://HOST:PORT")
+    host, colon, port_text = rest.rstrip("/").rpartition(":")
+    if not colon or not host:
+        raise ParameterError(f"--scheduler {shown(raw)}: no port (tcp://HOST:PORT, Dask's "
+                             "default port is 8786)")
+    host = host.strip("[]")
+    if not port_text.isdigit() or not 1 <= int(port_text) <= 65535:
+        raise ParameterError(f"--scheduler {shown(raw)}: the port must be a number from 1 to "
+                             f"65535, got {shown(port_text)!r}")
+    return host, int(port_text)
+
+
+def probe_scheduler(text: str, timeout: float = PROBE_TIMEOUT_S) -> str:
+    """The address ``tcp://HOST:PORT`` of a Dask scheduler, checked before Dask connects:
+    something must accept a TCP connection there within ``timeout`` s and greet it as a Dask
+    scheduler does (its handshake, unasked); a ParameterError in one line saying what was
+    tried and what was found. (Dask's own client waits past its connect timeout for a peer
+    that accepts and never speaks, and reads a web server's answer as a frame length.)"""
+    import socket
+
+    host, port = scheduler_address(text)
+    where = f"{host}:{port}"
+    try:
+        sock = socket.create_connection((host, port), timeout=timeout)
+    except socket.gaierror:
+        raise ParameterError(f"--scheduler {shown(text)}: no such host {shown(host)!r}"
+                             ) from None
+    except ConnectionRefusedError:
+        raise ParameterError(f"--scheduler {shown(text)}: nothing listens at {where} "
+                             "(connection refused): is the scheduler running?") from None
+    except TimeoutError:
+        raise ParameterError(f"--scheduler {shown(text)}: no answer from {where} within "
+                             f"{timeout:g} s") from None
+    except OSError as exc:
+        raise ParameterError(f"--scheduler {shown(text)}: cannot connect to {where} "
+                             f"({exc.strerror or exc})") from None
+    with sock:
+        sock.settimeout(timeout)
+        data = b""
+        try:
+            while len(data) < 4096 and b"pickle-protocol" not in data:
+                chunk = sock.recv(4096)
+                if not chunk:
+                    break
+                data += chunk
+        except (TimeoutError, OSError):
+            pass
+    if b"pickle-protocol" in data or b"compression" in data:
+        return f"tcp://{where}"
+    if not data:
+        raise ParameterError(f"--scheduler {shown(text)}: something at {where} accepts "
+                             f"connections but sent nothing within {timeout:g} s: not a "
+                             "Dask scheduler (it greets every client at once)")
+    first = data[:40].decode("latin-1").splitlines()[0] if data else ""
+    raise ParameterError(f"--scheduler {shown(text)}: {where} answered, but not as a Dask "
+                         f"scheduler (it sent {shown(first)!r})")
+
+
+def _ignore_interrupts() -> None:
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _restore_interrupts(previous: Any) -> None:
+    if threading.current_thread() is threading.main_thread() and previous is not None:
+        signal.signal(signal.SIGINT, previous)
 
 
 def _distributed() -> Any:

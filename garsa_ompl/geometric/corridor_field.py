@@ -64,7 +64,22 @@ def plan_field(network: RouteNetwork, route: Route, ship: ShipProfile, xi: float
                                                saturation=saturation, flat_tiles=flat), discs
             return WidthField.from_network(network, res=res, region=window,
                                            saturation=saturation), None
-        except ResourceError:
+        except ResourceError as exc:
             if res * 1.5 > limit:
-                raise
+                raise ResourceError(f"{exc}: {_coarser(use_corridor, fixed, res, c_offer)}"
+                                    ) from None
             res *= 1.5
+
+
+def _coarser(use_corridor: bool, fixed: bool, res: float, c_offer: float) -> str:
+    """What would let a plan's grid fit, in the options a user has."""
+    if fixed:
+        return "a coarser field resolution (field_res) would fit it"
+    if not use_corridor:
+        return "plan in the route's corridor (leave out --no-corridor), which stores only " \
+               "the tiles round the route"
+    if res < c_offer / 10.0 - 1e-9:
+        return (f"the resolution is {res:g} m because start or goal keeps little clearance "
+                "beyond the ship's need (half the spare sets it): start and goal further from "
+                "the shore, or a smaller --margin or --keep, make it coarser")
+    return "plan a shorter passage (its corridor holds too much water near the shore)"

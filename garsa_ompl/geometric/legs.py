@@ -18,7 +18,7 @@ from ompl import util as ou
 from ..base.objectives import PathCostObjective, fairway_discount
 from ..base.spaces import Motions, pose_of
 from ..base.validity import WidthValidityChecker
-from ..errors import ParameterError, PlanningError, PointError
+from ..errors import PlanningError, PointError
 from ..field.lane import starboard_clearance
 from ..field.obstacles import Obstacles
 from ..field.width_field import WidthField
@@ -96,8 +96,6 @@ def _solve_leg(network: RouteNetwork, field: WidthField, route: Route, guide: np
     lane the lane's line, vertex for vertex) won."""
     t0 = time.perf_counter()
     headings = request.headings
-    if request.planner == "GARSA" and headings is not None:
-        raise ParameterError("the GARSA planner returns polylines: plan without headings")
     with leg_setup(field, leg.window, request.ship, required, request.corridor, headings,
                    traffic_near(network, field), request.reverse,
                    request.obstacles) as problem:

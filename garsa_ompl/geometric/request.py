@@ -34,6 +34,15 @@ REFUSED = {"PRM": "deadlocks with a Python objective", "PRMstar":
            "deadlocks with a Python objective", "LazyPRMstar": _UNBOUND,
            "AITstar": _UNBOUND, "ABITstar": _UNBOUND, "EITstar": _UNBOUND, "TRRT": _UNBOUND,
            "CForest": _UNBOUND}
+#: Planners refused with headings (Dubins or Reeds-Shepp curves), and why.
+NO_HEADINGS = {
+    "FMT": "FMT* connects each sample to its neighbours within a radius that assumes a "
+           "metric space, and Dubins curves are not one (the distance is not symmetric): "
+           "each of its samples meets nearly every other, so even 300 samples run for "
+           "minutes; use RRTstar, InformedRRTstar, BITstar, AORRTC or RRTConnect",
+    "GARSA": "the GARSA planner returns the route's polyline; with headings the route's own "
+             "curves are a candidate of every other planner",
+}
 #: Metres per OMPL state coordinate in plan(): states are in km.
 UNIT = 1000.0
 #: plan() picks the SPI-best of this many shortest candidate routes (Yen's enumeration is
@@ -240,6 +249,9 @@ class PlanRequest:
         put(self, "obstacles", Obstacles.of(self.obstacles) or None)
         if not isinstance(self.reverse, bool):
             raise ParameterError(f"reverse must be True or False, got {self.reverse!r}")
+        if self.planner in NO_HEADINGS and self.start_heading is not None:
+            raise ParameterError(f"planner {self.planner} is not run with headings: "
+                                 f"{NO_HEADINGS[self.planner]}", field="planner")
         if self.reverse and self.start_heading is None:
             raise ParameterError("reverse (Reeds-Shepp curves, astern allowed) needs headings "
                                  "at the start and the goal", field="reverse")

@@ -87,8 +87,19 @@ def output_folder(folder: str | Path, names: tuple[str, ...]) -> Path:
     if str(folder) == "":
         raise OutputError("'': no folder name given for --out")
     out = Path(folder)
+    if out.is_symlink() and not out.exists():
+        raise OutputError(f"{out}: a symbolic link to {os.readlink(out)}, which does not "
+                          "exist")
     if out.exists() and not out.is_dir():
         raise OutputError(f"{out}: exists and is not a folder")
+    for where in ([out] if out.is_dir() else [out.parent if str(out.parent) else Path(".")]):
+        if where.is_dir():
+            mode = where.stat().st_mode
+            # the files' rule for folders too: read-only for everyone is refused, as root
+            if not mode & 0o222 or not os.access(where, os.W_OK | os.X_OK):
+                what = "the output folder" if where == out else "the output folder's parent"
+                raise OutputError(f"{out}: {what} is read-only (mode "
+                                  f"{stat.S_IMODE(mode):03o})")
     parent = out.parent if str(out.parent) else Path(".")
     if not out.exists() and not parent.is_dir():
         raise OutputError(f"{out}: the output folder's parent does not exist (only the last "
@@ -117,17 +128,32 @@ class Outputs:
     def __exit__(self, kind: Any, exc: Any, tb: Any) -> None:
         Outputs._active = None
         if kind is None:
-            pending, self.pending = self.pending, []
-            for k, (tmp, target, shown) in enumerate(pending):
-                try:
-                    _place(tmp, target, shown)
-                except BaseException:
-                    for later, _, _ in pending[k + 1:]:
-                        later.unlink(missing_ok=True)
-                    raise
+            self._place_all()
         else:
             for tmp, _, _ in self.pending:
                 tmp.unlink(missing_ok=True)
+            self.pending = []
+
+    def _place_all(self) -> None:
+        """Put every pending output in place: the devices first (writing to one can fail,
+        a full /dev/full, while a rename beside its target does not), then the renames, so
+        that a failure leaves every file as it was."""
+        pending, self.pending = self.pending, []
+        pending.sort(key=lambda p: not p[1].device)
+        for k, (tmp, target, shown) in enumerate(pending):
+            try:
+                _place(tmp, target, shown)
+            except BaseException:
+                for later, _, _ in pending[k + 1:]:
+                    later.unlink(missing_ok=True)
+                raise
+
+    @staticmethod
+    def flush() -> None:
+        """Put the active block's outputs in place now (all or none), so that a command can
+        say what it wrote only once it has: the summary comes last."""
+        if Outputs._active is not None:
+            Outputs._active._place_all()
 
     @staticmethod
     def temporary(final: str | Path) -> Path:
@@ -185,8 +211,19 @@ def write_text(path: str | Path, text: str) -> Path:
     tmp = Outputs.temporary(path)
     try:
         tmp.write_text(text, encoding="utf-8")
+    except OSError as err:  # a full file system: name the user's file, not the temporary
+        _drop(tmp)
+        raise OSError(err.errno, err.strerror, str(path)) from None
     except BaseException:
-        tmp.unlink(missing_ok=True)
+        _drop(tmp)
         raise
     Outputs.commit(tmp, path)
     return path
+
+
+def _drop(tmp: Path) -> None:
+    """Forget a temporary output: unlinked, and out of the active block's pending list."""
+    tmp.unlink(missing_ok=True)
+    active = Outputs._active
+    if active is not None:
+        active.pending = [p for p in active.pending if p[0] != tmp]

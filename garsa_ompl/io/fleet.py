@@ -21,10 +21,12 @@ import shapely
 from pyproj import CRS
 
 from ..errors import MapError, ParameterError, shown
-from ..ship import ShipClass, ShipProfile
+from ..ship import SHIP_RANGES, ShipClass, ShipProfile
 from ..water.places import Place, charted_places
 from .atomic import write_text
-from .readers import _geojson_crs, _geojson_features, parse_json
+from .inputs import name as name_text
+from .inputs import number, parse_json, read_text
+from .readers import _geojson_crs, _geojson_features
 from .s57 import find_cells, path_list, read_class, read_layer
 
 #: The fleet file's columns: required, then optional (ShipProfile fields of the same name).
@@ -41,25 +43,13 @@ ACCESS_COLUMNS = ("ship", "origin", "destination", "reachable", "spi", "min_dwc_
                   "limit_lon", "limit_lat", "route_rank")
 
 
-def _read(path: str | Path, what: str) -> str:
-    p = Path(path)
-    try:
-        return p.read_text(encoding="utf-8-sig")
-    except FileNotFoundError:
-        raise MapError(f"{p}: no such {what} file") from None
-    except IsADirectoryError:
-        raise MapError(f"{p}: is a folder, not a {what} file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise MapError(f"{p}: cannot read the {what} file ({exc.__class__.__name__})") from None
-
-
 def read_fleet(path: str | Path, defaults: dict[str, Any] | None = None) -> list[ShipClass]:
     """The ship classes of a fleet file (``.csv`` with a header row, or ``.json``: a list of
     objects, or ``{"classes": [...]}``); a ParameterError names the row and column at fault.
     ``defaults`` (ShipProfile fields, e.g. ``ukc``, ``air_margin``) hold for every class
     whose row leaves them out."""
     p = Path(path)
-    text = _read(p, "fleet")
+    text = read_text(p, "fleet")
     rows: list[tuple[int, dict[str, Any]]]
     if p.suffix.lower() == ".json":
         doc = parse_json(text, p)
@@ -70,13 +60,7 @@ def read_fleet(path: str | Path, defaults: dict[str, Any] | None = None) -> list
         rows = [(k + 1, r) for k, r in enumerate(items)]
         where = "entry"
     elif p.suffix.lower() == ".csv":
-        reader = csv.DictReader(io.StringIO(text))
-        if reader.fieldnames is None:
-            raise ParameterError(f"{p}: empty fleet file (a header row {', '.join(FLEET_REQUIRED)} "
-                                 "and one row per ship class)")
-        header = [h.strip() for h in reader.fieldnames]
-        reader.fieldnames = header
-        rows = [(k + 2, r) for k, r in enumerate(reader)]  # line numbers: the header is 1
+        rows = _csv_rows(p, text)
         where = "row"
     else:
         raise ParameterError(f"{p}: a fleet file ends in .csv or .json")
@@ -105,17 +89,15 @@ def read_fleet(path: str | Path, defaults: dict[str, Any] | None = None) -> list
                     raise ParameterError(f"{p}: {where} {line}, column {col}: missing (every "
                                          f"class needs {', '.join(FLEET_REQUIRED)})")
                 continue
+            at = f"{p}: {where} {line}, column {col}"
             if col == "name":
-                values[col] = str(raw)
+                values[col] = name_text(raw, at)
                 continue
-            try:
-                value = float(raw)
-            except (TypeError, ValueError):
-                raise ParameterError(f"{p}: {where} {line}, column {col}: not a number: "
-                                     f"{shown(raw)!r}") from None
-            if not math.isfinite(value):
-                raise ParameterError(f"{p}: {where} {line}, column {col}: not a finite number: "
-                                     f"{shown(raw)!r}")
+            value = number(raw, at)
+            rng = SHIP_RANGES[col]
+            if not rng.holds(value):
+                raise ParameterError(f"{at}: {value:g} is out of range: it must be "
+                                     f"{rng.text()} (as on the command line)")
             values[col] = value
         name = values.pop("name")
         for key, value in (defaults or {}).items():
@@ -125,10 +107,6 @@ def read_fleet(path: str | Path, defaults: dict[str, Any] | None = None) -> list
             raise ParameterError(f"{p}: {where} {line}, column name: {shown(name)!r} is also "
                                  f"the name of {where} {seen[name]}")
         seen[name] = line
-        if not values["draft"] <= 30.0 or not values["beam"] <= 100.0:
-            col = "draft" if not values["draft"] <= 30.0 else "beam"
-            raise ParameterError(f"{p}: {where} {line}, column {col}: {values[col]:g} m is "
-                                 "beyond any ship (draft at most 30 m, beam at most 100 m)")
         try:
             ship = ShipProfile(**values)
         except ParameterError as exc:
@@ -140,11 +118,41 @@ def read_fleet(path: str | Path, defaults: dict[str, Any] | None = None) -> list
     return out
 
 
+def _csv_rows(p: Path, text: str) -> list[tuple[int, dict[str, Any]]]:
+    """A fleet CSV's rows by line number (the header is line 1), read strictly: a column
+    named twice, an unterminated quote, a row longer than the header are refused."""
+    reader = csv.reader(io.StringIO(text), strict=True)
+    table: list[list[str]] = []
+    try:
+        for cells in reader:
+            table.append(cells)
+    except csv.Error as exc:
+        raise ParameterError(f"{p}: not valid CSV at line {reader.line_num} ({exc}: an "
+                             "unterminated quote?)") from None
+    if not table or not any(c.strip() for c in table[0]):
+        raise ParameterError(f"{p}: empty fleet file (a header row "
+                             f"{', '.join(FLEET_REQUIRED)} and one row per ship class)")
+    header = [h.strip() for h in table[0]]
+    twice = sorted({h for h in header if header.count(h) > 1})
+    if twice:
+        raise ParameterError(f"{p}: column {twice[0]!r} is named twice in the header (which "
+                             "one holds the value?)")
+    rows = []
+    for k, cells in enumerate(table[1:]):
+        if not any(c.strip() for c in cells):
+            continue  # a blank line
+        if len(cells) > len(header):
+            raise ParameterError(f"{p}: row {k + 2} has more values than the header has "
+                                 "columns")
+        rows.append((k + 2, dict(zip(header, cells, strict=False))))
+    return rows
+
+
 def read_places(path: str | Path) -> list[Place]:
     """Named places from GeoJSON Point features (a unique ``name`` property each), in the
     file's CRS (RFC 7946 lon/lat, or a legacy ``crs`` member)."""
     p = Path(path)
-    doc = parse_json(_read(p, "places"), p)
+    doc = parse_json(read_text(p, "places"), p)
     if not isinstance(doc, dict) or "type" not in doc:
         raise MapError(f"{p}: not a GeoJSON object")
     crs: CRS = _geojson_crs(doc, p)
@@ -157,18 +165,21 @@ def read_places(path: str | Path) -> list[Place]:
         if geom.get("type") != "Point":
             raise ParameterError(f"{p}: feature {k + 1} is a {shown(geom.get('type'))}, not a "
                                  "Point (places are points)")
-        if not isinstance(name, str) or not name.strip():
+        if name is None:
             raise ParameterError(f"{p}: feature {k + 1} has no 'name' property")
+        name = name_text(name, f"{p}: feature {k + 1}, property name")
         if name in seen:
             raise ParameterError(f"{p}: feature {k + 1}: the name {shown(name)!r} is used twice "
                                  "(place names are unique)")
         seen.add(name)
         c: Any = geom.get("coordinates")
-        try:
-            x, y = float(c[0]), float(c[1])
-        except (TypeError, ValueError, IndexError):
+        if not (isinstance(c, list) and len(c) >= 2):
             raise ParameterError(f"{p}: feature {k + 1} ({shown(name)}) has no x, y "
-                                 "coordinates") from None
+                                 "coordinates")
+        if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in c[:2]):
+            raise ParameterError(f"{p}: feature {k + 1} ({shown(name)}): coordinates must be "
+                                 f"numbers, got {shown(c[:2])}")
+        x, y = float(c[0]), float(c[1])
         if not (math.isfinite(x) and math.isfinite(y)):
             raise ParameterError(f"{p}: feature {k + 1} ({shown(name)}): coordinates not finite")
         if crs.is_geographic and not (-180 <= x <= 180 and -90 <= y <= 90):
@@ -240,8 +251,23 @@ def access_csv(rows: Sequence[dict[str, Any]]) -> str:
                             lineterminator="\n")
     writer.writeheader()
     for row in rows:
-        writer.writerow({k: ("" if row.get(k) is None else row.get(k)) for k in ACCESS_COLUMNS})
+        writer.writerow({k: _cell(row.get(k)) for k in ACCESS_COLUMNS})
     return buf.getvalue()
+
+
+#: What a spreadsheet takes a cell for a formula by (OWASP, CSV injection).
+FORMULA_STARTS = ("=", "+", "-", "@", "\t", "\r")
+
+
+def _cell(value: Any) -> Any:
+    """A CSV cell: numbers as they are; text that a spreadsheet would run as a formula
+    (``=cmd|...``, ``+SUM(1)``, ``@SUM(...)``) gets a leading apostrophe, which shows the
+    text as text (OWASP's rule for CSV injection)."""
+    if value is None:
+        return ""
+    if isinstance(value, str) and value.startswith(FORMULA_STARTS):
+        return "'" + value
+    return value
 
 
 def write_access_csv(path: str | Path, rows: Sequence[dict[str, Any]]) -> Path:

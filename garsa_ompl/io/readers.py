@@ -6,7 +6,6 @@ file."""
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 import re
 from collections.abc import Sequence
@@ -27,6 +26,7 @@ from ..water.charts import (
 )
 from ..water.traffic import LANE, ZONE, TrafficArea, bearing_direction, zone_direction
 from ..water.waterway import WGS84, Waterway, collect_polygons
+from .inputs import input_path, parse_json, read_text
 from .s57 import is_s57, path_list, pyogrio_module, read_enc
 
 
@@ -88,8 +88,7 @@ def read_map(
         beam, length = ship.beam, ship.length
     plist = path_list(paths)
     for p in plist:
-        if not p.exists():
-            raise MapError(f"{p}: no such file")
+        map_file(p)
     enc = [p.is_dir() or is_s57(p) for p in plist]
     if any(enc):
         if not all(enc):
@@ -123,13 +122,7 @@ def read_geojson(path: str | Path, *, repair: bool = False) -> Waterway:
     if not isinstance(path, (str, Path)):
         raise MapError(f"path must be a file name (str or Path), got {type(path).__name__}")
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise MapError(f"{path}: no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise MapError(f"{path}: cannot read the file ({exc.__class__.__name__})") from None
-    doc = parse_json(text, path)
+    doc = parse_json(read_text(path, "map"), path)
     if not isinstance(doc, dict) or "type" not in doc:
         raise MapError(f"{path}: not a GeoJSON object")
     crs = _geojson_crs(doc, path)
@@ -264,12 +257,20 @@ def read_rtz(path: str | Path) -> dict[str, Any]:
     return {"name": info.get("routeName") if info is not None else None, "waypoints": wps}
 
 
-def parse_json(text: str, path: Path) -> Any:
-    """A file's JSON text parsed, or a MapError naming the file and the line at fault."""
-    try:
-        return json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise MapError(f"{path}: not valid JSON (line {exc.lineno}: {exc.msg})") from None
+def map_file(path: Path) -> None:
+    """A map path fit to read, or a MapError naming it and its fault: it must exist and be
+    a regular file or an ENC folder; a file named like an S-57 cell (``.000``, ``.001``,
+    ...) must be one (an empty or foreign file is named as such, before any option is
+    judged by the map's kind)."""
+    input_path(path, "map", folder_ok=True)
+    if path.is_dir():
+        return
+    if re.fullmatch(r"\.\d{3}", path.suffix) and not is_s57(path):
+        size = path.stat().st_size
+        head = path.read_bytes()[:24] if size else b""
+        what = ("is empty (0 bytes)" if size == 0 else
+                f"does not begin with an ISO 8211 leader (its first bytes: {head[:12]!r})")
+        raise MapError(f"{path}: named like an S-57 cell but not one: it {what}")
 
 
 def _geojson_crs(doc: dict[str, Any], path: Path) -> CRS:

@@ -54,6 +54,31 @@ def is_s57(path: str | Path) -> bool:
     return len(head) >= 24 and head[5:7] == b"3L" and b"DSID" in head
 
 
+def iso8211_fault(path: str | Path) -> str | None:
+    """What is wrong with an ISO 8211 file's record structure, or None: each record begins
+    with a 24-byte leader whose first five digits are the record's length, and the records
+    must fill the file exactly (a file cut short in a download ends inside its last record)."""
+    try:
+        data = Path(path).read_bytes()
+    except OSError as exc:
+        return f"cannot be read ({exc.strerror})"
+    pos, n = 0, 0
+    while pos < len(data):
+        head = data[pos:pos + 5]
+        if len(head) < 5 or not head.isdigit():
+            return (f"record {n + 1} at byte {pos} has no valid leader: the file is damaged "
+                    "or cut short")
+        length = int(head)
+        if length < 24:
+            return f"record {n + 1} at byte {pos} declares {length} bytes: the file is damaged"
+        if pos + length > len(data):
+            return (f"truncated: record {n + 1} needs {length} bytes from byte {pos}, the file "
+                    f"ends {pos + length - len(data)} bytes short")
+        pos += length
+        n += 1
+    return None
+
+
 @dataclass(frozen=True)
 class EncCell:
     """One base cell with the update files that GDAL will apply to it."""
@@ -104,6 +129,9 @@ def find_cells(paths: Sequence[str | Path]) -> list[EncCell]:
         for q in ups:
             if not is_s57(q):
                 raise MapError(f"{q}: update file is not an S-57 file")
+            fault = iso8211_fault(q)
+            if fault is not None:
+                raise MapError(f"{q}: update file {fault}")
         cells.append(EncCell(base, tuple(ups)))
     return cells
 
@@ -239,7 +267,8 @@ def _overheads(path: Path) -> list[ChartedOverhead]:
             out.append(ChartedOverhead(
                 layer.geometries[k], name, objnam[k], clear["VERCLR"][k], clear["VERCCL"][k],
                 clear["VERCOP"][k], clear["VERCSA"][k],
-                bool(_category_set(cats[k]) & charts.OPENING_BRIDGES)))
+                bool(_category_set(cats[k]) & charts.OPENING_BRIDGES),
+                bool(_category_set(cats[k]) & charts.CLEAR_WHEN_OPEN)))
     return out
 
 

@@ -221,7 +221,7 @@ def assess(
     a_start, a_goal = anchors if anchors is not None else (anchor(network, start),
                                                              anchor(network, goal))
     if ww.part_index(a_start.point) != ww.part_index(a_goal.point):
-        raise NoRouteError(_not_connected(ww, a_start.point, a_goal.point))
+        raise _not_connected(ww, a_start.point, a_goal.point)
     g = attach(network, [(START, a_start), (GOAL, a_goal)])
     rules = ww.traffic_rules if ww.traffic else None
     found: list[tuple[list[int], list[int]]] = []
@@ -389,13 +389,13 @@ def _enumerate(g: nx.MultiGraph, source: Any, target: Any, limit: int,
 
 
 def _not_connected(ww: Waterway, start: tuple[float, float],
-                   goal: tuple[float, float]) -> str:
-    """The refusal of a passage between two waters: what closes them off, and where."""
+                   goal: tuple[float, float]) -> NoRouteError:
+    """The refusal of a passage between two waters: what cuts them apart, and where (every
+    cause, at most a few in the line, all of them in its ``details``)."""
     text = "start and goal lie in waters that are not connected"
-    closed = _closed_off(ww, start, goal)
-    if closed:
-        return text + closed
-    return f"{text}: {ww.separation(start, goal)}"
+    exc = NoRouteError(f"{text}: {ww.separation(start, goal)}")
+    exc.details = [ww.separation(start, goal, limit=None)]  # type: ignore[attr-defined]
+    return exc
 
 
 @dataclass(frozen=True)
@@ -422,21 +422,3 @@ def route_limit(waterway: Waterway, route: Route) -> RouteLimit:
     width = float(route.width[k])
     sides = waterway.limits_at(xy, width)
     return RouteLimit(xy, width, tuple(dict.fromkeys(why for why, _ in sides)))
-
-
-def _closed_off(ww: Waterway, start: tuple[float, float], goal: tuple[float, float]) -> str:
-    """What closes the goal's (else the start's) water off, where a chart's overhead
-    structure does: "; the goal's water is closed off by 'X' (bridge): 6.4 m clear, ..."."""
-    explain = ww.chart
-    if explain is None:
-        return ""
-    parts = ww.parts()
-    for name, p in (("goal", goal), ("start", start)):
-        part = parts[ww.part_index(p)]
-        near = [o for o in explain.blocking() if o.geometry.distance(part) < 1.0]
-        # charted clearances first, one line per structure
-        near.sort(key=lambda o: (not math.isfinite(o.clearance), o.clearance))
-        texts = list(dict.fromkeys(explain.describe(o) for o in near))
-        if texts:
-            return f"; the {name}'s water is closed off by " + "; ".join(texts[:3])
-    return ""

@@ -26,6 +26,9 @@ class Overhead:
     opening: bool
     #: an opening bridge's clearance when open (VERCOP, m; NaN where not charted)
     open_clearance: float = math.nan
+    #: with bridge openings: an opening bridge that charts no open clearance and does not
+    #: swing, fold or draw clear (a lifting bridge without VERCOP): its closed one applies
+    charts_no_opening: bool = False
 
     def describe(self, air_draft: float, margin: float) -> str:
         """"'Hylebos Bridge East 11th Street' (bridge): 6.4 m clear, air draft 10 m + 1 m"."""
@@ -33,6 +36,8 @@ class Overhead:
         clear = (f"{self.clearance:g} m clear" if math.isfinite(self.clearance)
                  else "vertical clearance not charted")
         text = f"{label}: {clear}, air draft {air_draft:g} m + {margin:g} m"
+        if self.opening and self.charts_no_opening:
+            text += " (an opening bridge that charts no open clearance, VERCOP)"
         if self.opening and self.open_clearance > self.clearance:
             text += (f" (it opens to {self.open_clearance:g} m: --bridge-openings)"
                      if self.open_clearance >= air_draft + margin else "")

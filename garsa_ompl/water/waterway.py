@@ -89,6 +89,10 @@ class ChartExplanation(Protocol):
         ...
 
 
+#: Causes a refusal names at most (the rest counted; ``--verbose`` lists them).
+SEPARATION_SHOWN = 3
+
+
 @dataclass(frozen=True)
 class Waterway:
     """Navigable water in a local metric CRS (metres), with the way back to the map's CRS."""
@@ -342,13 +346,25 @@ class Waterway:
                     out.append(second)
         return out
 
-    def separation(self, start: tuple[float, float], goal: tuple[float, float]) -> str:
+    def separation(self, start: tuple[float, float], goal: tuple[float, float],
+                   limit: int | None = SEPARATION_SHOWN) -> str:
         """What separates the water of ``start`` from the water of ``goal`` (local m), in
-        words with map coordinates: on a chart, the barriers that alone would join them
-        (lock gates, depth areas too shallow, obstacles' buffers, low structures), nearest the
-        straight line between them; else the narrowest gap between the two waters."""
-        return "; or ".join(f"{why} at " + ", ".join(self.where(p) for p in places) + note
-                            for why, places, note in self.barriers(start, goal))
+        words with map coordinates: on a chart, every barrier that together with the others
+        cuts the passage (lock gates, a low bridge, depth areas too shallow, obstacles'
+        buffers), each with its place, the kinds a user would change first first, at most
+        ``limit`` of them and how many more (None: all); else the narrowest gap between the
+        two waters."""
+        found = self.barriers(start, goal)
+        texts = [f"{why} at " + ", ".join(self.where(p) for p in places) + note
+                 for why, places, note in found]
+        chart = self.chart
+        if chart is not None and len(texts) > 1 and chart.causes(self.water, start, goal):
+            head = "cut by, together: "
+            joined = "; ".join(texts if limit is None else texts[:limit])
+            more = 0 if limit is None else len(texts) - limit
+            return head + joined + (f"; and {more} more (--verbose lists them)" if more > 0
+                                    else "")
+        return "; or ".join(texts)
 
     def barriers(self, start: tuple[float, float], goal: tuple[float, float],
                  ) -> list[tuple[str, list[tuple[float, float]], str]]:
@@ -356,6 +372,9 @@ class Waterway:
         note), nearest the straight line from ``start`` to ``goal`` first."""
         chart = self.chart
         if chart is not None:
+            cut = chart.causes(self.water, start, goal)
+            if cut:
+                return [(why, [xy], "") for why, xy in cut]
             found = chart.separation(self.water, start, goal)
             if found:
                 return [(why, list(places), "") for why, places in found]

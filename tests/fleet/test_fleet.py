@@ -245,7 +245,7 @@ def test_the_cli_runs_on_a_scheduler_and_worker_started_as_a_user_would(files, s
             p.wait(timeout=30)
     assert main(["fleet", HARBOUR, "--fleet", str(files[0]), "--places", str(files[1]),
                  "--out", str(tmp_path / "none"), "--scheduler", "tcp://127.0.0.1:9"]) == 2
-    assert "no Dask scheduler answers" in capsys.readouterr().err
+    assert "nothing listens at 127.0.0.1:9" in capsys.readouterr().err
 
 
 # -- on real charts (skip without ../shared/data) --------------------------------------------

@@ -24,6 +24,7 @@ One module a job: :mod:`.catalogue` (the object classes and what they mean), :mo
 from .assembly import chart_water
 from .catalogue import (
     CATEGORY_OF,
+    CLEAR_WHEN_OPEN,
     DEPTH_LAYERS,
     FAIRWAY_LAYERS,
     FIXED_OBSTACLES,
@@ -52,7 +53,7 @@ from .rules import (
 )
 
 __all__ = [
-    "CATEGORY_OF", "DEFAULT_BUOY_BUFFER_M", "DEFAULT_HAZARD_BUFFER_M",
+    "CATEGORY_OF", "CLEAR_WHEN_OPEN", "DEFAULT_BUOY_BUFFER_M", "DEFAULT_HAZARD_BUFFER_M",
     "DEFAULT_STRUCTURE_BUFFER_M", "DEPTH_LAYERS", "FAIRWAY_LAYERS", "FIXED_OBSTACLES",
     "FLOATING_OBSTACLES", "HAZARD_LAYERS", "LAND_LAYERS", "OPENING_BRIDGES", "OVERHEAD_LAYERS",
     "STRUCTURE_LAYERS", "TRACK_LAYERS", "UNDEPTHED_LAYERS", "CellLayers", "ChartExplainer",

@@ -201,15 +201,17 @@ class _Assembly:
             loc(cell.coverage) if cell.coverage else depth_local))
         ok = [g for g, d in zip(depth_local, cell.depth_min >= need, strict=True) if d]
         undepthed = self._undepthed(cell, depth_local)
+        assumed = None
         if undepthed is not None and rules.assume_depth is not None \
                 and rules.assume_depth + rules.tide >= rules.draft + rules.ukc:
             ok.append(undepthed)
+            assumed = undepthed
         lock_water = self._locks(cell, depth_local, need) if rules.through_locks else []
         if ok or lock_water:
             water = shapely.union_all(ok + lock_water)
             self.deep_before_cuts = (self.deep_before_cuts
                                      or not water.intersection(cov).is_empty)
-            stop = self._stops(cell, water, need)
+            stop = self._stops(cell, water, need, assumed)
             deep = water.intersection(cov)
             if self.higher_union is not None:
                 deep = deep.difference(self.higher_union)
@@ -236,10 +238,16 @@ class _Assembly:
         self.undepthed.append(rest)
         return rest
 
-    def _stops(self, cell: CellLayers, water: Any, need: float) -> list[Any]:
-        """Everything this cell cuts out of ``water``, each recorded as a barrier."""
+    def _stops(self, cell: CellLayers, water: Any, need: float,
+               assumed: Any = None) -> list[Any]:
+        """Everything this cell cuts out of ``water``, each recorded as a barrier.
+        ``assumed``: the canals and rivers taken as water (``--assume-depth``); a chart draws
+        them over its land areas (S-57: CANALS and RIVERS are features on the skin of the
+        earth, LNDARE beneath them), so the land does not cut them."""
         rules, loc = self.rules, self.loc
         stop: list[Any] = self.repairs.polygons(loc(cell.land))
+        if assumed is not None and not assumed.is_empty:
+            stop = [polygonal_part(g.difference(assumed)) for g in stop]
         if rules.structure_buffer > 0:
             stop += _buffered(self.repairs.any(loc(cell.structures)), rules.structure_buffer)
             self._record(stop[len(stop) - len(cell.structures):], water,
@@ -350,8 +358,11 @@ class _Assembly:
                       and not clearance >= rules.air_draft + rules.air_margin)
             if g.geom_type not in ("Polygon", "MultiPolygon"):
                 g = g.buffer(OVERHEAD_LINE_CUT_M / 2.0, quad_segs=2)
+            unopened = (rules.bridge_openings and o.opening and not math.isfinite(o.vercop)
+                        and not o.clears_when_open)
             self.overheads.append(Overhead(g, OVERHEAD_KINDS[o.layer.upper()], o.name,
-                                           clearance, blocks, o.opening, o.vercop))
+                                           clearance, blocks, o.opening, o.vercop,
+                                           unopened))
             if blocks:
                 cut.append(g)
         return cut

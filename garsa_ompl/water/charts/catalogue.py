@@ -80,6 +80,10 @@ OVERHEAD_KINDS = {"BRIDGE": "bridge", "CBLOHD": "overhead cable", "PIPOHD": "ove
 
 #: CATBRG values of opening bridges: opening, swing, lifting, bascule, draw, transporter.
 OPENING_BRIDGES = {2, 3, 4, 5, 7, 8}
+#: CATBRG values of opening bridges that leave no span over the channel when open: swing,
+#: bascule, draw (a lifting bridge's open span is charted VERCOP; a transporter's girder
+#: VERCLR).
+CLEAR_WHEN_OPEN = {3, 5, 7}
 
 
 #: Fairways (areas) and recommended tracks and navigation lines (lines), S-57 classes.

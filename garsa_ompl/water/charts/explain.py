@@ -188,6 +188,89 @@ class ChartExplainer:
         return [(("together: " if k == 0 else "with ") + why, at)
                 for k, (why, at) in enumerate(together)]
 
+    def causes(self, water: Any, start: tuple[float, float], goal: tuple[float, float]
+               ) -> list[tuple[str, tuple[float, float]]] | None:
+        """Every barrier that, with the others named, cuts the water of ``start`` from the
+        water of ``goal`` (local m), and only those: the fewest barriers whose removal joins
+        the two, found as a shortest chain in the graph of the water's parts and the
+        barriers that touch them (each barrier counts one, ties going to the chain nearest
+        the straight line between the ends). Each as (what it is and why, where: the middle
+        of its crossing of that line, else its point nearest it), the kinds a user would
+        change first (locks, overheads, depth, obstacles, hazards, structures) first, along
+        the chain within a kind; None where taking every barrier away would not join them."""
+        import heapq
+
+        parts = list(getattr(water, "geoms", [water]))
+        s_pt, g_pt = shapely.Point(start), shapely.Point(goal)
+        home = next((k for k, p in enumerate(parts) if p.intersects(s_pt)), None)
+        away = next((k for k, p in enumerate(parts) if p.intersects(g_pt)), None)
+        if home is None or away is None or home == away:
+            return None
+        line = shapely.LineString([start, goal])
+        nodes: list[Any] = list(parts)
+        info: list[tuple[int, str] | None] = [None] * len(parts)
+        freed_all: list[Any] = []
+        ranks: list[int] = []
+        labels: list[tuple[int, str]] = []
+        for rank, (summary, members, opens) in enumerate(self._barrier_kinds()):
+            for geom, reason in members:
+                freed = geom if opens is None else geom.intersection(opens)
+                if freed.is_empty:
+                    continue
+                freed_all.append(freed)
+                ranks.append(rank)
+                labels.append((rank, reason if reason != "shallow" or summary is None
+                               else summary))
+        # where two barriers overlap (a lock gate and its wall's structure buffer, a buffer
+        # over a shallow lock chamber) the water comes back only with the kind a user
+        # changes first (the gate, the depth): a chain must then pass through each barrier
+        # it names, not slip past one inside another's buffer
+        if freed_all:
+            mtree = shapely.STRtree(freed_all)
+            for k, geom in enumerate(freed_all):
+                over = [j for j in mtree.query(geom, predicate="intersects").tolist()
+                        if ranks[j] < ranks[k]]
+                if over:
+                    geom = geom.difference(shapely.union_all([freed_all[j] for j in over]))
+                # each connected piece a node of its own (a buffer cut in two by another
+                # barrier joins nothing across the cut), grown by a hair: its edges meet
+                # the water's only to rounding
+                for piece in shapely.get_parts(geom):
+                    if piece.area > 0:
+                        nodes.append(piece.buffer(JOIN_TOLERANCE_M, quad_segs=1))
+                        info.append(labels[k])
+        tree = shapely.STRtree(nodes)
+        far = shapely.distance(np.asarray(nodes, dtype=object), line)
+        scale = 1.0 / (1.0 + float(line.length) * 1e3)
+        best = {home: 0.0}
+        back: dict[int, int] = {}
+        heap = [(0.0, home)]
+        while heap:
+            d, a = heapq.heappop(heap)
+            if a == away:
+                break
+            if d > best.get(a, math.inf):
+                continue
+            for b in tree.query(nodes[a], predicate="intersects").tolist():
+                if b == a or not _joined(nodes[a], nodes[b]):
+                    continue
+                step = 0.0 if info[b] is None else 1.0 + float(far[b]) * scale
+                if d + step < best.get(b, math.inf):
+                    best[b] = d + step
+                    back[b] = a
+                    heapq.heappush(heap, (d + step, b))
+        if away not in best:
+            return None
+        chain, at = [], away
+        while at != home:
+            at = back[at]
+            if info[at] is not None:
+                chain.append(at)
+        chain.reverse()
+        order = sorted(range(len(chain)), key=lambda i: (info[chain[i]][0], i))  # type: ignore[index]
+        return [(info[chain[i]][1], _place(nodes[chain[i]], line))  # type: ignore[index]
+                for i in order]
+
     def _barrier_kinds(self) -> list[tuple[str | None, list[tuple[Any, str]], Any]]:
         """The barriers by kind, in the order a user would change them (locks, overhead
         structures, depth, obstacles, hazards, structures): each kind's summary (None: its
@@ -253,6 +336,16 @@ class ChartExplainer:
             return (f"in water {where}, too shallow for draft {self._draft:g} m + "
                     f"UKC {self._ukc:g} m")
         return "too close to a charted hazard or structure (inside its safety buffer)"
+
+
+#: Area (m2) two grown pieces must share to count as joined: a metre of common edge (a
+#: touch at a point, whose grown pieces share about 3e-4 m2, does not join water).
+JOIN_AREA_M2 = 0.01
+
+
+def _joined(a: Any, b: Any) -> bool:
+    """Whether two pieces (each grown by ``JOIN_TOLERANCE_M``) share an edge, not a point."""
+    return float(shapely.intersection(a, b).area) > JOIN_AREA_M2
 
 
 def _place(geometry: Any, line: Any) -> tuple[float, float]:

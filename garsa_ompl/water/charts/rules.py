@@ -36,12 +36,19 @@ class ChartedOverhead:
     vercop: float
     vercsa: float
     opening: bool
+    #: a swing, bascule or draw bridge (CATBRG 3, 5, 7): open, no span stands over the
+    #: channel, so it needs no open clearance charted (a lifting bridge does)
+    clears_when_open: bool = False
 
     def clearance(self, bridge_openings: bool) -> float:
-        """The vertical clearance (m) that applies to a passage (see :class:`Overhead`)."""
+        """The vertical clearance (m) that applies to a passage (see :class:`Overhead`):
+        with bridge openings an opening bridge's VERCOP, or none at all (infinite) for one
+        that swings, folds or draws clear; else its closed clearance."""
         if self.opening:
             if bridge_openings and math.isfinite(self.vercop):
                 return float(self.vercop)
+            if bridge_openings and self.clears_when_open:
+                return math.inf
             return float(self.verccl if math.isfinite(self.verccl) else self.verclr)
         if math.isfinite(self.vercsa):
             return float(self.vercsa)
