@@ -66,6 +66,9 @@ def _main(argv: Sequence[str] | None) -> int:
         return 130
     except GarsaError as exc:
         print(f"{PROG}: error: {options.one_line(str(exc))}", file=sys.stderr)
+        if getattr(args, "verbose", False):  # every cause, where the line names a few
+            for detail in getattr(exc, "details", ()):
+                print(f"{PROG}: {options.one_line(detail, limit=100_000)}", file=sys.stderr)
         return 2
     except OSError as exc:
         where = f"{exc.filename}: " if exc.filename else ""

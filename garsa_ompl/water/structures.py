@@ -29,6 +29,8 @@ class Overhead:
     #: with bridge openings: an opening bridge that charts no open clearance and does not
     #: swing, fold or draw clear (a lifting bridge without VERCOP): its closed one applies
     charts_no_opening: bool = False
+    #: a swing, bascule or draw bridge: open, no span stands over the channel
+    clears_when_open: bool = False
 
     def describe(self, air_draft: float, margin: float) -> str:
         """"'Hylebos Bridge East 11th Street' (bridge): 6.4 m clear, air draft 10 m + 1 m"."""
@@ -41,6 +43,8 @@ class Overhead:
         if self.opening and self.open_clearance > self.clearance:
             text += (f" (it opens to {self.open_clearance:g} m: --bridge-openings)"
                      if self.open_clearance >= air_draft + margin else "")
+        elif self.opening and self.clears_when_open and math.isfinite(self.clearance):
+            text += " (it opens clear of the channel: --bridge-openings)"
         return text
 
 

@@ -201,3 +201,77 @@ def test_a_fuzz_of_the_options_finds_no_traceback(capsys, argv):
     if code == 2 and "usage:" not in err:
         assert len(err.splitlines()) == 1 and err.startswith("garsa-ompl: error: "), err
     assert "Traceback" not in err
+
+
+# -- a fuzz of the fleet command and its files ------------------------------------------------
+CELLS = st.one_of(st.sampled_from(["3", "0", "-2", "1_0", "1e9", "nan", "inf", "", "x",
+                                   "=cmd|' /C calc'!A0", "9" * 400, "\x1b[2J", "\u202e3"]),
+                  st.text(max_size=8), st.floats(allow_nan=True).map(repr))
+JSON_VALUES = st.one_of(st.none(), st.booleans(), st.integers(-10**30, 10**30),
+                        st.floats(allow_nan=False), st.text(max_size=6),
+                        st.lists(st.integers(), max_size=2),
+                        st.dictionaries(st.text(max_size=3), st.integers(), max_size=2))
+SCHEDULERS = ["", "garbage", "http://127.0.0.1:1", "tcp://127.0.0.1", "ucx://x",
+              "tls://127.0.0.1:1", "inproc://x", "tcp://127.0.0.1:99999"]
+
+
+@st.composite
+def fleet_runs(draw):
+    """A fleet file (CSV or JSON, odd cells), a places file (odd names and coordinates) and
+    odd options."""
+    if draw(st.booleans()):
+        header = draw(st.lists(st.sampled_from(["name", "draft", "beam", "length", "ukc",
+                                                "margin", "air_draft", "v_max", "extra"]),
+                               min_size=1, max_size=5))
+        rows = [",".join(draw(CELLS).replace(",", ";").replace("\n", " ") for _ in header)
+                for _ in range(draw(st.integers(0, 2)))]
+        fleet = ("fleet.csv", "\n".join([",".join(header), *rows]) + "\n")
+    else:
+        entries = [{k: draw(JSON_VALUES) for k in draw(st.lists(st.sampled_from(
+            ["name", "draft", "beam", "length", "margin"]), max_size=4, unique=True))}
+            for _ in range(draw(st.integers(0, 2)))]
+        fleet = ("fleet.json", json.dumps(entries))
+    names = draw(st.lists(st.one_of(st.text(max_size=5), st.integers(0, 3)), min_size=0,
+                          max_size=3))
+    coords = [draw(st.one_of(st.just([562200.0, 5930700.0]), st.just([564200.0, 5930950.0]),
+                             st.lists(JSON_VALUES, max_size=3))) for _ in names]
+    places = {"type": "FeatureCollection",
+              "crs": {"type": "name", "properties": {"name": "EPSG:32632"}},
+              "features": [{"type": "Feature", "properties": {"name": n},
+                            "geometry": {"type": "Point", "coordinates": c}}
+                           for n, c in zip(names, coords, strict=True)]}
+    options: list[str] = ["--workers", "1"]
+    if draw(st.booleans()):
+        options += ["--max-routes", draw(NUMBERS)]
+    if draw(st.booleans()):
+        options += ["--xi", draw(st.sampled_from(["pianc", "70", "-1", "nan", "1e9"]))]
+    if draw(st.integers(0, 4)) == 0:
+        options = ["--scheduler", draw(st.sampled_from(SCHEDULERS))]
+    return fleet, places, options
+
+
+@settings(max_examples=40, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
+@given(fleet_runs())
+def test_a_fuzz_of_the_fleet_command_finds_no_traceback(tmp_path_factory, capsys, run):
+    """Any fleet file, places file and options: a study (0) or one line naming the cause
+    (2), never a traceback, a hang or a partial output."""
+    (name, text), places, options = run
+    d = tmp_path_factory.mktemp("fz")
+    (d / name).write_text(text)
+    (d / "places.geojson").write_text(json.dumps(places))
+    out = d / "out"
+    try:
+        code = main(["fleet", str(bundled_map()), "--fleet", str(d / name), "--places",
+                     str(d / "places.geojson"), "--out", str(out), *options])
+    except SystemExit as exc:
+        code = exc.code
+    assert code in (0, 2)
+    err = capsys.readouterr().err.strip()
+    assert "Traceback" not in err
+    if code == 2 and "usage:" not in err:
+        assert len(err.splitlines()) == 1 and err.startswith("garsa-ompl: error: "), err
+        assert not out.exists() or not any(out.iterdir())
+    if code == 0:
+        assert sorted(p.name for p in out.iterdir()) == ["access.csv", "access.json",
+                                                         "index.html"]

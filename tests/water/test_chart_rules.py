@@ -300,3 +300,86 @@ def test_a_separation_names_the_gate_nearest_the_line():
     opened = chart_water([cell], ChartRules(draft=3.0, through_locks=True))
     assert opened.part_index(a) == opened.part_index(b)
     assert opened.locks and opened.locks[0].name == "Lock 9"
+
+
+# -- refusals that name every cause, and only those (issue 34) -------------------------------
+HYLEBOS_UP = (-122.373962, 47.269426)  # up the Hylebos Waterway, past its bascule bridge
+TACOMA_BAY = (-122.45066, 47.28790)
+
+
+@pytest.mark.slow
+def test_a_passage_cut_by_a_bridge_names_it_and_where_and_nothing_else(capsys):
+    _need(TACOMA)
+    base = ["assess", str(TACOMA), "--draft", "4", "--air-draft", "10",
+            f"--start={TACOMA_BAY[0]},{TACOMA_BAY[1]}", f"--goal={HYLEBOS_UP[0]},{HYLEBOS_UP[1]}"]
+    assert main(base) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    # the one bridge that cuts it, with its place (between the two waters), and no other of
+    # the chart's 24 low bridges, cables and pipelines
+    assert err.count("under ") == 1 and "Hylebos Bridge East 11th Street" in err
+    assert " at -122.394" in err and "47.277" in err and "--bridge-openings" in err
+    assert main([*base, "--bridge-openings"]) == 0  # a bascule bridge opens clear
+
+
+@pytest.mark.slow
+def test_closed_lock_gates_are_each_named_together(capsys):
+    _need(ERIE)
+    assert main(["assess", str(ERIE), "--draft", "2", f"--start={ERIE_WEST[0]},{ERIE_WEST[1]}",
+                 f"--goal={ERIE_EAST[0]},{ERIE_EAST[1]}", "--verbose"]) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    first = [ln for ln in lines if "error:" in ln][0]
+    assert "cut by, together:" in first and first.count("lock gates") == 2
+    assert first.count(" at -74.04") == 2  # both gates, each where it is
+    assert "structure-buffer" not in first  # a buffer inside the gates' area is not a cause
+
+
+@pytest.mark.slow
+def test_an_inland_enc_swing_bridge_clears_with_bridge_openings():
+    """Lauwersmeer's opening bridges chart a closed clearance (4.7 m) and no open one:
+    swing and bascule spans leave the channel clear when open."""
+    _need(LAUWERSMEER)
+    from garsa_ompl.io import read_map
+    from garsa_ompl.ship import ShipProfile
+
+    ship = ShipProfile(draft=1.0, air_draft=8.0)
+    shut = read_map([LAUWERSMEER], ship=ship, assume_depth=3.0)
+    open_ = read_map([LAUWERSMEER], ship=ship, assume_depth=3.0, bridge_openings=True)
+    (closed,) = [o for o in shut.overheads if o.opening and o.clearance == 4.7]
+    (opened,) = [o for o in open_.overheads if o.opening and o.geometry.equals(closed.geometry)]
+    assert closed.blocks and not opened.blocks and math.isinf(opened.clearance)
+    assert "opens clear of the channel: --bridge-openings" in closed.describe(8.0, 1.0)
+
+
+@pytest.mark.slow
+def test_a_canal_charted_over_land_is_water_with_assume_depth(capsys):
+    """The Erie cells chart their canal only as CANALS over LNDARE: with --assume-depth it is
+    water (it was refused 'too close to a charted hazard or structure')."""
+    _need(ERIE)
+    pytest.importorskip("ompl")
+    assert main(["plan", str(ERIE), "--draft", "2", "--beam", "6", "--margin", "2",
+                 "--assume-depth", "4", "--through-locks", "--start=-74.038731,42.865115",
+                 "--goal=-74.041875,42.867883", "--iterations", "800", "--seed", "1"]) == 0
+    assert "path:" in capsys.readouterr().out
+
+
+def test_a_truncated_update_file_and_a_foreign_cell_are_named(tmp_path, capsys):
+    _need(TACOMA)
+    import shutil
+
+    cell = tmp_path / "US5WA22M"
+    shutil.copytree(TACOMA / "ENC_ROOT" / "US5WA22M", cell)
+    for f in cell.iterdir():
+        f.chmod(0o644)
+    data = (cell / "US5WA22M.003").read_bytes()
+    (cell / "US5WA22M.003").write_bytes(data[: len(data) // 2])
+    assert main(["assess", str(cell), "--draft", "5"]) == 2
+    err = capsys.readouterr().err
+    assert "US5WA22M.003: update file truncated" in err and "bytes short" in err
+    for name, body, needle in (("x.000", b"", "is empty"), ("y.000", b"junk", "ISO 8211"),
+                               ("z.000", None, "no such map file")):
+        path = tmp_path / name
+        if body is not None:
+            path.write_bytes(body)
+        assert main(["assess", str(path), "--draft", "5"]) == 2
+        assert needle in capsys.readouterr().err  # not "--draft applies to S-57 charts"

@@ -362,7 +362,7 @@ class _Assembly:
                         and not o.clears_when_open)
             self.overheads.append(Overhead(g, OVERHEAD_KINDS[o.layer.upper()], o.name,
                                            clearance, blocks, o.opening, o.vercop,
-                                           unopened))
+                                           unopened, o.clears_when_open))
             if blocks:
                 cut.append(g)
         return cut
