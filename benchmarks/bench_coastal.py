@@ -87,7 +87,8 @@ def main() -> int:
                            "--start", start, "--goal", goal, *extra]
                     wall, rss, code, out = run(cmd, env)
                     results.setdefault((name, what), []).append((wall, rss, code))
-                    last = [ln for ln in out.splitlines() if ln.startswith(("path:", "1 ", "    1"))]
+                    last = [ln for ln in out.splitlines()
+                            if ln.startswith(("path:", "1 ", "    1"))]
                     print(f"{name:8} {what:6} {wall:7.1f} s {rss:7.0f} MB exit {code} "
                           + (last[0][:120] if last else out.strip().splitlines()[-1][:160]),
                           flush=True)

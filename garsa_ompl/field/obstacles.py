@@ -31,8 +31,10 @@ from ..errors import ParameterError
 class Obstacle(Protocol):
     """Something own ship keeps clear of, at a time (local m, s)."""
 
-    #: a name for messages ("moored ship 'Stena Germanica'", "keep-out zone 2")
-    name: str
+    @property
+    def name(self) -> str:
+        """A name for messages ("moored ship 'Stena Germanica'", "keep-out zone 2")."""
+        ...
 
     def distance(self, x: np.ndarray, y: np.ndarray, t: np.ndarray | float | None = None
                  ) -> np.ndarray:

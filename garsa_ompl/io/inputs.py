@@ -138,13 +138,23 @@ def _bracket_depth(text: str) -> int:
     return deepest
 
 
+def _line_of(text: str, exc: ValueError) -> str:
+    """"line N: " of the first over-long number or non-JSON constant in ``text`` ("" if not
+    found)."""
+    what = str(exc)
+    pattern = ("[-+0-9.eE]{" + str(MAX_NUMBER_CHARS + 1) + ",}" if "digits" in what else
+               re.escape(what.split(" ")[0]))
+    m = re.search(pattern, text)
+    return f"line {text.count(chr(10), 0, m.start()) + 1}: " if m else ""
+
+
 def parse_json(text: str, path: Path | str) -> Any:
     """A file's JSON text parsed, or a MapError naming the file and what is wrong: invalid
     JSON (with the line), nesting deeper than ``MAX_JSON_DEPTH``, a number longer than
     ``MAX_NUMBER_CHARS`` characters, NaN or Infinity."""
     if "[" * (MAX_JSON_DEPTH + 1) in text or "{" * (MAX_JSON_DEPTH + 1) in text or (
             len(text) < 50_000_000 and _bracket_depth(text) > MAX_JSON_DEPTH):
-        raise MapError(f"{path}: not valid JSON here: nested more than {MAX_JSON_DEPTH} "
+        raise MapError(f"{path}: not valid JSON: nested more than {MAX_JSON_DEPTH} "
                        "levels deep")
     try:
         doc = json.loads(text, parse_int=_number, parse_float=_number,
@@ -152,11 +162,11 @@ def parse_json(text: str, path: Path | str) -> Any:
     except json.JSONDecodeError as exc:
         raise MapError(f"{path}: not valid JSON (line {exc.lineno}: {exc.msg})") from None
     except ValueError as exc:
-        raise MapError(f"{path}: not valid JSON here: {exc}") from None
+        raise MapError(f"{path}: not valid JSON ({_line_of(text, exc)}{exc})") from None
     except RecursionError:
-        raise MapError(f"{path}: not valid JSON here: nested too deeply") from None
+        raise MapError(f"{path}: not valid JSON: nested too deeply") from None
     if _depth(doc) > MAX_JSON_DEPTH:
-        raise MapError(f"{path}: not valid JSON here: nested more than {MAX_JSON_DEPTH} "
+        raise MapError(f"{path}: not valid JSON: nested more than {MAX_JSON_DEPTH} "
                        "levels deep")
     return doc
 

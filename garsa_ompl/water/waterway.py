@@ -88,6 +88,9 @@ class ChartExplanation(Protocol):
                    goal: tuple[float, float]) -> list[tuple[str, list[tuple[float, float]]]]:
         ...
 
+    def causes(self, water: Any, start: tuple[float, float], goal: tuple[float, float]
+               ) -> list[tuple[str, tuple[float, float]]]: ...
+
 
 #: Causes a refusal names at most (the rest counted; ``--verbose`` lists them).
 SEPARATION_SHOWN = 3

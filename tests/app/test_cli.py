@@ -106,7 +106,7 @@ def _two_lakes(tmp_path):
 
 
 @pytest.mark.parametrize("argv,needle", [
-    (["assess", "missing.geojson"], "no such file"),
+    (["assess", "missing.geojson"], "no such map file"),
     (["assess", "--xi", "0"], "--xi must be"),
     (["assess", "--xi", "nan"], "--xi must be"),
     (["assess", "--ds", "-1"], "--ds must be"),

@@ -333,6 +333,6 @@ def test_odd_traffic_features_are_one_line_or_nothing(capsys, tmp_path):
     ends = ["--start", "562500,5930500", "--goal", "565500,5933500"]
     assert main(["assess", _lane_map(tmp_path, int("9" * 401), lane), *ends]) == 2
     err = one_line(capsys)
-    assert "orient" in err and len(err) < 300
+    assert "a number of 401 digits" in err and "line 1" in err and len(err) < 300
     assert main(["assess", _lane_map(tmp_path, 90, {"type": "Polygon", "coordinates": []}),
                  *ends]) == 0

@@ -94,7 +94,7 @@ def test_bad_files_raise_map_errors(tmp_path, content, match):
 
 
 def test_missing_and_unreadable_files(tmp_path):
-    with pytest.raises(MapError, match="no such file"):
+    with pytest.raises(MapError, match="no such map file"):
         read_geojson(tmp_path / "absent.geojson")
     p = tmp_path / "binary.geojson"
     p.write_bytes(b"\xff\xfe\x00garbage")

@@ -17,6 +17,9 @@ from .rules import JOIN_TOLERANCE_M, ChartRules
 #: A refusal names the barriers within this (m, or half the start-goal distance) of the
 #: straight line between start and goal.
 SEPARATION_REACH_M = 500.0
+#: What a barrier's kind adds to its count of one in a refusal's chain, per rank (locks 0,
+#: overheads next, ..., structures last; a dozen kinds): under one, so fewer barriers win.
+RANK_WEIGHT = 0.04
 
 
 class ChartExplainer:
@@ -193,8 +196,9 @@ class ChartExplainer:
         """Every barrier that, with the others named, cuts the water of ``start`` from the
         water of ``goal`` (local m), and only those: the fewest barriers whose removal joins
         the two, found as a shortest chain in the graph of the water's parts and the
-        barriers that touch them (each barrier counts one, ties going to the chain nearest
-        the straight line between the ends). Each as (what it is and why, where: the middle
+        barriers that touch them (each barrier counts one; among chains of as many, the one
+        of the kinds a user changes first, then the one nearest the straight line between the
+        ends). Each as (what it is and why, where: the middle
         of its crossing of that line, else its point nearest it), the kinds a user would
         change first (locks, overheads, depth, obstacles, hazards, structures) first, along
         the chain within a kind; None where taking every barrier away would not join them."""
@@ -254,7 +258,10 @@ class ChartExplainer:
             for b in tree.query(nodes[a], predicate="intersects").tolist():
                 if b == a or not _joined(nodes[a], nodes[b]):
                     continue
-                step = 0.0 if info[b] is None else 1.0 + float(far[b]) * scale
+                # each barrier counts one; among as few, the kinds a user changes first
+                # (an opening bridge before a drying bank), then nearest the line
+                step = 0.0 if info[b] is None else (
+                    1.0 + RANK_WEIGHT * info[b][0] + float(far[b]) * scale)  # type: ignore[index]
                 if d + step < best.get(b, math.inf):
                     best[b] = d + step
                     back[b] = a
