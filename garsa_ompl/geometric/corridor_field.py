@@ -25,6 +25,14 @@ def plan_resolution(c_offer: float, spare: float) -> float:
     return float(np.clip(min(c_offer / 10.0, max(spare, 0.0) / 2.0), RES_MIN, RES_MAX))
 
 
+def open_resolution(route_min_dwc: float, spare: float) -> float:
+    """The coarsest resolution (m) a plan in open water may fall back to: a tenth of the
+    route's narrowest DWC (not capped at xi) and at most half the ``spare`` clearance (m)
+    start and goal have beyond the required one. In a sea whose shores are kilometres away
+    the grid's size is the shores' length, not the precision the passage needs."""
+    return float(max(0.0, min(route_min_dwc / 10.0, spare / 2.0)))
+
+
 #: Clearance (in field resolutions, beyond xi or the required clearance) the plan's field
 #: saturates at: the objective and the checks are flat beyond it.
 SATURATION_CELLS = 6
@@ -40,12 +48,14 @@ def corridor_cap(xi: float, ship: ShipProfile) -> float:
 
 def plan_field(network: RouteNetwork, route: Route, ship: ShipProfile, xi: float, res: float,
                 use_corridor: bool, fixed: bool, c_offer: float, required: float,
-                window: Any = None, flat: bool = True) -> tuple[WidthField, CorridorDiscs | None]:
+                window: Any = None, flat: bool = True, open_res: float = 0.0
+                ) -> tuple[WidthField, CorridorDiscs | None]:
     """The width field of a plan: the route's corridor (or the whole waterway); a grid over
     the node limit is retried at coarser resolutions while the resolution stays within a
-    quarter of the clearance the route offers (and RES_MAX), then refused; without the
+    quarter of the clearance the route offers and RES_MAX (or within ``open_res``, m, where
+    that is coarser: :func:`open_resolution`), then refused; without the
     corridor, only its tiles meeting the ``window`` polygon (m) are stored."""
-    limit = res if fixed else max(res, min(RES_MAX, c_offer / 4.0))
+    limit = res if fixed else max(res, min(RES_MAX, c_offer / 4.0), open_res)
     # the discs sit on the route's vertices: long straight stretches (a start's or goal's
     # attachment to the ridge) get vertices every ds (as the ridge has), their exact
     # clearance capping the widths interpolated along them, so the corridor has no gaps

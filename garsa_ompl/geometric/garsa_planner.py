@@ -26,7 +26,7 @@ from ..errors import GarsaError, ParameterError
 from ..network.graph import RouteNetwork
 from ..network.routes import Route
 from ..ship import DEFAULT_XI_M, ShipProfile, offered_clearance, required_clearance
-from .corridor_field import plan_field, plan_resolution
+from .corridor_field import open_resolution, plan_field, plan_resolution
 from .garsa import route_polyline, ship_route
 from .request import UNIT, check_planner
 from .setup import PlanningSetup, ompl_log_level, state_space
@@ -119,7 +119,9 @@ class GarsaPlanner(ob.Planner):
         offer = offered_clearance(xi, route.min_dwc, c_start, c_goal)
         need = required_clearance(ship, offer)
         res = plan_resolution(offer, min(c_start, c_goal) - need)
-        field, _ = plan_field(self.network, route, ship, xi, res, True, False, offer, need)
+        field, _ = plan_field(self.network, route, ship, xi, res, True, False, offer, need,
+                              open_res=open_resolution(route.min_dwc,
+                                                       min(c_start, c_goal) - need))
         space = state_space(unit=UNIT)
         with ompl_log_level(), PlanningSetup(space, field, need, corridor=True,
                                              unit=UNIT) as setup:

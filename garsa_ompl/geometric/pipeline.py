@@ -43,7 +43,7 @@ from ..network.graph import RouteNetwork
 from ..network.routes import Route
 from ..polyline import densify, point_at
 from ..ship import ShipProfile, offered_clearance, required_clearance
-from .corridor_field import plan_field, plan_resolution
+from .corridor_field import open_resolution, plan_field, plan_resolution
 from .diagnosis import _cannot_turn, _too_tight
 from .garsa import (
     route_headings,
@@ -149,7 +149,9 @@ def _solve(network: RouteNetwork, route: Route, request: PlanRequest,
     field, discs = plan_field(network, route, ship, xi, float(res), request.corridor,
                                request.field_res is not None, c_offer, required,
                               request.window,
-                              flat=not (request.prefer_fairways or request.lane != "centre"))
+                              flat=not (request.prefer_fairways or request.lane != "centre"),
+                              open_res=open_resolution(route.min_dwc,
+                                                       min(c_start, c_goal) - required))
     timings["field"] = clock() - t0
     if request.planner == "GARSA" or discs is None or not request.split:
         spans = [(0.0, route.length)]

@@ -151,3 +151,14 @@ def test_a_start_by_a_spur_joins_the_route_without_running_out_and_back():
     assert res.metrics.length_m <= WITHIN * (math.dist(s, (4200.0, 300.0))
                                              + math.dist((4200.0, 300.0), g))
     assert _max_turn(res.xy) <= 150.0
+
+
+def test_open_sea_kilometres_from_any_shore_plans_straight():
+    # a 12 NM passage in a 20 NM square of sea: start and goal 7.4 km from the shore. The
+    # grid's size is the shores' length there, not the precision the passage needs: this was
+    # refused as "start or goal keeps little clearance beyond the ship's need"
+    r = 10 * 1852.0
+    net = build_network(Waterway.from_geometry(box(-r, -r, r, r), "EPSG:32632"), ds=50.0)
+    res = plan(net, (-6 * 1852.0, 0.0), (6 * 1852.0, 0.0), iterations=1500, seed=1)
+    assert arc_length(res.xy)[-1] == pytest.approx(12 * 1852.0, rel=1e-3)
+    assert res.metrics.min_clearance_m >= 7000.0
