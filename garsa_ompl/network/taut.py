@@ -101,23 +101,21 @@ def _triangles(region: Any) -> tuple[np.ndarray, np.ndarray]:
     return vertices, tris
 
 
-def _adjacency(tris: np.ndarray) -> dict[tuple[int, int], list[int]]:
-    """Every edge (sorted vertex ids) -> the triangles that have it."""
-    out: dict[tuple[int, int], list[int]] = {}
-    for t, (a, b, c) in enumerate(tris.tolist()):
-        for u, v in ((a, b), (b, c), (c, a)):
-            out.setdefault((u, v) if u < v else (v, u), []).append(t)
-    return out
-
-
-def _neighbours(tris: np.ndarray, edges: dict[tuple[int, int], list[int]]
-                ) -> list[list[int]]:
-    out: list[list[int]] = [[] for _ in range(len(tris))]
-    for ts in edges.values():
-        if len(ts) == 2:
-            a, b = ts
-            out[a].append(b)
-            out[b].append(a)
+def _neighbours(tris: np.ndarray) -> list[list[int]]:
+    """Per triangle: the triangles sharing an edge with it (numpy: each edge as a sorted
+    vertex pair, equal pairs found by sorting)."""
+    n = len(tris)
+    e = np.concatenate([tris[:, [0, 1]], tris[:, [1, 2]], tris[:, [2, 0]]])
+    e.sort(axis=1)
+    owner = np.tile(np.arange(n), 3)
+    order = np.lexsort((e[:, 1], e[:, 0]))
+    e, owner = e[order], owner[order]
+    same = np.flatnonzero(np.all(e[1:] == e[:-1], axis=1))
+    a, b = owner[same], owner[same + 1]
+    out: list[list[int]] = [[] for _ in range(n)]
+    for x, y in zip(a.tolist(), b.tolist(), strict=True):
+        out[x].append(y)
+        out[y].append(x)
     return out
 
 
@@ -158,8 +156,7 @@ def _sleeve(vertices: np.ndarray, tris: np.ndarray, guide: np.ndarray) -> list[i
     first[who[starts]] = idx[starts]
     if (first < 0).any():
         return None
-    edges = _adjacency(tris)
-    nbrs = _neighbours(tris, edges)
+    nbrs = _neighbours(tris)
     seq: list[int] = []
     for t in first.tolist():
         if seq and seq[-1] == t:
