@@ -4,7 +4,8 @@ Pipeline, in the order data flows: :func:`read_map` (GeoJSON, GIS files, S-57 ch
 :class:`Waterway` (water polygons, local metres) -> :func:`medial_axis` (exact DWC) ->
 :func:`build_network` (junctions, pathways with W(s)) -> :func:`assess` (candidate routes ranked
 by :func:`spi`) -> :class:`WidthField` and :func:`plan` (OMPL in the corridor of the best route)
--> :mod:`garsa_ompl.trajectory`.
+-> :mod:`garsa_ompl.trajectory` -> :mod:`garsa_ompl.encounter` (own ship among moving
+:class:`Target` ships: ``garsa_ompl.encounter.encounter`` returns an :class:`Encounter`).
 
 ``plan``, ``plan_request``, ``PlanningSetup`` and ``GarsaPlanner`` need the 'plan' extra
 (OMPL): they are imported on first use, so the names in ``__all__`` (and ``from garsa_ompl
@@ -15,6 +16,9 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
+from .encounter.record import EncounterSettings
+from .encounter.targets import Target
+from .encounter.verdict import Encounter
 from .errors import (
     GarsaError,
     GeometryError,
@@ -63,6 +67,8 @@ def __dir__() -> list[str]:
 __all__ = [
     "Assessment",
     "BoundaryFeatures",
+    "Encounter",
+    "EncounterSettings",
     "GarsaError",
     "GeometryError",
     "MapError",
@@ -79,6 +85,7 @@ __all__ = [
     "Route",
     "RouteNetwork",
     "ShipProfile",
+    "Target",
     "TrajectoryError",
     "Waterway",
     "WidthField",

@@ -1,4 +1,4 @@
-"""Command line: ``garsa-ompl assess | plan | report | network | fleet``.
+"""Command line: ``garsa-ompl assess | plan | report | encounter | network | fleet``.
 
 Every failure on bad input prints one line ``garsa-ompl: error: ...`` on stderr and exits 2.
 """
@@ -18,6 +18,7 @@ from ..io.readers import map_file
 from . import options
 from .commands import (
     cmd_assess,
+    cmd_encounter,
     cmd_fleet,
     cmd_network,
     cmd_plan,
@@ -51,7 +52,7 @@ def _main(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     args = parser.parse_args(join_negative_points(sys.argv[1:] if argv is None else argv))
     commands = {"assess": cmd_assess, "plan": cmd_plan, "report": cmd_report,
-                "network": cmd_network, "fleet": cmd_fleet}
+                "encounter": cmd_encounter, "network": cmd_network, "fleet": cmd_fleet}
     try:
         options.check(args)
         for path in getattr(args, "map", []):  # the file's own fault first, named

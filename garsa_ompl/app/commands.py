@@ -41,6 +41,12 @@ from .load import (
 from .text import Stages, print_table
 
 
+def cmd_encounter(args: argparse.Namespace) -> int:
+    from .encounter_cli import cmd_encounter as run
+
+    return run(args)
+
+
 def cmd_fleet(args: argparse.Namespace) -> int:
     from .fleet_cli import run_fleet
 

@@ -35,6 +35,9 @@ RANGES: dict[str, Range] = {
     "dt": Range(0.01, 3600.0, "s"),
     "turning_radius": Range(1.0, 10_000.0, "m"),
     "workers": Range(1, 1024, integer=True),
+    "safe_distance": Range(0.0, 20_000.0, "m", above=True),
+    "horizon": Range(10.0, 7200.0, "s", above=True),
+    "max_time": Range(0.0, 7 * 86400.0, "s", above=True),
 }
 
 
@@ -65,6 +68,7 @@ def option(dest: str) -> str:
 #: Ranges that differ for one subcommand (a study enumerates fewer routes per pair).
 COMMAND_RANGES: dict[str, dict[str, Range]] = {
     "fleet": {"max_routes": Range(1, 1000, integer=True)},
+    "encounter": {"dt": Range(0.1, 60.0, "s", above=True)},
 }
 
 

@@ -264,6 +264,39 @@ def _fleet_parser(sub: Any) -> None:
                    "shortest first (default %(default)s)")
 
 
+def _encounter_parser(sub: Any) -> None:
+    e = sub.add_parser("encounter", help="own ship from start to goal among moving ships "
+                       "(a traffic file), with COLREG, timed every --dt: own.csv, "
+                       "targets.csv, summary.json and an animated index.html")
+    _map_options(e)
+    _ship_options(e)
+    _planning_options(e)
+    for action in e._actions:
+        if action.dest == "geojson":
+            action.help = argparse.SUPPRESS
+    e.add_argument("--traffic", required=True, help="the other ships: JSON {\"targets\": "
+                   "[{name, position [x, y], course_deg, speed_kn, length_m, beam_m, route "
+                   "(optional), start_s (optional)}], crs (optional)}; coordinates as --start "
+                   "takes them unless crs names a CRS")
+    e.add_argument("--speed", type=float, help="own ship's speed (kn; default the ship's "
+                   f"v_max, {ShipProfile.v_max / (1852 / 3600):.1f} kn)")
+    e.add_argument("--follower", choices=("ruckig", "dwa", "vo"), default="ruckig",
+                   help="ruckig: the planned path with COLREG manoeuvres and online ruckig "
+                   "profiles (default); dwa: the paper's Dynamic Window Approach; vo: "
+                   "velocity obstacles (the baselines)")
+    e.add_argument("--safe-distance", type=float, default=500.0, help="hull-to-hull "
+                   "distance kept from other ships in open water (m, default %(default)s; "
+                   "in a channel the ships pass by their margins)")
+    e.add_argument("--horizon", type=float, default=600.0, help="how far ahead the other "
+                   "ships are predicted and risks looked for (s, default %(default)s)")
+    e.add_argument("--dt", type=float, default=1.0, help="the loop's step and the outputs' "
+                   "sample step (s, default %(default)s)")
+    e.add_argument("--max-time", type=float, help="end the run after this long (s; default "
+                   "four times the planned passage at speed, plus 30 min)")
+    e.add_argument("--out", type=_folder, required=True, help="output folder: own.csv, "
+                   "targets.csv, summary.json, index.html")
+
+
 def _network_parser(sub: Any) -> None:
     n = sub.add_parser("network", help="build the route network of a map")
     _map_options(n)
@@ -274,7 +307,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog=PROG, description="Safety-first route assessment in restricted waters "
                 "(GARSA: dynamic width characteristic and SPI).")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    for build in (_assess_parser, _plan_parser, _report_parser, _network_parser, _fleet_parser):
+    for build in (_assess_parser, _plan_parser, _report_parser, _encounter_parser,
+                  _network_parser, _fleet_parser):
         build(sub)
     options.annotate(p)
     return p

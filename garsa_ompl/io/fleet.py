@@ -251,7 +251,7 @@ def access_csv(rows: Sequence[dict[str, Any]]) -> str:
                             lineterminator="\n")
     writer.writeheader()
     for row in rows:
-        writer.writerow({k: _cell(row.get(k)) for k in ACCESS_COLUMNS})
+        writer.writerow({k: csv_cell(row.get(k)) for k in ACCESS_COLUMNS})
     return buf.getvalue()
 
 
@@ -259,7 +259,7 @@ def access_csv(rows: Sequence[dict[str, Any]]) -> str:
 FORMULA_STARTS = ("=", "+", "-", "@", "\t", "\r")
 
 
-def _cell(value: Any) -> Any:
+def csv_cell(value: Any) -> Any:
     """A CSV cell: numbers as they are; text that a spreadsheet would run as a formula
     (``=cmd|...``, ``+SUM(1)``, ``@SUM(...)``) gets a leading apostrophe, which shows the
     text as text (OWASP's rule for CSV injection)."""

@@ -1,0 +1,239 @@
+"""GARSA's follower in the loop: the planned path, offset to starboard (or slowed, or held
+in a wide reach) as the rules and the water ask, its speed a ruckig profile regenerated online
+from the ship's current speed and acceleration; a path replanned with OMPL only round a ship
+that does not move."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import shapely
+import shapely.affinity
+
+from ..field.axis import ridge_dwc
+from ..field.obstacles import Obstacles, StaticObstacle
+from ..geometric.request import PlanRequest
+from ..network.graph import RouteNetwork
+from ..ship import ShipProfile
+from .colreg import GIVES_WAY
+from .cpa import cpa, velocity
+from .manoeuvre import (
+    OFFSETS_M,
+    SPEEDS,
+    Judgement,
+    Manoeuvre,
+    Other,
+    choose,
+    in_water,
+    judge,
+    lateral,
+    offset_path,
+    ramp_length,
+    steerage,
+)
+from .own_path import OnlineSpeed, OwnPath
+from .prediction import Prediction
+from .record import EncounterSettings, Record
+from .replan import replan
+
+#: Seconds between decisions while a risk lasts.
+DECIDE_S = 5.0
+#: A ship slower than this (m/s) does not move: a moored or anchored ship.
+STILL_MS = 0.3
+#: A stand-on ship acts when the give-way ship has not acted this many seconds before the
+#: CPA (Rule 17(a)(ii)): at 10 kn, time for a starboard alteration that opens the CPA to
+#: half a nautical mile.
+STAND_ON_LEAD_S = 480.0
+
+
+class RuckigFollower:
+    """GARSA's follower: the planned path, offset to starboard where the rules ask, its
+    speed a ruckig profile regenerated every step."""
+
+    def __init__(self, network: RouteNetwork, base: OwnPath, ship: ShipProfile, cruise: float,
+                 cfg: EncounterSettings, request: PlanRequest) -> None:
+        self.network, self.base, self.ship, self.cruise = network, base, ship, cruise
+        self.cfg, self.request = cfg, request
+        self.path = base
+        self.s = 0.0
+        self.speed = OnlineSpeed(ship, cfg.dt, min(cfg.start_speed, ship.v_max))
+        self.manoeuvre = Manoeuvre()
+        self.free = False  # standing on, free to act (Rule 17(a)(ii)) until the encounter ends
+        self.offset = 0.0  # the offset the current path holds, m
+        self.frame = (0.0, 0.0)  # the ship's lateral offset (m) and slope across the base
+        self.aside = 0.0  # the current path's ramp (m): sailed at steerage way at least
+        self.ramps: dict[float, float] = {}  # each candidate offset's ramp (m)
+        self.next_decision = 0.0
+        self.accel = 0.0
+        self.last_heading = base.at(0.0)[2]
+        self.turn = 0.0
+
+    def pose(self) -> tuple[float, float, float, float]:
+        x, y, h = self.path.at(self.s)
+        return (x, y, h, self.speed.v)
+
+    def arrived(self) -> bool:
+        return self.path is self.base and self.s >= self.base.length - 1.0
+
+    def _dwc(self, xy: np.ndarray) -> np.ndarray:
+        own = self.network.waterway.clearance(xy[:, 0], xy[:, 1])
+        return ridge_dwc(self.network, xy, own)
+
+    def step(self, t: float, dt: float, others: list[Other], rec: Record) -> None:
+        risky = any(o.situation != "none" for o in others)
+        if t >= self.next_decision and (risky or not self.manoeuvre.keeps):
+            self._decide(t, others, risky, rec)
+            self.next_decision = t + DECIDE_S
+        limit = self.path.limit_ahead(self.s, self.speed.v, self.ship.a_max)
+        want = self.cruise * self.manoeuvre.speed
+        if self.s < self.aside:  # moving aside: steerage way at least
+            want = max(want, steerage(self.cruise))
+        run, v, a = self.speed.step(min(want, limit))
+        self.s = min(self.s + run, self.path.length)
+        self.accel = a
+
+    def _decide(self, t: float, others: list[Other], risky: bool, rec: Record) -> None:
+        x, y, h, v = self.pose()
+        here = np.array([x, y])
+        s_base, d_now, slope = lateral(self.base.xy, self.base.s, here, h)
+        self.frame = (d_now, slope)
+        current = self.manoeuvre
+        # every encounter over: back to the route, when that keeps clear of every ship
+        offsets = OFFSETS_M if risky else (0.0,)
+        speeds = SPEEDS if risky else (1.0,)
+        stand_on_free = self.free or self._stand_on_free(here, v, others)
+        self.free = stand_on_free and risky
+        gives_way = any(GIVES_WAY[o.situation] for o in others)
+        reach = self.cruise * self.cfg.horizon + 2.0 * ramp_length(
+            max(abs(d) for d in OFFSETS_M), self.ship, self.cruise)
+        judged: dict[float, list[Judgement]] = {}
+
+        def judged_at(d: float) -> list[Judgement]:
+            if d not in judged:
+                path = self._candidate_path(s_base, d)
+                ok = d == self.offset == 0.0 or in_water(path, self.network.waterway,
+                                                         self.ship, reach)
+                aside = self.ramps.get(d, 0.0)
+                judged[d] = [judge(Manoeuvre(d, f), path, self.ship, v, self.cruise, others,
+                                   self.cfg.horizon, self._dwc, current, stand_on_free, ok,
+                                   gives_way, self.frame[0], aside) for f in speeds]
+            return judged[d]
+
+        # while an encounter lasts an alteration is held or grown, not undone by steps
+        # (Rule 8(b), (d): large, readily apparent, until past and clear)
+        held = [d for d in offsets if not risky or current.offset == 0.0
+                or d * current.offset > 0.0 and abs(d) >= abs(current.offset)]
+        switch = 2.0 + 0.05 * max((o.required for o in others), default=0.0)
+        best = choose([j for d in held for j in judged_at(d)], current, switch)
+        if best.margin < 0.0 or not best.lawful:
+            best = choose([j for d in offsets for j in judged_at(d)], current, switch)
+        if not risky and best.margin < 0.0:
+            return  # not yet safe to return: keep the manoeuvre
+        if best.manoeuvre != current:
+            self._take(best)
+            rec.decisions.append((t, best.manoeuvre.offset, best.manoeuvre.speed, best.why))
+        if best.margin < 0.0 and risky:
+            self._maybe_replan(t, others, rec)
+
+    def _candidate_path(self, s_base: float, offset: float) -> np.ndarray:
+        d_now, slope = self.frame
+        self.ramps[offset] = 0.0
+        if offset == self.offset:  # keeping the offset: the path sailed now, as it is
+            self.ramps[offset] = max(0.0, self.aside - self.s)
+            sel = self.path.s > self.s
+            return np.vstack([self.pose()[:2], self.path.xy[sel]])
+        if offset == 0.0 and abs(d_now) < 1.0 and abs(slope) < 0.02:
+            sel = self.base.s > s_base
+            return np.vstack([self.pose()[:2], self.base.xy[sel]])
+        ramp = ramp_length(offset - d_now, self.ship, self.cruise)
+        for _ in range(6):  # the ship's own heading across the path bends it more
+            path = offset_path(self.base.xy, self.base.s, s_base, d_now, offset, ramp, slope,
+                               room=self.base.clear - self.ship.min_clearance - 1.0)
+            ramp_part = path[: int(ramp / 5.0) + 3]  # offset_path samples every 5 m
+            if _max_curvature(ramp_part) <= self.ship.r_max / max(self.cruise, 0.5) * 1.05:
+                break
+            ramp *= 1.4
+        path[0] = self.pose()[:2]
+        self.ramps[offset] = ramp
+        return path
+
+    def _take(self, best: Judgement) -> None:
+        """Take a manoeuvre: a new offset gets its path (from where the ship is, heading as it
+        heads); a new speed alone keeps the path. Back at offset 0, the way back is the new
+        planned path."""
+        self.manoeuvre = best.manoeuvre
+        if best.manoeuvre.offset == self.offset:
+            return
+        self.path = OwnPath(best.path, self.network, self.ship, self.request.xi)
+        self.s = 0.0
+        self.aside = self.ramps.get(best.manoeuvre.offset, 0.0)
+        self.offset = best.manoeuvre.offset
+        if self.offset == 0.0:
+            self.base = self.path
+
+    def _stand_on_free(self, here: np.ndarray, v: float, others: list[Other]) -> bool:
+        """Rule 17(a)(ii): own ship, standing on, may act as soon as it is apparent that the
+        give-way ship is not acting: its CPA on the present courses is still under the
+        distance own ship keeps, though the CPA is no more than ``STAND_ON_LEAD_S`` ahead
+        (by then a ship keeping out of the way would have acted)."""
+        _, _, h, _ = self.pose()
+        for o in others:
+            if o.situation in ("crossing-stand-on", "overtaken"):
+                oxy, oh = o.prediction.at(o.prediction.t[:2])
+                ov = np.hypot(*(oxy[1] - oxy[0])) / max(o.prediction.t[1] - o.prediction.t[0],
+                                                        1e-9)
+                d, tc = cpa(here, velocity(h, max(v, 0.1)), oxy[:1],
+                            velocity(oh[0], ov)[None, :])
+                need = o.required if o.required >= 0 else self.ship.margin
+                if d[0] - 0.5 * (self.ship.length + o.length) < need and \
+                        0.0 <= tc[0] <= STAND_ON_LEAD_S:
+                    return True
+        return False
+
+    def _maybe_replan(self, t: float, others: list[Other], rec: Record) -> None:
+        """No manoeuvre clears the ships: where one of them does not move (moored, at
+        anchor) and blocks the path, plan round it (OMPL, the ship as an obstacle)."""
+        still = [o for o in others if _speed(o.prediction) < STILL_MS]
+        if not still or rec.replans >= 3:
+            return
+        x, y, h, _ = self.pose()
+        obstacles = []
+        for o in still:
+            ox, oy = o.prediction.xy[0]
+            hull = shapely.affinity.rotate(shapely.box(ox - 0.5 * o.length, oy - 0.5 * o.beam,
+                                                       ox + 0.5 * o.length, oy + 0.5 * o.beam),
+                                           float(o.prediction.heading[0]), origin=(ox, oy),
+                                           use_radians=True)
+            obstacles.append(StaticObstacle(hull.buffer(max(self.ship.margin, 10.0)),
+                                            name=f"the ship {o.name}"))
+        req = dataclasses.replace(self.request, start=(x, y), obstacles=Obstacles.of(obstacles),
+                                  start_heading=None, goal_heading=None, reverse=False)
+        try:
+            res = replan(self.network, req)
+        except Exception as exc:  # noqa: BLE001 - the loop goes on, the record says why
+            rec.decisions.append((t, 0.0, 0.0, f"replanning failed: {exc}"))
+            return
+        rec.replans += 1
+        self.base = OwnPath(res.xy, self.network, self.ship, self.request.xi)
+        self.path, self.s, self.offset = self.base, 0.0, 0.0
+        self.manoeuvre = Manoeuvre()
+        rec.decisions.append((t, 0.0, 1.0, "replanned round " + ", ".join(o.name for o in still)))
+
+
+def _max_curvature(xy: np.ndarray) -> float:
+    """The largest curvature (1/m) of a polyline sampled evenly (vertex turn / spacing)."""
+    d = np.diff(xy, axis=0)
+    if len(d) < 2:
+        return 0.0
+    h = np.arctan2(d[:, 1], d[:, 0])
+    turn = np.abs(np.remainder(np.diff(h) + math.pi, 2 * math.pi) - math.pi)
+    ds = 0.5 * (np.hypot(*d[1:].T) + np.hypot(*d[:-1].T))
+    return float(np.max(turn / np.maximum(ds, 1e-9)))
+
+
+def _speed(p: Prediction) -> float:
+    if len(p.t) < 2:
+        return 0.0
+    return float(np.hypot(*(p.xy[1] - p.xy[0])) / max(p.t[1] - p.t[0], 1e-9))

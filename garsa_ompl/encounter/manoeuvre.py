@@ -1,0 +1,318 @@
+"""The manoeuvres own ship may make, and which one the rules and the water ask for.
+
+A manoeuvre is a lateral offset of the planned path to starboard (or, where only that is safe,
+to port: never for a vessel on own ship's port side when standing on, Rule 17(c)) and a speed
+factor on the cruising speed (1 keeps it, 0 waits; while it moves aside a ship keeps steerage
+way, a third of its speed, and waits where the offset holds). The offset ramps in along a cubic
+whose curvature stays within the ship's turn rate at its speed (so the alteration is large and
+readily apparent, Rule 8, and the ship can sail it; from where the ship is, heading as it
+heads), then holds; the path keeps the ship's clearance need from the shore or the manoeuvre is
+not possible there (in a channel it is speed, not course, that gives way).
+
+Each candidate is judged against the other ships' predicted tracks over the horizon:
+
+* **safe**: own ship's hull keeps the required distance from each (the safe distance in open
+  water; in a channel narrower than that, their margins, and the meeting must happen where
+  the channel's DWC holds both ships: ``W >= (B_own + B_other + 3 margin) / 2``);
+* **the rules** (:mod:`garsa_ompl.encounter.colreg`): head-on passes port to port; a give-way
+  ship does not cross ahead of the other; a stand-on ship keeps its course and speed until
+  the give-way ship's action alone would no longer keep the distance (Rule 17(b)).
+
+The cheapest safe and lawful candidate wins (small offsets and little speed lost first, the
+current manoeuvre kept where it is as good); where none is both, the safest lawful one, then
+the safest.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..polyline import arc_length
+from ..ship import ShipProfile
+from ..water.waterway import Waterway
+from .colreg import GIVES_WAY
+from .cpa import relative_bearing
+from .domain import hull_gap
+from .prediction import Prediction
+
+#: Lateral offsets (m, + starboard) tried, in order of preference.
+OFFSETS_M = (0.0, 25.0, 50.0, 100.0, 200.0, 350.0, 500.0, 750.0, 1000.0, 1500.0, -25.0,
+             -50.0, -100.0, -200.0, -350.0)
+#: Speed factors tried.
+SPEEDS = (1.0, 0.8, 0.6, 0.4, 0.2, 0.0)
+#: What the judge adds to the distance kept (a share of it) for its own model's error: own
+#: ship's motion is judged at constant acceleration every JUDGE_STEP_S, sailed with jerk
+#: limits every dt.
+MODEL_ALLOWANCE = 0.05
+#: A ship moving aside keeps this share of its cruising speed at least (:func:`steerage`).
+STEERAGE_SHARE = 1.0 / 3.0
+#: A candidate is judged over this many horizons (past the CPAs the horizon sees: a
+#: speed reduction must not just push the CPA out of sight).
+JUDGE_OVER = 1.5
+#: What a candidate that only defers an encounter costs (as a kilometre's offset).
+DEFER_COST = 1.0
+#: Seconds between the samples a candidate is judged at.
+JUDGE_STEP_S = 5.0
+
+
+@dataclass(frozen=True)
+class Manoeuvre:
+    """A lateral offset (m, + to starboard) and a speed factor (0-1)."""
+
+    offset: float = 0.0
+    speed: float = 1.0
+
+    @property
+    def keeps(self) -> bool:
+        """Course and speed as planned."""
+        return self.offset == 0.0 and self.speed == 1.0
+
+
+@dataclass(frozen=True)
+class Other:
+    """Another ship as a manoeuvre is judged against it: its predicted track, size, the
+    situation with own ship (or "none") and the distance own ship keeps from it (m)."""
+
+    name: str
+    prediction: Prediction
+    length: float
+    beam: float
+    situation: str
+    required: float
+
+
+def ramp_length(offset: float, ship: ShipProfile, speed: float) -> float:
+    """Length (m) of the ramp of a lateral ``offset`` (m) whose curvature stays within the
+    ship's turn rate at ``speed`` (m/s): a smoothstep of length L bends at most
+    ``6 |d| / L^2``; at least three ship lengths."""
+    kappa = ship.r_max / max(speed, 0.5)
+    return max(3.0 * ship.length, math.sqrt(6.0 * abs(offset) / kappa))
+
+
+def lateral(base_xy: np.ndarray, base_s: np.ndarray, xy: np.ndarray, heading: float
+            ) -> tuple[float, float, float]:
+    """Where a ship at ``xy`` heading ``heading`` (rad) is against a path: the arc position
+    (m) of its foot on the path, its lateral offset (m, + to starboard) and the slope of its
+    heading across the path (d offset / d s)."""
+    seg = np.diff(base_xy, axis=0)
+    ll = np.einsum("ij,ij->i", seg, seg)
+    ll[ll == 0] = 1e-12
+    f = np.clip(np.einsum("ij,ij->i", xy - base_xy[:-1], seg) / ll, 0.0, 1.0)
+    foot = base_xy[:-1] + seg * f[:, None]
+    k = int(np.argmin(np.hypot(*(foot - xy).T)))
+    u = seg[k] / math.sqrt(ll[k])
+    r = xy - foot[k]
+    offset = float(r[0] * u[1] - r[1] * u[0])  # starboard: right of the direction of travel
+    rel = math.remainder(heading - math.atan2(u[1], u[0]), 2.0 * math.pi)
+    rel = float(np.clip(rel, -1.2, 1.2))  # a ship crosses the path at up to ~70 deg
+    return float(base_s[k] + f[k] * math.sqrt(ll[k])), offset, -math.tan(rel)
+
+
+def offset_path(base_xy: np.ndarray, base_s: np.ndarray, s0: float, d0: float, d1: float,
+                ramp: float, slope0: float = 0.0, step: float = 5.0,
+                room: np.ndarray | None = None) -> np.ndarray:
+    """The path (m) that leaves ``base_xy`` (arc positions ``base_s``) at arc position ``s0``
+    offset ``d0`` m to starboard with slope ``slope0`` (d offset / d s: the ship's heading
+    across it) and reaches ``d1`` after ``ramp`` m along a cubic Hermite curve (heading
+    continuous, level at the end), then holds it to the base path's end. With ``room`` (m
+    at every base sample: the shore's clearance there less the ship's need) the offset is
+    held within it: capped by the room's least within a ramp's length, averaged over half a
+    ramp (so it stays under the room everywhere and bends no more than the ramp does); a
+    point ``d`` off the base keeps at least the base's clearance less ``|d|``."""
+    s = np.arange(s0, base_s[-1] + 1e-9, step)
+    if len(s) < 2:
+        s = np.array([s0, base_s[-1]])
+    x = np.interp(s, base_s, base_xy[:, 0])
+    y = np.interp(s, base_s, base_xy[:, 1])
+    dx, dy = np.gradient(x), np.gradient(y)
+    n = np.hypot(dx, dy)
+    n[n == 0] = 1.0
+    # starboard is to the right of the direction of travel: (dy, -dx)
+    rx, ry = dy / n, -dx / n
+    length = max(ramp, 1e-9)
+    u = np.clip((s - s0) / length, 0.0, 1.0)
+    h00, h10, h01 = 2 * u**3 - 3 * u**2 + 1, u**3 - 2 * u**2 + u, -2 * u**3 + 3 * u**2
+    d = h00 * d0 + h10 * length * slope0 + h01 * d1
+    if room is not None:
+        cap = np.maximum(np.interp(s, base_s, np.asarray(room, float)), 0.0)
+        w = max(1, int(length / step))
+        pad = np.pad(cap, w, mode="edge")
+        low = np.lib.stride_tricks.sliding_window_view(pad, 2 * w + 1).min(axis=1)
+        h = max(1, w // 2)
+        kernel = np.ones(2 * h + 1) / (2 * h + 1)
+        cap = np.convolve(np.pad(low, h, mode="edge"), kernel, mode="valid")
+        d = np.clip(d, -cap, cap)
+    return np.column_stack([x + d * rx, y + d * ry])
+
+
+@dataclass(frozen=True)
+class Judgement:
+    """How a candidate fares: the least margin (m) beyond the required distance over every
+    other ship (negative: too close), whether it keeps the rules, and its cost."""
+
+    manoeuvre: Manoeuvre
+    path: np.ndarray
+    margin: float
+    lawful: bool
+    cost: float
+    why: str = ""
+
+
+def steerage(cruise: float) -> float:
+    """The least speed (m/s) a ship keeps while it moves aside: a third of its cruising
+    speed, at least 1 m/s (a ship that stops where it stands cannot move out of the way)."""
+    return min(cruise, max(1.0, STEERAGE_SHARE * cruise))
+
+
+def own_positions(path: np.ndarray, v0: float, v1: float, a_max: float, times: np.ndarray,
+                  aside: float = 0.0, v_aside: float = 0.0) -> np.ndarray:
+    """Positions (m) along ``path`` at ``times`` (s from now, evenly spaced) of a ship at
+    ``v0`` m/s changing to ``v1`` at ``a_max``, from the path's first point; over the first
+    ``aside`` m of the path (a manoeuvre's ramp) it keeps at least ``v_aside`` m/s."""
+    t = np.asarray(times, float)
+    s = arc_length(path)
+    if aside <= 0.0 or v1 >= v_aside:
+        dv = v1 - v0
+        ta = abs(dv) / max(a_max, 1e-9)
+        sign = 1.0 if dv >= 0 else -1.0
+        run = np.where(t <= ta, v0 * t + 0.5 * sign * a_max * t * t,
+                       v0 * ta + 0.5 * sign * a_max * ta * ta + v1 * (t - ta))
+    else:  # step it: the target speed changes where the ramp ends
+        run = np.zeros(len(t))
+        x, v = 0.0, v0
+        for i in range(1, len(t)):
+            h = t[i] - t[i - 1]
+            want = v_aside if x < aside else v1
+            dv = float(np.clip(want - v, -a_max * h, a_max * h))
+            x += (v + 0.5 * dv) * h
+            v += dv
+            run[i] = x
+    run = np.clip(run, 0.0, s[-1])
+    return np.column_stack([np.interp(run, s, path[:, 0]), np.interp(run, s, path[:, 1])])
+
+
+def in_water(path: np.ndarray, water: Waterway, ship: ShipProfile, reach: float) -> bool:
+    """Whether the first ``reach`` m of ``path`` keep the ship's clearance need from the
+    shore."""
+    s = arc_length(path)
+    ahead = path[s <= reach]
+    if len(ahead) == 0:
+        return True
+    clear = water.clearance(ahead[:, 0], ahead[:, 1])
+    return bool(float(np.min(clear)) >= ship.min_clearance)
+
+
+def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: float,
+          cruise: float, others: list[Other], horizon: float, dwc_at: Callable[[np.ndarray],
+                                                                              np.ndarray],
+          current: Manoeuvre, stand_on_free: bool, water_ok: bool = True,
+          gives_way: bool = False, d_now: float = 0.0, aside: float = 0.0) -> Judgement:
+    """A candidate against every other ship (see the module doc). ``dwc_at(xy)`` gives the
+    DWC (m) at points; ``water_ok``: the path keeps the shore's clearance (:func:`in_water`);
+    ``stand_on_free``: a stand-on own ship may act (Rule 17(a)(ii)); ``gives_way``: own ship
+    gives way to some ship, which frees it from standing on for another (it must act);
+    ``d_now``: the ship's lateral offset now (m): a smaller one is an alteration to port;
+    ``aside``: the length (m) of the path's ramp, sailed at steerage speed at least."""
+    if not water_ok:
+        return Judgement(candidate, path, -math.inf, False, math.inf, "leaves the water")
+    times = np.arange(0.0, JUDGE_OVER * horizon + 1e-9, JUDGE_STEP_S)
+    own = own_positions(path, own_speed, cruise * candidate.speed, ship.a_max, times,
+                        aside, steerage(cruise))
+    margin, lawful, why, deferred = math.inf, True, "", False
+    step = np.diff(own, axis=0)
+    own_h = np.arctan2(step[:, 1], step[:, 0])
+    own_h = np.r_[own_h, own_h[-1:]] if len(own_h) else np.zeros(len(own))
+    still = np.r_[np.hypot(step[:, 0], step[:, 1]) < 1e-6, True] if len(step) else np.ones(1, bool)
+    if still.any():  # a ship that stands keeps the heading it had
+        idx = np.where(~still, np.arange(len(own)), 0)
+        np.maximum.accumulate(idx, out=idx)
+        own_h = own_h[idx] if (~still).any() else np.full(len(own), _heading(path))
+    for o in others:
+        now = o.prediction.t[0]
+        oxy, oh = o.prediction.at(now + times)
+        d = hull_gap(own[:, 0], own[:, 1], own_h, ship.length, ship.beam, oxy[:, 0],
+                     oxy[:, 1], oh, o.length, o.beam)
+        k = int(np.argmin(d))
+        need = o.required
+        if need < 0:  # in a channel: their margins, and a meeting where the DWC holds both
+            need = ship.margin
+            both = 0.5 * (ship.beam + o.beam) + 1.5 * ship.margin
+            if d[k] < 4.0 * ship.length:
+                w = float(dwc_at(own[k:k + 1])[0])
+                if w < both:
+                    margin = min(margin, w - both)
+                    why = why or f"meets {o.name} where the channel is too narrow for two"
+        margin = min(margin, float(d[k]) - need * (1.0 + MODEL_ALLOWANCE))
+        if o.situation == "none":
+            continue
+        if k == len(d) - 1 and d[-1] < d[-2]:
+            deferred = True  # still closing at the window's end: the encounter only waits
+        if o.situation == "head-on" and candidate.offset <= 0.0:
+            lawful, why = False, f"does not alter to starboard for {o.name} (Rule 14)"
+        if o.situation == "head-on" and d[k] < 3.0 * max(need, ship.length) and k > 0:
+            head = math.atan2(*(own[k] - own[k - 1])[::-1])
+            side = float(relative_bearing(own[k], head, oxy[k:k + 1])[0])
+            if side < 180.0:
+                lawful, why = False, f"passes {o.name} starboard to starboard (Rule 14)"
+        if o.situation == "crossing-give-way" and _crosses_ahead(own, oxy):
+            lawful, why = False, f"crosses ahead of {o.name} (Rule 15)"
+        if not GIVES_WAY[o.situation]:
+            if not candidate.keeps and not (stand_on_free or gives_way):
+                lawful, why = False, f"stands on for {o.name}: keeps course and speed (Rule 17)"
+            if candidate.offset < d_now - 5.0 and o.situation == "crossing-stand-on":
+                here = float(relative_bearing(own[0], _heading(own), oxy[:1])[0])
+                if here > 180.0:
+                    lawful, why = False, (f"turns to port for {o.name} on its port side "
+                                          "(Rule 17(c))")
+    cost = (abs(candidate.offset) / 1000.0 + 1.5 * (1.0 - candidate.speed)
+            + (0.0 if candidate == current else 0.05) + (0.3 if candidate.offset < 0 else 0.0))
+    if deferred:
+        cost += DEFER_COST
+    return Judgement(candidate, path, margin, lawful, cost, why)
+
+
+def _heading(xy: np.ndarray) -> float:
+    d = xy[min(1, len(xy) - 1)] - xy[0]
+    return math.atan2(d[1], d[0])
+
+
+def _crosses_ahead(own: np.ndarray, other: np.ndarray) -> bool:
+    """Whether own ship's track crosses the other's track ahead of it: at the time own ship
+    crosses the line of the other's track, the other has not yet reached the crossing."""
+    if len(own) < 2:
+        return False
+    a, b = other[0], other[-1]
+    d = b - a
+    n = float(np.hypot(*d))
+    if n < 1.0:
+        return False
+    u = d / n
+    side = (own[:, 0] - a[0]) * u[1] - (own[:, 1] - a[1]) * u[0]
+    change = np.flatnonzero(np.sign(side[1:]) != np.sign(side[:-1]))
+    if len(change) == 0:
+        return False
+    k = int(change[0])
+    f = side[k] / (side[k] - side[k + 1])
+    cross = own[k] + f * (own[k + 1] - own[k])
+    along = float(np.dot(cross - a, u))
+    other_along = float(np.dot(other[k] + f * (other[k + 1] - other[k]) - a, u))
+    return other_along < along  # the other is still short of the crossing point
+
+
+def choose(judgements: list[Judgement], current: Manoeuvre | None = None,
+           switch: float = 25.0) -> Judgement:
+    """The candidate to take (see the module doc): a change from the ``current`` manoeuvre
+    must clear by ``switch`` m more than keeping it (no dithering on the edge; the loop
+    takes 2 m and a twentieth of the distance kept)."""
+    good = [j for j in judgements if j.lawful and j.margin >= (
+        0.0 if j.manoeuvre == current or current is None else switch)]
+    if good:
+        return min(good, key=lambda j: j.cost)
+    lawful = [j for j in judgements if j.lawful and math.isfinite(j.margin)]
+    if lawful:
+        return max(lawful, key=lambda j: (j.margin, -j.cost))
+    return max(judgements, key=lambda j: (j.margin, -j.cost))

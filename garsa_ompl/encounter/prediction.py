@@ -1,0 +1,192 @@
+"""Where another ship will be: a predicted track over a horizon, refreshed every cycle from what
+the ship actually did.
+
+In open water a ship keeps its course and speed: the prediction is the straight line. In a
+channel it follows the channel, not its instantaneous course (which swings with every bend):
+where the straight line would take it out of the water within the horizon (closer to the shore
+than half its beam), the prediction follows the route network's pathways instead, from the
+ridge point nearest the ship, in the direction nearest its course, at its speed, on its own
+side of the ridge (its lateral offset kept, within the water's room). At a junction it may
+take any pathway that turns less than ``MAX_TURN_DEG``: each is a prediction of its own
+(least turn first), so that own ship keeps clear of every way the other may go. All are
+sampled every ``step`` seconds.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+
+from ..network.graph import RouteNetwork
+from ..polyline import arc_length
+from .targets import TargetState
+
+#: Seconds between a prediction's samples.
+PREDICTION_STEP_S = 5.0
+#: Ways a ship in a channel is predicted to take at most, and the largest turn (deg) onto a
+#: pathway at a junction that a ship under way is taken to make.
+MAX_BRANCHES = 4
+MAX_TURN_DEG = 100.0
+
+
+@dataclass(frozen=True)
+class Prediction:
+    """A predicted track: times ``t`` (s, absolute), positions ``xy`` (m), headings (rad);
+    ``channel`` says whether it follows the network (else it is the straight line)."""
+
+    t: np.ndarray
+    xy: np.ndarray
+    heading: np.ndarray
+    channel: bool
+
+    def at(self, t: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
+        """Positions (m) and headings (rad) at times ``t`` (held at the ends)."""
+        tt = np.asarray(t, float)
+        x = np.interp(tt, self.t, self.xy[:, 0])
+        y = np.interp(tt, self.t, self.xy[:, 1])
+        h = np.interp(tt, self.t, np.unwrap(self.heading))
+        return np.stack([x, y], axis=-1), h
+
+
+class Predictor:
+    """Predicts ships on one network (its pathways indexed once)."""
+
+    def __init__(self, network: RouteNetwork, step: float = PREDICTION_STEP_S) -> None:
+        self.network = network
+        self.step = float(step)
+        self.water = network.waterway
+        edges = list(network.graph.edges(keys=True, data="pathway"))
+        self._edges = [(u, v, pw.xy) for u, v, _, pw in edges if len(pw.xy) >= 2]
+        segs, owner = [], []
+        for k, (_, _, xy) in enumerate(self._edges):
+            segs.append(shapely.linestrings(np.stack([xy[:-1], xy[1:]], axis=1)))
+            owner.append(np.full(len(xy) - 1, k))
+        self._segs = np.concatenate(segs) if segs else np.zeros(0, object)
+        self._owner = np.concatenate(owner) if owner else np.zeros(0, np.int64)
+        self._tree = shapely.STRtree(self._segs) if len(self._segs) else None
+        self._out: dict[object, list[int]] = {}
+        for k, (u, v, _) in enumerate(self._edges):
+            self._out.setdefault(u, []).append(k)
+            self._out.setdefault(v, []).append(k)
+
+    def predict(self, now: float, state: TargetState, horizon: float, beam: float
+                ) -> Prediction:
+        """The most likely predicted track (see :meth:`predict_all`)."""
+        return self.predict_all(now, state, horizon, beam)[0]
+
+    def predict_all(self, now: float, state: TargetState, horizon: float, beam: float
+                    ) -> list[Prediction]:
+        """The predicted tracks of a ship in ``state`` at time ``now`` (s) for ``horizon`` s
+        (see the module doc), most likely first: one in open water; in a channel one per
+        way it may take at the junctions ahead (``MAX_BRANCHES`` at most: a ship's AIS
+        carries no route, so each way is met safely). ``beam`` (m) decides where the
+        straight line leaves the water."""
+        t = now + np.arange(0.0, horizon + 1e-9, self.step)
+        if len(t) < 2:
+            t = np.array([now, now + max(horizon, self.step)])
+        run = state.speed * (t - now)
+        straight = state.xy + np.outer(run, [math.cos(state.heading), math.sin(state.heading)])
+        line = Prediction(t, straight, np.full(len(t), state.heading), False)
+        if state.speed < 0.2 or self._tree is None:  # (nearly) still: where it is
+            return [line]
+        clear = self.water.clearance(straight[:, 0], straight[:, 1])
+        if np.all(clear >= 0.5 * beam):
+            return [line]
+        out = []
+        for path in self._along(state.xy, state.heading, float(run[-1]) + 1.0, beam):
+            s = arc_length(path)
+            xy = np.stack([np.interp(run, s, path[:, 0]), np.interp(run, s, path[:, 1])],
+                          axis=-1)
+            d = np.diff(xy, axis=0)
+            h = np.r_[np.arctan2(d[:, 1], d[:, 0]), 0.0]
+            moved = np.hypot(d[:, 0], d[:, 1]) > 1e-6
+            h[:-1] = np.where(moved, h[:-1], state.heading)
+            h[-1] = h[-2] if len(h) > 1 else state.heading
+            out.append(Prediction(t, xy, h, True))
+        return out or [line]
+
+    def _along(self, xy: np.ndarray, heading: float, distance: float, beam: float
+               ) -> list[np.ndarray]:
+        """Polylines from ``xy`` along the pathways for ``distance`` m, starting the way
+        nearest ``heading`` and keeping the ship's side of the ridge (its lateral offset,
+        held within the water's room for its beam), one per way at the junctions ahead
+        (see :meth:`predict_all`); empty where no pathway is near."""
+        assert self._tree is not None
+        k = int(self._tree.nearest(shapely.Point(xy)))
+        edge = int(self._owner[k])
+        u, v, pxy = self._edges[edge]
+        first = int(np.flatnonzero(self._owner == edge)[0])
+        i = k - first  # the segment's index on its pathway
+        a, b = pxy[i], pxy[i + 1]
+        seg = b - a
+        f = float(np.clip(np.dot(xy - a, seg) / max(np.dot(seg, seg), 1e-12), 0.0, 1.0))
+        foot = a + f * seg
+        forward = math.cos(math.atan2(seg[1], seg[0]) - heading) >= 0.0
+        rest = pxy[i + 1:] if forward else pxy[:i + 1][::-1]
+        node = v if forward else u
+        u_dir = (seg if forward else -seg) / max(float(np.hypot(*seg)), 1e-12)
+        r = np.asarray(xy, float) - foot
+        side = float(r[0] * u_dir[1] - r[1] * u_dir[0])  # + starboard of the ridge
+        start = [foot, *rest]
+        ways: list[tuple[list[np.ndarray], object, int]] = [(start, node, edge)]
+        done: list[list[np.ndarray]] = []
+        guard = 0
+        while ways and guard < 400:
+            guard += 1
+            pts, node, edge = ways.pop(0)
+            total = float(arc_length(np.asarray(pts))[-1])
+            if total >= distance:
+                done.append(pts)
+                continue
+            last = np.asarray(pts[-1]) - np.asarray(pts[-2]) if len(pts) > 1 else u_dir
+            h_in = math.atan2(last[1], last[0])
+            nexts = []
+            for j in self._out.get(node, []):
+                if j == edge:
+                    continue
+                ju, jv, jxy = self._edges[j]
+                nxt = jxy if ju == node else jxy[::-1]
+                d = nxt[min(3, len(nxt) - 1)] - nxt[0]
+                turn = abs(math.remainder(math.atan2(d[1], d[0]) - h_in, 2 * math.pi))
+                if turn <= math.radians(MAX_TURN_DEG):
+                    nexts.append((turn, j, nxt, jv if ju == node else ju))
+            if not nexts:  # a dead end or a turn no ship takes: straight on from here
+                done.append(pts)
+                continue
+            nexts.sort(key=lambda n: n[0])
+            room = MAX_BRANCHES - len(done) - len(ways)
+            for _turn, j, nxt, far in nexts[:max(1, room)]:
+                ways.append(([*pts, *nxt[1:]], far, j))
+        done.extend(p for p, _, _ in ways)
+        out = []
+        for pts in done[:MAX_BRANCHES]:
+            path = np.asarray(pts, float)
+            keep = np.r_[True, np.any(np.diff(path, axis=0) != 0.0, axis=1)]
+            path = path[keep]
+            if len(path) < 2:
+                continue
+            total = float(arc_length(path)[-1])
+            if total < distance:  # straight on along the last direction
+                d = path[-1] - path[-2]
+                n = float(np.hypot(*d)) or 1.0
+                path = np.vstack([path, path[-1] + d / n * (distance - total + 1.0)])
+            out.append(np.vstack([np.asarray(xy, float), _shifted(path, side, self.water,
+                                                                  beam)]))
+        return out
+
+
+def _shifted(path: np.ndarray, side: float, water: object, beam: float) -> np.ndarray:
+    """``path`` moved ``side`` m to its starboard (negative: port), each point no further
+    than the water's room for half ``beam`` allows."""
+    if abs(side) < 1.0:
+        return path
+    d = np.gradient(path, axis=0)
+    n = np.hypot(d[:, 0], d[:, 1])
+    n[n == 0] = 1.0
+    rx, ry = d[:, 1] / n, -d[:, 0] / n
+    room = np.maximum(water.clearance(path[:, 0], path[:, 1]) - 0.5 * beam, 0.0)  # type: ignore[attr-defined]
+    off = np.clip(side, -room, room)
+    return np.column_stack([path[:, 0] + off * rx, path[:, 1] + off * ry])

@@ -1,0 +1,207 @@
+"""Own ship among moving ships, at a fixed step: predict, classify, choose, regenerate.
+
+Every ``dt`` seconds the loop
+
+1. observes every target (its true state: scripted, or its AIS track) and refreshes its
+   predicted track (:mod:`~garsa_ompl.encounter.prediction`);
+2. computes CPA and TCPA with own ship's current velocity and, where a risk of collision
+   appears (the CPA, less the two hulls' half lengths, below the distance own ship keeps,
+   within the horizon), judges the situation once (:mod:`~garsa_ompl.encounter.colreg`; it
+   holds until the ships are past and clear);
+3. every ``decide`` seconds while a risk lasts, chooses the manoeuvre the rules and the water
+   ask for (:mod:`~garsa_ompl.encounter.manoeuvre`: a starboard offset of the planned path, a
+   speed reduction, waiting), and once every encounter is over, the way back to the route;
+4. moves own ship: with the ``ruckig`` follower along the (offset) path, its speed a
+   jerk-limited ruckig profile regenerated online from the ship's current speed and
+   acceleration towards the manoeuvre's speed (never above the path's own limits: turn rate,
+   lateral acceleration, the DWC); with ``dwa`` the paper's Dynamic Window Approach with the
+   other ships' predicted hulls in its clearance term; with ``vo`` a velocity-obstacle
+   avoider over the same predictions. DWA and VO steer for the planned path's waypoints.
+
+A path is replanned (OMPL, :func:`~garsa_ompl.encounter.replan.replan`, with the ship as an
+obstacle) only where no manoeuvre clears a ship that does not move: a moored or anchored
+ship in the way. The loop ends at the goal, when own ship can make no progress for
+``STALL_S``, or at the time cap.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Any
+
+import numpy as np
+
+from ..errors import ParameterError, PlanningError
+from ..geometric.request import PlanRequest
+from ..network.graph import RouteNetwork
+from ..ship import ShipProfile
+from ..trajectory.smoothing import smooth_path
+from .avoiders import DwaFollower, VoFollower
+from .colreg import channel_situation
+from .colreg import situation as classify
+from .cpa import cpa, velocity
+from .follower import RuckigFollower
+from .manoeuvre import (
+    JUDGE_OVER,
+    Other,
+)
+from .own_path import OwnPath
+from .prediction import Predictor
+from .record import PREDICTION_EVERY_S, EncounterSettings, Follower, Record
+from .replan import replan
+from .targets import Target, TargetState
+
+FOLLOWERS = ("ruckig", "dwa", "vo")
+#: An encounter past and clear opens again only if the other ship turns this much (deg).
+REOPEN_DEG = 30.0
+#: Seconds without progress that end a run as stalled.
+STALL_S = 900.0
+
+
+def simulate(network: RouteNetwork, request: PlanRequest, targets: list[Target],
+             follower: str = "ruckig", settings: EncounterSettings | None = None,
+             cruise: float | None = None, path: np.ndarray | None = None
+             ) -> tuple[Record, np.ndarray]:
+    """Run the loop of the module doc for own ship's ``request`` (start, goal, ship, plan
+    options) among ``targets``; the record and the planned path (m). ``cruise`` (m/s): own
+    ship's speed (default its ``v_max``); ``path``: the planned path (m) when it is known
+    (else it is planned here, as ``plan`` would)."""
+    if follower not in FOLLOWERS:
+        raise ParameterError(f"follower must be one of {', '.join(FOLLOWERS)}, got "
+                             f"{follower!r}", field="follower", subject="follower")
+    cfg = settings or EncounterSettings()
+    ship = request.ship
+    cruise = float(ship.v_max if cruise is None else cruise)
+    base_xy = planned_path(network, request) if path is None else np.asarray(path, float)
+    base = OwnPath(base_xy, network, ship, request.xi)
+    predictor = Predictor(network)
+    rec = Record()
+    rec.targets = [[] for _ in targets]
+    dt = cfg.dt
+    cap = cfg.max_time if cfg.max_time is not None else (
+        4.0 * base.length / max(cruise, 0.1) + 1800.0)
+    kinds: dict[str, type[RuckigFollower] | type[DwaFollower] | type[VoFollower]] = {
+        "ruckig": RuckigFollower, "dwa": DwaFollower, "vo": VoFollower}
+    stepper: Follower = kinds[follower](network, base, ship, cruise, cfg, request)
+    t, stall, best_left, next_prediction = 0.0, 0.0, math.inf, 0.0
+    while True:
+        t0 = time.perf_counter()
+        states = [tg.state(t) for tg in targets]
+        own = stepper.pose()
+        rec.t.append(t)
+        rec.own.append(own)
+        rec.planned_heading.append(base.at(base.project(np.array(own[:2])))[2])
+        for k, st in enumerate(states):
+            rec.targets[k].append((math.nan,) * 4 if st is None else
+                                  (st.x, st.y, st.heading, st.speed))
+        left = math.hypot(own[0] - request.goal[0], own[1] - request.goal[1])
+        if left <= max(2.0 * ship.length, 50.0) or stepper.arrived():
+            rec.status = "arrived"
+            break
+        if t >= cap:
+            rec.status = "time cap"
+            break
+        if left < best_left - 1.0:
+            best_left, stall = left, 0.0
+        else:
+            stall += dt
+            if stall > STALL_S:
+                rec.status = "stalled"
+                break
+        others = _others(predictor, own, states, targets, ship, cfg, t, rec,
+                         velocity(rec.planned_heading[-1], cruise))
+        if t >= next_prediction:
+            next_prediction = t + PREDICTION_EVERY_S
+            for o in others:  # the most likely of each ship's predictions
+                kept = rec.predictions.setdefault(o.name, [])
+                if not kept or kept[-1][0] != t:
+                    keep = np.arange(0, len(o.prediction.t), 6)
+                    kept.append((t, o.prediction.xy[keep]))
+        stepper.step(t, dt, others, rec)
+        rec.cycle_ms.append(1000.0 * (time.perf_counter() - t0))
+        t += dt
+    return rec, base.xy
+
+
+def planned_path(network: RouteNetwork, request: PlanRequest) -> np.ndarray:
+    """The path (m) own ship follows when no other ship is in the way: the plan, smoothed
+    as the trajectory stage smooths it (keeping the plan's clearance, less a metre)."""
+    planned = replan(network, request)
+    keep = max(request.ship.min_clearance, planned.metrics.min_clearance_m - 1.0)
+    try:
+        return smooth_path(network.waterway, planned.xy, keep).xy
+    except PlanningError:  # the planned polyline itself is valid to follow
+        return planned.xy
+
+
+def _others(predictor: Predictor, own: tuple[float, float, float, float],
+            states: list[TargetState | None], targets: list[Target], ship: ShipProfile,
+            cfg: EncounterSettings, t: float, rec: Record, planned: np.ndarray
+            ) -> list[Other]:
+    """The targets on the scene as the manoeuvres are judged against them, with the
+    situation each is in (judged where its risk first appears, over when the ships are past
+    and clear: diverging and apart by the distance kept, also were own ship back on its
+    planned course at its cruising speed, ``planned`` m/s)."""
+    out: list[Other] = []
+    ox, oy, oh, ov = own
+    for k, (st, tg) in enumerate(zip(states, targets, strict=True)):
+        if st is None:
+            continue
+        preds = predictor.predict_all(t, st, JUDGE_OVER * cfg.horizon, tg.beam)
+        dist, tcpa = cpa(np.array([ox, oy]), velocity(oh, ov), st.xy[None, :],
+                         st.velocity[None, :])
+        hulls = 0.5 * (ship.length + tg.length)
+        in_open = open_water(predictor.water, (ox, oy), (st.x, st.y), cfg.safe_distance,
+                             ship, tg.beam)
+        required = cfg.safe_distance if in_open else -1.0
+        limit = cfg.safe_distance if in_open else \
+            0.5 * (ship.beam + tg.beam) + 3.0 * ship.margin
+        near = math.hypot(st.x - ox, st.y - oy) - hulls
+        risky = (dist[0] - hulls < limit and 0.0 <= tcpa[0] <= cfg.horizon) or near < limit
+        cleared = rec.cleared.get(k)
+        if cleared is not None and risky:
+            # an encounter past and clear stays over unless the other ship changes course
+            turned = abs(math.remainder(st.heading - cleared, 2.0 * math.pi))
+            risky = turned > math.radians(REOPEN_DEG)
+            if risky:
+                del rec.cleared[k]
+                rec.situations.pop(k, None)
+        if k not in rec.situations and risky and k not in rec.cleared:
+            # own ship's course is the planned one (not a heading swung by a manoeuvre)
+            course = math.atan2(planned[1], planned[0])
+            sit = classify(np.array([ox, oy]), course, st.xy, st.heading)
+            if not in_open:
+                sit = channel_situation(sit, course, st.heading, np.array([ox, oy]), st.xy)
+            rec.situations[k] = (sit, t)
+            rec.channel[k] = not in_open
+        sit = rec.situations.get(k, ("none", t))[0]
+        back, t_back = cpa(np.array([ox, oy]), planned, st.xy[None, :], st.velocity[None, :])
+        if k in rec.situations and k not in rec.cleared and tcpa[0] < 0.0 and near > limit \
+                and (t_back[0] < 0.0 or back[0] - hulls > limit):
+            rec.cleared[k] = st.heading  # past and clear (Rule 13(d))
+            rec.ended[k] = t
+        if k in rec.cleared:
+            sit = "none"
+        out.extend(Other(tg.name, p, tg.length, tg.beam, sit, required) for p in preds)
+    return out
+
+
+def open_water(water: Any, own_xy: tuple[float, float], other_xy: tuple[float, float],
+               safe: float, ship: ShipProfile, other_beam: float) -> bool:
+    """Whether two ships meet in open water: each has room to keep the ``safe`` distance
+    (m) from the other beside it, its clearance from the shore at least the safe distance,
+    the larger half beam and own ship's margin (else they are in a channel, where ships pass
+    by their margins and meet only where the DWC holds both)."""
+    c = water.clearance(np.array([own_xy[0], other_xy[0]]), np.array([own_xy[1], other_xy[1]]))
+    return bool(np.min(c) >= safe + 0.5 * max(ship.beam, other_beam) + ship.margin)
+
+
+def no_arrival(rec: Record) -> str:
+    """Why a run did not reach its goal, in words."""
+    return {"stalled": f"own ship made no progress for {STALL_S:.0f} s",
+            "time cap": "the run reached its time cap"}.get(rec.status, rec.status)
+
+
+__all__ = ["EncounterSettings", "FOLLOWERS", "Record", "simulate"]
+

@@ -1,0 +1,80 @@
+"""CPA and TCPA against closed forms and against brute force (hypothesis)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from garsa_ompl.encounter import cpa, relative_bearing, velocity
+
+coord = st.floats(-5000, 5000)
+speed = st.floats(0, 15)
+angle = st.floats(-math.pi, math.pi)
+
+
+def test_reciprocal_courses_meet_at_their_lateral_offset_after_the_closing_time():
+    # own at the origin heading east at 5 m/s; the other 4000 m ahead, 300 m to the north,
+    # heading west at 3 m/s: closest at 300 m after 4000 / 8 s
+    d, t = cpa(np.zeros(2), velocity(0.0, 5.0), np.array([[4000.0, 300.0]]),
+               velocity(np.array([math.pi]), np.array([3.0])))
+    assert math.isclose(d[0], 300.0, abs_tol=1e-6)
+    assert math.isclose(t[0], 500.0, rel_tol=1e-9)
+
+
+def test_crossing_at_right_angles_closed_form():
+    # both 1000 m from the crossing point at 5 m/s: they meet there, CPA 0 at 200 s
+    d, t = cpa(np.array([-1000.0, 0.0]), velocity(0.0, 5.0), np.array([[0.0, -1000.0]]),
+               velocity(np.array([math.pi / 2]), np.array([5.0])))
+    assert math.isclose(d[0], 0.0, abs_tol=1e-6) and math.isclose(t[0], 200.0)
+
+
+def test_ships_at_the_same_velocity_keep_their_distance():
+    d, t = cpa(np.zeros(2), velocity(0.3, 4.0), np.array([[30.0, 40.0]]),
+               velocity(np.array([0.3]), np.array([4.0])))
+    assert math.isclose(d[0], 50.0) and t[0] == 0.0
+
+
+def test_a_past_closest_point_has_negative_tcpa():
+    d, t = cpa(np.zeros(2), velocity(0.0, 5.0), np.array([[-500.0, 100.0]]),
+               velocity(np.array([math.pi]), np.array([5.0])))
+    assert t[0] < 0 and math.isclose(d[0], 100.0, abs_tol=1e-9)
+
+
+@settings(max_examples=200, deadline=None)
+@given(coord, coord, angle, speed, coord, coord, angle, speed)
+def test_cpa_is_the_least_distance_over_time(x1, y1, h1, v1, x2, y2, h2, v2):
+    p1, p2 = np.array([x1, y1]), np.array([[x2, y2]])
+    u1, u2 = velocity(h1, v1), velocity(np.array([h2]), np.array([v2]))
+    d, t = cpa(p1, u1, p2, u2)
+    times = np.linspace(-4000.0, 4000.0, 16001)
+    gap = np.hypot(*((p2[0] + np.outer(times, u2[0])) - (p1 + np.outer(times, u1))).T)
+    # never closer than the CPA, and at the TCPA exactly the CPA
+    assert gap.min() >= d[0] - 1e-6 * max(1.0, d[0])
+    at = np.hypot(*((p2[0] + t[0] * u2[0]) - (p1 + t[0] * u1)))
+    assert math.isclose(at, d[0], rel_tol=1e-9, abs_tol=1e-6)
+
+
+@settings(max_examples=100, deadline=None)
+@given(coord, coord, angle, speed, coord, coord, angle, speed, angle, coord, coord)
+def test_cpa_does_not_depend_on_the_frame(x1, y1, h1, v1, x2, y2, h2, v2, rot, dx, dy):
+    def turned(p):
+        c, s = math.cos(rot), math.sin(rot)
+        p = np.asarray(p, float)
+        return np.stack([c * p[..., 0] - s * p[..., 1], s * p[..., 0] + c * p[..., 1]], -1)
+    a = cpa(np.array([x1, y1]), velocity(h1, v1), np.array([[x2, y2]]),
+            velocity(np.array([h2]), np.array([v2])))
+    b = cpa(turned([x1, y1]) + [dx, dy], velocity(h1 + rot, v1),
+            turned(np.array([[x2, y2]])) + [dx, dy],
+            velocity(np.array([h2 + rot]), np.array([v2])))
+    assert np.allclose(a[0], b[0], rtol=1e-7, atol=1e-5)
+    assert np.allclose(a[1], b[1], rtol=1e-6, atol=1e-4)
+
+
+def test_relative_bearing_is_clockwise_from_the_bow():
+    # own heading north (pi/2): east is 90 deg to starboard, west 270, dead astern 180
+    b = relative_bearing(np.zeros(2), math.pi / 2,
+                         np.array([[0.0, 10.0], [10.0, 0.0], [0.0, -10.0], [-10.0, 0.0]]))
+    assert np.allclose(b, [0.0, 90.0, 180.0, 270.0])

@@ -1,0 +1,121 @@
+"""Own ship among moving ships, end to end through :func:`encounter`: the Imazu situations
+passed as the Rules ask (head-on port to port, a give-way ship never crossing ahead, a
+stand-on ship never turning to port for a ship on her port side), the meeting in a channel
+too narrow for two timed into a wide reach, the baselines run through the same loop and
+judged by the same evaluator, and the API's refusals. Own ship follows a given straight path
+(no OMPL), so every run is deterministic."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+
+from garsa_ompl import Encounter, ParameterError, ShipProfile, Target, Waterway, build_network
+from garsa_ompl.encounter import KN, EncounterSettings, encounter, imazu_case, open_sea
+from garsa_ompl.encounter.imazu import OWN_GOAL, OWN_START
+
+SHIP = ShipProfile(beam=16, length=100, v_max=10 * KN, r_max=math.radians(1.0), a_max=0.05,
+                   j_max=0.01)
+STRAIGHT = np.array([OWN_START, OWN_GOAL])
+#: a 2 s step keeps the runs short; the loop is the same at any step
+SETTINGS = EncounterSettings(start_speed=10 * KN, dt=2.0)
+
+
+@pytest.fixture(scope="module")
+def sea():
+    return build_network(Waterway.from_geometry(open_sea(), name="open sea"), ds=50.0)
+
+
+def _run(sea, case: int, follower: str = "ruckig") -> Encounter:
+    return encounter(sea, OWN_START, OWN_GOAL, imazu_case(case), SHIP, follower,
+                     settings=SETTINGS, path=STRAIGHT)
+
+
+def test_head_on_is_passed_port_to_port_after_a_starboard_alteration(sea):
+    e = _run(sea, 1)
+    (t1,) = e.encounters
+    assert e.arrived and not e.collisions and e.ok
+    assert (t1.situation, t1.rule) == ("head-on", "Rule 14")
+    assert t1.passing_side == "port"
+    assert t1.own_max_starboard_deg >= 10.0  # large enough to be readily apparent (Rule 8)
+    assert t1.own_max_port_deg == 0.0
+    assert e.min_distance_m >= SETTINGS.safe_distance
+    # the record: every dt, own ship never faster than its limit
+    t = np.asarray(e.record.t)
+    assert np.allclose(np.diff(t), SETTINGS.dt)
+    assert max(o[3] for o in e.record.own) <= SHIP.v_max + 1e-9
+
+
+def test_a_give_way_ship_passes_astern_and_a_stand_on_ship_never_turns_to_port(sea):
+    give = _run(sea, 2)
+    (g,) = give.encounters
+    assert g.situation == "crossing-give-way" and g.crossed != "ahead"
+    assert give.ok and give.min_distance_m >= SETTINGS.safe_distance
+    stand = _run(sea, 4)
+    (s,) = stand.encounters
+    assert s.situation == "crossing-stand-on" and s.own_max_port_deg == 0.0
+    assert stand.ok and stand.min_distance_m >= SETTINGS.safe_distance
+
+
+@pytest.mark.parametrize("follower", ["dwa", "vo"])
+def test_the_baselines_run_through_the_same_loop_and_evaluator(sea, follower):
+    e = _run(sea, 1, follower)
+    assert e.follower == follower and e.arrived and not e.collisions
+    (t1,) = e.encounters
+    assert t1.situation == "head-on" and t1.verdict  # judged like GARSA's
+    assert e.cycle_ms["p95"] > 0.0
+
+
+def test_in_a_channel_too_narrow_for_two_the_meeting_is_timed_into_a_wide_reach():
+    # two 200 m reaches joined by an 800 m narrows 30 m wide (DWC 15 m): own ship (16 m beam)
+    # and an oncoming barge (12 m) cannot pass each other in it with their margins
+    water = shapely.union_all([shapely.box(0, -100, 2000, 100), shapely.box(2000, -15, 2800, 15),
+                               shapely.box(2800, -100, 4800, 100)])
+    net = build_network(Waterway.from_geometry(water, name="narrows"))
+    barge = Target("Barge", (4300.0, 0.0), math.pi, 4 * KN, 80, 12,
+                   route=np.array([[100.0, 0.0]]))
+    ship = ShipProfile(v_max=6 * KN)
+    e = encounter(net, (100.0, 0.0), (4700.0, 0.0), [barge], ship,
+                  settings=EncounterSettings(safe_distance=100.0, dt=2.0),
+                  path=np.array([[100.0, 0.0], [4700.0, 0.0]]))
+    (b,) = e.encounters
+    assert e.arrived and not e.collisions and e.ok
+    assert b.situation == "head-on" and b.passing_side == "port"
+    assert b.meeting_dwc_m > 50.0  # met in a reach, not in the narrows
+    # the hulls never overlapped the narrows together
+    own = np.asarray(e.record.own)
+    tg = np.asarray(e.record.targets[0])
+    both = (np.abs(own[:, 0] - 2400) < 400 + 50) & (np.abs(tg[:, 0] - 2400) < 400 + 40)
+    assert not both.any()
+
+
+@pytest.mark.parametrize("call, match", [
+    (dict(targets="T1"), "list of Target"),
+    (dict(follower="apf"), "follower must be one of"),
+    (dict(speed=100.0), "speed must be"),
+    (dict(iterations_typo=5), "unknown plan option"),
+])
+def test_nonsense_is_refused(sea, call, match):
+    kw = dict(targets=imazu_case(1), follower="ruckig")
+    kw.update(call)
+    targets, follower = kw.pop("targets"), kw.pop("follower")
+    with pytest.raises(ParameterError, match=match):
+        encounter(sea, OWN_START, OWN_GOAL, targets, SHIP, follower, settings=SETTINGS,
+                  path=STRAIGHT, **kw)
+
+
+def test_two_targets_of_one_name_are_refused(sea):
+    a, b = imazu_case(5)
+    with pytest.raises(ParameterError, match="name of its own"):
+        encounter(sea, OWN_START, OWN_GOAL, [a, b.with_motion(name=a.name)], SHIP,
+                  settings=SETTINGS, path=STRAIGHT)
+
+
+@pytest.mark.parametrize("bad", [dict(dt=0.0), dict(horizon=math.inf), dict(safe_distance=-1),
+                                 dict(max_time=-5.0), dict(start_speed=99.0)])
+def test_settings_refuse_nonsense(bad):
+    with pytest.raises(ParameterError):
+        EncounterSettings(**bad)
