@@ -1,6 +1,7 @@
 """The 22 Imazu encounters for GARSA + ruckig, the paper's DWA and a velocity-obstacle
 avoider side by side (issue 35): collisions, least hull-to-hull distance, COLREG verdicts,
-time and path lost against sailing the planned path alone, and the loop's cycle time.
+time and path lost against sailing the planned path alone (as far as own ship sailed: a
+run ends within two ship lengths of the goal), and the loop's cycle time.
 
 Own ship and targets are 100 x 16 m at 10 kn (overtaken targets at 5 kn), own ship from
 (-6, 0) NM to (6, 0) NM in open water, safe distance 500 m, one plan (seeded) shared by
@@ -21,6 +22,8 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
+
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
@@ -35,7 +38,7 @@ from garsa_ompl.encounter import (  # noqa: E402
 )
 from garsa_ompl.encounter.imazu import OWN_GOAL, OWN_SPEED_KN, OWN_START  # noqa: E402
 from garsa_ompl.geometric.request import PlanRequest  # noqa: E402
-from garsa_ompl.polyline import arc_length  # noqa: E402
+from garsa_ompl.polyline import arc_length, densify  # noqa: E402
 
 FOLLOWERS = ("ruckig", "dwa", "vo")
 
@@ -54,7 +57,6 @@ def main() -> None:
     path = planned_path(net, PlanRequest(start=OWN_START, goal=OWN_GOAL, ship=ship,
                                          iterations=2000, seed=1))
     alone_m = arc_length(path)[-1]
-    alone_s = alone_m / (OWN_SPEED_KN * KN)
     settings = EncounterSettings(start_speed=OWN_SPEED_KN * KN,
                                  safe_distance=args.safe_distance)
     rows = []
@@ -65,13 +67,19 @@ def main() -> None:
                           settings=settings, path=path)
             wall = time.perf_counter() - t0
             bad = [f"{x.target}: {x.verdict}" for x in e.encounters if x.verdict != "ok"]
+            # the run ends within the arrival radius of the goal: compare with the planned
+            # path as far as the point abreast own ship's last position
+            end = np.asarray(e.record.own[-1][:2])
+            dense, _ = densify(path, 5.0)
+            s_end = float(arc_length(dense)[int(np.argmin(np.hypot(*(dense - end).T)))])
             rows.append({
                 "case": case, "follower": fol, "targets": len(e.encounters),
                 "arrived": e.arrived, "collisions": len(e.collisions),
                 "min_distance_m": round(e.min_distance_m, 1),
                 "verdicts_ok": not bad, "broken": bad,
-                "time_lost_s": None if e.arrival_s is None else round(e.arrival_s - alone_s, 1),
-                "path_lost_m": round(e.path_length_m - alone_m, 1),
+                "time_lost_s": None if e.arrival_s is None else
+                round(e.arrival_s - s_end / (OWN_SPEED_KN * KN), 1),
+                "path_lost_m": round(e.path_length_m - s_end, 1),
                 "cycle_ms": e.cycle_ms, "wall_s": round(wall, 2)})
             r = rows[-1]
             print(f"case {case:2d} {fol:6s} arrived={r['arrived']!s:5s} "

@@ -60,6 +60,8 @@ class Predictor:
         self.water = network.waterway
         edges = list(network.graph.edges(keys=True, data="pathway"))
         self._edges = [(u, v, pw.xy) for u, v, _, pw in edges if len(pw.xy) >= 2]
+        #: each pathway's DWC at its points (m): the room a ship beside the ridge has there
+        self._widths = [np.asarray(pw.width, float) for _, _, _, pw in edges if len(pw.xy) >= 2]
         segs, owner = [], []
         for k, (_, _, xy) in enumerate(self._edges):
             segs.append(shapely.linestrings(np.stack([xy[:-1], xy[1:]], axis=1)))
@@ -125,21 +127,27 @@ class Predictor:
         f = float(np.clip(np.dot(xy - a, seg) / max(np.dot(seg, seg), 1e-12), 0.0, 1.0))
         foot = a + f * seg
         forward = math.cos(math.atan2(seg[1], seg[0]) - heading) >= 0.0
+        pw_w = self._widths[edge]
         rest = pxy[i + 1:] if forward else pxy[:i + 1][::-1]
+        rest_w = pw_w[i + 1:] if forward else pw_w[:i + 1][::-1]
         node = v if forward else u
         u_dir = (seg if forward else -seg) / max(float(np.hypot(*seg)), 1e-12)
         r = np.asarray(xy, float) - foot
         side = float(r[0] * u_dir[1] - r[1] * u_dir[0])  # + starboard of the ridge
         start = [foot, *rest]
-        ways: list[tuple[list[np.ndarray], object, int]] = [(start, node, edge)]
-        done: list[list[np.ndarray]] = []
+        # the foot's room: the lesser of its segment's ends (an interpolated DWC can
+        # overstate a point's own clearance)
+        start_w = [min(float(pw_w[i]), float(pw_w[i + 1])), *rest_w.tolist()]
+        ways: list[tuple[list[np.ndarray], list[float], object, int]] = [
+            (start, start_w, node, edge)]
+        done: list[tuple[list[np.ndarray], list[float]]] = []
         guard = 0
         while ways and guard < 400:
             guard += 1
-            pts, node, edge = ways.pop(0)
+            pts, wid, node, edge = ways.pop(0)
             total = float(arc_length(np.asarray(pts))[-1])
             if total >= distance:
-                done.append(pts)
+                done.append((pts, wid))
                 continue
             last = np.asarray(pts[-1]) - np.asarray(pts[-2]) if len(pts) > 1 else u_dir
             h_in = math.atan2(last[1], last[0])
@@ -149,44 +157,46 @@ class Predictor:
                     continue
                 ju, jv, jxy = self._edges[j]
                 nxt = jxy if ju == node else jxy[::-1]
+                nxt_w = self._widths[j] if ju == node else self._widths[j][::-1]
                 d = nxt[min(3, len(nxt) - 1)] - nxt[0]
                 turn = abs(math.remainder(math.atan2(d[1], d[0]) - h_in, 2 * math.pi))
                 if turn <= math.radians(MAX_TURN_DEG):
-                    nexts.append((turn, j, nxt, jv if ju == node else ju))
+                    nexts.append((turn, j, nxt, nxt_w, jv if ju == node else ju))
             if not nexts:  # a dead end or a turn no ship takes: straight on from here
-                done.append(pts)
+                done.append((pts, wid))
                 continue
             nexts.sort(key=lambda n: n[0])
             room = MAX_BRANCHES - len(done) - len(ways)
-            for _turn, j, nxt, far in nexts[:max(1, room)]:
-                ways.append(([*pts, *nxt[1:]], far, j))
-        done.extend(p for p, _, _ in ways)
+            for _turn, j, nxt, nxt_w, far in nexts[:max(1, room)]:
+                ways.append(([*pts, *nxt[1:]], [*wid, *nxt_w[1:].tolist()], far, j))
+        done.extend((p, w) for p, w, _, _ in ways)
         out = []
-        for pts in done[:MAX_BRANCHES]:
-            path = np.asarray(pts, float)
+        for pts, wid in done[:MAX_BRANCHES]:
+            path, width = np.asarray(pts, float), np.asarray(wid, float)
             keep = np.r_[True, np.any(np.diff(path, axis=0) != 0.0, axis=1)]
-            path = path[keep]
+            path, width = path[keep], width[keep]
             if len(path) < 2:
                 continue
             total = float(arc_length(path)[-1])
             if total < distance:  # straight on along the last direction
                 d = path[-1] - path[-2]
                 n = float(np.hypot(*d)) or 1.0
-                path = np.vstack([path, path[-1] + d / n * (distance - total + 1.0)])
-            out.append(np.vstack([np.asarray(xy, float), _shifted(path, side, self.water,
-                                                                  beam)]))
+                end = path[-1] + d / n * (distance - total + 1.0)
+                path = np.vstack([path, end])
+                width = np.r_[width, float(self.water.clearance(end[0], end[1]))]
+            out.append(np.vstack([np.asarray(xy, float), _shifted(path, side, width, beam)]))
         return out
 
 
-def _shifted(path: np.ndarray, side: float, water: object, beam: float) -> np.ndarray:
+def _shifted(path: np.ndarray, side: float, room: np.ndarray, beam: float) -> np.ndarray:
     """``path`` moved ``side`` m to its starboard (negative: port), each point no further
-    than the water's room for half ``beam`` allows."""
+    than its ``room`` (m: the clearance there, the ridge's DWC) less half ``beam`` allows."""
     if abs(side) < 1.0:
         return path
     d = np.gradient(path, axis=0)
     n = np.hypot(d[:, 0], d[:, 1])
     n[n == 0] = 1.0
     rx, ry = d[:, 1] / n, -d[:, 0] / n
-    room = np.maximum(water.clearance(path[:, 0], path[:, 1]) - 0.5 * beam, 0.0)  # type: ignore[attr-defined]
-    off = np.clip(side, -room, room)
+    lim = np.maximum(np.asarray(room, float) - 0.5 * beam, 0.0)
+    off = np.clip(side, -lim, lim)
     return np.column_stack([path[:, 0] + off * rx, path[:, 1] + off * ry])

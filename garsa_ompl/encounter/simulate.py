@@ -6,8 +6,10 @@ Every ``dt`` seconds the loop
    predicted track (:mod:`~garsa_ompl.encounter.prediction`);
 2. computes CPA and TCPA with own ship's current velocity and, where a risk of collision
    appears (the CPA, less the two hulls' half lengths, below the distance own ship keeps,
-   within the horizon), judges the situation once (:mod:`~garsa_ompl.encounter.colreg`; it
-   holds until the ships are past and clear);
+   within the horizon), judges the situation (:mod:`~garsa_ompl.encounter.colreg`): once
+   where own ship gives way (it acts at once, and the situation holds until the ships are
+   past and clear); where it stands on, again every step until it would have to act (a ship
+   first seen crossing round a bend of a fairway is met head-on in the reach);
 3. every ``decide`` seconds while a risk lasts, chooses the manoeuvre the rules and the water
    ask for (:mod:`~garsa_ompl.encounter.manoeuvre`: a starboard offset of the planned path, a
    speed reduction, waiting), and once every encounter is over, the way back to the route;
@@ -38,10 +40,10 @@ from ..network.graph import RouteNetwork
 from ..ship import ShipProfile
 from ..trajectory.smoothing import smooth_path
 from .avoiders import DwaFollower, VoFollower
-from .colreg import channel_situation
+from .colreg import GIVES_WAY, channel_situation
 from .colreg import situation as classify
 from .cpa import cpa, velocity
-from .follower import RuckigFollower
+from .follower import STAND_ON_LEAD_S, RuckigFollower
 from .manoeuvre import (
     JUDGE_OVER,
     Other,
@@ -174,6 +176,17 @@ def _others(predictor: Predictor, own: tuple[float, float, float, float],
             if not in_open:
                 sit = channel_situation(sit, course, st.heading, np.array([ox, oy]), st.xy)
             rec.situations[k] = (sit, t)
+            rec.channel[k] = not in_open
+        elif k in rec.situations and k not in rec.cleared and \
+                not GIVES_WAY[rec.situations[k][0]] and tcpa[0] > STAND_ON_LEAD_S:
+            # a ship that stands on has not acted yet: the situation is the one of the
+            # ships as they now lie (a ship round a bend of the fairway, first seen crossing,
+            # is met head-on once both are in the reach where they meet)
+            course = math.atan2(planned[1], planned[0])
+            now = classify(np.array([ox, oy]), course, st.xy, st.heading)
+            if not in_open:
+                now = channel_situation(now, course, st.heading, np.array([ox, oy]), st.xy)
+            rec.situations[k] = (now, rec.situations[k][1])
             rec.channel[k] = not in_open
         sit = rec.situations.get(k, ("none", t))[0]
         back, t_back = cpa(np.array([ox, oy]), planned, st.xy[None, :], st.velocity[None, :])
