@@ -120,8 +120,10 @@ def offset_path(base_xy: np.ndarray, base_s: np.ndarray, s0: float, d0: float, d
     across it) and reaches ``d1`` after ``ramp`` m along a cubic Hermite curve (heading
     continuous, level at the end), then holds it to the base path's end. With ``room`` (m
     at every base sample: the shore's clearance there less the ship's need) the offset is
-    held within it: capped by the room's least within a ramp's length, averaged over half a
-    ramp (so it stays under the room everywhere and bends no more than the ramp does); a
+    held within it, and on the inside of the base's bends within half their radius (beyond
+    it an offset curve folds back): capped by the least within a ramp's length, averaged
+    over half a ramp (so it stays under the cap everywhere and bends no more than the ramp
+    does), opened to the present offset ``d0`` over the ramp (the ship is where it is); a
     point ``d`` off the base keeps at least the base's clearance less ``|d|``."""
     s = np.arange(s0, base_s[-1] + 1e-9, step)
     if len(s) < 2:
@@ -137,15 +139,30 @@ def offset_path(base_xy: np.ndarray, base_s: np.ndarray, s0: float, d0: float, d
     u = np.clip((s - s0) / length, 0.0, 1.0)
     h00, h10, h01 = 2 * u**3 - 3 * u**2 + 1, u**3 - 2 * u**2 + u, -2 * u**3 + 3 * u**2
     d = h00 * d0 + h10 * length * slope0 + h01 * d1
+    # on the inside of a bend an offset beyond the bend's radius folds back on itself: at
+    # most half the radius there (the base path turning to starboard bounds + offsets)
+    heading = np.unwrap(np.arctan2(dy, dx))
+    kappa = np.gradient(heading) / step
+    with np.errstate(divide="ignore"):
+        radius = np.where(np.abs(kappa) > 1e-9, 0.5 / np.abs(kappa), np.inf)
+    cap_stbd = np.where(kappa < 0.0, radius, np.inf)
+    cap_port = np.where(kappa > 0.0, radius, np.inf)
     if room is not None:
-        cap = np.maximum(np.interp(s, base_s, np.asarray(room, float)), 0.0)
-        w = max(1, int(length / step))
+        wet = np.maximum(np.interp(s, base_s, np.asarray(room, float)), 0.0)
+        cap_stbd, cap_port = np.minimum(cap_stbd, wet), np.minimum(cap_port, wet)
+    w = max(1, int(length / step))
+    h = max(1, w // 2)
+    kernel = np.ones(2 * h + 1) / (2 * h + 1)
+
+    def smooth(cap: np.ndarray) -> np.ndarray:
+        cap = np.minimum(cap, 1e6)
         pad = np.pad(cap, w, mode="edge")
         low = np.lib.stride_tricks.sliding_window_view(pad, 2 * w + 1).min(axis=1)
-        h = max(1, w // 2)
-        kernel = np.ones(2 * h + 1) / (2 * h + 1)
-        cap = np.convolve(np.pad(low, h, mode="edge"), kernel, mode="valid")
-        d = np.clip(d, -cap, cap)
+        return np.convolve(np.pad(low, h, mode="edge"), kernel, mode="valid")
+
+    # from where the ship is: the caps open to its present offset over the ramp
+    fade = np.abs(d0) * np.clip(1.0 - u, 0.0, 1.0)
+    d = np.clip(d, -np.maximum(smooth(cap_port), fade), np.maximum(smooth(cap_stbd), fade))
     return np.column_stack([x + d * rx, y + d * ry])
 
 
@@ -169,30 +186,57 @@ def steerage(cruise: float) -> float:
 
 
 def own_positions(path: np.ndarray, v0: float, v1: float, a_max: float, times: np.ndarray,
-                  aside: float = 0.0, v_aside: float = 0.0) -> np.ndarray:
+                  aside: float = 0.0, v_aside: float = 0.0, r_max: float | None = None
+                  ) -> np.ndarray:
     """Positions (m) along ``path`` at ``times`` (s from now, evenly spaced) of a ship at
     ``v0`` m/s changing to ``v1`` at ``a_max``, from the path's first point; over the first
-    ``aside`` m of the path (a manoeuvre's ramp) it keeps at least ``v_aside`` m/s."""
+    ``aside`` m of the path (a manoeuvre's ramp) it keeps at least ``v_aside`` m/s; with
+    ``r_max`` (rad/s) it slows, in time, to the speed at which each bend of the path is
+    within its turn rate (as the follower's profile does)."""
     t = np.asarray(times, float)
     s = arc_length(path)
-    if aside <= 0.0 or v1 >= v_aside:
+    v_turn = _turn_limits(path, s, r_max) if r_max is not None else None
+    bends = v_turn is not None and float(np.min(v_turn)) < max(v0, v1) - 1e-9
+    if not bends and (aside <= 0.0 or v1 >= v_aside):
         dv = v1 - v0
         ta = abs(dv) / max(a_max, 1e-9)
         sign = 1.0 if dv >= 0 else -1.0
         run = np.where(t <= ta, v0 * t + 0.5 * sign * a_max * t * t,
                        v0 * ta + 0.5 * sign * a_max * ta * ta + v1 * (t - ta))
-    else:  # step it: the target speed changes where the ramp ends
+    else:  # step it: the target speed changes where the ramp ends and at the bends
         run = np.zeros(len(t))
         x, v = 0.0, v0
         for i in range(1, len(t)):
             h = t[i] - t[i - 1]
             want = v_aside if x < aside else v1
+            if bends:
+                assert v_turn is not None
+                reach = (s >= x) & (s <= x + v * v / max(2.0 * a_max, 1e-9) + v * h + 10.0)
+                if reach.any():  # the speed from which each bend ahead can still be met
+                    want = min(want, float(np.min(np.sqrt(
+                        v_turn[reach] ** 2 + 2.0 * a_max * np.maximum(s[reach] - x - v * h,
+                                                                      0.0)))))
             dv = float(np.clip(want - v, -a_max * h, a_max * h))
             x += (v + 0.5 * dv) * h
             v += dv
             run[i] = x
     run = np.clip(run, 0.0, s[-1])
     return np.column_stack([np.interp(run, s, path[:, 0]), np.interp(run, s, path[:, 1])])
+
+
+def _turn_limits(path: np.ndarray, s: np.ndarray, r_max: float) -> np.ndarray:
+    """At each vertex of ``path``: the speed (m/s) at which its bend (turn over the mean of
+    the two legs) is sailed at turn rate ``r_max`` (rad/s); inf on the straight."""
+    out = np.full(len(path), np.inf)
+    if len(path) < 3:
+        return out
+    d = np.diff(path, axis=0)
+    h = np.arctan2(d[:, 1], d[:, 0])
+    turn = np.abs(np.remainder(np.diff(h) + math.pi, 2.0 * math.pi) - math.pi)
+    ds = 0.5 * (np.diff(s)[1:] + np.diff(s)[:-1])
+    with np.errstate(divide="ignore"):
+        out[1:-1] = np.where(turn > 1e-9, r_max * np.maximum(ds, 1e-9) / turn, np.inf)
+    return out
 
 
 def in_water(path: np.ndarray, water: Waterway, ship: ShipProfile, reach: float) -> bool:
@@ -221,7 +265,7 @@ def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: 
         return Judgement(candidate, path, -math.inf, False, math.inf, "leaves the water")
     times = np.arange(0.0, JUDGE_OVER * horizon + 1e-9, JUDGE_STEP_S)
     own = own_positions(path, own_speed, cruise * candidate.speed, ship.a_max, times,
-                        aside, steerage(cruise))
+                        aside, steerage(cruise), ship.r_max)
     margin, lawful, why, deferred = math.inf, True, "", False
     step = np.diff(own, axis=0)
     own_h = np.arctan2(step[:, 1], step[:, 0])

@@ -8,7 +8,9 @@ than half its beam), the prediction follows the route network's pathways instead
 ridge point nearest the ship, in the direction nearest its course, at its speed, on its own
 side of the ridge (its lateral offset kept, within the water's room). At a junction it may
 take any pathway that turns less than ``MAX_TURN_DEG``: each is a prediction of its own
-(least turn first), so that own ship keeps clear of every way the other may go. All are
+(least turn first), so that own ship keeps clear of every way the other may go. Where the
+straight line stays afloat for a third of the horizon or more (wide water, where a ship need
+not follow the ridge), it is one more prediction, held where it would reach the shore. All are
 sampled every ``step`` seconds.
 """
 
@@ -30,6 +32,9 @@ PREDICTION_STEP_S = 5.0
 #: pathway at a junction that a ship under way is taken to make.
 MAX_BRANCHES = 4
 MAX_TURN_DEG = 100.0
+#: A ship whose course stays afloat for this share of the horizon is in wide water: its
+#: straight course is one of its predictions beside the pathways'.
+WIDE_SHARE = 1.0 / 3.0
 
 
 @dataclass(frozen=True)
@@ -108,6 +113,13 @@ class Predictor:
             h[:-1] = np.where(moved, h[:-1], state.heading)
             h[-1] = h[-2] if len(h) > 1 else state.heading
             out.append(Prediction(t, xy, h, True))
+        dry = int(np.argmax(clear < 0.5 * beam))  # the first point the line is aground
+        if out and dry >= WIDE_SHARE * len(t):
+            # in wide water a ship need not follow the ridge: its present course too, as far
+            # as the water goes (held there), is met safely
+            held = straight.copy()
+            held[dry:] = straight[max(dry - 1, 0)]
+            out.append(Prediction(t, held, np.full(len(t), state.heading), False))
         return out or [line]
 
     def _along(self, xy: np.ndarray, heading: float, distance: float, beam: float

@@ -191,13 +191,31 @@ def _others(predictor: Predictor, own: tuple[float, float, float, float],
         sit = rec.situations.get(k, ("none", t))[0]
         back, t_back = cpa(np.array([ox, oy]), planned, st.xy[None, :], st.velocity[None, :])
         if k in rec.situations and k not in rec.cleared and tcpa[0] < 0.0 and near > limit \
-                and (t_back[0] < 0.0 or back[0] - hulls > limit):
+                and (t_back[0] < 0.0 or back[0] - hulls > limit) \
+                and _passed(sit, own, st, hulls + limit):
             rec.cleared[k] = st.heading  # past and clear (Rule 13(d))
             rec.ended[k] = t
         if k in rec.cleared:
             sit = "none"
         out.extend(Other(tg.name, p, tg.length, tg.beam, sit, required) for p in preds)
     return out
+
+
+def _passed(sit: str, own: tuple[float, float, float, float], st: TargetState,
+            clear: float) -> bool:
+    """Whether one ship has passed the other where one overtakes (Rule 13(d): until finally
+    past and clear): the one overtaken astern of the other by ``clear`` m (the hulls and
+    the distance kept), so that the way back to the route ahead of it opens no new risk. A
+    slower ship ahead that own ship waits behind is not passed, however the two diverge
+    for a while. Other situations: True."""
+    if sit not in ("overtaking", "overtaken"):
+        return True
+    ox, oy, oh, _ = own
+    ahead = (st.x - ox) * math.cos(oh) + (st.y - oy) * math.sin(oh)
+    if sit == "overtaking":  # own ship passed it: the other now well astern of own ship
+        return ahead < -clear
+    behind = (ox - st.x) * math.cos(st.heading) + (oy - st.y) * math.sin(st.heading)
+    return behind < -clear  # the other passed own ship: own now well astern of her
 
 
 def open_water(water: Any, own_xy: tuple[float, float], other_xy: tuple[float, float],
