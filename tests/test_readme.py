@@ -25,3 +25,6 @@ def test_the_python_api_of_the_readme_runs():
     assert scope["moored"].distance(*scope["clear"].xy.T).min() >= scope["ship"].min_clearance
     assert scope["pdef"].hasExactSolution()
     assert "PlanResult(BITstar" in repr(scope["path"])
+    # and an encounter judged: the ferry met, own ship arrived
+    run = scope["run"]
+    assert run.arrived and not run.collisions and run.encounters[0].target == "Ferry"

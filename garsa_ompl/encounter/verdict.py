@@ -172,7 +172,11 @@ def judge_run(network: RouteNetwork, record: Record, targets: list[Target],
                                  for j in win])
                 on_port = seen > 180.0
                 if on_port.any():
-                    port_for_port = float(max(0.0, -alt[on_port].min()))
+                    # a turn made for this ship: beyond the alteration to port own ship had
+                    # already made when the situation arose (a return to the route begun
+                    # before this ship was a risk is not an alteration for it)
+                    before = max(0.0, -float(alt[0]))
+                    port_for_port = float(max(0.0, -alt[on_port].min() - before))
         xy = own[i:i + 1, :2]
         dwc = float(ridge_dwc(network, xy, network.waterway.clearance(xy[:, 0], xy[:, 1]))[0])
         # met in a channel where, at the CPA, the two had no room for the safe distance

@@ -161,19 +161,23 @@ def make_tasks(study_map: StudyMap, classes: Sequence[ShipClass], places: Sequen
 Progress = Callable[[int, int], None]
 
 
-def run_study(tasks: Sequence[Task], workers: int = 1, scheduler: str | None = None,
-              progress: Progress | None = None) -> list[TaskResult]:
+def run_study(tasks: Sequence[Any], workers: int = 1, scheduler: str | None = None,
+              progress: Progress | None = None, fn: Callable[[Any], Any] = run_task,
+              need_bytes: int | None = None) -> list[Any]:
     """Run the tasks: in this process (``workers`` 1, no ``scheduler``), on an embedded Dask
     ``LocalCluster`` of ``workers`` processes, or as a client of the Dask scheduler at
     ``scheduler`` ("tcp://host:port"); results in task order; ``progress(done, total)`` is
-    called as tasks finish. A worker lost mid-study costs its running tasks a rerun."""
+    called as tasks finish. A worker lost mid-study costs its running tasks a rerun. ``fn``
+    runs one task (default a fleet :class:`Task`; any picklable function of a task with an
+    ``index`` whose result has the same ``index``), ``need_bytes`` is a task's memory
+    (default the fleet task's estimate from its charts)."""
     if not (isinstance(workers, int) and workers >= 1):
         raise ParameterError(f"workers must be a positive integer, got {workers!r}")
     total = len(tasks)
     if scheduler is None and workers == 1:
         out = []
         for k, task in enumerate(tasks):
-            out.append(run_task(task))
+            out.append(fn(task))
             if progress is not None:
                 progress(k + 1, total)
         return out
@@ -186,9 +190,10 @@ def run_study(tasks: Sequence[Task], workers: int = 1, scheduler: str | None = N
             raise ParameterError(f"--scheduler {scheduler}: no Dask scheduler answers there "
                                  f"({exc.__class__.__name__})") from None
         with client:
-            return run_on_client(client, tasks, progress)
+            return run_on_client(client, tasks, progress, fn, need_bytes)
     limit = _worker_memory(workers)
-    need = max((task_bytes(t.map) for t in tasks), default=0)
+    need = need_bytes if need_bytes is not None else max(
+        (task_bytes(t.map) for t in tasks), default=0)
     if need > limit:
         raise ResourceError(f"a task would need about {need / 2**30:.1f} GB (its charts' "
                             f"files times {TASK_BYTES_PER_CHART_BYTE:g}), more than the "
@@ -216,7 +221,7 @@ def run_study(tasks: Sequence[Task], workers: int = 1, scheduler: str | None = N
             _restore_interrupts(previous)
         with cluster, dd.Client(cluster, set_as_default=False) as client:
             try:
-                return run_on_client(client, tasks, progress)
+                return run_on_client(client, tasks, progress, fn, need_bytes)
             except KeyboardInterrupt:
                 # the first Ctrl-C ends the study; the cluster then shuts its workers down
                 # whole (a second Ctrl-C would cut that short: leaked semaphores, a
@@ -335,21 +340,24 @@ def _worker_memory(workers: int) -> int:
     return int(total / workers)
 
 
-def run_on_client(client: Any, tasks: Sequence[Task],
-                  progress: Progress | None = None) -> list[TaskResult]:
+def run_on_client(client: Any, tasks: Sequence[Any], progress: Progress | None = None,
+                  fn: Callable[[Any], Any] = run_task, need_bytes: int | None = None
+                  ) -> list[Any]:
     """Submit every task to a Dask ``client`` and gather the results in task order (a task
-    whose worker is lost is rerun by the scheduler on another)."""
+    whose worker is lost is rerun by the scheduler on another); ``fn`` and ``need_bytes`` as
+    :func:`run_study` takes them."""
     dd = _distributed()
     info = client.scheduler_info()
     limits = [w.get("memory_limit") or 0 for w in info.get("workers", {}).values()]
-    need = max((task_bytes(t.map) for t in tasks), default=0)
+    need = need_bytes if need_bytes is not None else max(
+        (task_bytes(t.map) for t in tasks), default=0)
     if limits and all(0 < lim < need for lim in limits):
         raise ResourceError(f"a task would need about {need / 2**30:.1f} GB, more than any "
                             f"of the cluster's workers has ({max(limits) / 2**30:.1f} GB)")
-    futures = client.map(run_task, list(tasks), pure=False,
+    futures = client.map(fn, list(tasks), pure=False,
                          key=[f"garsa-fleet-{os.getpid()}-{time.time_ns()}-{t.index}"
                               for t in tasks])
-    results: dict[int, TaskResult] = {}
+    results: dict[int, Any] = {}
     try:
         for done, fut in enumerate(dd.as_completed(futures, loop=client.loop), start=1):
             try:

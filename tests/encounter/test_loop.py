@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import shapely
 
-from garsa_ompl import PlanRequest, PlanningError, ShipProfile, Waterway, build_network
+from garsa_ompl import PlanningError, PlanRequest, ShipProfile, Waterway, build_network
 from garsa_ompl.encounter import MovingShip, Prediction, conflicts, plan_in_time
 from garsa_ompl.field.obstacles import Obstacles, StaticObstacle
 
