@@ -11,6 +11,7 @@ parser can act on. Every page embeds its data through :func:`embedded_json`.
 from __future__ import annotations
 
 import json
+from importlib import resources
 from typing import Any
 
 
@@ -18,3 +19,14 @@ def embedded_json(data: Any) -> str:
     """``data`` as compact JSON safe inside an HTML script element (see the module doc)."""
     text = json.dumps(data, separators=(",", ":"), allow_nan=False)
     return text.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
+
+
+def asset(name: str) -> str:
+    """One of the pages' own files (script or style, in this package), as text."""
+    return (resources.files("garsa_ompl.app") / name).read_text(encoding="utf-8")
+
+
+def page_script(name: str) -> str:
+    """A page's ``<script>`` elements: what every page shares (``page_common.js``), then its
+    own script ``name``."""
+    return f"<script>{asset('page_common.js')}</script>\n<script>{asset(name)}</script>"

@@ -9,25 +9,9 @@
   const map = $("map"), tip = $("tip"), slider = $("time"), timeline = $("timeline");
   const view = { cx: 0, cy: 0, scale: 1 };
   const state = { k: 0, playing: false, ridge: true, pred: true, domain: true, hover: null };
-  const PALETTE = [[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]];
   const wmax = data.xi > 0 ? data.xi : 1;
   const n = data.t.length;
-
-  function colour(w) {
-    const t = Math.max(0, Math.min(1, w / wmax)) * (PALETTE.length - 1);
-    const i = Math.min(PALETTE.length - 2, Math.floor(t)), f = t - i;
-    const a = PALETTE[i], b = PALETTE[i + 1];
-    return "rgb(" + a.map((v, j) => Math.round(v + f * (b[j] - v))).join(",") + ")";
-  }
-  function size(canvas) {
-    const r = window.devicePixelRatio || 1, w = canvas.clientWidth, h = canvas.clientHeight;
-    if (canvas.width !== Math.round(w * r) || canvas.height !== Math.round(h * r)) {
-      canvas.width = Math.round(w * r); canvas.height = Math.round(h * r);
-    }
-    const ctx = canvas.getContext("2d");
-    ctx.setTransform(r, 0, 0, r, 0, 0);
-    return [ctx, w, h];
-  }
+  const colour = (w) => garsaCommon.ramp(w / wmax), size = garsaCommon.size;
   function toScreen(x, y) {
     return [map.clientWidth / 2 + (x - view.cx) * view.scale,
             map.clientHeight / 2 - (y - view.cy) * view.scale];

@@ -23,8 +23,8 @@ from ..encounter.verdict import Encounter
 from ..field.axis import ridge_dwc
 from ..network.graph import RouteNetwork
 from ..ship import ShipProfile
-from .embed import embedded_json
-from .report import _asset, _frame, _r, _ridge
+from .embed import asset, embedded_json, page_script
+from .report import _frame, _r, _ridge
 
 #: Most frames on the page (the record is thinned evenly beyond it).
 PAGE_FRAMES = 3000
@@ -111,7 +111,7 @@ def encounter_page(data: dict[str, Any]) -> str:
 <html lang="en"><head><meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1">
 <title>GARSA encounter: {html.escape(data['title'])}</title>
-<style>{_asset('report_page.css')}{_asset('encounter_page.css')}</style></head><body>
+<style>{asset('report_page.css')}{asset('encounter_page.css')}</style></head><body>
 <header><h1>GARSA encounter: {html.escape(data['title'])}</h1>
 <p>{html.escape(data['crs'])}; follower {html.escape(s['follower'])}; least hull distance
 {least_text} (safe distance {s['safe_distance_m']:g} m); {html.escape(arrival)}.
@@ -142,6 +142,6 @@ where a rule was broken); dashed: the CPA lines; rings: the distance own ship ke
 <p class="note" id="readout">-</p>
 </section></main>
 <script type="application/json" id="garsa-data">{embedded_json(data)}</script>
-<script>{_asset('encounter_page.js')}</script>
+{page_script('encounter_page.js')}
 </body></html>
 """

@@ -5,7 +5,6 @@
   const doc = JSON.parse(document.getElementById("garsa-fleet").textContent);
   const $ = (id) => document.getElementById(id);
   const matrix = $("matrix"), fmap = $("fleetmap"), tip = $("tip");
-  const PALETTE = [[68, 1, 84], [59, 82, 139], [33, 145, 140], [94, 201, 98], [253, 231, 37]];
   const n = doc.places.length, index = new Map(doc.places.map((p, k) => [p.name, k]));
   const state = { cls: 0, hover: null };
   // rows by class and pair: cell[i * n + j] (both halves: the table is direction-free)
@@ -23,20 +22,9 @@
 
   function colour(r) {
     if (!r || !r.reachable) return "#c9ced4";
-    const t = r.spi === "inf" ? 1 : Math.min(1, Math.log1p(r.spi) / Math.log1p(spiTop)) * 0.9;
-    const x = t * (PALETTE.length - 1), i = Math.min(PALETTE.length - 2, Math.floor(x)), f = x - i;
-    const a = PALETTE[i], b = PALETTE[i + 1];
-    return "rgb(" + a.map((v, k) => Math.round(v + f * (b[k] - v))).join(",") + ")";
+    return garsaCommon.ramp(r.spi === "inf" ? 1 : Math.min(1, Math.log1p(r.spi) / Math.log1p(spiTop)) * 0.9);
   }
-  function size(canvas) {
-    const r = window.devicePixelRatio || 1, w = canvas.clientWidth, h = canvas.clientHeight;
-    if (canvas.width !== Math.round(w * r) || canvas.height !== Math.round(h * r)) {
-      canvas.width = Math.round(w * r); canvas.height = Math.round(h * r);
-    }
-    const ctx = canvas.getContext("2d");
-    ctx.setTransform(r, 0, 0, r, 0, 0);
-    return [ctx, w, h];
-  }
+  const size = garsaCommon.size;
   const layout = { x0: 0, y0: 0, cell: 1 };
   let painted = null;  // the class's matrix, drawn once: a hover only adds its outline
   function drawMatrix() {

@@ -11,16 +11,10 @@ route. The data behind it is embedded as JSON (``<script id="garsa-fleet">``): t
 from __future__ import annotations
 
 import html
-from importlib import resources
 from typing import Any
 
 from ..network.spi import spi_text
-from .embed import embedded_json
-
-
-def _asset(name: str) -> str:
-    return (resources.files("garsa_ompl.app") / name).read_text(encoding="utf-8")
-
+from .embed import asset, embedded_json, page_script
 
 #: Rows whose routes the page embeds at most (each about 0.9 kB): past it the map shows the
 #: limits and places only, and the routes are in access.json.
@@ -50,7 +44,7 @@ def fleet_page(doc: dict[str, Any]) -> str:
 <html lang="en"><head><meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1">
 <title>GARSA fleet study: {html.escape(doc['title'])}</title>
-<style>{_asset('report_page.css')}{_asset('fleet_page.css')}</style></head><body>
+<style>{asset('report_page.css')}{asset('fleet_page.css')}</style></head><body>
 <header><h1>GARSA fleet study: {html.escape(doc['title'])}</h1>
 <p>{len(classes)} ship classes, {len(doc['places'])} places, xi {html.escape(str(doc['xi']))};
 {html.escape(doc['crs'])}. Not for navigation.</p></header>
@@ -74,7 +68,7 @@ Colour: SPI (dark: narrow, bright: every section at least xi); grey: not reachab
 that ship and pair: the best-ranked route the class fits.</p>
 </section></main>
 <script type="application/json" id="garsa-fleet">{payload}</script>
-<script>{_asset('fleet_page.js')}</script>
+{page_script('fleet_page.js')}
 </body></html>
 """
 

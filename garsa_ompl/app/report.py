@@ -18,7 +18,6 @@ import html
 import math
 from collections.abc import Callable
 from contextlib import AbstractContextManager
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -39,7 +38,7 @@ from ..polyline import arc_length, resample
 from ..ship import DEFAULT_XI_M, ShipProfile
 from ..trajectory import follow_path, verify
 from ..water.traffic import LANE
-from .embed import embedded_json
+from .embed import asset, embedded_json, page_script
 
 #: Most ridge samples put on the page (spacing grows beyond it; the hover reads the nearest).
 PAGE_RIDGE_SAMPLES = 60_000
@@ -243,10 +242,6 @@ def page_data(network: RouteNetwork, assessment: Assessment, start: tuple[float,
             "chart": ww.explain is not None, "assessment": doc}
 
 
-def _asset(name: str) -> str:
-    return (resources.files("garsa_ompl.app") / name).read_text(encoding="utf-8")
-
-
 def render_page(data: dict[str, Any]) -> str:
     """The page's HTML: template, inlined style and script, and the embedded data."""
     payload = embedded_json(data)
@@ -288,7 +283,7 @@ def render_page(data: dict[str, Any]) -> str:
 <html lang="en"><head><meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1">
 <title>GARSA routes: {html.escape(data['title'])}</title>
-<style>{_asset('report_page.css')}</style></head><body>
+<style>{asset('report_page.css')}</style></head><body>
 <header><h1>GARSA route assessment: {html.escape(data['title'])}</h1>
 <p>{html.escape(data['crs'])}; xi = {data['xi']:g} m; ship beam {ship.get('beam', '-')} m,
 margin {ship.get('margin', '-')} m.{html.escape(chart)} Not for navigation.</p></header>
@@ -320,7 +315,7 @@ margin {ship.get('margin', '-')} m.{html.escape(chart)} Not for navigation.</p><
 <ul class="note" id="path-how">{how}</ul>
 </section></main>
 <script type="application/json" id="garsa-data">{payload}</script>
-<script>{_asset('report_page.js')}</script>
+{page_script('report_page.js')}
 </body></html>
 """
 

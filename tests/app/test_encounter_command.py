@@ -16,8 +16,9 @@ import pytest
 from garsa_ompl import build_network
 from garsa_ompl.app.cli import main
 from garsa_ompl.io import read_map
+from tests.oracles import colour_share
 
-from .test_report_page import ARTIFACTS, CHROMIUM, FLAGS, _browser, colour_share
+from .browser import ARTIFACTS
 
 ROOT = Path(__file__).resolve().parents[2]
 CHANNEL = ROOT / "maps" / "channel.geojson"
@@ -131,15 +132,6 @@ def test_a_target_on_land_is_named(run, tmp_path, capsys):
 
 
 # -- the page in a real browser ------------------------------------------------------------
-
-@pytest.fixture(scope="module")
-def browser():
-    sync_playwright = _browser()
-    with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=CHROMIUM, args=FLAGS)
-        yield b
-        b.close()
-
 
 def test_the_page_plays_offline_and_shows_the_rule_on_hover(run, browser):
     _, out, _ = run

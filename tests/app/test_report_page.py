@@ -9,11 +9,8 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import re
-import shutil
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -21,13 +18,10 @@ import pytest
 from garsa_ompl.app.cli import main
 from tests.oracles import colour_share
 
+from .browser import ARTIFACTS
+
 pytestmark = pytest.mark.slow  # a browser
 
-ROOT = Path(__file__).resolve().parents[2]
-CHROMIUM = os.environ.get("GARSA_CHROMIUM") or shutil.which("chromium") or "/usr/bin/chromium"
-ARTIFACTS = Path(os.environ.get("GARSA_ARTIFACTS", ROOT / "artifacts"))
-FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-         "--disable-background-networking", "--disable-component-update", "--disable-sync"]
 
 
 @pytest.fixture(scope="module")
@@ -64,25 +58,6 @@ def test_the_page_data_are_local_metres_of_the_same_map(report, harbour_net):
 
 
 # -- in a real browser -------------------------------------------------------------------------
-
-def _browser():
-    if not Path(CHROMIUM).exists():
-        pytest.skip(f"no Chromium at {CHROMIUM} (Debian: apt-get install chromium)")
-    try:
-        from playwright.sync_api import sync_playwright
-    except ImportError:
-        pytest.skip("Playwright's Python package is not installed (pip install playwright)")
-    return sync_playwright
-
-
-@pytest.fixture(scope="module")
-def browser():
-    sync_playwright = _browser()
-    with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=CHROMIUM, args=FLAGS)
-        yield b
-        b.close()
-
 
 def _open(browser, index, width=1280, height=800):
     page = browser.new_page(viewport={"width": width, "height": height})

@@ -316,7 +316,8 @@ def test_places_from_a_charts_named_facilities_and_anchorages(shared_data):
 
 @pytest.mark.slow
 def test_the_study_page_works_offline_in_a_browser(files, tmp_path, capsys):
-    from tests.app.test_report_page import CHROMIUM, FLAGS, _browser
+    from tests.app.browser import CHROMIUM, FLAGS
+    from tests.app.browser import playwright as _browser
 
     sync_playwright = _browser()
     fleet, places = files
