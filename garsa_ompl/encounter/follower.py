@@ -66,6 +66,7 @@ class RuckigFollower:
         self.aside = 0.0  # the current path's ramp (m): sailed at steerage way at least
         self.ramps: dict[float, float] = {}  # each candidate offset's ramp (m)
         self.next_decision = 0.0
+        self.replan_failures = 0
         self.accel = 0.0
         self.last_heading = base.at(0.0)[2]
         self.turn = 0.0
@@ -134,7 +135,9 @@ class RuckigFollower:
         if best.manoeuvre != current:
             self._take(best)
             rec.decisions.append((t, best.manoeuvre.offset, best.manoeuvre.speed, best.why))
-        if best.margin < 0.0 and risky:
+        if risky and (best.margin < 0.0 or best.manoeuvre.speed == 0.0):
+            # nothing clears, or only waiting does: where a ship that does not move is in
+            # the way, waiting will not clear it
             self._maybe_replan(t, others, rec)
 
     def _candidate_path(self, s_base: float, offset: float) -> np.ndarray:
@@ -193,10 +196,11 @@ class RuckigFollower:
         return False
 
     def _maybe_replan(self, t: float, others: list[Other], rec: Record) -> None:
-        """No manoeuvre clears the ships: where one of them does not move (moored, at
-        anchor) and blocks the path, plan round it (OMPL, the ship as an obstacle)."""
-        still = [o for o in others if _speed(o.prediction) < STILL_MS]
-        if not still or rec.replans >= 3:
+        """No manoeuvre clears the ships but waiting, or none at all: where one of them does
+        not move (moored, at anchor) and is in the way, plan round it (OMPL, the ship as an
+        obstacle grown by the distance the manoeuvres keep from it)."""
+        still = [o for o in others if _speed(o.prediction) < STILL_MS and o.situation != "none"]
+        if not still or rec.replans >= 3 or self.replan_failures >= 2:
             return
         x, y, h, _ = self.pose()
         obstacles = []
@@ -206,15 +210,22 @@ class RuckigFollower:
                                                        ox + 0.5 * o.length, oy + 0.5 * o.beam),
                                            float(o.prediction.heading[0]), origin=(ox, oy),
                                            use_radians=True)
-            obstacles.append(StaticObstacle(hull.buffer(max(self.ship.margin, 10.0)),
+            # kept as far from as the manoeuvres are judged to keep (the distance in open
+            # water, the margin in a channel)
+            keep = o.required if o.required >= 0.0 else self.ship.margin
+            obstacles.append(StaticObstacle(hull.buffer(max(keep * 1.1, 10.0)),
                                             name=f"the ship {o.name}"))
         req = dataclasses.replace(self.request, start=(x, y), obstacles=Obstacles.of(obstacles),
                                   start_heading=None, goal_heading=None, reverse=False)
         try:
             res = replan(self.network, req)
-        except Exception as exc:  # noqa: BLE001 - the loop goes on, the record says why
-            rec.decisions.append((t, 0.0, 0.0, f"replanning failed: {exc}"))
-            return
+        except Exception:  # noqa: BLE001 - the route's corridor may be what the ship blocks
+            try:  # the whole water: another route round it
+                res = replan(self.network, dataclasses.replace(req, corridor=False))
+            except Exception as exc:  # noqa: BLE001 - the loop goes on, the record says why
+                self.replan_failures += 1
+                rec.decisions.append((t, 0.0, 0.0, f"replanning failed: {exc}"))
+                return
         rec.replans += 1
         self.base = OwnPath(res.xy, self.network, self.ship, self.request.xi)
         self.path, self.s, self.offset = self.base, 0.0, 0.0

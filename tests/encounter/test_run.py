@@ -119,3 +119,22 @@ def test_two_targets_of_one_name_are_refused(sea):
 def test_settings_refuse_nonsense(bad):
     with pytest.raises(ParameterError):
         EncounterSettings(**bad)
+
+
+def test_a_ship_that_does_not_move_is_planned_round_with_ompl():
+    pytest.importorskip("ompl", reason="needs the 'plan' extra (ompl)")
+    # a basin with an island: own ship's plan runs north of it, where a crane barge lies at
+    # anchor across the whole channel. Waiting will not clear it and no offset passes it,
+    # so the path is replanned (OMPL, the barge an obstacle) round the island's south side
+    water = shapely.box(0, 0, 4000, 1000).difference(shapely.box(1500, 300, 2500, 700))
+    net = build_network(Waterway.from_geometry(water, name="basin"))
+    barge = Target("Crane barge", (2000.0, 850.0), math.pi / 2, 0.0, 290, 40)
+    settings = EncounterSettings(safe_distance=100.0, dt=2.0)
+    e = encounter(net, (200.0, 850.0), (3800.0, 850.0), [barge], ShipProfile(v_max=6 * KN),
+                  settings=settings, path=np.array([[200.0, 850.0], [3800.0, 850.0]]),
+                  iterations=1500, seed=1)
+    assert e.arrived and not e.collisions and e.record.replans == 1
+    assert any("replanned round Crane barge" in d[3] for d in e.record.decisions)
+    own = np.asarray(e.record.own)
+    assert own[:, 1].min() < 300.0  # south of the island
+    assert e.min_distance_m >= settings.safe_distance
