@@ -46,6 +46,9 @@ STILL_MS = 0.3
 #: CPA (Rule 17(a)(ii)): at 10 kn, time for a starboard alteration that opens the CPA to
 #: half a nautical mile.
 STAND_ON_LEAD_S = 480.0
+#: The way back to the route is taken when it keeps this share of the distance kept (open
+#: water) beyond that distance from every ship.
+RETURN_SPARE = 0.5
 
 
 class RuckigFollower:
@@ -130,8 +133,11 @@ class RuckigFollower:
         best = choose([j for d in held for j in judged_at(d)], current, switch)
         if best.margin < 0.0 or not best.lawful:
             best = choose([j for d in offsets for j in judged_at(d)], current, switch)
-        if not risky and best.margin < 0.0:
-            return  # not yet safe to return: keep the manoeuvre
+        spare = RETURN_SPARE * max((o.required for o in others), default=0.0)
+        if not risky and best.margin < spare:
+            # not yet clear to return: keep the manoeuvre (a return that passes a ship by
+            # just the distance kept would turn it into a new encounter on the way)
+            return
         if best.manoeuvre != current:
             self._take(best)
             rec.decisions.append((t, best.manoeuvre.offset, best.manoeuvre.speed, best.why))
