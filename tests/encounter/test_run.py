@@ -20,8 +20,8 @@ from garsa_ompl.encounter.imazu import OWN_GOAL, OWN_START
 SHIP = ShipProfile(beam=16, length=100, v_max=10 * KN, r_max=math.radians(1.0), a_max=0.05,
                    j_max=0.01)
 STRAIGHT = np.array([OWN_START, OWN_GOAL])
-#: a 2 s step keeps the runs short; the loop is the same at any step
-SETTINGS = EncounterSettings(start_speed=10 * KN, dt=2.0)
+#: a 5 s step keeps the runs short; the loop is the same at any step
+SETTINGS = EncounterSettings(start_speed=10 * KN, dt=5.0)
 
 
 @pytest.fixture(scope="module")
@@ -30,8 +30,10 @@ def sea():
 
 
 def _run(sea, case: int, follower: str = "ruckig") -> Encounter:
+    # VO turns to its chosen heading within one step: it needs a fine one
+    settings = SETTINGS if follower != "vo" else EncounterSettings(start_speed=10 * KN, dt=2.0)
     return encounter(sea, OWN_START, OWN_GOAL, imazu_case(case), SHIP, follower,
-                     settings=SETTINGS, path=STRAIGHT)
+                     settings=settings, path=STRAIGHT)
 
 
 def test_head_on_is_passed_port_to_port_after_a_starboard_alteration(sea):
@@ -79,7 +81,7 @@ def test_in_a_channel_too_narrow_for_two_the_meeting_is_timed_into_a_wide_reach(
                    route=np.array([[100.0, 0.0]]))
     ship = ShipProfile(v_max=6 * KN)
     e = encounter(net, (100.0, 0.0), (4700.0, 0.0), [barge], ship,
-                  settings=EncounterSettings(safe_distance=100.0, dt=2.0),
+                  settings=EncounterSettings(safe_distance=100.0, dt=5.0),
                   path=np.array([[100.0, 0.0], [4700.0, 0.0]]))
     (b,) = e.encounters
     assert e.arrived and not e.collisions and e.ok
@@ -126,15 +128,15 @@ def test_a_ship_that_does_not_move_is_planned_round_with_ompl():
     # a basin with an island: own ship's plan runs north of it, where a crane barge lies at
     # anchor across the whole channel. Waiting will not clear it and no offset passes it,
     # so the path is replanned (OMPL, the barge an obstacle) round the island's south side
-    water = shapely.box(0, 0, 4000, 1000).difference(shapely.box(1500, 300, 2500, 700))
+    water = shapely.box(0, 0, 2000, 500).difference(shapely.box(700, 150, 1300, 350))
     net = build_network(Waterway.from_geometry(water, name="basin"))
-    barge = Target("Crane barge", (2000.0, 850.0), math.pi / 2, 0.0, 290, 40)
-    settings = EncounterSettings(safe_distance=100.0, dt=2.0)
-    e = encounter(net, (200.0, 850.0), (3800.0, 850.0), [barge], ShipProfile(v_max=6 * KN),
-                  settings=settings, path=np.array([[200.0, 850.0], [3800.0, 850.0]]),
-                  iterations=1500, seed=1)
+    barge = Target("Crane barge", (1000.0, 425.0), math.pi / 2, 0.0, 170, 30)
+    settings = EncounterSettings(safe_distance=50.0, dt=5.0)
+    e = encounter(net, (100.0, 425.0), (1900.0, 425.0), [barge], ShipProfile(v_max=6 * KN),
+                  settings=settings, path=np.array([[100.0, 425.0], [1900.0, 425.0]]),
+                  iterations=1000, seed=1)
     assert e.arrived and not e.collisions and e.record.replans == 1
     assert any("replanned round Crane barge" in d[3] for d in e.record.decisions)
     own = np.asarray(e.record.own)
-    assert own[:, 1].min() < 300.0  # south of the island
+    assert own[:, 1].min() < 150.0  # south of the island
     assert e.min_distance_m >= settings.safe_distance

@@ -35,7 +35,7 @@ def test_draws_are_seeded_and_meet_own_ship_near_its_track():
 
 
 def test_one_encounter_is_run_for_each_follower_and_judged():
-    (task,) = encounter_tasks(1, seed=3, followers=("ruckig", "vo"), dt=5.0)
+    (task,) = encounter_tasks(1, seed=3, followers=("ruckig", "vo"), dt=10.0)
     out = run_encounter_task(task)
     assert set(out.results) == {"ruckig", "vo"} and len(out.targets) >= 1
     for r in out.results.values():
@@ -54,7 +54,7 @@ def test_nonsense_batches_are_refused(bad):
 @pytest.mark.slow
 def test_the_batch_on_two_dask_workers_equals_the_serial_one():
     pytest.importorskip("distributed", reason="needs the 'fleet' extra (dask.distributed)")
-    tasks = encounter_tasks(2, seed=11, followers=("ruckig",), dt=10.0)
+    tasks = encounter_tasks(2, seed=11, followers=("ruckig",), dt=20.0)
     serial = run_monte_carlo(tasks)
     dask = run_monte_carlo(tasks, workers=2)
     assert [o.index for o in dask] == [0, 1]
