@@ -12,14 +12,7 @@
   const wmax = data.xi > 0 ? data.xi : 1;
   const n = data.t.length;
   const colour = (w) => garsaCommon.ramp(w / wmax), size = garsaCommon.size;
-  function toScreen(x, y) {
-    return [map.clientWidth / 2 + (x - view.cx) * view.scale,
-            map.clientHeight / 2 - (y - view.cy) * view.scale];
-  }
-  function fromScreen(px, py) {
-    return [view.cx + (px - map.clientWidth / 2) / view.scale,
-            view.cy - (py - map.clientHeight / 2) / view.scale];
-  }
+  const { toScreen, fromScreen } = garsaCommon.projection(map, view);
   function lonlat(x, y) {
     const g = data.lonlat, m = g.n;
     const fx = (x - g.x0) / g.dx, fy = (y - g.y0) / g.dy;

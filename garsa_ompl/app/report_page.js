@@ -13,14 +13,7 @@
   // DWC (m) -> viridis-like colour, saturating at xi; a canvas at the device's pixel ratio
   const colour = (w) => garsaCommon.ramp(w / wmax), size = garsaCommon.size;
 
-  function toScreen(x, y) {
-    return [map.clientWidth / 2 + (x - view.cx) * view.scale,
-            map.clientHeight / 2 - (y - view.cy) * view.scale];
-  }
-  function fromScreen(px, py) {
-    return [view.cx + (px - map.clientWidth / 2) / view.scale,
-            view.cy - (py - map.clientHeight / 2) / view.scale];
-  }
+  const { toScreen, fromScreen } = garsaCommon.projection(map, view);
   function lonlat(x, y) {  // local metres -> [lon, lat] (degrees), bilinear on the page's grid
     const g = data.lonlat, n = g.n;
     const fx = (x - g.x0) / g.dx, fy = (y - g.y0) / g.dy;  // off the chart: extrapolated

@@ -27,3 +27,19 @@ def playwright() -> Any:
     except ImportError:
         pytest.skip("Playwright's Python package is not installed (pip install playwright)")
     return sync_playwright
+
+
+def open_page(browser: Any, index: Path, ready: str, width: int = 1280, height: int = 800
+              ) -> tuple[Any, list[str], list[str]]:
+    """``index`` opened in a new page of ``width`` x ``height`` px, waited on until the
+    script expression ``ready`` holds: the page, its console and page errors, and every URL
+    it requested."""
+    page = browser.new_page(viewport={"width": width, "height": height})
+    errors: list[str] = []
+    requests: list[str] = []
+    page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.on("request", lambda r: requests.append(r.url))
+    page.goto(index.as_uri())
+    page.wait_for_function(ready)
+    return page, errors, requests

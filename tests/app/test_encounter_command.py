@@ -18,7 +18,7 @@ from garsa_ompl.app.cli import main
 from garsa_ompl.io import read_map
 from tests.oracles import colour_share
 
-from .browser import ARTIFACTS
+from .browser import ARTIFACTS, open_page
 
 ROOT = Path(__file__).resolve().parents[2]
 CHANNEL = ROOT / "maps" / "channel.geojson"
@@ -137,13 +137,7 @@ def test_the_page_plays_offline_and_shows_the_rule_on_hover(run, browser):
     _, out, _ = run
     index = out / "index.html"
     doc = json.loads((out / "summary.json").read_text())
-    page = browser.new_page(viewport={"width": 1280, "height": 800})
-    errors, requests = [], []
-    page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
-    page.on("pageerror", lambda e: errors.append(str(e)))
-    page.on("request", lambda r: requests.append(r.url))
-    page.goto(index.as_uri())
-    page.wait_for_function("window.__garsa !== undefined")
+    page, errors, requests = open_page(browser, index, "window.__garsa !== undefined")
     assert errors == [] and requests == [index.as_uri()]
     own = list(csv.DictReader((out / "own.csv").open()))
     assert page.evaluate("window.__garsa.frames") == len(own)

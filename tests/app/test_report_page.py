@@ -18,7 +18,7 @@ import pytest
 from garsa_ompl.app.cli import main
 from tests.oracles import colour_share
 
-from .browser import ARTIFACTS
+from .browser import ARTIFACTS, open_page
 
 pytestmark = pytest.mark.slow  # a browser
 
@@ -60,14 +60,7 @@ def test_the_page_data_are_local_metres_of_the_same_map(report, harbour_net):
 # -- in a real browser -------------------------------------------------------------------------
 
 def _open(browser, index, width=1280, height=800):
-    page = browser.new_page(viewport={"width": width, "height": height})
-    errors, requests = [], []
-    page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
-    page.on("pageerror", lambda e: errors.append(str(e)))
-    page.on("request", lambda r: requests.append(r.url))
-    page.goto(index.as_uri())
-    page.wait_for_function("window.garsa !== undefined")
-    return page, errors, requests
+    return open_page(browser, index, "window.garsa !== undefined", width, height)
 
 
 def test_page_loads_offline_with_no_error_and_a_screenshot(report, browser):
