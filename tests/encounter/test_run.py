@@ -20,8 +20,8 @@ from garsa_ompl.encounter.imazu import OWN_GOAL, OWN_START
 SHIP = ShipProfile(beam=16, length=100, v_max=10 * KN, r_max=math.radians(1.0), a_max=0.05,
                    j_max=0.01)
 STRAIGHT = np.array([OWN_START, OWN_GOAL])
-#: a 5 s step keeps the runs short; the loop is the same at any step
-SETTINGS = EncounterSettings(start_speed=10 * KN, dt=5.0)
+#: a 10 s step keeps the runs short; the loop is the same at any step
+SETTINGS = EncounterSettings(start_speed=10 * KN, dt=10.0)
 
 
 @pytest.fixture(scope="module")
