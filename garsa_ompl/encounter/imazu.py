@@ -66,8 +66,3 @@ def open_sea(half_width_nm: float = 10.0) -> shapely.Polygon:
     r = half_width_nm * NM
     return shapely.box(-r, -r, r, r)
 
-
-def cases() -> list[int]:
-    """The case numbers, 1-22."""
-    return sorted(CASES)
-

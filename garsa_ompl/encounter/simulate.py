@@ -228,11 +228,5 @@ def open_water(water: Any, own_xy: tuple[float, float], other_xy: tuple[float, f
     return bool(np.min(c) >= safe + 0.5 * max(ship.beam, other_beam) + ship.margin)
 
 
-def no_arrival(rec: Record) -> str:
-    """Why a run did not reach its goal, in words."""
-    return {"stalled": f"own ship made no progress for {STALL_S:.0f} s",
-            "time cap": "the run reached its time cap"}.get(rec.status, rec.status)
-
-
 __all__ = ["EncounterSettings", "FOLLOWERS", "Record", "simulate"]
 
