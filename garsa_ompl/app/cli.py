@@ -57,7 +57,8 @@ def _main(argv: Sequence[str] | None) -> int:
         options.check(args)
         for path in getattr(args, "map", []):  # the file's own fault first, named
             map_file(Path(path))
-        options.check_applies(args, defaults_of(parser, args.command), is_chart(args))
+        args.defaults = defaults_of(parser, args.command)  # which options were given
+        options.check_applies(args, args.defaults, is_chart(args))
         # all outputs of a run appear together, or none does
         with warnings.catch_warnings(), Outputs():
             warnings.simplefilter("ignore", RuntimeWarning)  # e.g. shapely on NaN input

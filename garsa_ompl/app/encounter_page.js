@@ -141,9 +141,30 @@
       ctx.strokeStyle = broken(tg) ? "#b2182b" : "#333"; ctx.setLineDash([2, 3]); ctx.lineWidth = 1.2;
       line(ctx, [c[0], c[2]], [c[1], c[3]]); ctx.setLineDash([]);
     }
+    if (data.real) {  // the real ship: its whole track, and where it was at this time
+      const r = data.real;
+      ctx.strokeStyle = "rgba(27,120,55,0.85)"; ctx.lineWidth = 2; ctx.setLineDash([8, 4]);
+      line(ctx, r.x, r.y); ctx.setLineDash([]);
+      const i = realAt(r, t);
+      if (i !== null) {
+        hullPath(ctx, i[0], i[1], i[2], data.own.length, data.own.beam);
+        ctx.strokeStyle = "rgb(27,120,55)"; ctx.lineWidth = 2; ctx.stroke();
+      }
+    }
     hullPath(ctx, data.own.x[k], data.own.y[k], data.own.h[k], data.own.length, data.own.beam);
     ctx.fillStyle = "#1f5fbf"; ctx.fill(); ctx.strokeStyle = "#0b2347"; ctx.stroke();
     scaleBar(ctx, h);
+  }
+  // the real ship's position and heading at time t (s), interpolated; null off its track
+  function realAt(r, t) {
+    const n = r.t.length;
+    if (!n || t < r.t[0] || t > r.t[n - 1]) return null;
+    let lo = 0, hi = n - 1;
+    while (hi - lo > 1) { const m = (lo + hi) >> 1; if (r.t[m] <= t) lo = m; else hi = m; }
+    const f = r.t[hi] > r.t[lo] ? (t - r.t[lo]) / (r.t[hi] - r.t[lo]) : 0;
+    const x = r.x[lo] + f * (r.x[hi] - r.x[lo]), y = r.y[lo] + f * (r.y[hi] - r.y[lo]);
+    const a = Math.min(lo, n - 2), hd = Math.atan2(r.y[a + 1] - r.y[a], r.x[a + 1] - r.x[a]);
+    return [x, y, hd];
   }
   function scaleBar(ctx, h) {
     const target = 120 / view.scale, p = Math.pow(10, Math.floor(Math.log10(target)));

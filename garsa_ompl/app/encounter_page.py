@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 import shapely
 
+from ..encounter.targets import Track
 from ..encounter.verdict import Encounter
 from ..field.axis import ridge_dwc
 from ..network.graph import RouteNetwork
@@ -36,9 +37,12 @@ def _none(a: np.ndarray, digits: int = 1) -> list[float | None]:
 
 
 def encounter_data(network: RouteNetwork, result: Encounter, ship: ShipProfile,
-                   title: str, xi: float) -> dict[str, Any]:
+                   title: str, xi: float, real: Track | None = None,
+                   held: dict[str, Any] | None = None) -> dict[str, Any]:
     """Everything the page draws (local metres, seconds, headings rad counter-clockwise
-    from +x); the network's colours saturate at ``xi`` (m)."""
+    from +x); the network's colours saturate at ``xi`` (m). ``real``: the real ship's
+    track own ship sails (its times on the run's clock), drawn beside own ship's, with
+    ``held``, the summary's ``real`` block."""
     ww = network.waterway
     rec = result.record
     t = np.asarray(rec.t, float)
@@ -70,6 +74,8 @@ def encounter_data(network: RouteNetwork, result: Encounter, ship: ShipProfile,
                           "cpa_line": [round(float(o[0]), 1), round(float(o[1]), 1),
                                        round(float(s[0]), 1), round(float(s[1]), 1)]})
         targets.append(entry)
+    if real is not None:
+        pts.append(real.xy)
     allp = np.vstack([p for p in pts if len(p)])
     pad = max(4.0 * ship.length, 0.05 * float(np.ptp(allp, axis=0).max()))
     bounds = [float(allp[:, 0].min() - pad), float(allp[:, 1].min() - pad),
@@ -93,7 +99,10 @@ def encounter_data(network: RouteNetwork, result: Encounter, ship: ShipProfile,
                                      "length": ship.length, "beam": ship.beam,
                                      "dwc": _r(dwc, 1)},
             "planned": {"x": _r(result.planned[:, 0]), "y": _r(result.planned[:, 1])},
-            "targets": targets, "summary": result.to_json()}
+            "targets": targets, "summary": {**result.to_json(),
+                                            **({"real": held} if held else {})},
+            **({"real": {"t": _r(real.t), "x": _r(real.xy[:, 0]), "y": _r(real.xy[:, 1])}}
+               if real is not None else {})}
 
 
 def encounter_page(data: dict[str, Any]) -> str:
@@ -107,6 +116,16 @@ def encounter_page(data: dict[str, Any]) -> str:
                else f"did not arrive: {s.get('reason', s['status'])}")
     least = s["min_distance_m"]
     least_text = "no target on the scene" if least is None else f"{least:.0f} m"
+    real = s.get("real")
+    real_text = "" if not real else (
+        f"<p>Real ship {html.escape(str(real['mmsi']))} (green, dashed; its hull where it "
+        f"was at the slider's time): passage {real['passage_s'] / 60:.1f} min, "
+        f"{real['path_length_m'] / 1000:.2f} km, least hull distance "
+        + ("-" if real["min_distance_m"] is None else f"{real['min_distance_m']:.0f} m")
+        + f"; own ship's track lies {real['lateral_offset_m']['median']:.0f} m (median), "
+        f"{real['lateral_offset_m']['max']:.0f} m (most) off it; own ship left along the real "
+        f"track over {real['departed_along_track_m']:.0f} m and arrived along it over "
+        f"{real['arrived_along_track_m']:.0f} m.</p>")
     return f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1">
@@ -115,7 +134,7 @@ def encounter_page(data: dict[str, Any]) -> str:
 <header><h1>GARSA encounter: {html.escape(data['title'])}</h1>
 <p>{html.escape(data['crs'])}; follower {html.escape(s['follower'])}; least hull distance
 {least_text} (safe distance {s['safe_distance_m']:g} m); {html.escape(arrival)}.
-Not for navigation.</p></header>
+Not for navigation.</p>{real_text}</header>
 <main>
 <section id="mapbox" aria-label="map">
 <div class="tools"><button type="button" id="play" aria-pressed="false">play</button>

@@ -277,7 +277,21 @@ def _encounter_parser(sub: Any) -> None:
     e.add_argument("--traffic", required=True, help="the other ships: JSON {\"targets\": "
                    "[{name, position [x, y], course_deg, speed_kn, length_m, beam_m, route "
                    "(optional), start_s (optional)}], crs (optional)}; coordinates as --start "
-                   "takes them unless crs names a CRS")
+                   "takes them unless crs names a CRS; or real AIS traffic, told apart by "
+                   "content: an NMEA !AIVDM log with times, a NOAA MarineCadastre or DMA "
+                   "CSV, or a folder of per-ship CSVs (<day>_<MMSI>_own.csv)")
+    e.add_argument("--depart", help="with AIS traffic: own ship's departure, ISO 8601 UTC "
+                   "(e.g. 2022-07-05T17:00:00Z; default the file's first fix, or with "
+                   "--own-mmsi when that ship gets under way)")
+    e.add_argument("--own-mmsi", help="with AIS traffic: own ship is this real ship (its "
+                   "position at --depart to its last fix, its length and beam; --start, "
+                   "--goal and the ship options override), held against what it really did; "
+                   "'all': every ship that sails 1 km or more, one folder each and an "
+                   "index.csv, on the fleet's Dask engine")
+    e.add_argument("--workers", type=int, help="with --own-mmsi all: worker processes of "
+                   "an embedded Dask LocalCluster (default one per core; 1: in this process)")
+    e.add_argument("--scheduler", help="with --own-mmsi all: address of a running Dask "
+                   "scheduler (tcp://HOST:PORT)")
     e.add_argument("--speed", type=float, help="own ship's speed (kn; default the ship's "
                    f"v_max, {ShipProfile.v_max / (1852 / 3600):.1f} kn)")
     e.add_argument("--follower", choices=("ruckig", "dwa", "vo"), default="ruckig",
@@ -286,7 +300,8 @@ def _encounter_parser(sub: Any) -> None:
                    "velocity obstacles (the baselines)")
     e.add_argument("--safe-distance", type=float, default=500.0, help="hull-to-hull "
                    "distance kept from other ships in open water (m, default %(default)s; "
-                   "in a channel the ships pass by their margins)")
+                   "with --own-mmsi 150 for a ship over 100 m, else 1.5 lengths, at least "
+                   "30; in a channel the ships pass by their margins)")
     e.add_argument("--horizon", type=float, default=600.0, help="how far ahead the other "
                    "ships are predicted and risks looked for (s, default %(default)s)")
     e.add_argument("--dt", type=float, default=1.0, help="the loop's step and the outputs' "
@@ -294,7 +309,8 @@ def _encounter_parser(sub: Any) -> None:
     e.add_argument("--max-time", type=float, help="end the run after this long (s; default "
                    "four times the planned passage at speed, plus 30 min)")
     e.add_argument("--out", type=_folder, required=True, help="output folder: own.csv, "
-                   "targets.csv, summary.json, index.html")
+                   "targets.csv, summary.json, index.html (with --own-mmsi all: one folder "
+                   "per passage and index.csv)")
 
 
 def _network_parser(sub: Any) -> None:

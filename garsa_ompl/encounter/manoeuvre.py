@@ -26,6 +26,7 @@ the safest.
 from __future__ import annotations
 
 import math
+from bisect import bisect_left, bisect_right
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -204,22 +205,32 @@ def own_positions(path: np.ndarray, v0: float, v1: float, a_max: float, times: n
         run = np.where(t <= ta, v0 * t + 0.5 * sign * a_max * t * t,
                        v0 * ta + 0.5 * sign * a_max * ta * ta + v1 * (t - ta))
     else:  # step it: the target speed changes where the ramp ends and at the bends
-        run = np.zeros(len(t))
+        # only a bend sharper than the fastest speed wanted can lower it (exactly: each
+        # bend's limit is at least its own turn speed)
+        cap = max(v1, v_aside)
+        sb: list[float] = []
+        vb2: list[float] = []
+        if bends and v_turn is not None:
+            sharp = v_turn < cap
+            sb, vb2 = s[sharp].tolist(), (v_turn[sharp] ** 2).tolist()
+        a2 = 2.0 * a_max
+        brake = 1.0 / max(a2, 1e-9)
+        tl = t.tolist()
+        out = [0.0] * len(tl)
         x, v = 0.0, v0
-        for i in range(1, len(t)):
-            h = t[i] - t[i - 1]
+        for i in range(1, len(tl)):
+            h = tl[i] - tl[i - 1]
             want = v_aside if x < aside else v1
-            if bends:
-                assert v_turn is not None
-                reach = (s >= x) & (s <= x + v * v / max(2.0 * a_max, 1e-9) + v * h + 10.0)
-                if reach.any():  # the speed from which each bend ahead can still be met
-                    want = min(want, float(np.min(np.sqrt(
-                        v_turn[reach] ** 2 + 2.0 * a_max * np.maximum(s[reach] - x - v * h,
-                                                                      0.0)))))
-            dv = float(np.clip(want - v, -a_max * h, a_max * h))
+            if sb:  # the bends within braking distance ahead
+                lo = bisect_left(sb, x)
+                hi = bisect_right(sb, x + v * v * brake + v * h + 10.0)
+                for j in range(lo, hi):
+                    want = min(want, math.sqrt(vb2[j] + a2 * max(sb[j] - x - v * h, 0.0)))
+            dv = min(max(want - v, -a_max * h), a_max * h)
             x += (v + 0.5 * dv) * h
             v += dv
-            run[i] = x
+            out[i] = x
+        run = np.asarray(out)
     run = np.clip(run, 0.0, s[-1])
     return np.column_stack([np.interp(run, s, path[:, 0]), np.interp(run, s, path[:, 1])])
 
@@ -275,13 +286,27 @@ def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: 
         idx = np.where(~still, np.arange(len(own)), 0)
         np.maximum.accumulate(idx, out=idx)
         own_h = own_h[idx] if (~still).any() else np.full(len(own), _heading(path))
-    for o in others:
-        now = o.prediction.t[0]
-        oxy, oh = o.prediction.at(now + times)
+    # the ships in an encounter first, then the others nearest first: one whose centre
+    # never comes near enough to lower the margin found so far is passed over (exact: its
+    # hull distance is at least the centres' less the two half diagonals)
+    half = 0.5 * math.hypot(ship.length, ship.beam)
+    sampled = [o.prediction.at(o.prediction.t[0] + times) for o in others]
+    bound = [float(np.hypot(own[:, 0] - oxy[:, 0], own[:, 1] - oxy[:, 1]).min()) - half
+             - 0.5 * math.hypot(o.length, o.beam) for o, (oxy, _) in zip(others, sampled,
+                                                                        strict=True)]
+    order = sorted(range(len(others)), key=lambda i: (others[i].situation == "none",
+                                                      bound[i] if others[i].situation ==
+                                                      "none" else 0.0, i))
+    for i in order:
+        o = others[i]
+        oxy, oh = sampled[i]
+        need = o.required
+        if o.situation == "none" and bound[i] - max(need, ship.margin) * (
+                1.0 + MODEL_ALLOWANCE) >= margin and (need >= 0 or bound[i] >= 4.0 * ship.length):
+            continue
         d = hull_gap(own[:, 0], own[:, 1], own_h, ship.length, ship.beam, oxy[:, 0],
                      oxy[:, 1], oh, o.length, o.beam)
         k = int(np.argmin(d))
-        need = o.required
         if need < 0:  # in a channel: their margins, and a meeting where the DWC holds both
             need = ship.margin
             both = 0.5 * (ship.beam + o.beam) + 1.5 * ship.margin

@@ -28,6 +28,11 @@ from .targets import TargetState
 
 #: Seconds between a prediction's samples.
 PREDICTION_STEP_S = 5.0
+#: A ship's predictions are reused for up to REUSE_S seconds while the most likely one
+#: holds her within REUSE_M metres and REUSE_DEG degrees of where she is.
+REUSE_S = 10.0
+REUSE_M = 5.0
+REUSE_DEG = 5.0
 #: Ways a ship in a channel is predicted to take at most, and the largest turn (deg) onto a
 #: pathway at a junction that a ship under way is taken to make.
 MAX_BRANCHES = 4
@@ -48,12 +53,29 @@ class Prediction:
     channel: bool
 
     def at(self, t: np.ndarray | float) -> tuple[np.ndarray, np.ndarray]:
-        """Positions (m) and headings (rad) at times ``t`` (held at the ends)."""
+        """Positions (m) and headings (rad) at times ``t`` (held at the ends); the last
+        times asked are remembered (every candidate manoeuvre asks for the same)."""
         tt = np.asarray(t, float)
+        memo = self.__dict__.get("_memo")
+        if memo is not None and memo[0].shape == tt.shape and np.array_equal(memo[0], tt):
+            return memo[1], memo[2]
+        out = self._at(tt)
+        object.__setattr__(self, "_memo", (tt.copy(), *out))
+        return out
+
+    def _at(self, tt: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         x = np.interp(tt, self.t, self.xy[:, 0])
         y = np.interp(tt, self.t, self.xy[:, 1])
         h = np.interp(tt, self.t, np.unwrap(self.heading))
         return np.stack([x, y], axis=-1), h
+
+
+    def since(self, now: float, horizon: float) -> Prediction:
+        """The prediction from ``now`` (s) on for ``horizon`` s, on its own step."""
+        step = float(self.t[1] - self.t[0]) if len(self.t) > 1 else PREDICTION_STEP_S
+        t = now + np.arange(0.0, horizon + 1e-9, step)
+        xy, h = self._at(t)
+        return Prediction(t, xy, h, self.channel)
 
 
 class Predictor:
@@ -75,6 +97,7 @@ class Predictor:
         self._owner = np.concatenate(owner) if owner else np.zeros(0, np.int64)
         self._tree = shapely.STRtree(self._segs) if len(self._segs) else None
         self._out: dict[object, list[int]] = {}
+        self._made: dict[object, tuple[float, list[Prediction]]] = {}
         for k, (u, v, _) in enumerate(self._edges):
             self._out.setdefault(u, []).append(k)
             self._out.setdefault(v, []).append(k)
@@ -83,6 +106,23 @@ class Predictor:
                 ) -> Prediction:
         """The most likely predicted track (see :meth:`predict_all`)."""
         return self.predict_all(now, state, horizon, beam)[0]
+
+    def predict_fresh(self, key: object, now: float, state: TargetState, horizon: float,
+                      beam: float) -> list[Prediction]:
+        """:meth:`predict_all` for ship ``key``, reusing its last predictions while they
+        hold: made under ``REUSE_S`` ago, and the most likely one puts the ship within
+        ``REUSE_M`` of where it is, heading within ``REUSE_DEG`` (a ship that keeps to its
+        predicted track is not predicted anew every step; one that leaves it is at once)."""
+        last = self._made.get(key)
+        if last is not None and now - last[0] < REUSE_S:
+            xy, h = last[1][0]._at(np.array([now]))
+            if (math.hypot(xy[0, 0] - state.x, xy[0, 1] - state.y) <= REUSE_M
+                    and abs(math.remainder(float(h[0]) - state.heading, 2.0 * math.pi))
+                    <= math.radians(REUSE_DEG)):
+                return [p.since(now, horizon) for p in last[1]]
+        made = self.predict_all(now, state, horizon + REUSE_S, beam)
+        self._made[key] = (now, made)
+        return [p.since(now, horizon) for p in made]
 
     def predict_all(self, now: float, state: TargetState, horizon: float, beam: float
                     ) -> list[Prediction]:

@@ -147,10 +147,17 @@ def _others(predictor: Predictor, own: tuple[float, float, float, float],
     planned course at its cruising speed, ``planned`` m/s)."""
     out: list[Other] = []
     ox, oy, oh, ov = own
+    over = JUDGE_OVER * cfg.horizon
+    fastest = max(ov, math.hypot(planned[0], planned[1]))
     for k, (st, tg) in enumerate(zip(states, targets, strict=True)):
         if st is None:
             continue
-        preds = predictor.predict_all(t, st, JUDGE_OVER * cfg.horizon, tg.beam)
+        if _beyond_reach(own, st, tg, ship, cfg, fastest, over):
+            if k in rec.situations and k not in rec.cleared:
+                rec.cleared[k] = st.heading  # far past: the encounter is over
+                rec.ended[k] = t
+            continue
+        preds = predictor.predict_fresh(k, t, st, over, tg.beam)
         dist, tcpa = cpa(np.array([ox, oy]), velocity(oh, ov), st.xy[None, :],
                          st.velocity[None, :])
         hulls = 0.5 * (ship.length + tg.length)
@@ -199,6 +206,18 @@ def _others(predictor: Predictor, own: tuple[float, float, float, float],
             sit = "none"
         out.extend(Other(tg.name, p, tg.length, tg.beam, sit, required) for p in preds)
     return out
+
+
+def _beyond_reach(own: tuple[float, float, float, float], st: TargetState, tg: Target,
+                  ship: ShipProfile, cfg: EncounterSettings, fastest: float, over: float
+                  ) -> bool:
+    """Whether a ship is too far to matter to any manoeuvre judged over ``over`` s: were
+    both to sail straight at each other (own ship at ``fastest`` m/s, the other at its
+    speed, as its predictions move it), they would still be apart by more than twice the
+    safe distance and their hulls' diagonals."""
+    near = math.hypot(st.x - own[0], st.y - own[1])
+    hulls = math.hypot(ship.length, ship.beam) + math.hypot(tg.length, tg.beam)
+    return near - (fastest + st.speed) * over > 2.0 * cfg.safe_distance + hulls + 4.0 * ship.length
 
 
 def _passed(sit: str, own: tuple[float, float, float, float], st: TargetState,
