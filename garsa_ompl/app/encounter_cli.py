@@ -46,8 +46,8 @@ from ..io import write_text
 from ..io.ais import AisTraffic, iso, parse_depart, read_ais
 from ..io.ais_read import is_json
 from ..io.atomic import Outputs, output_folder
-from ..io.inputs import input_path
 from ..io.fleet import csv_cell
+from ..io.inputs import input_path
 from ..io.tracks import write_encounter
 from ..io.traffic import read_traffic
 from ..network.graph import RouteNetwork

@@ -302,7 +302,7 @@ def _float(text: str, where: str, blank: float = math.nan) -> float:
 def _mmsi(text: str, where: str) -> int:
     s = text.strip()
     if not s.isdigit() or len(s) > 9:
-        raise ParameterError(f"{where}: MMSI must be a number of up to 9 digits, got "
+        raise ParameterError(f"{where} must be a number of up to 9 digits, got "
                              f"{shown(text)!r}")
     return int(s)
 
@@ -443,7 +443,7 @@ def _read_nmea(p: Path, col: _Collector) -> None:
     from pyais.exceptions import AISBaseException
 
     counts = col.log.counts
-    pending: dict[tuple[str, str], tuple[float, list[Any]]] = {}
+    pending: dict[tuple[str, str], tuple[float, str, list[Any]]] = {}
     with _open(p) as f:
         for ln, line in enumerate(f, 1):
             m = SENTENCE.search(line)
@@ -469,29 +469,31 @@ def _read_nmea(p: Path, col: _Collector) -> None:
             if not msg.is_valid:
                 counts["bad checksum"] += 1
                 continue
+            head = fields[5][0]
             if msg.frag_cnt > 1:
                 key = (str(msg.seq_id), str(msg.channel))
                 if msg.frag_num == 1:
                     if key in pending:
                         counts["incomplete multi-part"] += 1
-                    pending[key] = (t, [msg])
+                    pending[key] = (t, head, [msg])
                     continue
                 got = pending.get(key)
-                if got is None or len(got[1]) != msg.frag_num - 1 or t - got[0] > \
+                if got is None or len(got[2]) != msg.frag_num - 1 or t - got[0] > \
                         FRAGMENT_WAIT_S:
                     counts["incomplete multi-part"] += 1
                     pending.pop(key, None)
                     continue
-                got[1].append(msg)
+                got[2].append(msg)
                 if msg.frag_num < msg.frag_cnt:
                     continue
                 del pending[key]
+                head = got[1]  # the message type is in the first part's payload
                 try:
-                    msg = NMEAMessage.assemble_from_iterable(got[1])
+                    msg = NMEAMessage.assemble_from_iterable(got[2])
                 except AISBaseException:
                     counts["malformed sentences"] += 1
                     continue
-            kind = WANTED.get(fields[5][0])
+            kind = WANTED.get(head)
             if kind is None:
                 counts["other messages"] += 1
                 continue
