@@ -58,8 +58,9 @@ UNKNOWN_SHIP = (100.0, 16.0)
 @dataclass(frozen=True)
 class Trip:
     """One ship's cleaned fixes between two silences: unix times ``t`` (s), local ``xy``
-    (m), ``sog`` (m/s), ``cog`` and ``heading`` (local rad; heading NaN where not reported),
-    ``status`` (AIS code, -1 unknown), ``moored`` (held still there), and its static data."""
+    (m), ``sog`` (m/s), ``cog`` and ``heading`` (local rad; heading NaN where not reported;
+    these three float32), ``status`` (AIS code, -1 unknown), ``moored`` (held still there),
+    and its static data."""
 
     mmsi: int
     name: str
@@ -197,7 +198,8 @@ def clean(log: AisLog, waterway: Waterway) -> AisTraffic:
     counts = Counter(log.counts)
     to_local = Transformer.from_crs(WGS84, waterway.crs, always_xy=True)
     trips: list[Trip] = []
-    for mmsi, raw in log.tracks.items():
+    for mmsi in list(log.tracks):  # each ship's raw fixes go once its trips are made
+        raw = log.tracks.pop(mmsi)
         static = log.static.get(mmsi, AisStatic())
         if mmsi not in log.static:
             counts["no static data"] += 0 if log.format == "folder" else 1
@@ -248,7 +250,7 @@ def _trip(mmsi: int, name: str, raw: AisTrack, xy_all: np.ndarray, piece: np.nda
           static: AisStatic, waterway: Waterway, counts: Counter[str]) -> Trip:
     t = raw.t[piece]
     xy = xy_all[piece].copy()
-    sog_kn = raw.sog[piece]
+    sog_kn = raw.sog[piece].astype(float)
     status = raw.status[piece]
     moored = np.isin(status, MOORED_STATUS)
     slow = np.nan_to_num(sog_kn, nan=np.inf) < MOORED_KN
@@ -262,9 +264,10 @@ def _trip(mmsi: int, name: str, raw: AisTrack, xy_all: np.ndarray, piece: np.nda
         counts["moored spans"] += 1
     if moored.all():
         counts["moored ships"] += 1
-    cog = local_heading(waterway, xy, raw.cog[piece])
-    heading = local_heading(waterway, xy, raw.heading[piece])
-    return Trip(mmsi, name, t, xy, sog, cog, heading, status, moored, static)
+    cog = local_heading(waterway, xy, raw.cog[piece].astype(float)).astype(np.float32)
+    heading = local_heading(waterway, xy, raw.heading[piece].astype(float)).astype(np.float32)
+    return Trip(mmsi, name, t, xy, sog.astype(np.float32), cog, heading,
+                status.astype(np.int8), moored, static)
 
 
 def _runs(flag: np.ndarray) -> list[tuple[int, int]]:

@@ -82,8 +82,9 @@ class AisStatic:
 @dataclass(frozen=True)
 class AisTrack:
     """One ship's fixes in time order: ``t`` unix seconds, ``lon``/``lat`` deg (WGS84),
-    ``sog`` kn, ``cog`` and ``heading`` deg true (NaN where not available), ``status`` the
-    AIS navigational status (-1 where the file has none)."""
+    ``sog`` kn, ``cog`` and ``heading`` deg true (NaN where not available; float32, AIS
+    gives them to 0.1), ``status`` the AIS navigational status (int8, -1 where the file
+    has none)."""
 
     mmsi: int
     t: np.ndarray
@@ -131,14 +132,14 @@ class _Columns:
         self.status.append(status)
 
     def track(self, mmsi: int) -> AisTrack:
+        """The fixes in time order, in numpy arrays of the same compact types."""
         t = np.frombuffer(self.t, float)
         order = np.argsort(t, kind="stable")
 
         def col(a: array, dtype: Any) -> np.ndarray:
-            return np.frombuffer(a, dtype).astype(float if dtype != np.int8 else np.int64)[
-                order]
+            return np.frombuffer(a, dtype)[order]
 
-        return AisTrack(mmsi, t[order].copy(), col(self.lon, np.float64),
+        return AisTrack(mmsi, t[order], col(self.lon, np.float64),
                         col(self.lat, np.float64), col(self.sog, np.float32),
                         col(self.cog, np.float32), col(self.heading, np.float32),
                         col(self.status, np.int8))
@@ -182,7 +183,8 @@ class _Collector:
 
     def finish(self) -> AisLog:
         log = self.log
-        log.tracks = {m: c.track(m) for m, c in sorted(self.cols.items())}
+        for m in sorted(self.cols):  # one ship at a time: its columns go as its track comes
+            log.tracks[m] = self.cols.pop(m).track(m)
         log.static = {m: AisStatic(**v) for m, v in sorted(self.static.items())}
         return log
 

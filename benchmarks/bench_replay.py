@@ -1,0 +1,104 @@
+"""Real traffic replayed round own ship (issue 36): every large passage of the Kiel Fjord
+afternoon (../shared/data/ais_kiel_fjord) sailed by own ship as the real ship, among the
+other 44 ships as recorded; each held against the real ship: collisions, least hull
+distance against the safe distance, passage time against the real one, lateral offset
+from the real track, wall time; then the passages as a study on 1 and 2 workers (rows
+compared).
+
+    python benchmarks/bench_replay.py                       # ships over 100 m, dt 1 s
+    python benchmarks/bench_replay.py --passages all --workers 1,2 --dt 2
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import statistics
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from garsa_ompl.fleet.replay import ReplayTask, run_replay_task  # noqa: E402
+from garsa_ompl.fleet.study import StudyMap, run_study  # noqa: E402
+from garsa_ompl.io import read_map  # noqa: E402
+from garsa_ompl.io.ais import read_ais  # noqa: E402
+from garsa_ompl.ship import ShipProfile  # noqa: E402
+
+KIEL = ROOT.parent / "shared" / "data" / "ais_kiel_fjord"
+
+
+def tasks_of(args: argparse.Namespace) -> list[ReplayTask]:
+    water = KIEL / "kiel_fjord_water.geojson"
+    traffic = read_ais(KIEL / "tracks", read_map([str(water)]))
+    trips = traffic.passages()
+    if args.passages == "big":
+        trips = [tr for tr in trips if tr.length > 100.0]
+    elif args.passages != "all":
+        names = set(args.passages.split(","))
+        trips = [tr for tr in trips if tr.name in names]
+    settings = (("dt", args.dt), ("horizon", 600.0), ("max_time", None),
+                ("safe_distance", None))
+    plan = (("iterations", 1500), ("seed", 1))
+    return [ReplayTask(k, StudyMap((str(water),)), str(KIEL / "tracks"), tr.name,
+                       ShipProfile(), args.follower, settings, plan)
+            for k, tr in enumerate(trips)]
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--passages", default="big", help="big (ships over 100 m), all, or "
+                    "trip names (MMSI, MMSI#k) separated by commas")
+    ap.add_argument("--dt", type=float, default=1.0)
+    ap.add_argument("--follower", default="ruckig")
+    ap.add_argument("--workers", default="", help="also time the study on these worker "
+                    "counts (e.g. 1,2)")
+    ap.add_argument("--out", type=Path, default=None, help="write the rows as JSON")
+    args = ap.parse_args()
+    if not (KIEL / "tracks").is_dir():
+        sys.exit(f"the Kiel Fjord AIS data is not at {KIEL}")
+    tasks = tasks_of(args)
+    print(f"# {len(tasks)} passages, dt {args.dt:g} s, {args.follower}; "
+          f"{platform.processor() or platform.machine()}, python {platform.python_version()}")
+    print("| trip | length m | collisions | least hull m | safe m | real least m | "
+          "time / real | lateral median / p95 m | wall s | peak RSS MB | note |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    rows = []
+    for task in tasks:
+        oc = run_replay_task(task)
+        r = oc.row
+        ratio = (float(r["passage_s"]) / float(r["real_passage_s"])
+                 if r["passage_s"] != "" and r["real_passage_s"] else float("nan"))
+        print(f"| {r['trip']} | {r['length_m']} | {r['collisions']} | {r['min_distance_m']} | "
+              f"{r['safe_distance_m']} | {r['real_min_distance_m']} | {ratio:.2f} | "
+              f"{r['lateral_offset_median_m']} / {r['lateral_offset_p95_m']} | "
+              f"{oc.wall_s:.0f} | {oc.peak_rss_kb / 1024:.0f} | {r['error'][:80]} |",
+              flush=True)
+        rows.append({**r, "time_ratio": ratio, "peak_rss_kb": oc.peak_rss_kb})
+    done = [r for r in rows if r["passage_s"] != ""]
+    if done:
+        print(f"\nmedian wall {statistics.median(r['wall_s'] for r in rows):.0f} s, max "
+              f"{max(r['wall_s'] for r in rows):.0f} s; collisions "
+              f"{sum(int(r['collisions'] or 0) for r in rows)}; below the safe distance "
+              f"{sum(1 for r in done if r['min_distance_m'] != '' and float(r['min_distance_m']) < float(r['safe_distance_m']))}"  # noqa: E501
+              f" of {len(done)}; time ratio median "
+              f"{statistics.median(r['time_ratio'] for r in done):.2f}, max "
+              f"{max(r['time_ratio'] for r in done):.2f}")
+    for w in [int(x) for x in args.workers.split(",") if x]:
+        t0 = time.perf_counter()
+        out = run_study(tasks, workers=w, fn=run_replay_task, need_bytes=1 << 30)
+        wall = time.perf_counter() - t0
+        same = [{k: v for k, v in o.row.items() if k != "wall_s"} for o in out] == [
+            {k: v for k, v in r.items() if k not in ("wall_s", "time_ratio", "peak_rss_kb")}
+            for r in rows]
+        print(f"study on {w} worker{'s' if w > 1 else ''}: {wall:.0f} s, rows identical to "
+              f"the serial run: {same}", flush=True)
+    if args.out is not None:
+        args.out.write_text(json.dumps(rows, indent=1))
+
+
+if __name__ == "__main__":
+    main()
