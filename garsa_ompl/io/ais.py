@@ -22,6 +22,7 @@ departure. Positions are the waterway's local frame (m), courses and headings lo
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections import Counter
 from dataclasses import dataclass, field
@@ -57,21 +58,43 @@ UNKNOWN_SHIP = (100.0, 16.0)
 
 @dataclass(frozen=True)
 class Trip:
-    """One ship's cleaned fixes between two silences: unix times ``t`` (s), local ``xy``
-    (m), ``sog`` (m/s), ``cog`` and ``heading`` (local rad; heading NaN where not reported;
-    these three float32), ``status`` (AIS code, -1 unknown), ``moored`` (held still there),
-    and its static data."""
+    """One ship's cleaned fixes between two silences, as a :class:`Track` named by the trip
+    (its times unix seconds, positions local m, ``sog`` m/s, ``cog`` and ``heading`` local
+    rad, heading NaN where not reported, these three float32), where it is ``moored`` (held
+    still there) and its static data."""
 
     mmsi: int
-    name: str
-    t: np.ndarray
-    xy: np.ndarray
-    sog: np.ndarray
-    cog: np.ndarray
-    heading: np.ndarray
-    status: np.ndarray
+    fixes: Track
     moored: np.ndarray
     static: AisStatic
+
+    @property
+    def name(self) -> str:
+        return self.fixes.name
+
+    @property
+    def t(self) -> np.ndarray:
+        return self.fixes.t
+
+    @property
+    def xy(self) -> np.ndarray:
+        return self.fixes.xy
+
+    @property
+    def sog(self) -> np.ndarray:
+        return self.fixes.sog
+
+    @property
+    def cog(self) -> np.ndarray:
+        return self.fixes.cog
+
+    @property
+    def heading(self) -> np.ndarray:
+        return self.fixes.heading
+
+    @property
+    def status(self) -> np.ndarray:
+        return self.fixes.status
 
     @property
     def length(self) -> float:
@@ -109,8 +132,7 @@ class Trip:
 
     def track(self, t0: float) -> Track:
         """The trip as a recorded :class:`Track`, its times seconds from ``t0`` (unix s)."""
-        return Track(self.name, self.t - t0, self.xy, self.sog, self.cog, self.heading,
-                     self.status)
+        return dataclasses.replace(self.fixes, t=self.t - t0)
 
     def target(self, t0: float) -> Target:
         """The trip as an encounter target, times from ``t0`` (unix s)."""
@@ -266,8 +288,8 @@ def _trip(mmsi: int, name: str, raw: AisTrack, xy_all: np.ndarray, piece: np.nda
         counts["moored ships"] += 1
     cog = local_heading(waterway, xy, raw.cog[piece].astype(float)).astype(np.float32)
     heading = local_heading(waterway, xy, raw.heading[piece].astype(float)).astype(np.float32)
-    return Trip(mmsi, name, t, xy, sog.astype(np.float32), cog, heading,
-                status.astype(np.int8), moored, static)
+    return Trip(mmsi, Track(name, t, xy, sog.astype(np.float32), cog, heading,
+                            status.astype(np.int8)), moored, static)
 
 
 def _runs(flag: np.ndarray) -> list[tuple[int, int]]:

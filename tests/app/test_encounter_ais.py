@@ -14,16 +14,15 @@ import numpy as np
 import pytest
 from pyproj import Transformer
 
-from garsa_ompl import build_network
 from garsa_ompl.app.cli import main
 from garsa_ompl.encounter import KN
-from garsa_ompl.io import read_map
 from tests.io import ais_files
+
+from .channel import CHANNEL, lane
 
 pytest.importorskip("pyais", reason="pyais (the 'ais' extra) decodes NMEA")
 
 ROOT = Path(__file__).resolve().parents[2]
-CHANNEL = ROOT / "maps" / "channel.geojson"
 T0 = 1657040400.0  # 2022-07-05 17:00:00 UTC
 OWN, OTHER = 211000010, 211000020
 STATIC = {OWN: {"length": 60.0, "beam": 10.0, "draught": 3.0, "ship_type": 70,
@@ -36,22 +35,15 @@ def _ridge_tracks() -> list[dict]:
     """Two real ships on the channel: OWN from its start to its goal at 6 kn, 12 m to the
     ridge's starboard, OTHER the other way at 5 kn, setting out 5 min later; a fix every
     10 s, as MarineCadastre would have them."""
-    w = read_map([str(CHANNEL)])
-    net = build_network(w)
-    start, goal = w.to_local(np.array([w.default_start, w.default_goal]))
-    pw = next(iter(net.graph.edges(data="pathway")))[2]
-    ridge = pw.xy if np.hypot(*(pw.xy[0] - start)) < np.hypot(*(pw.xy[-1] - start)) else \
-        pw.xy[::-1]
+    w, lane_xy = lane(12.0)
     to_ll = Transformer.from_crs(w.crs, "EPSG:4326", always_xy=True)
     fixes = []
-    for mmsi, line, kn, t0 in ((OWN, ridge, 6.0, T0), (OTHER, ridge[::-1], 5.0, T0 + 300)):
-        d = np.gradient(line, axis=0)
-        n = np.hypot(*d.T)
-        lane = line + 12.0 * np.column_stack([d[:, 1] / n, -d[:, 0] / n])
-        s = np.r_[0.0, np.cumsum(np.hypot(*np.diff(lane, axis=0).T))]
+    back = lane(12.0, towards_goal=False)[1]
+    for mmsi, path, kn, t0 in ((OWN, lane_xy, 6.0, T0), (OTHER, back, 5.0, T0 + 300)):
+        s = np.r_[0.0, np.cumsum(np.hypot(*np.diff(path, axis=0).T))]
         times = np.arange(0.0, s[-1] / (kn * KN), 10.0)
-        x = np.interp(times * kn * KN, s, lane[:, 0])
-        y = np.interp(times * kn * KN, s, lane[:, 1])
+        x = np.interp(times * kn * KN, s, path[:, 0])
+        y = np.interp(times * kn * KN, s, path[:, 1])
         lon, lat = to_ll.transform(x, y)
         for k in range(len(times)):
             j = min(k + 1, len(times) - 1)

@@ -13,12 +13,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from garsa_ompl import build_network
 from garsa_ompl.app.cli import main
-from garsa_ompl.io import read_map
 from tests.oracles import colour_share
 
 from .browser import ARTIFACTS, open_page
+from .channel import lane
 
 ROOT = Path(__file__).resolve().parents[2]
 CHANNEL = ROOT / "maps" / "channel.geojson"
@@ -27,15 +26,8 @@ COLUMNS = ["t_s", "lon", "lat", "heading_deg", "speed_kn"]
 
 def _oncoming(tmp_path: Path) -> Path:
     """A ferry sailing the channel's ridge the other way, 12 m to its own starboard."""
-    w = read_map([str(CHANNEL)])
-    net = build_network(w)
-    _, goal = w.to_local(np.array([w.default_start, w.default_goal]))
-    pw = next(iter(net.graph.edges(data="pathway")))[2]
-    ridge = pw.xy if np.hypot(*(pw.xy[0] - goal)) < np.hypot(*(pw.xy[-1] - goal)) else \
-        pw.xy[::-1]
-    d = np.gradient(ridge, axis=0)
-    n = np.hypot(*d.T)
-    route = (ridge + 12.0 * np.column_stack([d[:, 1] / n, -d[:, 0] / n]))[::20]
+    w, lane_xy = lane(12.0, towards_goal=False)
+    route = lane_xy[::20]
     pts = w.to_map(route)
     head = math.degrees(math.atan2(*(route[1] - route[0])))  # true: atan2(dx, dy)
     doc = {"targets": [{"name": "Ferry", "position": pts[0].tolist(),
