@@ -4,7 +4,8 @@ plan, a length-optimal OMPL RRT* and grid A* between the real ship's own ends, e
 against the real track: lateral offset (m; each path's points, every 10 m, to the real
 track: median, p95, max), least clearance to the shore (m), the least DWC along it against
 the real track's, length against the real track's, and the time at the real ship's median
-speed under way against its real passage time.
+speed under way against its real passage time. Round trips (ends closer than half the
+trip's length: sails, fishing, harbour tours) are listed and left out.
 
     python benchmarks/bench_realism.py                    # every passage
     python benchmarks/bench_realism.py --big              # ships over 100 m only
@@ -40,6 +41,9 @@ from garsa_ompl.polyline import arc_length, resample  # noqa: E402
 from garsa_ompl.ship import ShipProfile  # noqa: E402
 
 KIEL = ROOT.parent / "shared" / "data" / "ais_kiel_fjord"
+#: A trip whose ends are closer than this share of its length is a round trip (a sail, a
+#: fishing trip, a harbour tour), not a passage a planner is asked for.
+ROUND_TRIP = 0.5
 
 
 def held(net, xy: np.ndarray, real: np.ndarray) -> dict:
@@ -78,6 +82,11 @@ def main() -> None:
             print(f"| {tr.name} | {tr.length:g} | - | refused: {exc} | | | | |")
             continue
         real = tr.xy[ends.first:ends.last + 1]
+        net_m = float(np.hypot(*(real[-1] - real[0])))
+        if net_m < ROUND_TRIP * float(arc_length(real)[-1]):
+            print(f"| {tr.name} | {tr.length:g} | - | a round trip ({net_m:.0f} m from where "
+                  f"it set out after {arc_length(real)[-1]:.0f} m): no passage to plan | | | | |")
+            continue
         real_held = held(net, real, real)
         real_time = ends.t_goal - ends.t_start
         request = PlanRequest(ends.start, ends.goal, ship, iterations=1500, seed=1)
