@@ -257,8 +257,7 @@ def in_water(path: np.ndarray, water: Waterway, ship: ShipProfile, reach: float)
     ahead = path[s <= reach]
     if len(ahead) == 0:
         return True
-    clear = water.clearance(ahead[:, 0], ahead[:, 1])
-    return bool(float(np.min(clear)) >= ship.min_clearance)
+    return water.keeps(ahead, ship.min_clearance)
 
 
 def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: float,

@@ -89,6 +89,7 @@ class Predictor:
         self._edges = [(u, v, pw.xy) for u, v, _, pw in edges if len(pw.xy) >= 2]
         #: each pathway's DWC at its points (m): the room a ship beside the ridge has there
         self._widths = [np.asarray(pw.width, float) for _, _, _, pw in edges if len(pw.xy) >= 2]
+        self._lengths = [float(arc_length(xy)[-1]) for _, _, xy in self._edges]
         segs, owner = [], []
         for k, (_, _, xy) in enumerate(self._edges):
             segs.append(shapely.linestrings(np.stack([xy[:-1], xy[1:]], axis=1)))
@@ -139,8 +140,8 @@ class Predictor:
         line = Prediction(t, straight, np.full(len(t), state.heading), False)
         if state.speed < 0.2 or self._tree is None:  # (nearly) still: where it is
             return [line]
-        clear = self.water.clearance(straight[:, 0], straight[:, 1])
-        if np.all(clear >= 0.5 * beam):
+        afloat = self.water.kept(straight, 0.5 * beam)  # an R-tree query, no nearest search
+        if afloat.all():
             return [line]
         out = []
         for path in self._along(state.xy, state.heading, float(run[-1]) + 1.0, beam):
@@ -153,7 +154,7 @@ class Predictor:
             h[:-1] = np.where(moved, h[:-1], state.heading)
             h[-1] = h[-2] if len(h) > 1 else state.heading
             out.append(Prediction(t, xy, h, True))
-        dry = int(np.argmax(clear < 0.5 * beam))  # the first point the line is aground
+        dry = int(np.argmax(~afloat))  # the first point the line is aground
         if out and dry >= WIDE_SHARE * len(t):
             # in wide water a ship need not follow the ridge: its present course too, as far
             # as the water goes (held there), is met safely
@@ -172,7 +173,7 @@ class Predictor:
         k = int(self._tree.nearest(shapely.Point(xy)))
         edge = int(self._owner[k])
         u, v, pxy = self._edges[edge]
-        first = int(np.flatnonzero(self._owner == edge)[0])
+        first = int(np.searchsorted(self._owner, edge))  # owners ascend, edge by edge
         i = k - first  # the segment's index on its pathway
         a, b = pxy[i], pxy[i + 1]
         seg = b - a
@@ -190,14 +191,13 @@ class Predictor:
         # the foot's room: the lesser of its segment's ends (an interpolated DWC can
         # overstate a point's own clearance)
         start_w = [min(float(pw_w[i]), float(pw_w[i + 1])), *rest_w.tolist()]
-        ways: list[tuple[list[np.ndarray], list[float], object, int]] = [
-            (start, start_w, node, edge)]
+        ways: list[tuple[list[np.ndarray], list[float], object, int, float]] = [
+            (start, start_w, node, edge, float(arc_length(np.asarray(start))[-1]))]
         done: list[tuple[list[np.ndarray], list[float]]] = []
         guard = 0
         while ways and guard < 400:
             guard += 1
-            pts, wid, node, edge = ways.pop(0)
-            total = float(arc_length(np.asarray(pts))[-1])
+            pts, wid, node, edge, total = ways.pop(0)
             if total >= distance:
                 done.append((pts, wid))
                 continue
@@ -220,8 +220,10 @@ class Predictor:
             nexts.sort(key=lambda n: n[0])
             room = MAX_BRANCHES - len(done) - len(ways)
             for _turn, j, nxt, nxt_w, far in nexts[:max(1, room)]:
-                ways.append(([*pts, *nxt[1:]], [*wid, *nxt_w[1:].tolist()], far, j))
-        done.extend((p, w) for p, w, _, _ in ways)
+                # the way so far and the next pathway (from the node they share)
+                ways.append(([*pts, *nxt[1:]], [*wid, *nxt_w[1:].tolist()], far, j,
+                             total + self._lengths[j]))
+        done.extend((p, w) for p, w, _, _, _ in ways)
         out = []
         for pts, wid in done[:MAX_BRANCHES]:
             path, width = np.asarray(pts, float), np.asarray(wid, float)

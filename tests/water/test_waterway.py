@@ -7,6 +7,8 @@ import json
 import numpy as np
 import pytest
 import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from shapely.geometry import LineString, Polygon, box, mapping
 
 from garsa_ompl import GeometryError, MapError, ParameterError, Waterway, bundled_map, read_geojson
@@ -160,3 +162,20 @@ def test_another_geographic_datum_is_transformed_not_relabelled(capsys, tmp_path
     assert main(["assess", str(path), "--start", "-122.46,47.28", "--goal", "-122.41,47.30",
                  "--gpx", str(gpx)]) == 0
     assert "(EPSG:4267)" in capsys.readouterr().out
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(st.floats(-50.0, 1050.0), st.floats(-50.0, 250.0)), min_size=1,
+                max_size=40),
+       st.floats(0.1, 120.0))
+def test_kept_is_exactly_clearance_at_least_the_distance(points, distance):
+    """Per point, ``kept`` (an R-tree query) says what the exact clearance says, on a basin
+    with an island, at and off the water, for any distance; ``keeps`` is its all()."""
+    basin = Waterway.from_geometry(
+        shapely.box(0.0, 0.0, 1000.0, 200.0).difference(
+            shapely.Point(500.0, 100.0).buffer(40.0)),
+        "EPSG:32632")
+    xy = np.array(points, float)
+    want = basin.clearance(xy[:, 0], xy[:, 1]) >= distance
+    assert (basin.kept(xy, distance) == want).all()
+    assert basin.keeps(xy, distance) == bool(want.all())
