@@ -125,23 +125,22 @@ def test_every_layout_gives_the_same_replay(replays):
         assert metres.max() <= 1.0, (fmt, metres.max())
 
 
-def test_a_days_passages_as_a_study_on_one_and_two_workers(traffic, tmp_path):
-    pytest.importorskip("distributed", reason="the fleet extra runs studies on Dask")
-    rows = {}
-    for workers in (1, 2):
-        out = tmp_path / f"w{workers}"
-        rc = main(["encounter", str(CHANNEL), "--traffic", str(traffic["marinecadastre"]),
-                   "--own-mmsi", "all", "--dt", "5", "--iterations", "800", "--seed", "1",
-                   "--workers", str(workers), "--out", str(out)])
-        assert rc == 0
-        with open(out / "index.csv") as f:
-            rows[workers] = [{k: v for k, v in r.items() if k != "wall_s"}
-                             for r in csv.DictReader(f)]
-        assert [r["mmsi"] for r in rows[workers]] == [str(OWN), str(OTHER)]
-        for r in rows[workers]:
-            assert r["error"] == "" and r["collisions"] == "0" and r["arrived"] == "True"
-            assert (out / r["trip"] / "summary.json").is_file()
-    assert rows[1] == rows[2]
+def test_a_days_passages_as_a_study(traffic, tmp_path):
+    # in this process; on 2 workers, and with one killed, the rows are the same
+    # (tests/fleet/test_replay.py)
+    out = tmp_path / "day"
+    rc = main(["encounter", str(CHANNEL), "--traffic", str(traffic["marinecadastre"]),
+               "--own-mmsi", "all", "--dt", "5", "--iterations", "800", "--seed", "1",
+               "--workers", "1", "--out", str(out)])
+    assert rc == 0
+    with open(out / "index.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert [r["mmsi"] for r in rows] == [str(OWN), str(OTHER)]
+    for r in rows:
+        assert r["error"] == "" and r["collisions"] == "0" and r["arrived"] == "True"
+        doc = json.loads((out / r["trip"] / "summary.json").read_text())
+        assert doc["real"]["mmsi"] == r["mmsi"] and float(r["passage_s"]) == doc["arrival_s"]
+        assert (out / r["trip"] / "index.html").is_file()
 
 
 def test_a_failed_passage_is_a_row_with_its_reason(traffic, tmp_path):
