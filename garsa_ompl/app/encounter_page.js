@@ -135,8 +135,8 @@
       const p = toScreen(tg.x[k], tg.y[k]);
       ctx.fillStyle = "#111"; ctx.font = "11px sans-serif"; ctx.fillText(tg.name, p[0] + 8, p[1] - 8);
     }
-    for (const tg of data.targets) {  // CPA lines
-      if (!tg.cpa_line) continue;
+    for (const tg of data.targets) {  // CPA lines: of the ships own ship met
+      if (!tg.cpa_line || (tg.situation === "none" && !broken(tg))) continue;
       const c = tg.cpa_line;
       ctx.strokeStyle = broken(tg) ? "#b2182b" : "#333"; ctx.setLineDash([2, 3]); ctx.lineWidth = 1.2;
       line(ctx, [c[0], c[2]], [c[1], c[3]]); ctx.setLineDash([]);

@@ -150,7 +150,8 @@ Not for navigation.</p>{real_text}</header>
 <canvas id="map" tabindex="0" aria-label="map: drag to pan, wheel to zoom, hover a ship">
 </canvas><div id="tip" role="status"></div>
 <p class="note">Cursor: <span id="cursor">-</span>. Own ship blue, targets orange (red
-where a rule was broken); dashed: the CPA lines; rings: the distance own ship keeps.</p>
+where a rule was broken); dashed: the CPA lines of the ships own ship met; rings: the
+distance own ship keeps.</p>
 <h2>Own ship's DWC and least distance to a target (m) against time</h2>
 <canvas id="timeline" aria-label="DWC and distance against time"></canvas>
 </section>
