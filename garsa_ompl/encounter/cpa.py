@@ -32,7 +32,9 @@ def cpa(p1: np.ndarray, v1: np.ndarray, p2: np.ndarray, v2: np.ndarray
     dv = np.asarray(v2, float).reshape(-1, 2) - np.asarray(v1, float).reshape(1, 2)
     dv2 = np.einsum("ij,ij->i", dv, dv)
     with np.errstate(invalid="ignore", divide="ignore"):
-        t = np.where(dv2 > 1e-12, -np.einsum("ij,ij->i", dp, dv) / dv2, 0.0)
+        # any relative motion at all has its closest point (however far in time: a
+        # threshold would call two ships closing at a micrometre a second apart for good)
+        t = np.where(dv2 > 0.0, -np.einsum("ij,ij->i", dp, dv) / dv2, 0.0)
     closest = dp + dv * t[:, None]
     return np.hypot(closest[:, 0], closest[:, 1]), t
 
