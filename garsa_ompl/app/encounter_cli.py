@@ -43,7 +43,7 @@ from ..fleet.replay import (
 from ..fleet.study import StudyMap, probe_scheduler, run_study
 from ..geometric.request import PlanRequest
 from ..io import write_text
-from ..io.ais import AisTraffic, iso, parse_depart, read_ais
+from ..io.ais import AisTraffic, Trip, iso, parse_depart, read_ais
 from ..io.ais_read import is_json
 from ..io.atomic import Outputs, output_folder
 from ..io.fleet import csv_cell
@@ -162,7 +162,7 @@ def _run(args: argparse.Namespace, ship: ShipProfile, xi: float, request: PlanRe
     return _finish(args, stages, waterway, net, rp.result, rp.ship, xi, rp.settings, rp)
 
 
-def _own_ship(args: argparse.Namespace, trip: Any, ship: ShipProfile) -> ShipProfile:
+def _own_ship(args: argparse.Namespace, trip: Trip, ship: ShipProfile) -> ShipProfile:
     """Own ship as the real ship, but for the ship options given."""
     return own_ship(trip, ship, length=args.length if given(args, "length") else None,
                     beam=args.beam if given(args, "beam") else None,

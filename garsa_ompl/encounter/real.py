@@ -92,8 +92,6 @@ def held_against(result: Encounter, real: Track, ends: PassageEnds, waterway: Wa
         times = np.append(times, t_end)
     xy = np.column_stack([np.interp(times, real.t, real.xy[:, 0]),
                           np.interp(times, real.t, real.xy[:, 1])])
-    seg = xy[1:] - xy[:-1]
-    moving = np.hypot(seg[:, 0], seg[:, 1]) > 1e-6
     head = np.interp(times, real.t, np.unwrap(_headings(real)))
     real_hulls = hulls(xy[:, 0], xy[:, 1], head, length, beam)
     least = _least_hull(real_hulls, times, list(result.targets))
@@ -103,7 +101,7 @@ def held_against(result: Encounter, real: Track, ends: PassageEnds, waterway: Wa
     off = shapely.distance(shapely.points(own[:, :2]), line) if len(own) else np.zeros(0)
     real_clear = waterway.clearance(xy[:, 0], xy[:, 1])
     own_clear = waterway.clearance(own[:, 0], own[:, 1]) if len(own) else np.zeros(1)
-    path = float(np.hypot(seg[moving, 0], seg[moving, 1]).sum())
+    path = float(arc_length(xy)[-1])
     return {
         "mmsi": real.name,
         "departed_along_track_m": round(ends.lead_in_m, 1),

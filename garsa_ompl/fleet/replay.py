@@ -75,7 +75,8 @@ def own_trip(traffic: AisTraffic, mmsi: int | str, depart: float | None) -> Trip
         return named[0]
     moving = [tr for tr in trips if tr.underway[0] >= 0] or trips
     if depart is None:
-        long = [tr for tr in moving if tr in traffic.passages(PASSAGE_M)]
+        passages = {tr.name for tr in traffic.passages(PASSAGE_M)}
+        long = [tr for tr in moving if tr.name in passages]
         return (long or moving)[0]
     for tr in moving:
         a, b = tr.underway

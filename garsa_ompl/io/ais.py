@@ -36,7 +36,7 @@ from ..encounter.targets import KN, Target, Track
 from ..errors import ParameterError
 from ..polyline import arc_length
 from ..water.waterway import WGS84, Waterway, to_lonlat
-from .ais_read import AisLog, AisStatic, AisTrack, read_log
+from .ais_read import AisLog, AisStatic, AisTrack, parse_time, read_log
 from .traffic import local_heading
 
 #: Fastest a ship is believed (kn): a fix implying more is a jump.
@@ -223,8 +223,8 @@ def clean(log: AisLog, waterway: Waterway) -> AisTraffic:
     for mmsi in list(log.tracks):  # each ship's raw fixes go once its trips are made
         raw = log.tracks.pop(mmsi)
         static = log.static.get(mmsi, AisStatic())
-        if mmsi not in log.static:
-            counts["no static data"] += 0 if log.format == "folder" else 1
+        if mmsi not in log.static and log.format != "folder":  # the folder's reader counts
+            counts["no static data"] += 1  # the ships without a static file itself
         xy = np.column_stack(to_local.transform(raw.lon, raw.lat))
         keep = _deduplicate(raw.t, counts) & np.all(np.isfinite(xy), axis=1)
         keep = _without_jumps(raw.t, xy, keep, counts)
@@ -301,8 +301,6 @@ def _runs(flag: np.ndarray) -> list[tuple[int, int]]:
 
 def parse_depart(text: str) -> float:
     """``--depart`` (ISO 8601, UTC where it names no zone) as unix seconds."""
-    from .ais_read import parse_time
-
     return parse_time(text, "--depart")
 
 

@@ -20,6 +20,8 @@ from garsa_ompl.errors import MapError, ParameterError
 from garsa_ompl.fleet import StudyMap, make_tasks, run_study
 from garsa_ompl.io.fleet import ACCESS_COLUMNS, read_fleet, read_places
 
+from .killed import run_killing_a_worker
+
 HARBOUR = str(bundled_map())
 #: Places of the bundled harbour (EPSG:32632): docks, river ends, and one on land.
 PLACES = {"dock 1": (562200.0, 5930700.0), "dock 4": (564200.0, 5930950.0),
@@ -194,23 +196,9 @@ def test_a_local_cluster_of_two_workers_gives_the_serial_table(tasks, serial):
 
 @pytest.mark.slow
 def test_a_worker_killed_mid_study_costs_nothing(tasks, serial):
-    from garsa_ompl.fleet.study import run_on_client
-
     many = [t.__class__(k, t.map, t.ship_class, t.places, t.xi, t.max_routes)
             for k, t in enumerate(list(tasks) * 2)]  # six tasks on two workers
-    killed = []
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster, \
-            distributed.Client(cluster, set_as_default=False) as client:
-        pids = list(client.run(os.getpid).values())
-
-        def progress(done: int, total: int) -> None:
-            if not killed:  # one task is in: the other worker is busy with another
-                os.kill(pids[1], signal.SIGKILL)
-                killed.append(pids[1])
-
-        results = run_on_client(client, many, progress)
-    assert killed
+    results = run_killing_a_worker(many)
     assert _rows(results) == _rows(serial) * 2
 
 

@@ -4,9 +4,6 @@ and a day's study that loses no row when a worker is killed."""
 
 from __future__ import annotations
 
-import os
-import signal
-
 import numpy as np
 import pytest
 import shapely
@@ -19,6 +16,8 @@ from garsa_ompl.fleet.replay import own_ship, replay_safe_distance
 from garsa_ompl.io.ais import Trip
 from garsa_ompl.io.ais_read import AisStatic
 from garsa_ompl.water.waterway import Waterway
+
+from .killed import run_killing_a_worker
 
 #: 1000 x 200 m of water: a point's clearance is its distance to the nearest side.
 BASIN = Waterway.from_geometry(shapely.box(0.0, 0.0, 1000.0, 200.0), "EPSG:32632")
@@ -75,10 +74,10 @@ def test_own_ship_takes_the_real_ships_size_and_speed_unless_given():
 
 @pytest.mark.slow
 def test_a_worker_killed_mid_study_loses_no_row(tmp_path):
-    distributed = pytest.importorskip("distributed", reason="the fleet extra runs on Dask")
+    pytest.importorskip("distributed", reason="the fleet extra runs on Dask")
     pytest.importorskip("pyais", reason="the tests' AIS files are written with pyais")
     from garsa_ompl.fleet.replay import ReplayTask, run_replay_task
-    from garsa_ompl.fleet.study import StudyMap, run_on_client
+    from garsa_ompl.fleet.study import StudyMap
     from tests.app.channel import CHANNEL
     from tests.app.test_encounter_ais import STATIC, _ridge_tracks
     from tests.io import ais_files
@@ -90,19 +89,7 @@ def test_a_worker_killed_mid_study_loses_no_row(tmp_path):
                         "ruckig", settings, (("iterations", 800), ("seed", 1), ("xi", 30.0)))
              for k, trip in enumerate(["211000010", "211000020"] * 2)]
     serial = [run_replay_task(t).row for t in tasks[:2]]
-    killed: list[int] = []
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster, \
-            distributed.Client(cluster, set_as_default=False) as client:
-        pids = list(client.run(os.getpid).values())
-
-        def progress(done: int, total: int) -> None:
-            if not killed:  # one task is in: the other worker is busy with another
-                os.kill(pids[1], signal.SIGKILL)
-                killed.append(pids[1])
-
-        results = run_on_client(client, tasks, progress, run_replay_task, 1 << 30)
-    assert killed
+    results = run_killing_a_worker(tasks, run_replay_task, 1 << 30)
 
     def rows(rs):
         return [{k: v for k, v in r.items() if k != "wall_s"} for r in rs]
