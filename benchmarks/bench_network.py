@@ -7,6 +7,10 @@ sampling at ds, graph). Reports medians over ``--repeat`` runs.
 
     python benchmarks/bench_network.py                 # 1e3 ... 1e5 segments + Chesapeake
     python benchmarks/bench_network.py --sizes 1e3,1e4,1e5,1e6 --repeat 3
+    python benchmarks/bench_network.py --stages          # and what each stage costs
+
+``--stages`` times every stage of the build (the functions the build calls, wrapped with a
+clock) in the runs after the side-by-side ones, and prints each stage's cost per segment.
 """
 
 from __future__ import annotations
@@ -50,7 +54,75 @@ def synthetic_harbour(n_segments: int):
     return water
 
 
-def _run_case(case: str, repeat: int) -> dict:
+#: the build's stages, in the order data flows: (name, module, attribute); a stage's time
+#: excludes the stages timed inside it
+STAGES = (
+    ("simplify", "garsa_ompl.water.waterway", "Waterway.simplification"),
+    ("grid boundary", "garsa_ompl.width.medial_axis", "_grid_boundary"),
+    ("voronoi", "garsa_ompl.width.medial_axis", "_construct"),
+    ("read diagram", "garsa_ompl.width.medial_axis", "_read_diagram"),
+    ("primary edges", "garsa_ompl.width.medial_axis", "_primary_edges"),
+    ("in water", "garsa_ompl.width.medial_axis", "_in_water"),
+    ("edge geometry", "garsa_ompl.width.medial_axis", "_edge_geometry"),
+    ("axis", "garsa_ompl.network.graph", "medial_axis"),
+    ("prune", "garsa_ompl.network.graph", "prune"),
+    ("sample", "garsa_ompl.width.medial_axis", "MedialAxis.sample"),
+    ("graph", "garsa_ompl.network.graph", "_pathway_graph"),
+    ("whole build", "garsa_ompl.network.graph", "build_network"),
+)
+
+
+def _stage_times(ww, repeat: int) -> dict[str, float]:
+    """Median seconds of every stage over ``repeat`` builds (self time: nested stages
+    subtracted), by wrapping each stage's function with a clock."""
+    import functools
+    import importlib
+
+    from garsa_ompl.network import graph
+
+    runs: list[dict[str, float]] = []
+    own: dict[str, float] = {}
+    stack: list[float] = []
+
+    def clocked(name, fn):
+        @functools.wraps(fn)
+        def run(*a, **k):
+            stack.append(0.0)
+            t0 = time.perf_counter()
+            try:
+                return fn(*a, **k)
+            finally:
+                dt = time.perf_counter() - t0
+                inner = stack.pop()
+                own[name] = own.get(name, 0.0) + dt - inner
+                if stack:
+                    stack[-1] += dt
+        return run
+
+    undo = []
+    for name, mod, attr in STAGES:
+        owner = importlib.import_module(mod)
+        if "." in attr:
+            cls, attr = attr.split(".")
+            owner = getattr(owner, cls)
+        fn = getattr(owner, attr, None)
+        if fn is None:  # an older build without this stage: its time is in its caller's
+            continue
+        undo.append((owner, attr, fn))
+        setattr(owner, attr, clocked(name, fn))
+    try:
+        for _ in range(repeat):
+            own.clear()
+            graph.build_network(ww)
+            runs.append(dict(own))
+    finally:
+        for owner, attr, fn in undo:
+            setattr(owner, attr, fn)
+    return {name: statistics.median(r[name] for r in runs) for name, _, _ in STAGES
+            if name in runs[0]}
+
+
+def _run_case(case: str, repeat: int, stages: bool = False) -> dict:
     import numpy as np
     import pyvoronoi
 
@@ -79,26 +151,32 @@ def _run_case(case: str, repeat: int) -> dict:
         net = build_network(ww)
         full.append(time.perf_counter() - t0)
     rss_kib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    return {"case": case, "segments": len(ints), "voronoi_s": statistics.median(bare),
-            "build_s": statistics.median(full), "ratio": statistics.median(full) /
-            statistics.median(bare), "peak_rss_mib": rss_kib / 1024,
-            "junctions": net.count("junction"), "pathways": net.graph.number_of_edges()}
+    row = {"case": case, "segments": len(ints), "voronoi_s": statistics.median(bare),
+           "build_s": statistics.median(full), "ratio": statistics.median(full) /
+           statistics.median(bare), "peak_rss_mib": rss_kib / 1024,
+           "junctions": net.count("junction"), "pathways": net.graph.number_of_edges()}
+    if stages:
+        row["stages_s"] = _stage_times(ww, repeat)
+    return row
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", default="1e3,1e4,1e5")
     ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--stages", action="store_true",
+                    help="also time every stage of the build (us per segment)")
     ap.add_argument("--case", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.case:
-        print(json.dumps(_run_case(args.case, args.repeat)))
+        print(json.dumps(_run_case(args.case, args.repeat, args.stages)))
         return
     cases = args.sizes.split(",") + (["chesapeake"] if CHESAPEAKE.is_file() else [])
     rows = []
     for case in cases:
         reps = args.repeat if float(case if case != "chesapeake" else 1) < 5e5 else 1
-        out = subprocess.run([sys.executable, __file__, "--case", case, "--repeat", str(reps)],
+        out = subprocess.run([sys.executable, __file__, "--case", case, "--repeat", str(reps)]
+                             + (["--stages"] if args.stages else []),
                              capture_output=True, text=True, check=True)
         rows.append(json.loads(out.stdout.strip().splitlines()[-1]))
         print(rows[-1], flush=True)
@@ -110,14 +188,24 @@ def main() -> None:
     for r in rows:
         print(f"| {r['case']} | {r['segments']} | {r['voronoi_s']:.3f} | {r['build_s']:.3f} | "
               f"{r['ratio']:.2f} | {r['peak_rss_mib']:.0f} | {r['junctions']} |")
+    if args.stages:
+        print("\nstage costs, us per segment (self time, medians of the runs after those above)")
+        print("| stage | " + " | ".join(r["case"] for r in rows) + " |")
+        print("|---|" + "---:|" * len(rows))
+        for name, _, _ in STAGES:
+            print(f"| {name} | " + " | ".join(
+                f"{1e6 * r['stages_s'][name] / r['segments']:.2f}" if name in r["stages_s"]
+                else "-" for r in rows) + " |")
     syn = [r for r in rows if r["case"] != "chesapeake"]
     if len(syn) >= 2:
         a, b = syn[0], syn[-1]
         ratio_n = b["segments"] / a["segments"]
         k = math.log(b["build_s"] / a["build_s"]) / math.log(ratio_n)
         nlogn = math.log(ratio_n * math.log(b["segments"]) / math.log(a["segments"]))
-        print(f"\ngrowth exponent of the whole build, {a['segments']} -> {b['segments']} "
-              f"segments: {k:.2f} (n log n over that range: {nlogn / math.log(ratio_n):.2f})")
+        kv = math.log(b["voronoi_s"] / a["voronoi_s"]) / math.log(ratio_n)
+        print(f"\ngrowth exponent, {a['segments']} -> {b['segments']} segments: whole build "
+              f"{k:.2f}, bare Voronoi {kv:.2f} (n log n over that range: "
+              f"{nlogn / math.log(ratio_n):.2f})")
 
 
 if __name__ == "__main__":

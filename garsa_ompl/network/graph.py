@@ -231,10 +231,10 @@ def build_network(
         raise ResourceError(
             f"ds = {ds:g} m would sample the ridge about {est:.2g} times (limit "
             f"{MAX_RIDGE_SAMPLES:.2g}); raise --ds")
-    water = waterway.simplified(tolerance)
+    simple = waterway.simplification(tolerance)
     # Widths are measured in the simplified water and lowered by its measured deviation: at
     # most the original's clearance, and at least it less twice the deviation (<= tolerance).
-    deviation = simplification_deviation(waterway.water, water)
+    water, deviation = simple.water, simple.deviation
     if 2.0 * deviation > tolerance + 0.01:
         # a topology repair moved the boundary further: clip to the original water instead
         # (clearances in water inside the original are lower bounds with no shift)
@@ -264,25 +264,6 @@ def separation_zones(waterway: Waterway) -> Any:
     """The waterway's traffic separation zones as one geometry (local m), or None."""
     zones = [a.geometry for a in waterway.traffic if a.kind == ZONE]
     return shapely.union_all(zones) if zones else None
-
-
-def simplification_deviation(original: Any, simplified: Any) -> float:
-    """Largest distance (m) from a vertex of ``original``'s boundary to ``simplified``'s
-    boundary (0 when they are the same geometry); an R-tree of the simplified segments."""
-    if original is simplified:
-        return 0.0
-    pts = shapely.get_coordinates(original.boundary)
-    ring = shapely.get_coordinates(shapely.get_rings(shapely.get_parts(simplified)))
-    lines = shapely.get_parts(shapely.line_merge(simplified.boundary))
-    segs = []
-    for line in lines:
-        c = shapely.get_coordinates(line)
-        segs.append(np.stack([c[:-1], c[1:]], axis=1))
-    if not segs or len(ring) == 0:
-        return 0.0
-    tree = shapely.STRtree(shapely.linestrings(np.concatenate(segs)))
-    _, dist = tree.query_nearest(shapely.points(pts), return_distance=True, all_matches=False)
-    return float(dist.max()) if len(dist) else 0.0
 
 
 def _chains(uv: np.ndarray, nv: int) -> tuple[np.ndarray, np.ndarray]:

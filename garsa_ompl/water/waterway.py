@@ -11,7 +11,7 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
-from typing import Any, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
 
 import numpy as np
 import shapely
@@ -24,6 +24,9 @@ from ..errors import GeometryError, MapError, ParameterError, PointError
 from ..polyline import arc_length, resample
 from .structures import Lock, Overhead
 from .traffic import TrafficArea, TrafficRules
+
+if TYPE_CHECKING:
+    from .simplify import Simplified
 
 WGS84 = CRS.from_epsg(4326)
 
@@ -429,22 +432,20 @@ class Waterway:
 
     def simplified(self, tolerance: float = DEFAULT_TOLERANCE_M) -> Polygon | MultiPolygon:
         """The water with its boundary simplified for widths within ``tolerance`` (m) of the
-        truth: Douglas-Peucker (topology kept) at ``SIMPLIFY_SHARE * tolerance``, so that the
-        boundary moves at most about half the tolerance either way, and a width measured in it
-        and lowered by that deviation (see ``build_network``) errs by at most ``tolerance``,
-        low."""
+        truth (see :meth:`simplification`)."""
+        return self.simplification(tolerance).water
+
+    def simplification(self, tolerance: float = DEFAULT_TOLERANCE_M) -> Simplified:
+        """The water simplified for widths within ``tolerance`` (m) of the truth, with the
+        boundary's measured deviation (m): Douglas-Peucker at ``SIMPLIFY_SHARE * tolerance``
+        (:func:`garsa_ompl.water.simplify.simplify`), so that the boundary moves at most about
+        half the tolerance either way, and a width measured in it and lowered by the deviation
+        (see ``build_network``) errs by at most ``tolerance``, low."""
+        from .simplify import simplify
+
         if not (tolerance >= 0.0 and math.isfinite(tolerance)):
             raise ParameterError(f"tolerance must be >= 0 m, got {tolerance}")
-        if tolerance == 0.0:
-            return self.water
-        tolerance = SIMPLIFY_SHARE * tolerance
-        # Plain Douglas-Peucker is fast; keep it when it leaves a valid polygon with the same
-        # parts and islands, else use the (slower) topology-preserving variant.
-        fast = shapely.simplify(self.water, tolerance, preserve_topology=False)
-        if fast.is_valid and ring_count(fast) == ring_count(self.water) and not fast.is_empty:
-            return polygonal_part(fast)
-        simple = shapely.simplify(self.water, tolerance, preserve_topology=True)
-        return polygonal_part(simple if simple.is_valid else shapely.make_valid(simple))
+        return simplify(self.water, SIMPLIFY_SHARE * tolerance)
 
     def features(self, tolerance: float = DEFAULT_TOLERANCE_M) -> BoundaryFeatures:
         """Decompose the (simplified) boundary into line and point features (local m)."""

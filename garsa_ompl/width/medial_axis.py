@@ -340,12 +340,18 @@ class _Edges:
         return _Edges(*(getattr(self, f.name)[i] for f in fields(self)))
 
 
-def _primary_edges(bnd: _GridBoundary) -> _Edges:
-    segs, key = bnd.segs, bnd.key
+def _construct(segs: np.ndarray) -> pyvoronoi.Pyvoronoi:
+    """Boost's segment Voronoi diagram of integer segments ``segs`` (n, 2, 2)."""
     pv = pyvoronoi.Pyvoronoi(1)
     for seg in segs.tolist():
         pv.AddSegment(seg)
     pv.Construct()
+    return pv
+
+
+def _primary_edges(bnd: _GridBoundary) -> _Edges:
+    segs, key = bnd.segs, bnd.key
+    pv = _construct(segs)
     vxy, site, cat, start, end, cell = _read_diagram(pv)
     del pv
     # Sites of both cells of every half-edge 2k (its twin is 2k + 1).
