@@ -11,12 +11,18 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import platform
 import statistics
 import time
 
 import numpy as np
-from ompl import base as ob
+
+# measure the kernels a user's runs have after the first one: on a fresh clone the first run
+# builds the ahead-of-time module in the background (on the other core) and uses the JIT
+os.environ.setdefault("GARSA_OMPL_AOT_WAIT", "1")
+
+from ompl import base as ob  # noqa: E402
 from ompl import geometric as og
 from ompl import util as ou
 

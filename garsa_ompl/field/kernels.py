@@ -165,6 +165,20 @@ def integrand_step(table: Any, x: float, y: float, run: float,
     return ((fa + (fb - fa) * tx) * (1.0 - ty) + (fc + (fd - fc) * tx) * ty) * run, run
 
 
+def free_at(table: Any, x: float, y: float) -> float:
+    """How far (m) from (x, y) m the integrand of an ``integrand_table`` is ``base`` all
+    round: the bilinear ``zone`` less its slack (-inf off the grid)."""
+    k, tx, ty = locate(table, x, y)
+    if k < 0:
+        return -math.inf
+    row = 2 * int(table[0])
+    za = table[k + 1]
+    zb = table[k + 3]
+    zc = table[k + row + 1]
+    zd = table[k + row + 3]
+    return (za + (zb - za) * tx) * (1.0 - ty) + (zc + (zd - zc) * tx) * ty - table[P3]
+
+
 def integrate_straight(table: Any, x1: float, y1: float, x2: float, y2: float) -> float:
     """Integral along the segment (x1, y1)-(x2, y2) m of the integrand in ``table``.
 
@@ -191,6 +205,23 @@ def integrate_straight(table: Any, x1: float, y1: float, x2: float, y2: float) -
     return total
 
 
+def on_segment(turn: int, length: float, xs: float, ys: float, cs: float, ss: float,
+               phs: float, rho: float, a: float) -> tuple[float, float]:
+    """:func:`~garsa_ompl.field.curves.point_on`'s position, the same numbers, with the
+    segment's start heading's cosine ``cs`` and sine ``ss`` given (a walk computes them once
+    per segment, not once per step)."""
+    if turn == 9:
+        return xs, ys
+    v = a / rho if length >= 0.0 else -a / rho
+    if turn == 0:
+        return xs + v * rho * cs, ys + v * rho * ss
+    if turn == 1:
+        phi = phs + v
+        return xs + rho * (math.sin(phi) - ss), ys + rho * (cs - math.cos(phi))
+    phi = phs - v
+    return xs + rho * (ss - math.sin(phi)), ys + rho * (math.cos(phi) - cs)
+
+
 def trace_curve(table: Any, kind: int, rho: float, x1: float, y1: float, yaw1: float,
                 x2: float, y2: float, yaw2: float) -> float:
     """The fraction (of its length) of the curve of ``kind`` (``curves.DUBINS`` or
@@ -206,6 +237,8 @@ def trace_curve(table: Any, kind: int, rho: float, x1: float, y1: float, yaw1: f
     k = 0
     turn, seg = segment(word, l0, l1, l2, l3, l4, 0)
     xs, ys, phs = x1, y1, yaw1
+    cs = math.cos(phs)
+    ss = math.sin(phs)
     s0 = 0.0
     s1 = abs(seg) * rho
     s = 0.0
@@ -220,28 +253,38 @@ def trace_curve(table: Any, kind: int, rho: float, x1: float, y1: float, yaw1: f
         s += trace_step(table, m)
         if s >= length:
             return 1.0 if end_ok else last / length
-        while s > s1 and k < 4:
-            xs, ys, phs = point_on(turn, seg, xs, ys, phs, rho, s1 - s0)
-            k += 1
-            turn, seg = segment(word, l0, l1, l2, l3, l4, k)
-            s0 = s1
-            s1 = s0 + abs(seg) * rho
-        x, y, _ = point_on(turn, seg, xs, ys, phs, rho, s - s0)
+        if s > s1 and k < 4:
+            while s > s1 and k < 4:
+                xs, ys, phs = point_on(turn, seg, xs, ys, phs, rho, s1 - s0)
+                k += 1
+                turn, seg = segment(word, l0, l1, l2, l3, l4, k)
+                s0 = s1
+                s1 = s0 + abs(seg) * rho
+            cs = math.cos(phs)
+            ss = math.sin(phs)
+        x, y = on_segment(turn, seg, xs, ys, cs, ss, phs, rho, s - s0)
 
 
 def integrate_curve(table: Any, kind: int, rho: float, x1: float, y1: float, yaw1: float,
                     x2: float, y2: float, yaw2: float) -> float:
     """Integral along the curve of ``kind`` from pose 1 to pose 2 of the integrand in
     ``table``: :func:`integrate_straight`'s midpoint rule and jumps, along the arc, walked
-    segment by segment as in :func:`trace_curve`."""
+    segment by segment as in :func:`trace_curve`. A point at arc length ``s`` lies within
+    ``s`` of the start and ``length - s`` of the goal, so where the free distances at the two
+    ends add up to the length, the whole curve is free: its cost is ``base`` times its
+    length, without a walk."""
     word, l0, l1, l2, l3, l4 = curve_word(kind, x1, y1, yaw1, x2, y2, yaw2, rho)
     length = word_length(l0, l1, l2, l3, l4) * rho
     if length == 0.0:
         return 0.0
+    if free_at(table, x1, y1) + free_at(table, x2, y2) >= length:
+        return table[P0] * length
     step = table[P2]
     k = 0
     turn, seg = segment(word, l0, l1, l2, l3, l4, 0)
     xs, ys, phs = x1, y1, yaw1
+    cs = math.cos(phs)
+    ss = math.sin(phs)
     s0 = 0.0
     s1 = abs(seg) * rho
     total = 0.0
@@ -249,13 +292,16 @@ def integrate_curve(table: Any, kind: int, rho: float, x1: float, y1: float, yaw
     while s < length:
         run = step if step < length - s else length - s
         mid = s + 0.5 * run
-        while mid > s1 and k < 4:
-            xs, ys, phs = point_on(turn, seg, xs, ys, phs, rho, s1 - s0)
-            k += 1
-            turn, seg = segment(word, l0, l1, l2, l3, l4, k)
-            s0 = s1
-            s1 = s0 + abs(seg) * rho
-        x, y, _ = point_on(turn, seg, xs, ys, phs, rho, mid - s0)
+        if mid > s1 and k < 4:
+            while mid > s1 and k < 4:
+                xs, ys, phs = point_on(turn, seg, xs, ys, phs, rho, s1 - s0)
+                k += 1
+                turn, seg = segment(word, l0, l1, l2, l3, l4, k)
+                s0 = s1
+                s1 = s0 + abs(seg) * rho
+            cs = math.cos(phs)
+            ss = math.sin(phs)
+        x, y = on_segment(turn, seg, xs, ys, cs, ss, phs, rho, mid - s0)
         cost, run = integrand_step(table, x, y, run, length - s)
         total += cost
         s += run
@@ -272,6 +318,8 @@ SIGNATURES = {
     "trace_fraction": "f8(f8[::1], f8, f8, f8, f8)",
     "trace_straight": "b1(f8[::1], f8, f8, f8, f8)",
     "integrand_step": "UniTuple(f8, 2)(f8[::1], f8, f8, f8, f8)",
+    "free_at": "f8(f8[::1], f8, f8)",
+    "on_segment": "UniTuple(f8, 2)(i8, f8, f8, f8, f8, f8, f8, f8, f8)",
     "integrate_straight": "f8(f8[::1], f8, f8, f8, f8)",
     "trace_curve": "f8(f8[::1], i8, f8, f8, f8, f8, f8, f8, f8)",
     "integrate_curve": "f8(f8[::1], i8, f8, f8, f8, f8, f8, f8, f8)",

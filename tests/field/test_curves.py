@@ -300,3 +300,34 @@ def test_garsa_runs_get_a_best_cost_in_an_ompl_benchmark(harbour_net, harbour_po
 def harbour_points(harbour):
     s, g = harbour.to_local(np.array([harbour.default_start, harbour.default_goal]))
     return tuple(s), tuple(g)
+
+
+@pytest.mark.parametrize("kind", [curves.DUBINS, curves.REEDS_SHEPP])
+def test_a_curve_in_the_free_zone_costs_its_length_without_a_walk(harbour_field, kind):
+    """Where the free distances at a curve's two ends add up to its length, every point of
+    it is free (within arc length s of the start or length - s of the goal): the integral is
+    the length weight times the length, which a dense sum along the curve confirms."""
+    field = harbour_field
+    space = bounded(SPACES[kind](20.0), field)
+    setup = PlanningSetup(space, field, 11.0, unit=1.0)
+    obj = DynamicWidthObjective(setup.si, field, xi=15.0)
+    itable = obj._table
+    free_at = kernels.fast.free_at
+    rng = np.random.default_rng(10 + kind)
+    x0, y0, x1, y1 = field.bounds
+    skipped = 0
+    for _ in range(3000):
+        p = (*rng.uniform([x0, y0], [x1, y1]), rng.uniform(-math.pi, math.pi))
+        q = (p[0] + rng.normal(0, 40), p[1] + rng.normal(0, 40), rng.uniform(-math.pi, math.pi))
+        length = curves.curve_length(kind, *p, *q, 20.0)
+        if not (free_at(itable, p[0], p[1]) + free_at(itable, q[0], q[1]) >= length > 0):
+            continue
+        skipped += 1
+        total = kernels.fast.integrate_curve(itable, kind, 20.0, *p, *q)
+        assert total == pytest.approx(obj.length_weight * length, rel=1e-12)
+        n = max(2, int(length / 0.5))
+        pose = kernels.fast.curve_pose
+        mids = np.array([pose(kind, *p, *q, 20.0, (i + 0.5) / n)[:2] for i in range(n)])
+        assert np.all(obj.integrand_many(mids) == pytest.approx(obj.length_weight, abs=1e-12))
+    assert skipped > 30
+    del obj, setup, space
