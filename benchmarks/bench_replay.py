@@ -22,7 +22,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from garsa_ompl.fleet.replay import ReplayTask, run_replay_task  # noqa: E402
+from garsa_ompl.fleet.replay import ReplayTask, replay_cost, run_replay_task  # noqa: E402
 from garsa_ompl.fleet.study import StudyMap, run_study  # noqa: E402
 from garsa_ompl.io import read_map  # noqa: E402
 from garsa_ompl.io.ais import read_ais  # noqa: E402
@@ -44,7 +44,8 @@ def tasks_of(args: argparse.Namespace) -> list[ReplayTask]:
                 ("safe_distance", None))
     plan = (("iterations", 1500), ("seed", 1))
     return [ReplayTask(k, StudyMap((str(water),)), str(KIEL / "tracks"), tr.name,
-                       ShipProfile(), args.follower, settings, plan)
+                       ShipProfile(), args.follower, settings, plan,
+                       cost=replay_cost(traffic, tr))
             for k, tr in enumerate(trips)]
 
 
@@ -89,7 +90,8 @@ def main() -> None:
               f"{max(r['time_ratio'] for r in done):.2f}")
     for w in [int(x) for x in args.workers.split(",") if x]:
         t0 = time.perf_counter()
-        out = run_study(tasks, workers=w, fn=run_replay_task, need_bytes=1 << 30)
+        out = run_study(tasks, workers=w, fn=run_replay_task, need_bytes=1 << 30,
+                        priority=lambda task: task.cost)
         wall = time.perf_counter() - t0
         same = [{k: v for k, v in o.row.items() if k != "wall_s"} for o in out] == [
             {k: v for k, v in r.items() if k not in ("wall_s", "time_ratio", "peak_rss_kb")}

@@ -37,6 +37,7 @@ from ..fleet.replay import (
     own_ship,
     own_trip,
     replay,
+    replay_cost,
     replay_safe_distance,
     run_replay_task,
 )
@@ -276,12 +277,14 @@ def _study(args: argparse.Namespace, stages: Stages, waterway: Waterway, net: Ro
                         tuple(sorted(_replay_options(request).items())),
                         length=args.length if given(args, "length") else None,
                         beam=args.beam if given(args, "beam") else None,
-                        speed_kn=args.speed, depart=depart)
+                        speed_kn=args.speed, depart=depart,
+                        cost=replay_cost(traffic, tr, depart))
              for k, tr in enumerate(passages)]
     workers = (default_workers() if args.workers is None else args.workers)
     with stages("encounter"):
         outcomes = run_study(tasks, workers=workers, scheduler=args.scheduler,
-                             fn=run_replay_task, need_bytes=1 << 30)
+                             fn=run_replay_task, need_bytes=1 << 30,
+                             priority=lambda task: task.cost)
     with stages("export"):
         args.out.mkdir(exist_ok=True)
         for task, oc in zip(tasks, outcomes, strict=True):

@@ -151,6 +151,21 @@ class ReplayTask:
     beam: float | None = None
     speed_kn: float | None = None
     depart: float | None = None
+    #: the passage's expected cost (:func:`replay_cost`): a study starts the costliest first
+    cost: float = 0.0
+
+
+def replay_cost(traffic: AisTraffic, trip: Trip, depart: float | None = None) -> float:
+    """A passage's expected cost (ship-seconds): its duration (s, from ``depart`` where that
+    is later than its first fix) times the ships on the scene with it (itself and every other
+    trip whose recorded span overlaps its own); the encounter loop's steps each predict and
+    judge the ships on the scene."""
+    t0, t1 = float(trip.t[0]), float(trip.t[-1])
+    if depart is not None:
+        t0 = min(max(t0, float(depart)), t1)
+    others = sum(1 for tr in traffic.trips if tr is not trip
+                 and float(tr.t[0]) <= t1 and float(tr.t[-1]) >= t0)
+    return (t1 - t0) * (1 + others)
 
 
 @dataclass

@@ -163,14 +163,17 @@ Progress = Callable[[int, int], None]
 
 def run_study(tasks: Sequence[Any], workers: int = 1, scheduler: str | None = None,
               progress: Progress | None = None, fn: Callable[[Any], Any] = run_task,
-              need_bytes: int | None = None) -> list[Any]:
+              need_bytes: int | None = None,
+              priority: Callable[[Any], float] | None = None) -> list[Any]:
     """Run the tasks: in this process (``workers`` 1, no ``scheduler``), on an embedded Dask
     ``LocalCluster`` of ``workers`` processes, or as a client of the Dask scheduler at
     ``scheduler`` ("tcp://host:port"); results in task order; ``progress(done, total)`` is
     called as tasks finish. A worker lost mid-study costs its running tasks a rerun. ``fn``
     runs one task (default a fleet :class:`Task`; any picklable function of a task with an
     ``index`` whose result has the same ``index``), ``need_bytes`` is a task's memory
-    (default the fleet task's estimate from its charts)."""
+    (default the fleet task's estimate from its charts). ``priority`` (a task's expected cost,
+    any unit) starts the costliest tasks first on a cluster, so that a long one does not run
+    alone at the end while the other workers idle."""
     if not (isinstance(workers, int) and workers >= 1):
         raise ParameterError(f"workers must be a positive integer, got {workers!r}")
     total = len(tasks)
@@ -190,7 +193,7 @@ def run_study(tasks: Sequence[Any], workers: int = 1, scheduler: str | None = No
             raise ParameterError(f"--scheduler {scheduler}: no Dask scheduler answers there "
                                  f"({exc.__class__.__name__})") from None
         with client:
-            return run_on_client(client, tasks, progress, fn, need_bytes)
+            return run_on_client(client, tasks, progress, fn, need_bytes, priority)
     limit = _worker_memory(workers)
     need = need_bytes if need_bytes is not None else max(
         (task_bytes(t.map) for t in tasks), default=0)
@@ -221,7 +224,7 @@ def run_study(tasks: Sequence[Any], workers: int = 1, scheduler: str | None = No
             _restore_interrupts(previous)
         with cluster, dd.Client(cluster, set_as_default=False) as client:
             try:
-                return run_on_client(client, tasks, progress, fn, need_bytes)
+                return run_on_client(client, tasks, progress, fn, need_bytes, priority)
             except KeyboardInterrupt:
                 # the first Ctrl-C ends the study; the cluster then shuts its workers down
                 # whole (a second Ctrl-C would cut that short: leaked semaphores, a
@@ -341,11 +344,11 @@ def _worker_memory(workers: int) -> int:
 
 
 def run_on_client(client: Any, tasks: Sequence[Any], progress: Progress | None = None,
-                  fn: Callable[[Any], Any] = run_task, need_bytes: int | None = None
-                  ) -> list[Any]:
+                  fn: Callable[[Any], Any] = run_task, need_bytes: int | None = None,
+                  priority: Callable[[Any], float] | None = None) -> list[Any]:
     """Submit every task to a Dask ``client`` and gather the results in task order (a task
-    whose worker is lost is rerun by the scheduler on another); ``fn`` and ``need_bytes`` as
-    :func:`run_study` takes them."""
+    whose worker is lost is rerun by the scheduler on another); ``fn``, ``need_bytes`` and
+    ``priority`` as :func:`run_study` takes them."""
     dd = _distributed()
     info = client.scheduler_info()
     limits = [w.get("memory_limit") or 0 for w in info.get("workers", {}).values()]
@@ -354,9 +357,17 @@ def run_on_client(client: Any, tasks: Sequence[Any], progress: Progress | None =
     if limits and all(0 < lim < need for lim in limits):
         raise ResourceError(f"a task would need about {need / 2**30:.1f} GB, more than any "
                             f"of the cluster's workers has ({max(limits) / 2**30:.1f} GB)")
-    futures = client.map(fn, list(tasks), pure=False,
-                         key=[f"garsa-fleet-{os.getpid()}-{time.time_ns()}-{t.index}"
-                              for t in tasks])
+    stamp = f"{os.getpid()}-{time.time_ns()}"
+    if priority is None:
+        futures = client.map(fn, list(tasks), pure=False,
+                             key=[f"garsa-fleet-{stamp}-{t.index}" for t in tasks])
+    else:
+        # Dask starts a higher priority first: the costliest task gets the highest, and is
+        # submitted first (a free worker starts what has arrived)
+        ranked = sorted(range(len(tasks)), key=lambda i: priority(tasks[i]), reverse=True)
+        futures = [client.submit(fn, tasks[i], pure=False,
+                                 key=f"garsa-fleet-{stamp}-{tasks[i].index}",
+                                 priority=len(tasks) - r) for r, i in enumerate(ranked)]
     results: dict[int, Any] = {}
     try:
         for done, fut in enumerate(dd.as_completed(futures, loop=client.loop), start=1):

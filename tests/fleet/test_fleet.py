@@ -413,3 +413,41 @@ def test_the_page_leaves_the_routes_to_the_json_past_its_limit(files, serial, mo
     assert all("geometry" not in r for r in embedded(html)["rows"])
     assert "they are in access.json" in html
     assert len(embedded(html)["rows"]) == len(doc["rows"])
+
+
+class _Timed:
+    """A task that takes ``seconds`` and says when it started."""
+
+    def __init__(self, index: int, seconds: float) -> None:
+        self.index, self.seconds = index, seconds
+
+
+class _Started:
+    def __init__(self, index: int, at: float) -> None:
+        self.index, self.at = index, at
+
+
+def _sleep_task(task: _Timed) -> _Started:
+    at = time.time()
+    time.sleep(task.seconds)
+    return _Started(task.index, at)
+
+
+def test_a_study_starts_its_costliest_tasks_first():
+    """One worker, four tasks given cheapest first: they start costliest first, and the
+    results still come back in task order."""
+    pytest.importorskip("distributed", reason="needs the 'fleet' extra (dask.distributed)")
+    tasks = [_Timed(k, s) for k, s in enumerate((0.1, 0.2, 0.3, 0.4))]
+    done = run_study(tasks, workers=1, scheduler=None, fn=_sleep_task, need_bytes=0)
+    assert [d.index for d in done] == [0, 1, 2, 3]  # in process: in order
+    from dask.distributed import Client, LocalCluster
+
+    from garsa_ompl.fleet.study import run_on_client
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                      dashboard_address=None) as cluster, Client(cluster) as client:
+        done = run_on_client(client, tasks, fn=_sleep_task, need_bytes=0,
+                             priority=lambda t: t.seconds)
+    assert [d.index for d in done] == [0, 1, 2, 3]
+    started = sorted(done, key=lambda d: d.at)
+    assert [d.index for d in started] == [3, 2, 1, 0]
