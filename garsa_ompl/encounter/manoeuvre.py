@@ -290,9 +290,9 @@ def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: 
     # hull distance is at least the centres' less the two half diagonals)
     half = 0.5 * math.hypot(ship.length, ship.beam)
     sampled = [o.prediction.at(o.prediction.t[0] + times) for o in others]
-    bound = [float(np.hypot(own[:, 0] - oxy[:, 0], own[:, 1] - oxy[:, 1]).min()) - half
-             - 0.5 * math.hypot(o.length, o.beam) for o, (oxy, _) in zip(others, sampled,
-                                                                        strict=True)]
+    centres = [np.hypot(own[:, 0] - oxy[:, 0], own[:, 1] - oxy[:, 1]) for oxy, _ in sampled]
+    bound = [float(c.min()) - half - 0.5 * math.hypot(o.length, o.beam)
+             for o, c in zip(others, centres, strict=True)]
     order = sorted(range(len(others)), key=lambda i: (others[i].situation == "none",
                                                       bound[i] if others[i].situation ==
                                                       "none" else 0.0, i))
@@ -303,9 +303,8 @@ def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: 
         if o.situation == "none" and bound[i] - max(need, ship.margin) * (
                 1.0 + MODEL_ALLOWANCE) >= margin and (need >= 0 or bound[i] >= 4.0 * ship.length):
             continue
-        d = hull_gap(own[:, 0], own[:, 1], own_h, ship.length, ship.beam, oxy[:, 0],
-                     oxy[:, 1], oh, o.length, o.beam)
-        k = int(np.argmin(d))
+        d, k = _least_gap(own, own_h, ship, oxy, oh, o, centres[i],
+                          half + 0.5 * math.hypot(o.length, o.beam))
         if need < 0:  # in a channel: their margins, and a meeting where the DWC holds both
             need = ship.margin
             both = 0.5 * (ship.beam + o.beam) + 1.5 * ship.margin
@@ -317,7 +316,7 @@ def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: 
         margin = min(margin, float(d[k]) - need * (1.0 + MODEL_ALLOWANCE))
         if o.situation == "none":
             continue
-        if k == len(d) - 1 and d[-1] < d[-2]:
+        if k == len(own) - 1 and d[-1] < d[-2]:
             deferred = True  # still closing at the window's end: the encounter only waits
         if o.situation == "head-on" and candidate.offset <= 0.0:
             lawful, why = False, f"does not alter to starboard for {o.name} (Rule 14)"
@@ -341,6 +340,24 @@ def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: 
     if deferred:
         cost += DEFER_COST
     return Judgement(candidate, path, margin, lawful, cost, why)
+
+
+def _least_gap(own: np.ndarray, own_h: np.ndarray, ship: ShipProfile, oxy: np.ndarray,
+               oh: np.ndarray, o: Other, centres: np.ndarray, diagonals: float
+               ) -> tuple[dict[int, float], int]:
+    """The hull distances (m) a judgement reads: at the first sample where it is least (its
+    index is returned) and at the last two samples, by sample index. Exact: a hull distance
+    lies between the centres' distance less the two half ``diagonals`` and the centres'
+    distance, so a sample whose lower bound exceeds the least centre distance is no least."""
+    n = len(own)
+    ask = np.flatnonzero(centres - diagonals <= float(centres.min()))
+    ask = np.union1d(ask, np.arange(max(n - 2, 0), n))
+    gap = hull_gap(own[ask, 0], own[ask, 1], own_h[ask], ship.length, ship.beam,
+                   oxy[ask, 0], oxy[ask, 1], oh[ask], o.length, o.beam)
+    at = dict(zip(ask.tolist(), gap.tolist(), strict=True))
+    k = int(ask[int(np.argmin(gap))])
+    at[-1], at[-2] = at[n - 1], at.get(n - 2, at[n - 1])
+    return at, k
 
 
 def _heading(xy: np.ndarray) -> float:

@@ -187,13 +187,15 @@ class Predictor:
         u_dir = (seg if forward else -seg) / max(float(np.hypot(*seg)), 1e-12)
         r = np.asarray(xy, float) - foot
         side = float(r[0] * u_dir[1] - r[1] * u_dir[0])  # + starboard of the ridge
-        start = [foot, *rest]
+        # every way is a list of point chunks (and their widths), joined once at the end
+        start = [foot[None, :], rest]
         # the foot's room: the lesser of its segment's ends (an interpolated DWC can
         # overstate a point's own clearance)
-        start_w = [min(float(pw_w[i]), float(pw_w[i + 1])), *rest_w.tolist()]
-        ways: list[tuple[list[np.ndarray], list[float], object, int, float]] = [
-            (start, start_w, node, edge, float(arc_length(np.asarray(start))[-1]))]
-        done: list[tuple[list[np.ndarray], list[float]]] = []
+        start_w = [np.array([min(float(pw_w[i]), float(pw_w[i + 1]))]), rest_w]
+        Way = tuple[list[np.ndarray], list[np.ndarray], object, int, float]
+        ways: list[Way] = [(start, start_w, node, edge,
+                            float(arc_length(np.concatenate(start))[-1]))]
+        done: list[tuple[list[np.ndarray], list[np.ndarray]]] = []
         guard = 0
         while ways and guard < 400:
             guard += 1
@@ -201,7 +203,8 @@ class Predictor:
             if total >= distance:
                 done.append((pts, wid))
                 continue
-            last = np.asarray(pts[-1]) - np.asarray(pts[-2]) if len(pts) > 1 else u_dir
+            tail = _last_two(pts)
+            last = tail[1] - tail[0] if tail is not None else u_dir
             h_in = math.atan2(last[1], last[0])
             nexts = []
             for j in self._out.get(node, []):
@@ -221,12 +224,13 @@ class Predictor:
             room = MAX_BRANCHES - len(done) - len(ways)
             for _turn, j, nxt, nxt_w, far in nexts[:max(1, room)]:
                 # the way so far and the next pathway (from the node they share)
-                ways.append(([*pts, *nxt[1:]], [*wid, *nxt_w[1:].tolist()], far, j,
+                ways.append(([*pts, nxt[1:]], [*wid, nxt_w[1:]], far, j,
                              total + self._lengths[j]))
         done.extend((p, w) for p, w, _, _, _ in ways)
         out = []
         for pts, wid in done[:MAX_BRANCHES]:
-            path, width = np.asarray(pts, float), np.asarray(wid, float)
+            path = np.concatenate(pts).astype(float, copy=False)
+            width = np.concatenate(wid).astype(float, copy=False)
             keep = np.r_[True, np.any(np.diff(path, axis=0) != 0.0, axis=1)]
             path, width = path[keep], width[keep]
             if len(path) < 2:
@@ -240,6 +244,17 @@ class Predictor:
                 width = np.r_[width, float(self.water.clearance(end[0], end[1]))]
             out.append(np.vstack([np.asarray(xy, float), _shifted(path, side, width, beam)]))
         return out
+
+
+def _last_two(chunks: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray] | None:
+    """The last two points of a polyline held as chunks of points (None: fewer than two)."""
+    last: list[np.ndarray] = []
+    for c in reversed(chunks):
+        for row in c[::-1][:2 - len(last)]:
+            last.append(row)
+        if len(last) == 2:
+            return last[1], last[0]
+    return None
 
 
 def _shifted(path: np.ndarray, side: float, room: np.ndarray, beam: float) -> np.ndarray:

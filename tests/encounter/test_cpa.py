@@ -53,8 +53,12 @@ def test_cpa_is_the_least_distance_over_time(x1, y1, h1, v1, x2, y2, h2, v2):
     gap = np.hypot(*((p2[0] + np.outer(times, u2[0])) - (p1 + np.outer(times, u1))).T)
     # never closer than the CPA, and at the TCPA exactly the CPA
     assert gap.min() >= d[0] - 1e-6 * max(1.0, d[0])
-    at = np.hypot(*((p2[0] + t[0] * u2[0]) - (p1 + t[0] * u1)))
-    assert math.isclose(at, d[0], rel_tol=1e-9, abs_tol=1e-6)
+    a, b = p1 + t[0] * u1, p2[0] + t[0] * u2[0]
+    at = np.hypot(*(b - a))
+    # the positions at a TCPA far ahead (ships on all but parallel courses) are large
+    # numbers: their difference carries their rounding, not the CPA's
+    size = float(max(np.abs(a).max(), np.abs(b).max()))
+    assert math.isclose(at, d[0], rel_tol=1e-9, abs_tol=1e-6 + 1e-14 * size)
 
 
 @settings(max_examples=100, deadline=None)
