@@ -68,6 +68,7 @@ def main() -> None:
           "time / real | lateral median / p95 m | wall s | peak RSS MB | note |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
     rows = []
+    t_serial = time.perf_counter()
     for task in tasks:
         oc = run_replay_task(task)
         r = oc.row
@@ -79,6 +80,8 @@ def main() -> None:
               f"{oc.wall_s:.0f} | {oc.peak_rss_kb / 1024:.0f} | {r['error'][:80]} |",
               flush=True)
         rows.append({**r, "time_ratio": ratio, "peak_rss_kb": oc.peak_rss_kb})
+    serial = time.perf_counter() - t_serial
+    print(f"\nserial, in this process: {serial:.0f} s")
     done = [r for r in rows if r["passage_s"] != ""]
     if done:
         print(f"\nmedian wall {statistics.median(r['wall_s'] for r in rows):.0f} s, max "
@@ -96,8 +99,10 @@ def main() -> None:
         same = [{k: v for k, v in o.row.items() if k != "wall_s"} for o in out] == [
             {k: v for k, v in r.items() if k not in ("wall_s", "time_ratio", "peak_rss_kb")}
             for r in rows]
-        print(f"study on {w} worker{'s' if w > 1 else ''}: {wall:.0f} s, rows identical to "
-              f"the serial run: {same}", flush=True)
+        walls = ", ".join(f"{o.row['trip']} {o.wall_s:.0f}" for o in out)
+        print(f"study on {w} worker{'s' if w > 1 else ''}: {wall:.0f} s ({serial / wall:.2f}x "
+              f"the serial run), rows identical to the serial run: {same}; task walls (s): "
+              f"{walls}", flush=True)
     if args.out is not None:
         args.out.write_text(json.dumps(rows, indent=1))
 

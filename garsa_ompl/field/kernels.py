@@ -222,6 +222,23 @@ def on_segment(turn: int, length: float, xs: float, ys: float, cs: float, ss: fl
     return xs + rho * (ss - math.sin(phi)), ys + rho * (math.cos(phi) - cs)
 
 
+def advance(word: float, l0: float, l1: float, l2: float, l3: float, l4: float, rho: float,
+            k: int, turn: int, seg: float, xs: float, ys: float, phs: float, s0: float,
+            s1: float, at: float) -> tuple[int, int, float, float, float, float, float, float,
+                                           float, float]:
+    """A walk along a word moved on to the segment that holds arc length ``at``: from
+    segment ``k`` (``turn``, signed length ``seg``, starting at pose (xs, ys, phs) and arc
+    length ``s0``, ending at ``s1``) to the new one, its start and end, and the cosine and sine
+    of its start heading."""
+    while at > s1 and k < 4:
+        xs, ys, phs = point_on(turn, seg, xs, ys, phs, rho, s1 - s0)
+        k += 1
+        turn, seg = segment(word, l0, l1, l2, l3, l4, k)
+        s0 = s1
+        s1 = s0 + abs(seg) * rho
+    return k, turn, seg, xs, ys, phs, s0, s1, math.cos(phs), math.sin(phs)
+
+
 def trace_curve(table: Any, kind: int, rho: float, x1: float, y1: float, yaw1: float,
                 x2: float, y2: float, yaw2: float) -> float:
     """The fraction (of its length) of the curve of ``kind`` (``curves.DUBINS`` or
@@ -254,14 +271,8 @@ def trace_curve(table: Any, kind: int, rho: float, x1: float, y1: float, yaw1: f
         if s >= length:
             return 1.0 if end_ok else last / length
         if s > s1 and k < 4:
-            while s > s1 and k < 4:
-                xs, ys, phs = point_on(turn, seg, xs, ys, phs, rho, s1 - s0)
-                k += 1
-                turn, seg = segment(word, l0, l1, l2, l3, l4, k)
-                s0 = s1
-                s1 = s0 + abs(seg) * rho
-            cs = math.cos(phs)
-            ss = math.sin(phs)
+            k, turn, seg, xs, ys, phs, s0, s1, cs, ss = advance(
+                word, l0, l1, l2, l3, l4, rho, k, turn, seg, xs, ys, phs, s0, s1, s)
         x, y = on_segment(turn, seg, xs, ys, cs, ss, phs, rho, s - s0)
 
 
@@ -293,14 +304,8 @@ def integrate_curve(table: Any, kind: int, rho: float, x1: float, y1: float, yaw
         run = step if step < length - s else length - s
         mid = s + 0.5 * run
         if mid > s1 and k < 4:
-            while mid > s1 and k < 4:
-                xs, ys, phs = point_on(turn, seg, xs, ys, phs, rho, s1 - s0)
-                k += 1
-                turn, seg = segment(word, l0, l1, l2, l3, l4, k)
-                s0 = s1
-                s1 = s0 + abs(seg) * rho
-            cs = math.cos(phs)
-            ss = math.sin(phs)
+            k, turn, seg, xs, ys, phs, s0, s1, cs, ss = advance(
+                word, l0, l1, l2, l3, l4, rho, k, turn, seg, xs, ys, phs, s0, s1, mid)
         x, y = on_segment(turn, seg, xs, ys, cs, ss, phs, rho, mid - s0)
         cost, run = integrand_step(table, x, y, run, length - s)
         total += cost
@@ -320,6 +325,8 @@ SIGNATURES = {
     "integrand_step": "UniTuple(f8, 2)(f8[::1], f8, f8, f8, f8)",
     "free_at": "f8(f8[::1], f8, f8)",
     "on_segment": "UniTuple(f8, 2)(i8, f8, f8, f8, f8, f8, f8, f8, f8)",
+    "advance": "Tuple((i8, i8, f8, f8, f8, f8, f8, f8, f8, f8))"
+               "(f8, f8, f8, f8, f8, f8, f8, i8, i8, f8, f8, f8, f8, f8, f8, f8)",
     "integrate_straight": "f8(f8[::1], f8, f8, f8, f8)",
     "trace_curve": "f8(f8[::1], i8, f8, f8, f8, f8, f8, f8, f8)",
     "integrate_curve": "f8(f8[::1], i8, f8, f8, f8, f8, f8, f8, f8)",
