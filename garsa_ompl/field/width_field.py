@@ -521,6 +521,10 @@ def _boundary_distance(segments: np.ndarray, pts: np.ndarray, h: float, k: int =
         dk, j = tree.query(p, k=kk, workers=-1, distance_upper_bound=bound)
         j = np.asarray(j).reshape(len(p), kk)
         missing = j >= len(samples)  # fewer than k samples within the bound
+        # a point with no sample within the bound is at least the bound away: saturated
+        near = np.flatnonzero(~missing.all(axis=1))
+        out[c:c + chunk] = upper
+        j, missing, p = j[near], missing[near], p[near]
         s = sid[np.where(missing, 0, j)]
         sa, sd = a[s], (b - a)[s]
         rel = p[:, None, :] - sa
@@ -528,5 +532,5 @@ def _boundary_distance(segments: np.ndarray, pts: np.ndarray, h: float, k: int =
             np.einsum("nkj,nkj->nk", sd, sd), 1e-300), 0.0, 1.0)
         diff = rel - tt[..., None] * sd
         dist = np.sqrt(np.einsum("nkj,nkj->nk", diff, diff))
-        out[c:c + chunk] = np.where(missing, upper, dist).min(axis=1)
+        out[c + near] = np.where(missing, upper, dist).min(axis=1)
     return np.minimum(out, upper)
