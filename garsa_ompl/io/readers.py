@@ -24,8 +24,9 @@ from ..water.charts import (
     DEFAULT_HAZARD_BUFFER_M,
     DEFAULT_STRUCTURE_BUFFER_M,
 )
+from ..water.polygons import collect_polygons
 from ..water.traffic import LANE, ZONE, TrafficArea, bearing_direction, zone_direction
-from ..water.waterway import WGS84, Waterway, collect_polygons
+from ..water.waterway import WGS84, Waterway
 from .inputs import input_path, parse_json, read_text
 from .s57 import is_s57, path_list, pyogrio_module, read_enc
 

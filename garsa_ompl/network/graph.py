@@ -34,8 +34,9 @@ from scipy.sparse.csgraph import breadth_first_order, connected_components
 
 from ..errors import ParameterError, ResourceError
 from ..polyline import arc_length, segment_lengths
+from ..water.polygons import polygonal_part
 from ..water.traffic import ZONE
-from ..water.waterway import DEFAULT_TOLERANCE_M, Waterway, polygonal_part
+from ..water.waterway import DEFAULT_TOLERANCE_M, Waterway
 from ..width.medial_axis import Samples, medial_axis, paused_gc
 
 DEFAULT_PRUNE_RATIO = 0.5

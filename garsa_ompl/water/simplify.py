@@ -18,7 +18,7 @@ import numpy as np
 import shapely
 from shapely.geometry import MultiPolygon, Polygon
 
-from .waterway import polygonal_part, ring_count
+from .polygons import polygonal_part, ring_count
 
 
 @dataclass(frozen=True)

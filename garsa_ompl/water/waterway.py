@@ -11,7 +11,7 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Protocol, runtime_checkable
+from typing import Any, Protocol, runtime_checkable
 
 import numpy as np
 import shapely
@@ -22,11 +22,10 @@ from shapely.geometry import MultiPolygon, Polygon
 
 from ..errors import GeometryError, MapError, ParameterError, PointError
 from ..polyline import arc_length, resample
+from .polygons import collect_polygons, polygonal_part
+from .simplify import Simplified, simplify
 from .structures import Lock, Overhead
 from .traffic import TrafficArea, TrafficRules
-
-if TYPE_CHECKING:
-    from .simplify import Simplified
 
 WGS84 = CRS.from_epsg(4326)
 
@@ -441,8 +440,6 @@ class Waterway:
         (:func:`garsa_ompl.water.simplify.simplify`), so that the boundary moves at most about
         half the tolerance either way, and a width measured in it and lowered by the deviation
         (see ``build_network``) errs by at most ``tolerance``, low."""
-        from .simplify import simplify
-
         if not (tolerance >= 0.0 and math.isfinite(tolerance)):
             raise ParameterError(f"tolerance must be >= 0 m, got {tolerance}")
         return simplify(self.water, SIMPLIFY_SHARE * tolerance)
@@ -457,12 +454,6 @@ def to_lonlat(waterway: Waterway, xy: np.ndarray) -> np.ndarray:
     t = Transformer.from_crs(waterway.crs, WGS84, always_xy=True)
     xy = np.asarray(xy, float).reshape(-1, 2)
     return np.column_stack(t.transform(xy[:, 0], xy[:, 1]))
-
-
-def ring_count(geom: Polygon | MultiPolygon) -> tuple[int, int]:
-    """(number of polygons, number of holes) of a polygonal geometry."""
-    parts = getattr(geom, "geoms", [geom])
-    return len(parts), sum(len(p.interiors) for p in parts)
 
 
 def boundary_features(water: Polygon | MultiPolygon) -> BoundaryFeatures:
@@ -500,30 +491,6 @@ _LOCAL_ENGINEERING = (
     'AXIS["easting (X)",east,ORDER[1],LENGTHUNIT["metre",1]],'
     'AXIS["northing (Y)",north,ORDER[2],LENGTHUNIT["metre",1]]]'
 )
-
-
-def collect_polygons(geometry: Any) -> list[Polygon]:
-    """Every polygon in a geometry, a collection or a list of them (m)."""
-    if geometry is None:
-        return []
-    if isinstance(geometry, (list, tuple)):
-        out: list[Polygon] = []
-        for g in geometry:
-            out.extend(collect_polygons(g))
-        return out
-    if isinstance(geometry, Polygon):
-        return [geometry]
-    if hasattr(geometry, "geoms"):
-        return collect_polygons(list(geometry.geoms))
-    return []
-
-
-def polygonal_part(geom: Any) -> Polygon | MultiPolygon:
-    """The polygons of any geometry (m), as one Polygon or MultiPolygon (empty if none)."""
-    polys = [p for p in collect_polygons(geom) if not p.is_empty and p.area > 0]
-    if not polys:
-        return Polygon()
-    return polys[0] if len(polys) == 1 else MultiPolygon(polys)
 
 
 def _is_metric(crs: CRS) -> bool:

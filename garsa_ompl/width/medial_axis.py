@@ -31,7 +31,8 @@ from shapely.geometry import MultiPolygon, Polygon
 from shapely.geometry.polygon import orient
 
 from ..errors import GeometryError, ParameterError
-from ..water.waterway import boundary_features, ring_count
+from ..water.polygons import ring_count
+from ..water.waterway import boundary_features
 
 # Boost.Polygon's input coordinates are 32-bit integers: keep |coordinate| below 2**30
 # (they are >= 0 here, so (x << 31) + y is a unique int64 key of a point).

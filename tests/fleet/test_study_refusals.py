@@ -167,14 +167,24 @@ def test_a_second_ctrl_c_still_ends_in_one_line_and_exit_130(study, tmp_path):
     fleet, places = study
     proc = subprocess.Popen([sys.executable, "-m", "garsa_ompl.app.cli", "fleet", HARBOUR,
                              "--fleet", str(fleet), "--places", str(places), "--out",
-                             str(tmp_path / "o"), "--workers", "2"],
+                             str(tmp_path / "o"), "--workers", "2", "--verbose"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             start_new_session=True)
-    time.sleep(6.0)  # the cluster is up and the tasks run
+    # the first task done (the cluster is up and the others run): a fixed wait would fall in
+    # the cluster's start on a loaded machine, while the workers are made to ignore Ctrl-C
+    head = []
+    deadline = time.monotonic() + 120.0
+    while time.monotonic() < deadline:
+        line = proc.stderr.readline()
+        head.append(line)
+        if not line or "fleet: 1/" in line:
+            break
+    assert "fleet: 1/" in head[-1], "".join(head)
     os.killpg(proc.pid, signal.SIGINT)  # as a terminal's Ctrl-C reaches the whole group
     time.sleep(0.3)
     os.killpg(proc.pid, signal.SIGINT)
-    _, err = proc.communicate(timeout=120)
+    _, rest = proc.communicate(timeout=120)
+    err = "".join(head) + rest
     lines = [ln for ln in err.splitlines() if ln.strip()]
     assert proc.returncode == 130, err
     assert "Traceback" not in err and "leaked" not in err

@@ -12,8 +12,8 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from shapely.geometry import MultiPolygon, Polygon, box
 
+from garsa_ompl.water.polygons import ring_count
 from garsa_ompl.water.simplify import nearest_deviation, simplify
-from garsa_ompl.water.waterway import ring_count
 
 
 def wobbly_ring(cx: float, cy: float, r: float, n: int, noise: float,

@@ -17,9 +17,10 @@ import shapely
 from shapely.errors import GEOSException
 
 from ...errors import GeometryError, NoWaterError, article
+from ..polygons import polygonal_part
 from ..structures import Barrier, Lock, Overhead
 from ..traffic import ZONE, TrafficArea, bearing_direction, zone_direction
-from ..waterway import WGS84, Waterway, local_frame, polygonal_part
+from ..waterway import WGS84, Waterway, local_frame
 from .catalogue import (
     HAZARD_KINDS,
     OVERHEAD_KINDS,
