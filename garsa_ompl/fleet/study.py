@@ -321,8 +321,11 @@ def _ignore_interrupts() -> None:
 
 
 def _restore_interrupts(previous: Any) -> None:
-    if threading.current_thread() is threading.main_thread() and previous is not None:
-        signal.signal(signal.SIGINT, previous)
+    """Put back the Ctrl-C handler from before (Python's own where it was not one of
+    Python's: ``getsignal`` gives None, and leaving Ctrl-C ignored is no way back)."""
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGINT, signal.default_int_handler if previous is None
+                      else previous)
 
 
 def _distributed() -> Any:

@@ -169,7 +169,10 @@ def test_a_second_ctrl_c_still_ends_in_one_line_and_exit_130(study, tmp_path):
                              "--fleet", str(fleet), "--places", str(places), "--out",
                              str(tmp_path / "o"), "--workers", "2", "--verbose"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True)
+                            start_new_session=True,
+                            # as from a terminal: Ctrl-C not ignored, whatever this test
+                            # process's own disposition is by now
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     # the first task done (the cluster is up and the others run): a fixed wait would fall in
     # the cluster's start on a loaded machine, while the workers are made to ignore Ctrl-C
     head = []
