@@ -74,7 +74,12 @@ def test_cpa_does_not_depend_on_the_frame(x1, y1, h1, v1, x2, y2, h2, v2, rot, d
             turned(np.array([[x2, y2]])) + [dx, dy],
             velocity(np.array([h2 + rot]), np.array([v2])))
     assert np.allclose(a[0], b[0], rtol=1e-7, atol=1e-5)
-    assert np.allclose(a[1], b[1], rtol=1e-6, atol=1e-4)
+    # the TCPA is the positions' difference over the relative speed: moving the frame rounds
+    # the positions (by ~1e-16 of their size), which a nearly nil relative speed magnifies
+    dv = float(np.hypot(*(velocity(h2, v2) - velocity(h1, v1))))
+    size = max(abs(x1), abs(y1), abs(x2), abs(y2), abs(dx), abs(dy), 1.0)
+    slack = 1e-4 + (8e-16 * size / dv if dv > 0.0 else 0.0)
+    assert abs(a[1][0] - b[1][0]) <= slack + 1e-6 * abs(b[1][0])
 
 
 def test_relative_bearing_is_clockwise_from_the_bow():
