@@ -303,24 +303,24 @@ def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: 
         if o.situation == "none" and bound[i] - max(need, ship.margin) * (
                 1.0 + MODEL_ALLOWANCE) >= margin and (need >= 0 or bound[i] >= 4.0 * ship.length):
             continue
-        d, k = _least_gap(own, own_h, ship, oxy, oh, o, centres[i],
-                          half + 0.5 * math.hypot(o.length, o.beam))
+        least, k, closing = _least_gap(own, own_h, ship, oxy, oh, o, centres[i],
+                                       half + 0.5 * math.hypot(o.length, o.beam))
         if need < 0:  # in a channel: their margins, and a meeting where the DWC holds both
             need = ship.margin
             both = 0.5 * (ship.beam + o.beam) + 1.5 * ship.margin
-            if d[k] < 4.0 * ship.length:
+            if least < 4.0 * ship.length:
                 w = float(dwc_at(own[k:k + 1])[0])
                 if w < both:
                     margin = min(margin, w - both)
                     why = why or f"meets {o.name} where the channel is too narrow for two"
-        margin = min(margin, float(d[k]) - need * (1.0 + MODEL_ALLOWANCE))
+        margin = min(margin, least - need * (1.0 + MODEL_ALLOWANCE))
         if o.situation == "none":
             continue
-        if k == len(own) - 1 and d[-1] < d[-2]:
+        if k == len(own) - 1 and closing:
             deferred = True  # still closing at the window's end: the encounter only waits
         if o.situation == "head-on" and candidate.offset <= 0.0:
             lawful, why = False, f"does not alter to starboard for {o.name} (Rule 14)"
-        if o.situation == "head-on" and d[k] < 3.0 * max(need, ship.length) and k > 0:
+        if o.situation == "head-on" and least < 3.0 * max(need, ship.length) and k > 0:
             head = math.atan2(*(own[k] - own[k - 1])[::-1])
             side = float(relative_bearing(own[k], head, oxy[k:k + 1])[0])
             if side < 180.0:
@@ -344,20 +344,18 @@ def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: 
 
 def _least_gap(own: np.ndarray, own_h: np.ndarray, ship: ShipProfile, oxy: np.ndarray,
                oh: np.ndarray, o: Other, centres: np.ndarray, diagonals: float
-               ) -> tuple[dict[int, float], int]:
-    """The hull distances (m) a judgement reads: at the first sample where it is least (its
-    index is returned) and at the last two samples, by sample index. Exact: a hull distance
-    lies between the centres' distance less the two half ``diagonals`` and the centres'
-    distance, so a sample whose lower bound exceeds the least centre distance is no least."""
+               ) -> tuple[float, int, bool]:
+    """The least hull distance (m) over the samples, the first sample where it is least, and
+    whether the hulls still close at the last sample. Exact: a hull distance lies between the
+    centres' distance less the two half ``diagonals`` and the centres' distance, so a sample
+    whose lower bound exceeds the least centre distance is no least, and is not computed."""
     n = len(own)
-    ask = np.flatnonzero(centres - diagonals <= float(centres.min()))
-    ask = np.union1d(ask, np.arange(max(n - 2, 0), n))
+    ask = np.union1d(np.flatnonzero(centres - diagonals <= float(centres.min())),
+                     np.arange(max(n - 2, 0), n))
     gap = hull_gap(own[ask, 0], own[ask, 1], own_h[ask], ship.length, ship.beam,
                    oxy[ask, 0], oxy[ask, 1], oh[ask], o.length, o.beam)
-    at = dict(zip(ask.tolist(), gap.tolist(), strict=True))
-    k = int(ask[int(np.argmin(gap))])
-    at[-1], at[-2] = at[n - 1], at.get(n - 2, at[n - 1])
-    return at, k
+    j = int(np.argmin(gap))
+    return float(gap[j]), int(ask[j]), bool(n >= 2 and gap[-1] < gap[-2])
 
 
 def _heading(xy: np.ndarray) -> float:

@@ -192,8 +192,7 @@ class Predictor:
         # the foot's room: the lesser of its segment's ends (an interpolated DWC can
         # overstate a point's own clearance)
         start_w = [np.array([min(float(pw_w[i]), float(pw_w[i + 1]))]), rest_w]
-        Way = tuple[list[np.ndarray], list[np.ndarray], object, int, float]
-        ways: list[Way] = [(start, start_w, node, edge,
+        ways: list[_Way] = [(start, start_w, node, edge,
                             float(arc_length(np.concatenate(start))[-1]))]
         done: list[tuple[list[np.ndarray], list[np.ndarray]]] = []
         guard = 0
@@ -244,6 +243,11 @@ class Predictor:
                 width = np.r_[width, float(self.water.clearance(end[0], end[1]))]
             out.append(np.vstack([np.asarray(xy, float), _shifted(path, side, width, beam)]))
         return out
+
+
+#: a way along the pathways: its point chunks, their widths, the node and the pathway it
+#: has reached, and its length (m)
+_Way = tuple[list[np.ndarray], list[np.ndarray], object, int, float]
 
 
 def _last_two(chunks: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray] | None:

@@ -43,9 +43,11 @@ def test_hull_gap_equals_shapely(xa, ya, ha, la, ba, xb, yb, hb, lb, bb):
     want = hull_distance((xa, ya, ha, la, ba), (xb, yb, hb, lb, bb))
     if want > 1e-6:
         assert math.isclose(got, want, rel_tol=1e-9, abs_tol=1e-7)
-    else:  # touching or overlapping: never reported apart
-        overlap = hull(xa, ya, ha, la, ba).intersects(hull(xb, yb, hb, lb, bb))
-        assert overlap and got <= 1e-7
+    else:  # touching or overlapping: never reported apart (hulls that only touch may be
+        # 1e-16 m apart or overlap by as much, by their corners' rounding)
+        assert got <= want + 1e-7
+        if hull(xa, ya, ha, la, ba).intersects(hull(xb, yb, hb, lb, bb)):
+            assert got <= 1e-7
 
 
 def test_a_moving_ship_is_an_obstacle_in_time():
