@@ -9,9 +9,13 @@ where they do not:
   247.5 degrees, is overtaking it and keeps out of its way until past and clear.
   ``overtaking`` when own ship is that vessel, ``overtaken`` when the other is.
 * **Head-on** (Rule 14): "reciprocal or nearly reciprocal courses"; each ship sees the other
-  within ``HEAD_ON_DEG`` (6 degrees) of dead ahead, the tolerance most collision-avoidance
+  within 6 degrees of dead ahead, the tolerance most collision-avoidance
   studies take for "nearly" (e.g. Tam and Bucknall, Ocean Eng. 2010; Woerner et al., J.
-  Field Robotics 2019). Both alter course to starboard and pass port to port.
+  Field Robotics 2019). Both alter course to starboard and pass port to port. A vessel "in
+  any doubt as to whether such a situation exists shall assume that it does" (Rule 14(c)):
+  each seeing the other within ``HEAD_ON_DOUBT_DEG`` (15 degrees) of her bow, the courses
+  then within 30 degrees of reciprocal, is taken as head-on too (a ship fine on own port bow
+  on a nearly reciprocal course is not a crossing own ship may stand on for).
 * **Crossing** (Rules 15-17): otherwise; the vessel that has the other on her own starboard
   side (relative bearing 0-112.5 degrees) keeps out of the way (``crossing-give-way``, Rules
   15 and 16: early and substantial action, not crossing ahead); the other keeps course and
@@ -37,8 +41,8 @@ import numpy as np
 
 from .cpa import relative_bearing
 
-#: "Nearly reciprocal" (deg): each within this of the other's bow (Rule 14).
-HEAD_ON_DEG = 6.0
+#: Rule 14(c), in doubt: each within this of the other's bow (deg) is head-on as well.
+HEAD_ON_DOUBT_DEG = 15.0
 #: More than 22.5 deg abaft the beam (Rule 13): relative bearings 112.5-247.5 deg.
 ABAFT_DEG = 112.5
 
@@ -68,7 +72,8 @@ def situation(own_xy: np.ndarray, own_heading: float, other_xy: np.ndarray,
         return "overtaking"
     if ABAFT_DEG < seen < 360.0 - ABAFT_DEG:
         return "overtaken"
-    if min(seen, 360.0 - seen) <= HEAD_ON_DEG and min(seen_by, 360.0 - seen_by) <= HEAD_ON_DEG:
+    if min(seen, 360.0 - seen) <= HEAD_ON_DOUBT_DEG and \
+            min(seen_by, 360.0 - seen_by) <= HEAD_ON_DOUBT_DEG:
         return "head-on"
     if seen < ABAFT_DEG:
         return "crossing-give-way"

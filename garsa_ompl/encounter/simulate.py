@@ -57,6 +57,9 @@ from .targets import Target, TargetState
 FOLLOWERS = ("ruckig", "dwa", "vo")
 #: An encounter past and clear opens again only if the other ship turns this much (deg).
 REOPEN_DEG = 30.0
+#: A ship slower than this (m/s) is not under way: the heading it reports is the one it lies
+#: at, not a course (a situation judged on it is judged again once it sails).
+UNDER_WAY_MS = 1.0
 #: Seconds without progress that end a run as stalled.
 STALL_S = 900.0
 
@@ -184,17 +187,23 @@ def _others(predictor: Predictor, own: tuple[float, float, float, float],
                 sit = channel_situation(sit, course, st.heading, np.array([ox, oy]), st.xy)
             rec.situations[k] = (sit, t)
             rec.channel[k] = not in_open
-        elif k in rec.situations and k not in rec.cleared and \
-                not GIVES_WAY[rec.situations[k][0]] and tcpa[0] > STAND_ON_LEAD_S:
+            rec.judged_on[k] = (st.heading, st.speed)
+        elif k in rec.situations and k not in rec.cleared and (
+                not GIVES_WAY[rec.situations[k][0]] and tcpa[0] > STAND_ON_LEAD_S
+                or _got_under_way(rec.judged_on.get(k), st)):
             # a ship that stands on has not acted yet: the situation is the one of the
             # ships as they now lie (a ship round a bend of the fairway, first seen crossing,
-            # is met head-on once both are in the reach where they meet)
+            # is met head-on once both are in the reach where they meet); so too, at any
+            # time, once a ship judged while not under way gets under way (a ferry judged
+            # at its pier, then leaving it: the heading it lay at said nothing of the
+            # course it sails)
             course = math.atan2(planned[1], planned[0])
             now = classify(np.array([ox, oy]), course, st.xy, st.heading)
             if not in_open:
                 now = channel_situation(now, course, st.heading, np.array([ox, oy]), st.xy)
             rec.situations[k] = (now, rec.situations[k][1])
             rec.channel[k] = not in_open
+            rec.judged_on[k] = (st.heading, st.speed)
         sit = rec.situations.get(k, ("none", t))[0]
         back, t_back = cpa(np.array([ox, oy]), planned, st.xy[None, :], st.velocity[None, :])
         if k in rec.situations and k not in rec.cleared and tcpa[0] < 0.0 and near > limit \
@@ -206,6 +215,13 @@ def _others(predictor: Predictor, own: tuple[float, float, float, float],
             sit = "none"
         out.extend(Other(tg.name, p, tg.length, tg.beam, sit, required) for p in preds)
     return out
+
+
+def _got_under_way(judged: tuple[float, float] | None, st: TargetState) -> bool:
+    """Whether a ship whose situation was judged while it was not under way (slower than
+    ``UNDER_WAY_MS``: its heading then the one it lay at, not a course) is under way now.
+    A turn of a ship under way is not judged again: it may be her action to keep clear."""
+    return judged is not None and judged[1] < UNDER_WAY_MS <= st.speed
 
 
 def _beyond_reach(own: tuple[float, float, float, float], st: TargetState, tg: Target,

@@ -12,7 +12,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from garsa_ompl.encounter import RULE_OF, SITUATIONS, imazu_case, situation
-from garsa_ompl.encounter.colreg import ABAFT_DEG, HEAD_ON_DEG, channel_situation
+from garsa_ompl.encounter.colreg import ABAFT_DEG, HEAD_ON_DOUBT_DEG, channel_situation
 from garsa_ompl.encounter.cpa import relative_bearing
 from garsa_ompl.encounter.imazu import OWN_START
 
@@ -27,9 +27,13 @@ def _scene(bearing_deg: float, other_rel_course_deg: float, r: float = 2000.0):
 
 @pytest.mark.parametrize("bearing, course, expected", [
     (0.0, 180.0, "head-on"),
-    (HEAD_ON_DEG - 0.5, 180.0, "head-on"),
-    (HEAD_ON_DEG + 1.0, 180.0, "crossing-give-way"),   # fine on the starboard bow
-    (360.0 - HEAD_ON_DEG - 1.0, 180.0, "crossing-stand-on"),  # fine on the port bow
+    (6.0 - 0.5, 180.0, "head-on"),   # nearly ahead: deemed head-on (Rule 14(b))
+    # fine on the bow, nearly reciprocal: in doubt, head-on (Rule 14(c)), on either bow
+    (10.0, 180.0, "head-on"),
+    (350.0, 175.0, "head-on"),
+    (HEAD_ON_DOUBT_DEG + 1.0, 180.0, "crossing-give-way"),   # on the starboard bow
+    (360.0 - HEAD_ON_DOUBT_DEG - 1.0, 180.0, "crossing-stand-on"),  # on the port bow
+    (10.0, 230.0, "crossing-give-way"),  # fine on the bow but crossing at 50 deg
     (90.0, 270.0, "crossing-give-way"),    # from starboard, heading across own bow
     (270.0, 90.0, "crossing-stand-on"),    # from port
     (ABAFT_DEG - 1.0, 300.0, "crossing-give-way"),
@@ -67,7 +71,7 @@ def test_the_frame_does_not_matter(x1, y1, h1, x2, y2, h2, rot, dx, dy):
     base = situation(own, h1, other, h2)
     # away from the sector edges, where rounding could tip it
     for b in (_seen(own, h1, other), _seen(other, h2, own)):
-        for edge in (0.0, HEAD_ON_DEG, 360 - HEAD_ON_DEG, ABAFT_DEG, 360 - ABAFT_DEG, 360.0):
+        for edge in (0.0, HEAD_ON_DOUBT_DEG, 360 - HEAD_ON_DOUBT_DEG, ABAFT_DEG, 360 - ABAFT_DEG, 360.0):
             assume(abs(b - edge) > 1e-6)
     moved = situation(R @ own + [dx, dy], h1 + rot, R @ other + [dx, dy], h2 + rot)
     assert moved == base
@@ -79,7 +83,7 @@ def test_a_mirror_swaps_give_way_and_stand_on(x1, y1, h1, x2, y2, h2):
     own, other = np.array([x1, y1]), np.array([x2, y2])
     assume(np.hypot(*(other - own)) > 10.0)
     for b in (_seen(own, h1, other), _seen(other, h2, own)):
-        for edge in (0.0, HEAD_ON_DEG, 360 - HEAD_ON_DEG, ABAFT_DEG, 360 - ABAFT_DEG, 360.0):
+        for edge in (0.0, HEAD_ON_DOUBT_DEG, 360 - HEAD_ON_DOUBT_DEG, ABAFT_DEG, 360 - ABAFT_DEG, 360.0):
             assume(abs(b - edge) > 1e-6)
     flip = np.array([1.0, -1.0])
     base = situation(own, h1, other, h2)

@@ -140,3 +140,28 @@ def test_a_ship_that_does_not_move_is_planned_round_with_ompl():
     own = np.asarray(e.record.own)
     assert own[:, 1].min() < 150.0  # south of the island
     assert e.min_distance_m >= settings.safe_distance
+
+
+def test_a_ship_judged_at_her_berth_is_judged_again_once_she_sails(sea):
+    # a 40 m ferry lies 3.3 km ahead, 100 m to port, heading north across own ship's course
+    # (at her berth: judged then, own ship would stand on for a crossing from port); after
+    # two minutes she casts off westwards, reciprocal to own ship: a head-on meeting, for
+    # which own ship alters to starboard and passes port to port (Rule 14)
+    from garsa_ompl.encounter.targets import Track
+
+    x0, y0 = OWN_START
+    t = np.arange(0.0, 1801.0, 10.0)
+    go = 120.0
+    xy = np.column_stack([np.where(t <= go, x0 + 3300.0, x0 + 3300.0 - 8 * KN * (t - go)),
+                          np.full(len(t), y0 + 100.0)])
+    heading = np.where(t <= go, math.pi / 2, math.pi)
+    track = Track("ferry", t, xy, np.where(t <= go, 0.0, 8 * KN), heading, heading,
+                  np.where(t <= go, 5, 0))
+    ferry = Target("ferry", (float(xy[0, 0]), float(xy[0, 1])), math.pi / 2, 0.0, 40.0, 10.0,
+                   track=track)
+    e = encounter(sea, OWN_START, OWN_GOAL, [ferry], SHIP, settings=SETTINGS, path=STRAIGHT)
+    (f,) = e.encounters
+    assert e.arrived and not e.collisions and e.ok
+    assert f.situation == "head-on" and f.passing_side == "port"
+    assert f.own_max_starboard_deg >= 10.0 and f.own_max_port_deg == 0.0
+    assert e.min_distance_m >= SETTINGS.safe_distance
