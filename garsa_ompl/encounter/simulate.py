@@ -204,6 +204,9 @@ def _others(predictor: Predictor, own: tuple[float, float, float, float],
             rec.situations[k] = (now, rec.situations[k][1])
             rec.channel[k] = not in_open
             rec.judged_on[k] = (st.heading, st.speed)
+        if k in rec.situations and st.speed < UNDER_WAY_MS:
+            # stopped (at a pier, waiting): once under way again she is judged again
+            rec.judged_on[k] = (st.heading, st.speed)
         sit = rec.situations.get(k, ("none", t))[0]
         back, t_back = cpa(np.array([ox, oy]), planned, st.xy[None, :], st.velocity[None, :])
         if k in rec.situations and k not in rec.cleared and tcpa[0] < 0.0 and near > limit \
@@ -218,8 +221,9 @@ def _others(predictor: Predictor, own: tuple[float, float, float, float],
 
 
 def _got_under_way(judged: tuple[float, float] | None, st: TargetState) -> bool:
-    """Whether a ship whose situation was judged while it was not under way (slower than
-    ``UNDER_WAY_MS``: its heading then the one it lay at, not a course) is under way now.
+    """Whether a ship whose situation was judged while it was not under way, or that has
+    stopped since (slower than ``UNDER_WAY_MS``: its heading then the one it lies at, not a
+    course), is under way now.
     A turn of a ship under way is not judged again: it may be her action to keep clear."""
     return judged is not None and judged[1] < UNDER_WAY_MS <= st.speed
 
