@@ -221,10 +221,10 @@ def _others(predictor: Predictor, own: tuple[float, float, float, float],
 
 
 def _got_under_way(judged: tuple[float, float] | None, st: TargetState) -> bool:
-    """Whether a ship whose situation was judged while it was not under way, or that has
-    stopped since (slower than ``UNDER_WAY_MS``: its heading then the one it lies at, not a
-    course), is under way now.
-    A turn of a ship under way is not judged again: it may be her action to keep clear."""
+    """Whether a ship whose situation was judged while she was not under way, or who has
+    stopped since (slower than ``UNDER_WAY_MS``: her heading then the one she lies at, not a
+    course), is under way now. A turn of a ship under way is not judged again: it may be
+    her action to keep clear."""
     return judged is not None and judged[1] < UNDER_WAY_MS <= st.speed
 
 

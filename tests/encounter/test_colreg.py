@@ -54,6 +54,8 @@ def test_the_four_single_target_imazu_cases_are_the_four_situations():
 
 
 pos = st.floats(-3000, 3000)
+#: the bearings where a situation's sector ends (deg)
+EDGES = (0.0, HEAD_ON_DOUBT_DEG, 360 - HEAD_ON_DOUBT_DEG, ABAFT_DEG, 360 - ABAFT_DEG, 360.0)
 ang = st.floats(-math.pi, math.pi)
 
 
@@ -71,7 +73,7 @@ def test_the_frame_does_not_matter(x1, y1, h1, x2, y2, h2, rot, dx, dy):
     base = situation(own, h1, other, h2)
     # away from the sector edges, where rounding could tip it
     for b in (_seen(own, h1, other), _seen(other, h2, own)):
-        for edge in (0.0, HEAD_ON_DOUBT_DEG, 360 - HEAD_ON_DOUBT_DEG, ABAFT_DEG, 360 - ABAFT_DEG, 360.0):
+        for edge in EDGES:
             assume(abs(b - edge) > 1e-6)
     moved = situation(R @ own + [dx, dy], h1 + rot, R @ other + [dx, dy], h2 + rot)
     assert moved == base
@@ -83,7 +85,7 @@ def test_a_mirror_swaps_give_way_and_stand_on(x1, y1, h1, x2, y2, h2):
     own, other = np.array([x1, y1]), np.array([x2, y2])
     assume(np.hypot(*(other - own)) > 10.0)
     for b in (_seen(own, h1, other), _seen(other, h2, own)):
-        for edge in (0.0, HEAD_ON_DOUBT_DEG, 360 - HEAD_ON_DOUBT_DEG, ABAFT_DEG, 360 - ABAFT_DEG, 360.0):
+        for edge in EDGES:
             assume(abs(b - edge) > 1e-6)
     flip = np.array([1.0, -1.0])
     base = situation(own, h1, other, h2)

@@ -165,3 +165,27 @@ def test_a_ship_judged_at_her_berth_is_judged_again_once_she_sails(sea):
     assert f.situation == "head-on" and f.passing_side == "port"
     assert f.own_max_starboard_deg >= 10.0 and f.own_max_port_deg == 0.0
     assert e.min_distance_m >= SETTINGS.safe_distance
+
+
+def test_a_ship_that_stops_after_she_was_judged_is_judged_again_once_she_sails(sea):
+    # the ferry is first seen under way 2.8 km ahead, fine on the starboard bow, heading
+    # north-west at 1.5 m/s (a crossing: own ship gives way); she stops after a minute (at
+    # a pier) and after another casts off westwards, reciprocal to own ship: head-on
+    from garsa_ompl.encounter.targets import Track
+
+    x0, y0 = OWN_START
+    t = np.arange(0.0, 1801.0, 10.0)
+    stop, go, v = 60.0, 120.0, 1.5
+    run = v * math.sqrt(0.5) * np.minimum(t, stop)
+    x = x0 + 2800.0 - run - np.where(t > go, 8 * KN * (t - go), 0.0)
+    y = y0 - 150.0 + run
+    heading = np.where(t <= go, 0.75 * math.pi, math.pi)
+    speed = np.where(t <= stop, v, np.where(t <= go, 0.0, 8 * KN))
+    track = Track("ferry", t, np.column_stack([x, y]), speed, heading, heading)
+    ferry = Target("ferry", (float(x[0]), float(y[0])), 0.75 * math.pi, v, 40.0, 10.0,
+                   track=track)
+    e = encounter(sea, OWN_START, OWN_GOAL, [ferry], SHIP, settings=SETTINGS, path=STRAIGHT)
+    (f,) = e.encounters
+    assert e.arrived and not e.collisions and e.ok
+    assert f.situation == "head-on" and f.passing_side == "port"
+    assert f.own_max_port_deg == 0.0 and e.min_distance_m >= SETTINGS.safe_distance
