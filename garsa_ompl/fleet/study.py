@@ -212,7 +212,8 @@ def run_study(tasks: Sequence[Any], workers: int = 1, scheduler: str | None = No
     try:
         # the workers start with Ctrl-C ignored (a terminal's interrupt reaches the whole
         # process group): this process ends the study and shuts them down in order
-        saturation = dask.config.set({"distributed.scheduler.worker-saturation": 1.0})
+        saturation = dask.config.set({"distributed.scheduler.worker-saturation": 1.0,
+                                      **QUIET_WORKERS})
         _ignore_interrupts()
         try:
             with saturation:
@@ -234,6 +235,21 @@ def run_study(tasks: Sequence[Any], workers: int = 1, scheduler: str | None = No
     finally:
         _restore_interrupts(previous)
 
+
+#: An embedded cluster's workers: a task holds its worker for seconds to minutes, and its
+#: results are small. The worker's own periodic work beside the task (the statistical
+#: profiler every 10 ms, the event loop's tick every 20 ms, the memory and system monitors
+#: every 100-500 ms) shares the task's GIL and core; less often, the passage of a real ship
+#: took 24.9 s in a worker against 29.6 s (medians of 8 runs, two workers, alternated;
+#: benchmarks/RESULTS.md). Memory is still watched (every 5 s), and a worker over its limit
+#: is still ended.
+QUIET_WORKERS = {"distributed.worker.profile.enabled": False,
+                 "distributed.admin.tick.interval": "1s",
+                 "distributed.admin.system-monitor.interval": "5s",
+                 "distributed.worker.memory.monitor-interval": "5s",
+                 "distributed.worker.memory.target": False,
+                 "distributed.worker.memory.spill": False,
+                 "distributed.worker.memory.pause": False}
 
 #: Seconds a scheduler's address has to accept a connection, and then to greet it.
 PROBE_TIMEOUT_S = 5.0
