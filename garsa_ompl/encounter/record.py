@@ -58,9 +58,9 @@ class Record:
     planned_heading: list[float] = field(default_factory=list)
     targets: list[list[tuple[float, float, float, float]]] = field(default_factory=list)
     situations: dict[int, tuple[str, float]] = field(default_factory=dict)
-    #: each target's heading (rad) and speed (m/s) when its situation was last judged, or
-    #: when it was last seen stopped (under way again, it is judged again)
-    judged_on: dict[int, tuple[float, float]] = field(default_factory=dict)
+    #: targets not under way when their situation was last judged, or seen stopped since:
+    #: under way again, they are judged again
+    stopped: set[int] = field(default_factory=set)
     #: targets whose encounter is past and clear: their heading then
     cleared: dict[int, float] = field(default_factory=dict)
     #: when each target's encounter ended (s)

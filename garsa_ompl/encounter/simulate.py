@@ -187,10 +187,10 @@ def _others(predictor: Predictor, own: tuple[float, float, float, float],
                 sit = channel_situation(sit, course, st.heading, np.array([ox, oy]), st.xy)
             rec.situations[k] = (sit, t)
             rec.channel[k] = not in_open
-            rec.judged_on[k] = (st.heading, st.speed)
+            _judged(rec.stopped, k, st)
         elif k in rec.situations and k not in rec.cleared and (
                 not GIVES_WAY[rec.situations[k][0]] and tcpa[0] > STAND_ON_LEAD_S
-                or _got_under_way(rec.judged_on.get(k), st)):
+                or k in rec.stopped and st.speed >= UNDER_WAY_MS):
             # a ship that stands on has not acted yet: the situation is the one of the
             # ships as they now lie (a ship round a bend of the fairway, first seen crossing,
             # is met head-on once both are in the reach where they meet); so too, at any
@@ -203,10 +203,10 @@ def _others(predictor: Predictor, own: tuple[float, float, float, float],
                 now = channel_situation(now, course, st.heading, np.array([ox, oy]), st.xy)
             rec.situations[k] = (now, rec.situations[k][1])
             rec.channel[k] = not in_open
-            rec.judged_on[k] = (st.heading, st.speed)
+            _judged(rec.stopped, k, st)
         if k in rec.situations and st.speed < UNDER_WAY_MS:
             # stopped (at a pier, waiting): once under way again she is judged again
-            rec.judged_on[k] = (st.heading, st.speed)
+            rec.stopped.add(k)
         sit = rec.situations.get(k, ("none", t))[0]
         back, t_back = cpa(np.array([ox, oy]), planned, st.xy[None, :], st.velocity[None, :])
         if k in rec.situations and k not in rec.cleared and tcpa[0] < 0.0 and near > limit \
@@ -220,12 +220,15 @@ def _others(predictor: Predictor, own: tuple[float, float, float, float],
     return out
 
 
-def _got_under_way(judged: tuple[float, float] | None, st: TargetState) -> bool:
-    """Whether a ship whose situation was judged while she was not under way, or who has
-    stopped since (slower than ``UNDER_WAY_MS``: her heading then the one she lies at, not a
-    course), is under way now. A turn of a ship under way is not judged again: it may be
-    her action to keep clear."""
-    return judged is not None and judged[1] < UNDER_WAY_MS <= st.speed
+def _judged(stopped: set[int], k: int, st: TargetState) -> None:
+    """Target ``k``'s situation was just judged on ``st``: it is judged again once under way
+    only if it is not under way now (slower than ``UNDER_WAY_MS``: her heading the one she
+    lies at, not a course). A turn of a ship under way is not judged again: it may be her
+    action to keep clear."""
+    if st.speed < UNDER_WAY_MS:
+        stopped.add(k)
+    else:
+        stopped.discard(k)
 
 
 def _beyond_reach(own: tuple[float, float, float, float], st: TargetState, tg: Target,

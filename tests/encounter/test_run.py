@@ -16,6 +16,7 @@ import shapely
 from garsa_ompl import Encounter, ParameterError, ShipProfile, Target, Waterway, build_network
 from garsa_ompl.encounter import KN, EncounterSettings, encounter, imazu_case, open_sea
 from garsa_ompl.encounter.imazu import OWN_GOAL, OWN_START
+from garsa_ompl.encounter.targets import Track
 
 SHIP = ShipProfile(beam=16, length=100, v_max=10 * KN, r_max=math.radians(1.0), a_max=0.05,
                    j_max=0.01)
@@ -147,8 +148,6 @@ def test_a_ship_judged_at_her_berth_is_judged_again_once_she_sails(sea):
     # (at her berth: judged then, own ship would stand on for a crossing from port); after
     # two minutes she casts off westwards, reciprocal to own ship: a head-on meeting, for
     # which own ship alters to starboard and passes port to port (Rule 14)
-    from garsa_ompl.encounter.targets import Track
-
     x0, y0 = OWN_START
     t = np.arange(0.0, 1801.0, 10.0)
     go = 120.0
@@ -171,8 +170,6 @@ def test_a_ship_that_stops_after_she_was_judged_is_judged_again_once_she_sails(s
     # the ferry is first seen under way 2.8 km ahead, fine on the starboard bow, heading
     # north-west at 1.5 m/s (a crossing: own ship gives way); she stops after a minute (at
     # a pier) and after another casts off westwards, reciprocal to own ship: head-on
-    from garsa_ompl.encounter.targets import Track
-
     x0, y0 = OWN_START
     t = np.arange(0.0, 1801.0, 10.0)
     stop, go, v = 60.0, 120.0, 1.5
