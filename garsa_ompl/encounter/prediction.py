@@ -10,8 +10,12 @@ side of the ridge (its lateral offset kept, within the water's room). At a junct
 take any pathway that turns less than ``MAX_TURN_DEG``: each is a prediction of its own
 (least turn first), so that own ship keeps clear of every way the other may go. Where the
 straight line stays afloat for a third of the horizon or more (wide water, where a ship need
-not follow the ridge), it is one more prediction, held where it would reach the shore. All are
-sampled every ``step`` seconds.
+not follow the ridge), it is one more prediction, held where it would reach the shore.
+
+A ship that is turning (her heading changed by ``TURN_RATE_DEG_S`` or more a second over the
+last ``TURN_WINDOW_S``: a ferry swinging off her pier, a ship rounding a point) may go on
+turning: one more prediction keeps her rate of turn for up to ``TURN_MORE_DEG`` more, then her
+new heading, held where it would reach the shore. All are sampled every ``step`` seconds.
 """
 
 from __future__ import annotations
@@ -40,6 +44,14 @@ MAX_TURN_DEG = 100.0
 #: A ship whose course stays afloat for this share of the horizon is in wide water: its
 #: straight course is one of its predictions beside the pathways'.
 WIDE_SHARE = 1.0 / 3.0
+#: A ship whose heading changed at this rate (deg/s) or more over the last TURN_WINDOW_S
+#: seconds is turning, and predicted also to go on turning, for up to TURN_MORE_DEG more.
+TURN_RATE_DEG_S = 0.5
+#: A ship whose course is this far (deg) off the line of the pathway beside her is crossing
+#: the water, not following it: her straight course is her most likely prediction.
+CROSSING_DEG = 30.0
+TURN_WINDOW_S = 20.0
+TURN_MORE_DEG = 90.0
 
 
 @dataclass(frozen=True)
@@ -99,6 +111,8 @@ class Predictor:
         self._tree = shapely.STRtree(self._segs) if len(self._segs) else None
         self._out: dict[object, list[int]] = {}
         self._made: dict[object, tuple[float, list[Prediction]]] = {}
+        #: each ship's headings as seen (time s, heading rad), over the last TURN_WINDOW_S
+        self._seen: dict[object, list[tuple[float, float]]] = {}
         for k, (u, v, _) in enumerate(self._edges):
             self._out.setdefault(u, []).append(k)
             self._out.setdefault(v, []).append(k)
@@ -110,10 +124,13 @@ class Predictor:
 
     def predict_fresh(self, key: object, now: float, state: TargetState, horizon: float,
                       beam: float) -> list[Prediction]:
-        """:meth:`predict_all` for ship ``key``, reusing its last predictions while they
-        hold: made under ``REUSE_S`` ago, and the most likely one puts the ship within
-        ``REUSE_M`` of where it is, heading within ``REUSE_DEG`` (a ship that keeps to its
-        predicted track is not predicted anew every step; one that leaves it is at once)."""
+        """:meth:`predict_all` for ship ``key``, seen in ``state`` at ``now`` (s; called at
+        every step: her rate of turn is taken from the headings seen), reusing its last
+        predictions while they hold: made under ``REUSE_S`` ago, and the most likely one
+        puts the ship within ``REUSE_M`` of where it is, heading within ``REUSE_DEG`` (a
+        ship that keeps to its predicted track is not predicted anew every step; one that
+        leaves it is at once)."""
+        rate = self.turn_rate(key, now, state.heading)
         last = self._made.get(key)
         if last is not None and now - last[0] < REUSE_S:
             xy, h = last[1][0]._at(np.array([now]))
@@ -121,17 +138,64 @@ class Predictor:
                     and abs(math.remainder(float(h[0]) - state.heading, 2.0 * math.pi))
                     <= math.radians(REUSE_DEG)):
                 return [p.since(now, horizon) for p in last[1]]
-        made = self.predict_all(now, state, horizon + REUSE_S, beam)
+        made = self.predict_all(now, state, horizon + REUSE_S, beam, rate)
         self._made[key] = (now, made)
         return [p.since(now, horizon) for p in made]
 
-    def predict_all(self, now: float, state: TargetState, horizon: float, beam: float
-                    ) -> list[Prediction]:
+    def turn_rate(self, key: object, now: float, heading: float) -> float:
+        """Ship ``key``'s rate of turn (rad/s, + to port) over the last ``TURN_WINDOW_S``,
+        her ``heading`` (rad) seen at ``now`` (s) added to what was seen before; 0 until
+        half the window has been seen."""
+        seen = self._seen.setdefault(key, [])
+        if seen and now - seen[-1][0] > TURN_WINDOW_S:
+            seen.clear()  # out of sight for a while: her turn is not known
+        seen.append((now, heading))
+        while len(seen) > 2 and now - seen[1][0] >= TURN_WINDOW_S:
+            seen.pop(0)
+        t0, h0 = seen[0]
+        if now - t0 < 0.5 * TURN_WINDOW_S:
+            return 0.0
+        return math.remainder(heading - h0, 2.0 * math.pi) / (now - t0)
+
+    def predict_all(self, now: float, state: TargetState, horizon: float, beam: float,
+                    rate: float = 0.0) -> list[Prediction]:
         """The predicted tracks of a ship in ``state`` at time ``now`` (s) for ``horizon`` s
         (see the module doc), most likely first: one in open water; in a channel one per
         way it may take at the junctions ahead (``MAX_BRANCHES`` at most: a ship's AIS
-        carries no route, so each way is met safely). ``beam`` (m) decides where the
-        straight line leaves the water."""
+        carries no route, so each way is met safely); and, where she turns at ``rate``
+        (rad/s, + to port) of ``TURN_RATE_DEG_S`` or more, one that goes on turning, last.
+        ``beam`` (m) decides where a track leaves the water."""
+        out = self._courses(now, state, horizon, beam)
+        if state.speed >= 0.2 and abs(rate) >= math.radians(TURN_RATE_DEG_S):
+            out.append(self._turning(out[0].t, state, rate, beam))
+        return out
+
+    def _turning(self, t: np.ndarray, state: TargetState, rate: float, beam: float
+                 ) -> Prediction:
+        """The track (at times ``t``, s) of a ship that keeps turning at ``rate`` (rad/s)
+        for up to ``TURN_MORE_DEG`` more, then holds her heading: an arc of radius
+        ``speed / rate``, then its tangent; held where it would be aground (half ``beam``
+        from the shore)."""
+        tau = t - t[0]
+        turn_for = math.radians(TURN_MORE_DEG) / abs(rate)
+        arc = np.minimum(tau, turn_for)
+        heading = state.heading + rate * arc
+        radius = state.speed / rate
+        x = state.x + radius * (np.sin(heading) - math.sin(state.heading))
+        y = state.y - radius * (np.cos(heading) - math.cos(state.heading))
+        on = state.speed * np.maximum(tau - turn_for, 0.0)
+        xy = np.column_stack([x + on * np.cos(heading), y + on * np.sin(heading)])
+        afloat = self.water.kept(xy, 0.5 * beam)
+        if not afloat.all():
+            dry = int(np.argmax(~afloat))
+            xy[dry:] = xy[max(dry - 1, 0)]
+            heading[dry:] = heading[max(dry - 1, 0)]
+        return Prediction(t, xy, heading, False)
+
+    def _courses(self, now: float, state: TargetState, horizon: float, beam: float
+                 ) -> list[Prediction]:
+        """The predictions of :meth:`predict_all` from the ship's course: straight, or along
+        the pathways (and straight as far as the water goes)."""
         t = now + np.arange(0.0, horizon + 1e-9, self.step)
         if len(t) < 2:
             t = np.array([now, now + max(horizon, self.step)])
@@ -155,13 +219,28 @@ class Predictor:
             h[-1] = h[-2] if len(h) > 1 else state.heading
             out.append(Prediction(t, xy, h, True))
         dry = int(np.argmax(~afloat))  # the first point the line is aground
-        if out and dry >= WIDE_SHARE * len(t):
-            # in wide water a ship need not follow the ridge: its present course too, as far
-            # as the water goes (held there), is met safely
+        across = self._across(state.xy, state.heading)
+        if out and (dry >= WIDE_SHARE * len(t) or across >= CROSSING_DEG):
+            # in wide water a ship need not follow the ridge, and one heading across it (a
+            # ferry crossing a fjord) is not following it: its present course too, as far
+            # as the water goes (held there), is met safely; first for a ship crossing
             held = straight.copy()
             held[dry:] = straight[max(dry - 1, 0)]
-            out.append(Prediction(t, held, np.full(len(t), state.heading), False))
+            keep = Prediction(t, held, np.full(len(t), state.heading), False)
+            if across >= CROSSING_DEG:
+                out.insert(0, keep)
+            else:
+                out.append(keep)
         return out or [line]
+
+    def _across(self, xy: np.ndarray, heading: float) -> float:
+        """The angle (deg, 0-90) between ``heading`` (rad) and the line of the pathway
+        nearest ``xy`` (m)."""
+        assert self._tree is not None
+        seg = self._segs[int(self._tree.nearest(shapely.Point(xy)))]
+        a, b = shapely.get_coordinates(seg)[:2]
+        rel = abs(math.remainder(math.atan2(b[1] - a[1], b[0] - a[0]) - heading, math.pi))
+        return math.degrees(rel)
 
     def _along(self, xy: np.ndarray, heading: float, distance: float, beam: float
                ) -> list[np.ndarray]:

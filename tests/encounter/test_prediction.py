@@ -1,4 +1,5 @@
-"""Prediction: straight in open water, along the water's own pathways in a channel."""
+"""Prediction: straight in open water, along the water's own pathways in a channel, on
+turning for a ship that turns, straight first for a ship crossing the water."""
 
 from __future__ import annotations
 
@@ -7,6 +8,8 @@ import math
 import numpy as np
 import pytest
 import shapely
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from garsa_ompl import Waterway, build_network
 from garsa_ompl.encounter import Predictor, TargetState
@@ -44,3 +47,97 @@ def test_a_ship_in_a_channel_is_predicted_round_the_bend(bend):
 def test_a_still_ship_is_predicted_where_it_is(bend):
     p = Predictor(bend).predict(0.0, TargetState(500.0, 0.0, 0.0, 0.0), 300.0, 16.0)
     assert np.allclose(p.xy, [500.0, 0.0])
+
+
+@pytest.fixture(scope="module")
+def sea():
+    return build_network(Waterway.from_geometry(shapely.box(-20000, -20000, 20000, 20000),
+                                                name="sea"), ds=100.0)
+
+
+def _seen_turning(p: Predictor, rate_deg_s: float, speed: float = 5.0, h0: float = 0.3,
+                  until: float = 20.0):
+    """Predictions of a ship seen every second from t=0 to ``until``, turning at
+    ``rate_deg_s``; the last call's predictions."""
+    out = []
+    for t in np.arange(0.0, until + 1e-9, 1.0):
+        h = h0 + math.radians(rate_deg_s) * t
+        out = p.predict_fresh("ferry", float(t), TargetState(0.0, 0.0, h, speed), 600.0, 12.0)
+    return out
+
+
+def test_a_steady_ship_has_no_turning_prediction(sea):
+    preds = _seen_turning(Predictor(sea), 0.2)  # under the rate that counts as a turn
+    assert len(preds) == 1 and not preds[0].channel
+
+
+@pytest.mark.parametrize("rate", [1.0, -2.0])
+def test_a_turning_ship_is_also_predicted_to_go_on_turning(sea, rate):
+    p = Predictor(sea)
+    preds = _seen_turning(p, rate)
+    assert len(preds) == 2
+    straight, turning = preds
+    h_now = 0.3 + math.radians(rate) * 20.0
+    assert straight.heading[0] == pytest.approx(h_now)
+    assert p.turn_rate("ferry", 21.0, h_now + math.radians(rate)) == pytest.approx(
+        math.radians(rate), rel=1e-6)
+    # on the circle of radius v / r while it turns 90 deg more, then straight on
+    r = math.radians(rate)
+    radius = 5.0 / abs(r)
+    centre = np.array([-math.sin(h_now), math.cos(h_now)]) * (5.0 / r)
+    tau = turning.t - turning.t[0]
+    arc = tau <= 90.0 / abs(rate)
+    assert np.allclose(np.hypot(*(turning.xy[arc] - centre).T), radius, atol=1e-6)
+    assert turning.heading[-1] == pytest.approx(h_now + math.copysign(math.pi / 2, rate))
+    run = np.hypot(*np.diff(turning.xy, axis=0).T)
+    assert np.all(run <= 5.0 * 5.0 + 1e-9) and run[-1] == pytest.approx(25.0)
+
+
+def test_a_ship_out_of_sight_has_no_rate_of_turn_until_seen_again(sea):
+    p = Predictor(sea)
+    _seen_turning(p, 2.0)
+    # seen again a minute later: her turn then is not known
+    assert p.turn_rate("ferry", 80.0, 2.0) == 0.0
+    assert p.turn_rate("ferry", 85.0, 2.1) == 0.0  # under half the window seen
+    assert p.turn_rate("ferry", 90.0, 2.2) == pytest.approx(0.02)
+
+
+@given(rate=st.floats(0.5, 6.0), sign=st.sampled_from([-1.0, 1.0]), speed=st.floats(0.5, 12.0))
+@settings(max_examples=30, deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
+def test_the_turning_prediction_is_the_motion_integrated(sea, rate, sign, speed):
+    """Against a fine integration (midpoint, 0.01 s) of a ship turning at the rate for 90
+    deg, then holding her heading."""
+    r = sign * math.radians(rate)
+    p = Predictor(sea).predict_all(0.0, TargetState(0.0, 0.0, 1.0, speed), 300.0, 10.0, r)
+    turning = p[-1]
+    x, y, dt = 0.0, 0.0, 0.01
+    turn_for = (math.pi / 2) / abs(r)
+    steps = round(300.0 / dt)
+    want = {round(tt / dt): k for k, tt in enumerate(turning.t)}
+    got = np.zeros((len(turning.t), 2))
+    for i in range(steps + 1):
+        if i in want:
+            got[want[i]] = (x, y)
+        hm = 1.0 + r * min((i + 0.5) * dt, turn_for)  # the heading at the step's middle
+        x += speed * math.cos(hm) * dt
+        y += speed * math.sin(hm) * dt
+    assert np.allclose(turning.xy, got, atol=1e-3 * speed)
+
+
+def test_a_ship_crossing_a_fjord_is_predicted_straight_first():
+    """A ferry heading straight across a 1.2 km wide reach (not along it) is predicted on
+    her course first, held at the far shore, and along the reach after."""
+    net = build_network(Waterway.from_geometry(shapely.box(0, -600, 10000, 600),
+                                               name="fjord"), ds=25.0)
+    preds = Predictor(net).predict_all(0.0, TargetState(5000.0, -400.0, math.pi / 2, 5.0),
+                                       600.0, 12.0)
+    first = preds[0]
+    assert not first.channel and first.xy[1, 0] == pytest.approx(5000.0)
+    assert first.xy[-1, 1] == pytest.approx(first.xy[-2, 1])  # held short of the shore
+    assert 500.0 < first.xy[-1, 1] < 600.0 - 6.0 + 1e-6
+    assert any(q.channel for q in preds[1:])
+    # heading along the reach: the pathway first, no straight line crossing the water
+    along = Predictor(net).predict_all(0.0, TargetState(8000.0, -100.0, 0.05, 5.0), 600.0,
+                                       12.0)
+    assert along[0].channel
