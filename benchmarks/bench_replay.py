@@ -64,9 +64,10 @@ def main() -> None:
     tasks = tasks_of(args)
     print(f"# {len(tasks)} passages, dt {args.dt:g} s, {args.follower}; "
           f"{platform.processor() or platform.machine()}, python {platform.python_version()}")
-    print("| trip | length m | collisions | least hull m | safe m | real least m | "
-          "time / real | lateral median / p95 m | wall s | peak RSS MB | note |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    print("| trip | length m | collisions | least hull m | past the ends m | safe m | "
+          "real least m | real past the ends m | time / real | lateral median / p95 m | "
+          "wall s | peak RSS MB | note |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     rows = []
     t_serial = time.perf_counter()
     for task in tasks:
@@ -75,7 +76,9 @@ def main() -> None:
         ratio = (float(r["passage_s"]) / float(r["real_passage_s"])
                  if r["passage_s"] != "" and r["real_passage_s"] else float("nan"))
         print(f"| {r['trip']} | {r['length_m']} | {r['collisions']} | {r['min_distance_m']} | "
-              f"{r['safe_distance_m']} | {r['real_min_distance_m']} | {ratio:.2f} | "
+              f"{r['min_distance_past_ends_m'] or '-'} | {r['safe_distance_m']} | "
+              f"{r['real_min_distance_m']} | {r['real_min_distance_past_ends_m'] or '-'} | "
+              f"{ratio:.2f} | "
               f"{r['lateral_offset_median_m']} / {r['lateral_offset_p95_m']} | "
               f"{oc.wall_s:.0f} | {oc.peak_rss_kb / 1024:.0f} | {r['error'][:80]} |",
               flush=True)
@@ -88,7 +91,9 @@ def main() -> None:
               f"{max(r['wall_s'] for r in rows):.0f} s; collisions "
               f"{sum(int(r['collisions'] or 0) for r in rows)}; below the safe distance "
               f"{sum(1 for r in done if r['min_distance_m'] != '' and float(r['min_distance_m']) < float(r['safe_distance_m']))}"  # noqa: E501
-              f" of {len(done)}; time ratio median "
+              f" of {len(done)} (past the ends "
+              f"{sum(1 for r in done if r['min_distance_past_ends_m'] != '' and float(r['min_distance_past_ends_m']) < float(r['safe_distance_m']))}"  # noqa: E501
+              f"); time ratio median "
               f"{statistics.median(r['time_ratio'] for r in done):.2f}, max "
               f"{max(r['time_ratio'] for r in done):.2f}")
     for w in [int(x) for x in args.workers.split(",") if x]:

@@ -20,6 +20,7 @@ import argparse
 import csv
 import dataclasses
 import io
+import math
 import sys
 from typing import Any
 
@@ -232,6 +233,7 @@ def _say(waterway: Waterway, result: Encounter, settings: EncounterSettings, n: 
               result.arrival_s is not None else f"did not arrive ({result.status})")
           + f", path {result.path_length_m / 1000:.2f} km, least hull distance "
           + ("-" if least == float("inf") else f"{least:.0f} m")
+          + _past(least, result.min_distance_past_ends_m)
           + f" (safe distance {settings.safe_distance:g} m), cycle median "
           f"{result.cycle_ms['median']:.1f} ms, p95 {result.cycle_ms['p95']:.1f} ms")
     for e in result.encounters:
@@ -243,12 +245,21 @@ def _say(waterway: Waterway, result: Encounter, settings: EncounterSettings, n: 
               f"{e.own_max_port_deg:.0f} deg, DWC {e.meeting_dwc_m:.0f} m: {e.verdict}")
 
 
+def _past(least: float | None, past: float | None) -> str:
+    """What the least distance is past the passage's ends, where it differs (m)."""
+    if least is None or not math.isfinite(least) or past == least:
+        return ""
+    return (", none nearer than at the ends" if past is None or not math.isfinite(past)
+            else f", {past:.0f} m past the ends")
+
+
 def _say_real(rp: Replay) -> None:
     r = rp.real
     least = r["min_distance_m"]
     print(f"  real ship {r['mmsi']} from {r['departed']}: passage {r['passage_s'] / 60:.1f} "
           f"min, {r['path_length_m'] / 1000:.2f} km, least hull distance "
           + ("-" if least is None else f"{least:.0f} m")
+          + _past(least, r["min_distance_past_ends_m"])
           + f"; own ship {rp.ship.length:g} x {rp.ship.beam:g} m at "
           f"{rp.ship.v_max / KN:.1f} kn, its track {r['lateral_offset_m']['median']:.0f} m "
           f"(median) / {r['lateral_offset_m']['p95']:.0f} m (p95) off the real one; left "

@@ -116,6 +116,10 @@ def encounter_page(data: dict[str, Any]) -> str:
                else f"did not arrive: {s.get('reason', s['status'])}")
     least = s["min_distance_m"]
     least_text = "no target on the scene" if least is None else f"{least:.0f} m"
+    past = s.get("min_distance_past_ends_m")
+    if least is not None and past != least:
+        least_text += (" (no ship nearer than at the passage's ends)" if past is None
+                       else f" ({past:.0f} m past the passage's ends)")
     real = s.get("real")
     real_text = "" if not real else (
         f"<p>Real ship {html.escape(str(real['mmsi']))} (green, dashed; its hull where it "

@@ -24,7 +24,7 @@ from ..polyline import arc_length
 from ..ship import KEEP_FRACTION, ShipProfile
 from ..water.waterway import Waterway
 from .targets import Target, Track
-from .verdict import Encounter, hulls
+from .verdict import Encounter, hulls, past_ends
 
 
 def end_need(ship: ShipProfile) -> float:
@@ -94,7 +94,7 @@ def held_against(result: Encounter, real: Track, ends: PassageEnds, waterway: Wa
                           np.interp(times, real.t, real.xy[:, 1])])
     head = np.interp(times, real.t, np.unwrap(_headings(real)))
     real_hulls = hulls(xy[:, 0], xy[:, 1], head, length, beam)
-    least = _least_hull(real_hulls, times, list(result.targets))
+    least, inner = _least_hull(real_hulls, times, list(result.targets))
     rec = result.record
     own = np.asarray(rec.own, float)
     line = shapely.LineString(real.xy[ends.first:ends.last + 1])
@@ -109,12 +109,16 @@ def held_against(result: Encounter, real: Track, ends: PassageEnds, waterway: Wa
         "passage_s": round(t_end - ends.t_start, 1),
         "path_length_m": round(path, 1),
         "min_distance_m": None if not math.isfinite(least) else round(least, 1),
+        "min_distance_past_ends_m": None if not math.isfinite(inner) else round(inner, 1),
         "min_shore_clearance_m": round(float(real_clear.min()), 1),
         "own": {"passage_s": None if result.arrival_s is None
                 else round(result.arrival_s, 1),
                 "path_length_m": round(result.path_length_m, 1),
                 "min_distance_m": None if not math.isfinite(result.min_distance_m)
                 else round(result.min_distance_m, 1),
+                "min_distance_past_ends_m": None if not math.isfinite(
+                    result.min_distance_past_ends_m)
+                else round(result.min_distance_past_ends_m, 1),
                 "min_shore_clearance_m": round(float(np.min(own_clear)), 1)},
         "lateral_offset_m": {"median": round(float(np.median(off)), 1) if len(off) else None,
                              "p95": round(float(np.percentile(off, 95)), 1)
@@ -133,10 +137,12 @@ def _headings(track: Track) -> np.ndarray:
     return np.where(np.isfinite(h), h, fallback)
 
 
-def _least_hull(real_hulls: np.ndarray, times: np.ndarray, targets: list[Target]) -> float:
+def _least_hull(real_hulls: np.ndarray, times: np.ndarray, targets: list[Target]
+                ) -> tuple[float, float]:
     """The least distance (m) between the real ship's hulls at ``times`` and every other
-    ship's hull at the same times."""
-    least = math.inf
+    ship's hull at the same times, and the least past the passage's ends
+    (:func:`~garsa_ompl.encounter.verdict.past_ends`)."""
+    least = inner = math.inf
     for tg in targets:
         states = [tg.state(float(t)) for t in times]
         on = np.array([s is not None for s in states])
@@ -144,8 +150,10 @@ def _least_hull(real_hulls: np.ndarray, times: np.ndarray, targets: list[Target]
             continue
         st = np.array([(s.x, s.y, s.heading) for s in states if s is not None])
         th = hulls(st[:, 0], st[:, 1], st[:, 2], tg.length, tg.beam)
-        d = shapely.distance(real_hulls[on], th)
-        d = d[np.isfinite(d)]
-        if len(d):
+        d = np.full(len(times), np.inf)
+        d[on] = shapely.distance(real_hulls[on], th)
+        d[~np.isfinite(d)] = np.inf
+        if np.isfinite(d).any():
             least = min(least, float(d.min()))
-    return least
+            inner = min(inner, past_ends(d))
+    return least, inner

@@ -4,8 +4,11 @@ its planned course while the encounter lasted, the DWC where they met, and which
 any, was broken. One evaluator for every follower (ruckig, DWA, VO).
 
 Distances are between hulls (length x beam rectangles at each ship's position and heading,
-exact polygon distance), every ``dt`` of the record; a distance of 0 is a collision. The
-verdict of a target is ``ok`` or what was broken:
+exact polygon distance), every ``dt`` of the record; a distance of 0 is a collision. Beside
+the least distance the run reports the least *past its ends*: a ship nearer own ship at its
+start (or at its goal) than she ever comes in between is not counted (a ship moored beside
+the berth a real passage leaves from: no manoeuvre keeps a distance the start itself does
+not have). The verdict of a target is ``ok`` or what was broken:
 
 * ``collision``; closer than the distance kept (the safe distance in open water, the ship's
   margin in a channel);
@@ -37,6 +40,20 @@ from .targets import Target
 
 #: A port alteration under this (deg) is steering, not a turn (Rule 17(c)).
 PORT_TOLERANCE_DEG = 5.0
+#: Coming this much (m) nearer a ship than at the ends is coming nearer (a hull distance
+#: sampled every dt wobbles with the headings).
+PAST_ENDS_TOL_M = 1.0
+
+
+def past_ends(d: np.ndarray) -> float:
+    """The least of the hull distances ``d`` (m, one ship's, in time order; inf where she is
+    not on the scene) that the first and last do not impose (see the module doc): inf when
+    none in between is nearer than both ends by ``PAST_ENDS_TOL_M``."""
+    d = np.asarray(d, float)
+    if len(d) < 3:
+        return math.inf
+    inner = float(d[1:-1].min())
+    return inner if inner < min(float(d[0]), float(d[-1])) - PAST_ENDS_TOL_M else math.inf
 
 
 @dataclass(frozen=True)
@@ -87,6 +104,8 @@ class Encounter:
     record: Record = field(repr=False)
     planned: np.ndarray = field(repr=False)
     targets: tuple[Target, ...] = field(repr=False)
+    #: the least hull distance (m) past the run's ends (see the module doc)
+    min_distance_past_ends_m: float = math.inf
 
     @property
     def ok(self) -> bool:
@@ -100,6 +119,8 @@ class Encounter:
             "follower": self.follower, "collisions": list(self.collisions),
             "min_distance_m": None if not math.isfinite(self.min_distance_m)
             else round(self.min_distance_m, 1),
+            "min_distance_past_ends_m": None if not math.isfinite(
+                self.min_distance_past_ends_m) else round(self.min_distance_past_ends_m, 1),
             "safe_distance_m": self.safe_distance_m, "arrived": self.arrived,
             "arrival_s": None if self.arrival_s is None else round(self.arrival_s, 1),
             "path_length_m": round(self.path_length_m, 1), "cycle_ms": self.cycle_ms,
@@ -144,7 +165,7 @@ def judge_run(network: RouteNetwork, record: Record, targets: list[Target],
     own_h = hulls(own[:, 0], own[:, 1], own[:, 2], ship.length, ship.beam)
     planned_h = np.asarray(record.planned_heading, float)
     out: list[TargetEncounter] = []
-    least = math.inf
+    least = inner = math.inf
     for k, tg in enumerate(targets):
         st = np.asarray(record.targets[k], float).reshape(-1, 4)
         on = np.isfinite(st[:, 0])
@@ -155,6 +176,7 @@ def judge_run(network: RouteNetwork, record: Record, targets: list[Target],
         d[on] = shapely.distance(own_h[on], th[on])
         i = int(np.argmin(d))
         least = min(least, float(d[i]))
+        inner = min(inner, past_ends(d))
         sit, start = record.situations.get(k, ("none", math.nan))
         side = float(relative_bearing(own[i, :2], own[i, 2], st[i:i + 1, :2])[0])
         passing = "starboard" if side < 180.0 else "port"
@@ -198,7 +220,8 @@ def judge_run(network: RouteNetwork, record: Record, targets: list[Target],
     return Encounter(follower, tuple(e.target for e in out if e.cpa_m <= 0.0), least,
                      float(settings.safe_distance), arrived,
                      float(t[-1]) if arrived and len(t) else None, run, cycle, tuple(out),
-                     record.status, "", record, np.asarray(planned, float), tuple(targets))
+                     record.status, "", record, np.asarray(planned, float), tuple(targets),
+                     inner)
 
 
 def _crossed(t: np.ndarray, own: np.ndarray, other: np.ndarray, on: np.ndarray,

@@ -184,9 +184,10 @@ class ReplayOutcome:
 
 #: The columns of a day's ``index.csv``.
 INDEX_COLUMNS = ("mmsi", "trip", "length_m", "departed", "arrived", "collisions",
-                 "min_distance_m", "safe_distance_m", "passage_s", "real_passage_s",
-                 "real_min_distance_m", "lateral_offset_median_m", "lateral_offset_p95_m",
-                 "wall_s", "error")
+                 "min_distance_m", "min_distance_past_ends_m", "safe_distance_m",
+                 "passage_s", "real_passage_s", "real_min_distance_m",
+                 "real_min_distance_past_ends_m", "lateral_offset_median_m",
+                 "lateral_offset_p95_m", "wall_s", "error")
 
 
 def outcome_row(task: ReplayTask, rp: Replay | None, error: str, wall: float
@@ -194,22 +195,25 @@ def outcome_row(task: ReplayTask, rp: Replay | None, error: str, wall: float
     """One ``index.csv`` row (see :data:`INDEX_COLUMNS`)."""
     mmsi = task.trip.split("#")[0]
     if rp is None:
-        return {"mmsi": mmsi, "trip": task.trip, "length_m": "", "departed": "",
-                "arrived": False, "collisions": "", "min_distance_m": "",
-                "safe_distance_m": "", "passage_s": "", "real_passage_s": "",
-                "real_min_distance_m": "", "lateral_offset_median_m": "",
-                "lateral_offset_p95_m": "", "wall_s": round(wall, 1), "error": error}
+        row: dict[str, Any] = dict.fromkeys(INDEX_COLUMNS, "")
+        row.update(mmsi=mmsi, trip=task.trip, arrived=False, wall_s=round(wall, 1),
+                   error=error)
+        return row
     r, real = rp.result, rp.real
     return {"mmsi": mmsi, "trip": task.trip, "length_m": round(rp.ship.length, 1),
             "departed": real["departed"], "arrived": r.arrived,
             "collisions": len(r.collisions),
             "min_distance_m": "" if not math.isfinite(r.min_distance_m)
             else round(r.min_distance_m, 1),
+            "min_distance_past_ends_m": "" if not math.isfinite(r.min_distance_past_ends_m)
+            else round(r.min_distance_past_ends_m, 1),
             "safe_distance_m": rp.settings.safe_distance,
             "passage_s": "" if r.arrival_s is None else round(r.arrival_s, 1),
             "real_passage_s": real["passage_s"],
             "real_min_distance_m": "" if real["min_distance_m"] is None
             else real["min_distance_m"],
+            "real_min_distance_past_ends_m": "" if real["min_distance_past_ends_m"] is None
+            else real["min_distance_past_ends_m"],
             "lateral_offset_median_m": real["lateral_offset_m"]["median"],
             "lateral_offset_p95_m": real["lateral_offset_m"]["p95"],
             "wall_s": round(wall, 1), "error": error or ("" if r.arrived else r.reason)}
