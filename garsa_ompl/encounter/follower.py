@@ -49,6 +49,11 @@ STAND_ON_LEAD_S = 480.0
 #: The way back to the route is taken when it keeps this share of the distance kept (open
 #: water) beyond that distance from every ship.
 RETURN_SPARE = 0.5
+#: While an encounter lasts, a faster manoeuvre than the one held is taken only when it
+#: keeps this share of the distance kept beyond it (and the switch's own margin).
+RESUME_SPARE = 0.25
+#: The speed factors of stopping on the way in a move aside.
+STOP_SPEEDS = (0.4, 0.2, 0.0)
 
 
 class RuckigFollower:
@@ -92,7 +97,7 @@ class RuckigFollower:
             self.next_decision = t + DECIDE_S
         limit = self.path.limit_ahead(self.s, self.speed.v, self.ship.a_max)
         want = self.cruise * self.manoeuvre.speed
-        if self.s < self.aside:  # moving aside: steerage way at least
+        if self.s < self.aside and self.manoeuvre.way:  # moving aside: steerage way
             want = max(want, steerage(self.cruise))
         run, v, a = self.speed.step(min(want, limit))
         self.s = min(self.s + run, self.path.length)
@@ -105,7 +110,7 @@ class RuckigFollower:
         self.frame = (d_now, slope)
         current = self.manoeuvre
         # every encounter over: back to the route, when that keeps clear of every ship
-        offsets = OFFSETS_M if risky else (0.0,)
+        offsets: tuple[float, ...] = OFFSETS_M if risky else (0.0,)
         speeds = SPEEDS if risky else (1.0,)
         stand_on_free = self.free or self._stand_on_free(here, v, others)
         self.free = stand_on_free and risky
@@ -113,6 +118,10 @@ class RuckigFollower:
         reach = self.cruise * self.cfg.horizon + 2.0 * ramp_length(
             max(abs(d) for d in OFFSETS_M), self.ship, self.cruise)
         judged: dict[float, list[Judgement]] = {}
+
+        # moving aside, a ship keeps steerage way; she may also stop on the way (Rule 8(e):
+        # take all way off), judged so: on the path she sails, no steerage way to keep
+        stop = risky and self.s < self.aside
 
         def judged_at(d: float) -> list[Judgement]:
             if d not in judged:
@@ -123,16 +132,24 @@ class RuckigFollower:
                 judged[d] = [judge(Manoeuvre(d, f), path, self.ship, v, self.cruise, others,
                                    self.cfg.horizon, self._dwc, current, stand_on_free, ok,
                                    gives_way, self.frame[0], aside) for f in speeds]
+                if stop and d == self.offset:
+                    judged[d] += [judge(Manoeuvre(d, f, way=False), path, self.ship, v,
+                                        self.cruise, others, self.cfg.horizon, self._dwc,
+                                        current, stand_on_free, ok, gives_way,
+                                        self.frame[0], 0.0) for f in STOP_SPEEDS]
             return judged[d]
 
         # while an encounter lasts an alteration is held or grown, not undone by steps
         # (Rule 8(b), (d): large, readily apparent, until past and clear)
         held = [d for d in offsets if not risky or current.offset == 0.0
                 or d * current.offset > 0.0 and abs(d) >= abs(current.offset)]
-        switch = 2.0 + 0.05 * max((o.required for o in others), default=0.0)
-        best = choose([j for d in held for j in judged_at(d)], current, switch)
+        kept = max((o.required for o in others), default=0.0)
+        switch = 2.0 + 0.05 * kept
+        # (in a channel, where ships pass by their margins, a share of the margin)
+        resume = RESUME_SPARE * max(kept, self.ship.margin) if risky else 0.0
+        best = choose([j for d in held for j in judged_at(d)], current, switch, resume)
         if best.margin < 0.0 or not best.lawful:
-            best = choose([j for d in offsets for j in judged_at(d)], current, switch)
+            best = choose([j for d in offsets for j in judged_at(d)], current, switch, resume)
         spare = RETURN_SPARE * max((o.required for o in others), default=0.0)
         if not risky and best.margin < spare:
             # not yet clear to return: keep the manoeuvre (a return that passes a ship by

@@ -62,10 +62,12 @@ JUDGE_STEP_S = 5.0
 
 @dataclass(frozen=True)
 class Manoeuvre:
-    """A lateral offset (m, + to starboard) and a speed factor (0-1)."""
+    """A lateral offset (m, + to starboard) and a speed factor (0-1); ``way``: the ship
+    keeps steerage way while it moves aside (False: it may stop on the way, Rule 8(e))."""
 
     offset: float = 0.0
     speed: float = 1.0
+    way: bool = True
 
     @property
     def keeps(self) -> bool:
@@ -387,12 +389,20 @@ def _crosses_ahead(own: np.ndarray, other: np.ndarray) -> bool:
 
 
 def choose(judgements: list[Judgement], current: Manoeuvre | None = None,
-           switch: float = 25.0) -> Judgement:
+           switch: float = 25.0, resume: float = 0.0) -> Judgement:
     """The candidate to take (see the module doc): a change from the ``current`` manoeuvre
     must clear by ``switch`` m more than keeping it (no dithering on the edge; the loop
-    takes 2 m and a twentieth of the distance kept)."""
-    good = [j for j in judgements if j.lawful and j.margin >= (
-        0.0 if j.manoeuvre == current or current is None else switch)]
+    takes 2 m and a twentieth of the distance kept), and one faster than the current by
+    ``resume`` m more (a ship that has slowed for another keeps her speed down until
+    speeding up again clears with room to spare, Rule 8(e): not faster and slower every
+    few seconds as the other's predicted track changes)."""
+
+    def needs(j: Judgement) -> float:
+        if current is None or j.manoeuvre == current:
+            return 0.0
+        return switch + (resume if j.manoeuvre.speed > current.speed else 0.0)
+
+    good = [j for j in judgements if j.lawful and j.margin >= needs(j)]
     if good:
         return min(good, key=lambda j: j.cost)
     lawful = [j for j in judgements if j.lawful and math.isfinite(j.margin)]

@@ -186,3 +186,29 @@ def test_a_ship_that_stops_after_she_was_judged_is_judged_again_once_she_sails(s
     assert e.arrived and not e.collisions and e.ok
     assert f.situation == "head-on" and f.passing_side == "port"
     assert f.own_max_port_deg == 0.0 and e.min_distance_m >= SETTINGS.safe_distance
+
+
+def test_a_ship_moving_aside_may_also_stop_on_the_way(sea, monkeypatch):
+    """While she moves aside (steerage way kept over the ramp), the candidates also stop on
+    the path she sails with no steerage way to keep (Rule 8(e)); once past the ramp, and
+    with no move aside under way, there is no such candidate."""
+    import garsa_ompl.encounter.follower as fl
+
+    seen: list[tuple[fl.Manoeuvre, float, fl.Manoeuvre]] = []
+    real_judge = fl.judge
+
+    def spy(candidate, *args):
+        seen.append((candidate, args[-1], args[7]))  # the candidate, aside, current
+        return real_judge(candidate, *args)
+
+    monkeypatch.setattr(fl, "judge", spy)
+    e = _run(sea, 2)  # a crossing from starboard: own ship moves aside to starboard
+    assert e.ok
+    stops = [(c, aside, cur) for c, aside, cur in seen if not c.way]
+    assert stops, "no decision was taken while moving aside"
+    assert all(aside == 0.0 for _, aside, _ in stops)  # no steerage way to keep
+    assert all(c.offset == cur.offset != 0.0 for c, _, cur in stops)  # on the path sailed
+    assert {c.speed for c, _, _ in stops} == set(fl.STOP_SPEEDS)
+    # the same candidates with steerage way: judged over the rest of the ramp
+    assert any(c.way and c.offset == cur.offset != 0.0 and aside > 0.0 and c.speed == 0.0
+               for c, aside, cur in seen)
