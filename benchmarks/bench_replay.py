@@ -31,6 +31,11 @@ from garsa_ompl.ship import ShipProfile  # noqa: E402
 KIEL = ROOT.parent / "shared" / "data" / "ais_kiel_fjord"
 
 
+def _or_dash(value: object) -> object:
+    """A row's value, or "-" where it has none (no ship nearer than at the ends)."""
+    return "-" if value == "" else value
+
+
 def tasks_of(args: argparse.Namespace) -> list[ReplayTask]:
     water = KIEL / "kiel_fjord_water.geojson"
     traffic = read_ais(KIEL / "tracks", read_map([str(water)]))
@@ -76,8 +81,8 @@ def main() -> None:
         ratio = (float(r["passage_s"]) / float(r["real_passage_s"])
                  if r["passage_s"] != "" and r["real_passage_s"] else float("nan"))
         print(f"| {r['trip']} | {r['length_m']} | {r['collisions']} | {r['min_distance_m']} | "
-              f"{r['min_distance_past_ends_m'] or '-'} | {r['safe_distance_m']} | "
-              f"{r['real_min_distance_m']} | {r['real_min_distance_past_ends_m'] or '-'} | "
+              f"{_or_dash(r['min_distance_past_ends_m'])} | {r['safe_distance_m']} | "
+              f"{r['real_min_distance_m']} | {_or_dash(r['real_min_distance_past_ends_m'])} | "
               f"{ratio:.2f} | "
               f"{r['lateral_offset_median_m']} / {r['lateral_offset_p95_m']} | "
               f"{oc.wall_s:.0f} | {oc.peak_rss_kb / 1024:.0f} | {r['error'][:80]} |",
