@@ -3,7 +3,8 @@
 A manoeuvre is a lateral offset of the planned path to starboard (or, where only that is safe,
 to port: never for a vessel on own ship's port side when standing on, Rule 17(c)) and a speed
 factor on the cruising speed (1 keeps it, 0 waits; while it moves aside a ship keeps steerage
-way, a third of its speed, and waits where the offset holds). The offset ramps in along a cubic
+way, a third of its speed, and waits where the offset holds, unless the manoeuvre is to stop
+on the way, Rule 8(e)). The offset ramps in along a cubic
 whose curvature stays within the ship's turn rate at its speed (so the alteration is large and
 readily apparent, Rule 8, and the ship can sail it; from where the ship is, heading as it
 heads), then holds; the path keeps the ship's clearance need from the shore or the manoeuvre is
