@@ -110,7 +110,7 @@ class RuckigFollower:
         self.frame = (d_now, slope)
         current = self.manoeuvre
         # every encounter over: back to the route, when that keeps clear of every ship
-        offsets: tuple[float, ...] = OFFSETS_M if risky else (0.0,)
+        offsets = OFFSETS_M if risky else (0.0,)
         speeds = SPEEDS if risky else (1.0,)
         stand_on_free = self.free or self._stand_on_free(here, v, others)
         self.free = stand_on_free and risky

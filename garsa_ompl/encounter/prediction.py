@@ -47,11 +47,11 @@ WIDE_SHARE = 1.0 / 3.0
 #: A ship whose heading changed at this rate (deg/s) or more over the last TURN_WINDOW_S
 #: seconds is turning, and predicted also to go on turning, for up to TURN_MORE_DEG more.
 TURN_RATE_DEG_S = 0.5
+TURN_WINDOW_S = 20.0
+TURN_MORE_DEG = 90.0
 #: A ship whose course is this far (deg) off the line of the pathway beside her is crossing
 #: the water, not following it: her straight course is her most likely prediction.
 CROSSING_DEG = 30.0
-TURN_WINDOW_S = 20.0
-TURN_MORE_DEG = 90.0
 
 
 @dataclass(frozen=True)
