@@ -24,6 +24,12 @@ from ..validate import is_number, polyline
 
 #: Knots to metres per second.
 KN = 1852.0 / 3600.0
+#: Fixes further apart than this (s) have a silence between them (a ship under way reports
+#: every 2-10 s, class B every 30 s): across it a ship moves as she made good, not as the
+#: last fix said (:meth:`Track.state`).
+SILENCE_S = 60.0
+#: Slower than this (m/s) made good, a ship keeps the heading she reported.
+MOVED_MS = 0.5
 
 
 @dataclass(frozen=True)
@@ -62,19 +68,29 @@ class Track:
 
     def state(self, t: float) -> TargetState | None:
         """The track at time ``t`` (s): positions interpolated linearly between fixes, the
-        heading where reported else the course over ground; None outside the track."""
+        heading where reported else the course over ground; None outside the track. Across
+        a silence of more than ``SILENCE_S`` between two fixes, her speed and (where she
+        moved at ``MOVED_MS`` or more) her course are what she made good between them: the
+        SOG and heading of a fix minutes old are not the ship's (a ferry reporting 8 kn,
+        then silent at her pier)."""
         times = self.t
         if len(times) == 0 or t < times[0] - 1e-9 or t > times[-1] + 1e-9:
             return None
         k = int(np.clip(np.searchsorted(times, t, side="right") - 1, 0, len(times) - 1))
+        hd = self.heading[k] if math.isfinite(self.heading[k]) else self.cog[k]
         if k == len(times) - 1:
             x, y = self.xy[k]
             v = float(self.sog[k])
         else:
-            f = (t - times[k]) / max(times[k + 1] - times[k], 1e-9)
-            x, y = self.xy[k] + f * (self.xy[k + 1] - self.xy[k])
+            span = max(float(times[k + 1] - times[k]), 1e-9)
+            f = (t - times[k]) / span
+            d = self.xy[k + 1] - self.xy[k]
+            x, y = self.xy[k] + f * d
             v = float(self.sog[k] + f * (self.sog[k + 1] - self.sog[k]))
-        hd = self.heading[k] if math.isfinite(self.heading[k]) else self.cog[k]
+            if span > SILENCE_S:
+                v = float(np.hypot(d[0], d[1])) / span
+                if v >= MOVED_MS:
+                    hd = math.atan2(d[1], d[0])
         if not math.isfinite(hd) and k < len(times) - 1:
             d = self.xy[k + 1] - self.xy[k]
             hd = math.atan2(d[1], d[0])

@@ -16,7 +16,10 @@ Four layouts are read (:func:`read_log`; :func:`detect` says which a file is):
 - ``folder``: a folder of per-ship CSVs, ``<day>_<MMSI>_own.csv`` (``t``, ``status``,
   ``heading``, ``course``, ``speed``, ``inter_lat``, ``inter_lon``) beside
   ``<day>_<MMSI>_static.csv`` (``length``, ``width``, ``draught``, ``ship_type``), as the
-  Kiel Fjord data has them.
+  Kiel Fjord data has them. Its rows lie on a fixed 6 s clock, each with the ``epoch`` of
+  the last message at or before it: rows that repeat a message (the same ``epoch``: the
+  SOG, COG and heading of a message minutes old across a silence) are counted as
+  ``repeated rows`` and skipped, so that one message is one fix, as in the other layouts.
 
 Every layout gives the same :class:`AisLog`: per MMSI the fixes in time order (unix s,
 lon/lat deg WGS84, SOG kn, COG and heading deg true, NaN where not available: heading 511,
@@ -388,9 +391,16 @@ def _read_folder(p: Path, col: _Collector) -> None:
         parts = own.name[:-len("_own.csv")].split("_")
         mmsi = _mmsi(parts[-1], f"{own.name}: the MMSI in the file's name")
         with _open(own) as f:
+            last = None  # the epoch of the message the last row was
             for ln, r in _rows(f, own.name, ("t", "status", "heading", "course", "speed",
                                              "inter_lat", "inter_lon")):
                 w = f"{own.name}: line {ln}"
+                if "epoch" in r:  # rows on the 6 s grid that repeat one message are one fix
+                    epoch = _float(r["epoch"], f"{w}: epoch")
+                    if epoch == last:
+                        col.log.counts["repeated rows"] += 1
+                        continue
+                    last = epoch
                 col.fix(mmsi, parse_time(r["t"], f"{w}: t"),
                         _float(r["inter_lon"], f"{w}: inter_lon"),
                         _float(r["inter_lat"], f"{w}: inter_lat"),

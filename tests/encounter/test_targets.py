@@ -9,6 +9,7 @@ import pytest
 
 from garsa_ompl import ParameterError, Target
 from garsa_ompl.encounter import Track
+from garsa_ompl.encounter.targets import MOVED_MS, SILENCE_S
 
 
 def test_a_straight_target_runs_at_its_course_and_speed():
@@ -39,6 +40,23 @@ def test_a_track_interpolates_between_fixes_and_ends_with_its_last():
     assert np.allclose(tg.state(5.0).xy, [25.0, 0.0]) and tg.state(5.0).heading == 0.0
     assert math.isclose(tg.state(20.0).heading, 1.5)  # the reported heading
     assert tg.state(21.0) is None and tg.ends == 20.0
+
+
+def test_across_a_silence_a_ship_moves_as_she_made_good_not_as_her_last_fix_said():
+    # a ferry reports 4 m/s heading east, falls silent for 300 s at her pier (60 m made
+    # good, to the north), then reports again: her speed in between is 0.2 m/s, not 4
+    tr = Track("211848130", np.array([0.0, 10.0, 310.0, 320.0]),
+               np.array([[0.0, 0.0], [40.0, 0.0], [40.0, 60.0], [40.0, 100.0]]),
+               np.array([4.0, 4.0, 4.0, 4.0]), np.zeros(4), np.zeros(4))
+    quiet = tr.state(100.0)
+    assert math.isclose(quiet.speed, 60.0 / 300.0) and quiet.heading == 0.0  # under MOVED_MS
+    assert np.allclose(quiet.xy, [40.0, 18.0])
+    assert tr.state(5.0).speed == 4.0  # between fixes 10 s apart: the reported SOG
+    fast = Track("1", np.array([0.0, 120.0]), np.array([[0.0, 0.0], [0.0, 240.0]]),
+                 np.array([8.0, 8.0]), np.zeros(2), np.zeros(2))
+    st = fast.state(60.0)  # 2 m/s made good to the north: her course too
+    assert math.isclose(st.speed, 2.0) and math.isclose(st.heading, math.pi / 2)
+    assert SILENCE_S < 120.0 and MOVED_MS <= 2.0
 
 
 @pytest.mark.parametrize("change", [dict(speed=-1.0), dict(length=0.0), dict(beam=math.nan),

@@ -14,7 +14,7 @@ from pyproj import Transformer
 from garsa_ompl import GarsaError, ParameterError
 from garsa_ompl.encounter import KN
 from garsa_ompl.io.ais import GAP_S, MOORED_S, clean, map_box, read_ais
-from garsa_ompl.io.ais_read import detect, is_json, read_log
+from garsa_ompl.io.ais_read import detect, is_json, parse_time, read_log
 
 from . import ais_files
 
@@ -192,6 +192,32 @@ def test_missing_static_data_and_unknown_dimensions(tmp_path, fixes, harbour):
     other = next(tr for tr in traffic.trips if tr.mmsi == 211000002)
     assert (small.length, small.beam) == (20.0, 5.0)  # small craft (AIS type 36)
     assert (other.length, other.beam) == (100.0, 16.0)  # nothing known: a large ship
+
+
+def _t(row: str) -> float:
+    return parse_time(row.split(",")[0], "t")
+
+
+def test_folder_rows_that_repeat_a_message_are_one_fix(tmp_path, fixes):
+    # the Kiel layout: rows on a 6 s clock, each with the epoch of the message it holds;
+    # a row whose epoch is the last row's repeats that message (its SOG, COG, heading)
+    path = ais_files.folder(tmp_path / "tracks", fixes, STATIC)
+    own = path / "2022-07-05_211000001_own.csv"
+    lines = own.read_text().splitlines()
+    head, rows = lines[0], lines[1:]
+    cols = head.split(",")
+    ep = cols.index("epoch")
+    repeated = []
+    for r in rows[1:4]:  # three rows that repeat the first message, 6 s apart
+        f = r.split(",")
+        f[ep] = rows[0].split(",")[ep]
+        repeated.append(",".join(f))
+    own.write_text("\n".join([head, rows[0], *repeated, *rows[4:]]) + "\n")
+    log = read_log(path)
+    tr = log.tracks[211000001]
+    assert log.counts["repeated rows"] == 3
+    assert len(tr) == len(rows) - 3 and tr.t[0] == _t(rows[0]) and tr.t[1] == _t(rows[4])
+    assert len(log.tracks[211000002]) == 4  # a file without repeats keeps every row
 
 
 def test_cleaning_counts_duplicates_jumps_gaps_moored_and_off_map(tmp_path, lonlat, harbour):

@@ -41,7 +41,9 @@ def _fixes(log):
 
 def test_the_afternoon_in_three_layouts_gives_the_same_trips(kiel, tmp_path):
     log = read_log(KIEL / "tracks")
-    assert len(log.tracks) == 45 and log.counts["fixes"] == 23085
+    # 23,085 rows on the 6 s clock, 9,317 of them a message's first (one fix each)
+    assert len(log.tracks) == 45 and log.counts["fixes"] == 9317
+    assert log.counts["repeated rows"] == 23085 - 9317
     fixes = ais_files.as_received(_fixes(log))
     static = {m: {"length": s.length or 0, "beam": s.beam or 0, "draught": s.draught or 0,
                   "ship_type": s.ship_type or 0, "name": f"SHIP{m % 1000}"}
@@ -66,7 +68,7 @@ def test_the_afternoon_in_three_layouts_gives_the_same_trips(kiel, tmp_path):
 def test_the_afternoon_is_cleaned_as_documented(kiel):
     traffic = read_ais(KIEL / "tracks", kiel)
     c = traffic.counts
-    assert c["fixes"] == 23085 and c["off the map"] == 0 and c["duplicates"] == 0
+    assert c["fixes"] == 9317 and c["off the map"] == 0 and c["duplicates"] == 0
     assert c["moored ships"] >= 1 and c["moored spans"] >= c["moored ships"]
     ferry = traffic.trips_of(266343000)[0]  # the Kiel-Gothenburg ferry, 243 m
     assert (ferry.length, ferry.beam, ferry.static.draught) == (243.0, 30.0, 5.9)
