@@ -85,6 +85,7 @@ class DwaFollower(Kinematic):
     STEP_S = 5.0
 
     def step(self, t: float, dt: float, others: list[Other], rec: Record) -> None:
+        others = [o for o in others if not o.spread]  # the paper's window: predicted tracks
         target = self._waypoint()
         field_clear = self.network.waterway.clearance
         need = self.ship.min_clearance
@@ -132,6 +133,7 @@ class VoFollower(Kinematic):
     LOOK_S = 60.0
 
     def step(self, t: float, dt: float, others: list[Other], rec: Record) -> None:
+        others = [o for o in others if not o.spread]  # cones of the present velocities
         if not hasattr(self, "h_cmd"):
             self.h_cmd = self.h
         target = self._waypoint()

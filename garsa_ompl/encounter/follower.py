@@ -52,6 +52,9 @@ RETURN_SPARE = 0.5
 #: While an encounter lasts, a faster manoeuvre than the one held is taken only when it
 #: keeps this share of the distance kept beyond it (and the switch's own margin).
 RESUME_SPARE = 0.25
+#: Where no manoeuvre clears, the one held is kept unless another keeps this share of the
+#: distance kept (open water) more (:func:`~garsa_ompl.encounter.manoeuvre.choose`).
+HOLD_SHARE = 0.05
 #: The speed factors of stopping on the way in a move aside.
 STOP_SPEEDS = (0.4, 0.2, 0.0)
 
@@ -147,9 +150,11 @@ class RuckigFollower:
         switch = 2.0 + 0.05 * kept
         # (in a channel, where ships pass by their margins, a share of the margin)
         resume = RESUME_SPARE * max(kept, self.ship.margin) if risky else 0.0
-        best = choose([j for d in held for j in judged_at(d)], current, switch, resume)
+        hold = HOLD_SHARE * kept  # (none in a channel: there a metre counts)
+        best = choose([j for d in held for j in judged_at(d)], current, switch, resume, hold)
         if best.margin < 0.0 or not best.lawful:
-            best = choose([j for d in offsets for j in judged_at(d)], current, switch, resume)
+            best = choose([j for d in offsets for j in judged_at(d)], current, switch, resume,
+                          hold)
         spare = RETURN_SPARE * max((o.required for o in others), default=0.0)
         if not risky and best.margin < spare:
             # not yet clear to return: keep the manoeuvre (a return that passes a ship by
@@ -206,7 +211,7 @@ class RuckigFollower:
         (by then a ship keeping out of the way would have acted)."""
         _, _, h, _ = self.pose()
         for o in others:
-            if o.situation in ("crossing-stand-on", "overtaken"):
+            if o.situation in ("crossing-stand-on", "overtaken") and not o.spread:
                 oxy, oh = o.prediction.at(o.prediction.t[:2])
                 ov = np.hypot(*(oxy[1] - oxy[0])) / max(o.prediction.t[1] - o.prediction.t[0],
                                                         1e-9)

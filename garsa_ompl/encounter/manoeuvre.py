@@ -57,6 +57,11 @@ STEERAGE_SHARE = 1.0 / 3.0
 JUDGE_OVER = 1.5
 #: What a candidate that only defers an encounter costs (as a kilometre's offset).
 DEFER_COST = 1.0
+#: What slowing down costs a stand-on ship (per unit of speed factor lost, beside the 1.5
+#: any candidate pays): free to act (Rule 17(a)(ii)), she alters course to starboard rather
+#: than slows, for the ship giving way keeps clear by passing astern of her where she would
+#: be at her speed.
+STAND_ON_SLOW_COST = 1.5
 #: Seconds between the samples a candidate is judged at.
 JUDGE_STEP_S = 5.0
 
@@ -79,7 +84,10 @@ class Manoeuvre:
 @dataclass(frozen=True)
 class Other:
     """Another ship as a manoeuvre is judged against it: its predicted track, size, the
-    situation with own ship (or "none") and the distance own ship keeps from it (m)."""
+    situation with own ship (or "none") and the distance own ship keeps from it (m);
+    ``spread``: the track is one of the courses she may steer instead of the predicted one
+    (:func:`~garsa_ompl.encounter.prediction.spread`), kept clear of, not judged by the
+    rules."""
 
     name: str
     prediction: Prediction
@@ -87,6 +95,7 @@ class Other:
     beam: float
     situation: str
     required: float
+    spread: bool = False
 
 
 def ramp_length(offset: float, ship: ShipProfile, speed: float) -> float:
@@ -279,7 +288,7 @@ def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: 
     times = np.arange(0.0, JUDGE_OVER * horizon + 1e-9, JUDGE_STEP_S)
     own = own_positions(path, own_speed, cruise * candidate.speed, ship.a_max, times,
                         aside, steerage(cruise), ship.r_max)
-    margin, lawful, why, deferred = math.inf, True, "", False
+    margin, lawful, why, deferred, stand_on = math.inf, True, "", False, False
     step = np.diff(own, axis=0)
     own_h = np.arctan2(step[:, 1], step[:, 0])
     own_h = np.r_[own_h, own_h[-1:]] if len(own_h) else np.zeros(len(own))
@@ -317,7 +326,7 @@ def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: 
                     margin = min(margin, w - both)
                     why = why or f"meets {o.name} where the channel is too narrow for two"
         margin = min(margin, least - need * (1.0 + MODEL_ALLOWANCE))
-        if o.situation == "none":
+        if o.situation == "none" or o.spread:
             continue
         if k == len(own) - 1 and closing:
             deferred = True  # still closing at the window's end: the encounter only waits
@@ -330,6 +339,8 @@ def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: 
                 lawful, why = False, f"passes {o.name} starboard to starboard (Rule 14)"
         if o.situation == "crossing-give-way" and _crosses_ahead(own, oxy):
             lawful, why = False, f"crosses ahead of {o.name} (Rule 15)"
+        if o.situation == "crossing-stand-on":
+            stand_on = True
         if not GIVES_WAY[o.situation]:
             if not candidate.keeps and not (stand_on_free or gives_way):
                 lawful, why = False, f"stands on for {o.name}: keeps course and speed (Rule 17)"
@@ -342,6 +353,8 @@ def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: 
             + (0.0 if candidate == current else 0.05) + (0.3 if candidate.offset < 0 else 0.0))
     if deferred:
         cost += DEFER_COST
+    if stand_on:  # the give-way ship passes astern of where a stand-on ship would be
+        cost += STAND_ON_SLOW_COST * (1.0 - candidate.speed)
     return Judgement(candidate, path, margin, lawful, cost, why)
 
 
@@ -390,13 +403,16 @@ def _crosses_ahead(own: np.ndarray, other: np.ndarray) -> bool:
 
 
 def choose(judgements: list[Judgement], current: Manoeuvre | None = None,
-           switch: float = 25.0, resume: float = 0.0) -> Judgement:
+           switch: float = 25.0, resume: float = 0.0, hold: float = 0.0) -> Judgement:
     """The candidate to take (see the module doc): a change from the ``current`` manoeuvre
     must clear by ``switch`` m more than keeping it (no dithering on the edge; the loop
     takes 2 m and a twentieth of the distance kept), and one faster than the current by
     ``resume`` m more (a ship that has slowed for another keeps her speed down until
     speeding up again clears with room to spare, Rule 8(e): not faster and slower every
-    few seconds as the other's predicted track changes)."""
+    few seconds as the other's predicted track changes). Where none clears, the safest is
+    taken, but the current manoeuvre is kept unless another's margin is ``hold`` m larger
+    (the loop takes a twentieth of the distance kept in open water: a new offset restarts
+    its ramp from where the ship is, and one changed every decision is never sailed)."""
 
     def needs(j: Judgement) -> float:
         if current is None or j.manoeuvre == current:
@@ -407,6 +423,9 @@ def choose(judgements: list[Judgement], current: Manoeuvre | None = None,
     if good:
         return min(good, key=lambda j: j.cost)
     lawful = [j for j in judgements if j.lawful and math.isfinite(j.margin)]
-    if lawful:
-        return max(lawful, key=lambda j: (j.margin, -j.cost))
-    return max(judgements, key=lambda j: (j.margin, -j.cost))
+    pool = lawful or judgements
+    best = max(pool, key=lambda j: (j.margin, -j.cost))
+    held = [j for j in pool if j.manoeuvre == current]
+    if hold > 0.0 and held and best.margin < held[0].margin + hold:
+        return held[0]
+    return best

@@ -52,6 +52,16 @@ TURN_MORE_DEG = 90.0
 #: A ship whose course is this far (deg) off the line of the pathway beside her is crossing
 #: the water, not following it: her straight course is her most likely prediction.
 CROSSING_DEG = 30.0
+#: A ship under way may come back to any course she has steered over the last
+#: STEERED_WINDOW_S seconds (a harbour ferry's heading swings by 30 deg and back within
+#: two minutes): her most port and most starboard courses of that window, where they are
+#: SPREAD_MIN_DEG or more off her heading (at most SPREAD_MAX_DEG), are courses own ship
+#: also keeps clear of in open water (:meth:`Predictor.spread`).
+STEERED_WINDOW_S = 120.0
+SPREAD_MIN_DEG = 5.0
+SPREAD_MAX_DEG = 60.0
+#: A ship slower than this (m/s) steers no course (her heading is the one she lies at).
+STEERS_MS = 1.0
 
 
 @dataclass(frozen=True)
@@ -113,6 +123,9 @@ class Predictor:
         self._made: dict[object, tuple[float, list[Prediction]]] = {}
         #: each ship's headings as seen (time s, heading rad), over the last TURN_WINDOW_S
         self._seen: dict[object, list[tuple[float, float]]] = {}
+        #: each ship's courses steered under way (time s, heading rad), over the last
+        #: STEERED_WINDOW_S
+        self._steered: dict[object, list[tuple[float, float]]] = {}
         for k, (u, v, _) in enumerate(self._edges):
             self._out.setdefault(u, []).append(k)
             self._out.setdefault(v, []).append(k)
@@ -131,6 +144,7 @@ class Predictor:
         ship that keeps to its predicted track is not predicted anew every step; one that
         leaves it is at once)."""
         rate = self.turn_rate(key, now, state.heading)
+        self._steer(key, now, state)
         last = self._made.get(key)
         if last is not None and now - last[0] < REUSE_S:
             xy, h = last[1][0]._at(np.array([now]))
@@ -156,6 +170,44 @@ class Predictor:
         if now - t0 < 0.5 * TURN_WINDOW_S:
             return 0.0
         return math.remainder(heading - h0, 2.0 * math.pi) / (now - t0)
+
+    def _steer(self, key: object, now: float, state: TargetState) -> None:
+        """Ship ``key`` seen steering ``state``'s heading at ``now`` (s), if under way."""
+        kept = self._steered.setdefault(key, [])
+        if kept and now - kept[-1][0] > TURN_WINDOW_S:
+            kept.clear()  # out of sight (or stopped) for a while: her courses are not known
+        if state.speed < STEERS_MS:
+            return
+        kept.append((now, state.heading))
+        while kept and now - kept[0][0] > STEERED_WINDOW_S:
+            kept.pop(0)
+
+    def spread(self, key: object, state: TargetState, p: Prediction, beam: float
+               ) -> list[Prediction]:
+        """Straight tracks on the courses ship ``key`` (now in ``state``) steered over the
+        last ``STEERED_WINDOW_S``, other than her present one: her most port and most
+        starboard course where ``SPREAD_MIN_DEG`` or more off her heading (clipped to
+        ``SPREAD_MAX_DEG``), from where she is at her speed, at the times of prediction
+        ``p``, each held where it would be aground (half ``beam`` m from the shore); none
+        for a ship not under way (see :meth:`predict_fresh`, which records the courses)."""
+        kept = self._steered.get(key, [])
+        if state.speed < STEERS_MS or not kept:
+            return []
+        rel = [math.remainder(h - state.heading, 2.0 * math.pi) for _, h in kept]
+        low, high = math.radians(SPREAD_MIN_DEG), math.radians(SPREAD_MAX_DEG)
+        tau = p.t - p.t[0]
+        out = []
+        for r in (min(rel), max(rel)):
+            if abs(r) < low:
+                continue
+            h = state.heading + max(-high, min(high, r))
+            xy = state.xy + np.outer(state.speed * tau, [math.cos(h), math.sin(h)])
+            afloat = self.water.kept(xy, 0.5 * beam)
+            if not afloat.all():
+                dry = int(np.argmax(~afloat))
+                xy[dry:] = xy[max(dry - 1, 0)]
+            out.append(Prediction(p.t, xy, np.full(len(p.t), h), False))
+        return out
 
     def predict_all(self, now: float, state: TargetState, horizon: float, beam: float,
                     rate: float = 0.0) -> list[Prediction]:

@@ -30,11 +30,11 @@ from __future__ import annotations
 
 import math
 import time
-from typing import Any
 
 import numpy as np
 
 from ..errors import ParameterError, PlanningError
+from ..field.axis import ridge_dwc
 from ..geometric.request import PlanRequest
 from ..network.graph import RouteNetwork
 from ..ship import ShipProfile
@@ -164,7 +164,7 @@ def _others(predictor: Predictor, own: tuple[float, float, float, float],
         dist, tcpa = cpa(np.array([ox, oy]), velocity(oh, ov), st.xy[None, :],
                          st.velocity[None, :])
         hulls = 0.5 * (ship.length + tg.length)
-        in_open = open_water(predictor.water, (ox, oy), (st.x, st.y), cfg.safe_distance,
+        in_open = open_water(predictor.network, (ox, oy), (st.x, st.y), cfg.safe_distance,
                              ship, tg.beam)
         required = cfg.safe_distance if in_open else -1.0
         limit = cfg.safe_distance if in_open else \
@@ -217,6 +217,9 @@ def _others(predictor: Predictor, own: tuple[float, float, float, float],
         if k in rec.cleared:
             sit = "none"
         out.extend(Other(tg.name, p, tg.length, tg.beam, sit, required) for p in preds)
+        if sit != "none" and required >= 0.0:  # in open water she may steer another course
+            out.extend(Other(tg.name, p, tg.length, tg.beam, sit, required, spread=True)
+                       for p in predictor.spread(k, st, preds[0], tg.beam))
     return out
 
 
@@ -260,14 +263,19 @@ def _passed(sit: str, own: tuple[float, float, float, float], st: TargetState,
     return behind < -clear  # the other passed own ship: own now well astern of her
 
 
-def open_water(water: Any, own_xy: tuple[float, float], other_xy: tuple[float, float],
-               safe: float, ship: ShipProfile, other_beam: float) -> bool:
-    """Whether two ships meet in open water: each has room to keep the ``safe`` distance
-    (m) from the other beside it, its clearance from the shore at least the safe distance,
-    the larger half beam and own ship's margin (else they are in a channel, where ships pass
-    by their margins and meet only where the DWC holds both)."""
-    c = water.clearance(np.array([own_xy[0], other_xy[0]]), np.array([own_xy[1], other_xy[1]]))
-    return bool(np.min(c) >= safe + 0.5 * max(ship.beam, other_beam) + ship.margin)
+def open_water(network: RouteNetwork, own_xy: tuple[float, float],
+               other_xy: tuple[float, float], safe: float, ship: ShipProfile,
+               other_beam: float) -> bool:
+    """Whether two ships meet in open water: the water where each is is wide enough for the
+    two to pass the ``safe`` distance (m) apart, its DWC there (the half width of its
+    cross-section) at least the safe distance, the larger half beam and own ship's margin
+    (else they are in a channel, where ships pass by their margins and meet only where the
+    DWC holds both). A ship near the shore of a wide reach (a ferry at her pier across a
+    fjord) is in open water: the room is the reach's, not her own clearance."""
+    x = np.array([own_xy[0], other_xy[0]])
+    y = np.array([own_xy[1], other_xy[1]])
+    w = ridge_dwc(network, np.column_stack([x, y]), network.waterway.clearance(x, y))
+    return bool(np.min(w) >= safe + 0.5 * max(ship.beam, other_beam) + ship.margin)
 
 
 __all__ = ["EncounterSettings", "FOLLOWERS", "Record", "simulate"]

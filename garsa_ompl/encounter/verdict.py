@@ -202,7 +202,7 @@ def judge_run(network: RouteNetwork, record: Record, targets: list[Target],
         xy = own[i:i + 1, :2]
         dwc = float(ridge_dwc(network, xy, network.waterway.clearance(xy[:, 0], xy[:, 1]))[0])
         # met in a channel where, at the CPA, the two had no room for the safe distance
-        channel = not open_water(network.waterway, (float(own[i, 0]), float(own[i, 1])),
+        channel = not open_water(network, (float(own[i, 0]), float(own[i, 1])),
                                  (float(st[i, 0]), float(st[i, 1])), settings.safe_distance,
                                  ship, tg.beam)
         broken = _broken(sit, float(d[i]), passing, crossed, port_for_port, dwc, channel,

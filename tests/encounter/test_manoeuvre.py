@@ -2,9 +2,21 @@
 
 from __future__ import annotations
 
-import numpy as np
+import math
 
-from garsa_ompl.encounter.manoeuvre import Judgement, Manoeuvre, choose
+import numpy as np
+import pytest
+
+from garsa_ompl import ShipProfile
+from garsa_ompl.encounter import Prediction
+from garsa_ompl.encounter.manoeuvre import (
+    STAND_ON_SLOW_COST,
+    Judgement,
+    Manoeuvre,
+    Other,
+    choose,
+    judge,
+)
 
 
 def _j(offset: float, speed: float, margin: float, lawful: bool = True) -> Judgement:
@@ -38,3 +50,40 @@ def test_speeding_up_again_needs_room_to_spare():
     # the held one no longer safe: the safest lawful, whatever its speed
     worse = [_j(50, 0.2, -3.0), _j(50, 1.0, 10.0), _j(50, 0.0, 8.0)]
     assert choose(worse, slowed, switch=9.5, resume=37.5).manoeuvre == Manoeuvre(50, 1.0)
+
+
+def test_where_none_clears_the_held_one_is_kept_unless_another_is_clearly_safer():
+    """No candidate clears: the safest is taken, but the manoeuvre held stays unless another
+    keeps ``hold`` m more (a new offset restarts its ramp: one changed every decision is
+    never sailed); without ``hold`` (in a channel, where a metre counts) the safest."""
+    held = Manoeuvre(1500, 1.0)
+    cands = [_j(1500, 1.0, -100.0), _j(25, 1.0, -96.0), _j(200, 0.4, -120.0)]
+    assert choose(cands, held, switch=9.5, hold=7.5).manoeuvre == held
+    assert choose(cands, held, switch=9.5).manoeuvre == Manoeuvre(25, 1.0)
+    cands.append(_j(350, 1.0, -80.0))  # 20 m safer: taken
+    assert choose(cands, held, switch=9.5, hold=7.5).manoeuvre == Manoeuvre(350, 1.0)
+    # a held manoeuvre that breaks a rule is not kept for its margin
+    unlawful = [_j(1500, 1.0, -90.0, lawful=False), _j(25, 1.0, -96.0)]
+    assert choose(unlawful, held, switch=9.5, hold=7.5).manoeuvre == Manoeuvre(25, 1.0)
+
+
+@pytest.mark.parametrize("speed", [1.0, 0.6, 0.0])
+def test_a_stand_on_ship_pays_more_for_slowing_than_one_giving_way(speed):
+    """Free to act, a stand-on ship alters course rather than slows: the ship giving way
+    passes astern of where she would be at her speed. Each speed factor lost costs her
+    STAND_ON_SLOW_COST more than it costs a ship giving way."""
+    ship = ShipProfile()
+    path = np.column_stack([np.arange(0.0, 8001.0, 50.0), np.zeros(161)])
+    t = np.arange(0.0, 901.0, 5.0)
+    far = Prediction(t, np.column_stack([np.full(len(t), 4000.0), 5000.0 + 3.0 * t]),
+                     np.full(len(t), math.pi / 2), False)  # 5 km off, moving away
+
+    def cost(situation: str) -> float:
+        other = Other("B", far, 60.0, 12.0, situation, 150.0)
+        j = judge(Manoeuvre(0.0, speed), path, ship, 4.0, 4.0, [other], 600.0,
+                  lambda xy: np.full(len(xy), 500.0), Manoeuvre(), True)
+        assert j.margin > 0.0
+        return j.cost
+
+    extra = cost("crossing-stand-on") - cost("crossing-give-way")
+    assert extra == pytest.approx(STAND_ON_SLOW_COST * (1.0 - speed))

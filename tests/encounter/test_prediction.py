@@ -141,3 +141,50 @@ def test_a_ship_crossing_a_fjord_is_predicted_straight_first():
     along = Predictor(net).predict_all(0.0, TargetState(8000.0, -100.0, 0.05, 5.0), 600.0,
                                        12.0)
     assert along[0].channel
+
+
+def _seen_weaving(p: Predictor, key: str, headings_deg: list[float], speed: float = 5.0,
+                  step: float = 10.0, at: tuple[float, float] = (0.0, 0.0)) -> TargetState:
+    """A ship seen at ``at`` every ``step`` s on each of ``headings_deg`` in turn; her last
+    state."""
+    st = TargetState(*at, 0.0, speed)
+    for i, h in enumerate(headings_deg):
+        st = TargetState(*at, math.radians(h), speed)
+        p.predict_fresh(key, i * step, st, 600.0, 12.0)
+    return st
+
+
+def test_a_ship_is_also_kept_clear_of_on_the_courses_she_steered_of_late(sea):
+    """A harbour craft whose heading swung from 70 to 100 deg and back over the last two
+    minutes may steer either again: straight tracks on her most port and most starboard
+    course, at her speed, beside her predicted one; none for a ship on a steady course,
+    none for courses older than the window, none for a ship stopped."""
+    p = Predictor(sea)
+    st = _seen_weaving(p, "ferry", [85, 70, 78, 100, 92, 85])
+    base = p.predict_fresh("ferry", 60.0, st, 600.0, 12.0)[0]
+    courses = p.spread("ferry", st, base, 12.0)
+    got = sorted(round(math.degrees(float(c.heading[0]))) for c in courses)
+    assert got == [70, 100]
+    for c in courses:
+        run = np.hypot(*(c.xy[-1] - c.xy[0]))
+        assert run == pytest.approx(5.0 * (c.t[-1] - c.t[0])) and c.t[0] == base.t[0]
+        assert not c.channel
+    q = Predictor(sea)
+    steady = _seen_weaving(q, "s", [85, 86, 84, 85])
+    assert q.spread("s", steady, base, 12.0) == []
+    old = Predictor(sea)  # a swing more than STEERED_WINDOW_S ago is forgotten
+    for i, h in enumerate([60] + [85] * 14):
+        old.predict_fresh("o", i * 10.0, TargetState(0.0, 0.0, math.radians(h), 5.0), 600.0,
+                          12.0)
+    assert old.spread("o", TargetState(0.0, 0.0, math.radians(85), 5.0), base, 12.0) == []
+    assert p.spread("ferry", TargetState(0.0, 0.0, 1.5, 0.3), base, 12.0) == []
+
+
+def test_the_courses_she_steered_are_held_at_the_shore(bend):
+    p = Predictor(bend)
+    st = _seen_weaving(p, "k", [0, 30, 0], speed=5.0, at=(500.0, 0.0))
+    base = p.predict_fresh("k", 20.0, st, 600.0, 8.0)[0]
+    (port,) = p.spread("k", st, base, 8.0)
+    clear = bend.waterway.clearance(port.xy[:, 0], port.xy[:, 1])
+    assert clear.min() >= 4.0 - 1e-6  # afloat by half her beam, held there
+    assert np.allclose(port.xy[-1], port.xy[-2])
