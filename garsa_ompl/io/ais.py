@@ -48,6 +48,10 @@ GAP_S = 600.0
 #: Under this speed (kn) for MOORED_S (s) a ship is moored.
 MOORED_KN = 0.5
 MOORED_S = 600.0
+#: A ship that ends a trip slower than LAY_MS (m/s) and begins her next within LAY_M (m)
+#: of it lay there in the silence between (:meth:`AisTraffic.targets`).
+LAY_MS = 1.0
+LAY_M = 50.0
 #: Navigational status codes of a ship that does not move: at anchor, moored.
 MOORED_STATUS = (1, 5)
 #: Dimensions (m) of a ship whose static data the file lacks: small craft (AIS types 30-37,
@@ -134,9 +138,15 @@ class Trip:
         """The trip as a recorded :class:`Track`, its times seconds from ``t0`` (unix s)."""
         return dataclasses.replace(self.fixes, t=self.t - t0)
 
-    def target(self, t0: float) -> Target:
-        """The trip as an encounter target, times from ``t0`` (unix s)."""
+    def target(self, t0: float, lies_until: float | None = None) -> Target:
+        """The trip as an encounter target, times from ``t0`` (unix s); with ``lies_until``
+        (unix s, after its last fix) it lies still at its last position until then."""
         tr = self.track(t0)
+        if lies_until is not None and lies_until > self.t[-1]:
+            f = self.fixes
+            tr = Track(f.name, np.append(tr.t, lies_until - t0), np.vstack([f.xy, f.xy[-1:]]),
+                       np.append(f.sog, np.float32(0.0)), np.append(f.cog, f.cog[-1]),
+                       np.append(f.heading, f.heading[-1]), np.append(f.status, f.status[-1]))
         hd = self.heading[0] if math.isfinite(self.heading[0]) else self.cog[0]
         return Target(self.name, (float(self.xy[0, 0]), float(self.xy[0, 1])),
                       float(hd) if math.isfinite(hd) else 0.0, float(self.sog[0]),
@@ -180,9 +190,24 @@ class AisTraffic:
     def targets(self, depart: float, until: float = math.inf, without: str | None = None
                 ) -> list[Target]:
         """Every trip on the scene between ``depart`` and ``until`` (unix s) but the one
-        named ``without`` (own ship's), as targets timed from ``depart``."""
-        return [tr.target(depart) for tr in self.trips
-                if tr.name != without and tr.t[-1] >= depart and tr.t[0] <= until]
+        named ``without`` (own ship's), as targets timed from ``depart``. A ship silent
+        between two trips that ends one slower than ``LAY_MS`` and begins the next within
+        ``LAY_M`` of where she was lay there in between (at her berth, her AIS off or not
+        received): her target stays there, still, until her next trip begins; not where a
+        trip of her is own ship's (own ship is then where she lay)."""
+        own = next((tr.mmsi for tr in self.trips if tr.name == without), None)
+        out = []
+        for k, tr in enumerate(self.trips):
+            if tr.name == without:
+                continue
+            lies = None
+            nxt = self.trips[k + 1] if k + 1 < len(self.trips) else None
+            if (nxt is not None and nxt.mmsi == tr.mmsi != own and float(tr.sog[-1]) < LAY_MS
+                    and float(np.hypot(*(nxt.xy[0] - tr.xy[-1]))) <= LAY_M):
+                lies = float(nxt.t[0]) - 1.0
+            if max(float(tr.t[-1]), lies or -math.inf) >= depart and tr.t[0] <= until:
+                out.append(tr.target(depart, lies))
+        return out
 
     def line(self) -> str:
         """The cleaning counts in one line (for ``--verbose``)."""

@@ -256,6 +256,36 @@ def test_cleaning_counts_duplicates_jumps_gaps_moored_and_off_map(tmp_path, lonl
     assert tg.state(5.0) is not None and tg.state(-5.0) is None
 
 
+def test_a_ship_silent_at_her_berth_between_two_trips_lies_there_in_between(
+        tmp_path, lonlat, harbour):
+    """Trip 1 ends at 0.2 kn, trip 2 begins 20 minutes later where it ended: as a target
+    the ship lies there, still, until trip 2 begins; one that comes back under way, or
+    elsewhere, or whose next trip is own ship's, is not on the scene in between."""
+    arrive = _ship_fixes(lonlat, 211000001, n=6, sog=6.0)
+    for x in arrive[-3:]:  # slows down at her berth: the last fix at 0.2 kn
+        x.update(lon=arrive[-4]["lon"], lat=arrive[-4]["lat"], sog=0.2)
+    leave = [dict(x, t=x["t"] + 1200.0) for x in arrive[-3:]]  # silent 20 min, then again
+    ferry = _ship_fixes(lonlat, 211000002, n=5, sog=8.0)  # under way into a silence
+    back = [dict(x, t=x["t"] + 1200.0) for x in ferry[-2:]]
+    path = ais_files.marinecadastre(tmp_path / "day.csv", arrive + leave + ferry + back,
+                                    STATIC)
+    traffic = read_ais(path, harbour)
+    assert sorted(tr.name for tr in traffic.trips) == ["211000001", "211000001#2",
+                                                      "211000002", "211000002#2"]
+    first = next(tr for tr in traffic.trips if tr.name == "211000001")
+    second = next(tr for tr in traffic.trips if tr.name == "211000001#2")
+    targets = {tg.name: tg for tg in traffic.targets(T0)}
+    lying = targets["211000001"]
+    mid = float(first.t[-1] + second.t[0]) / 2.0 - T0
+    st = lying.state(mid)
+    assert st is not None and st.speed == 0.0 and np.allclose(st.xy, first.xy[-1])
+    assert lying.state(float(second.t[0]) - T0 + 1.0) is None  # trip 2 from then on
+    assert targets["211000002"].state(mid) is None  # under way when last seen
+    # her second trip is own ship's: her first is not kept lying where own ship starts
+    without = {tg.name: tg for tg in traffic.targets(T0, without="211000001#2")}
+    assert without["211000001"].state(mid) is None and "211000001#2" not in without
+
+
 def test_fixes_outside_the_map_are_dropped_as_the_file_streams(tmp_path, lonlat, harbour):
     box = map_box(harbour)
     far = _ship_fixes(lonlat, 211000003, n=3)
