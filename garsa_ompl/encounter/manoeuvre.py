@@ -305,14 +305,15 @@ def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: 
     centres = [np.hypot(own[:, 0] - oxy[:, 0], own[:, 1] - oxy[:, 1]) for oxy, _ in sampled]
     bound = [float(c.min()) - half - 0.5 * math.hypot(o.length, o.beam)
              for o, c in zip(others, centres, strict=True)]
-    order = sorted(range(len(others)), key=lambda i: (others[i].situation == "none",
-                                                      bound[i] if others[i].situation ==
-                                                      "none" else 0.0, i))
+    # (a ship's other courses, kept clear of but not judged by the rules, likewise)
+    margin_only = [o.situation == "none" or o.spread for o in others]
+    order = sorted(range(len(others)), key=lambda i: (margin_only[i],
+                                                      bound[i] if margin_only[i] else 0.0, i))
     for i in order:
         o = others[i]
         oxy, oh = sampled[i]
         need = o.required
-        if o.situation == "none" and bound[i] - max(need, ship.margin) * (
+        if margin_only[i] and bound[i] - max(need, ship.margin) * (
                 1.0 + MODEL_ALLOWANCE) >= margin and (need >= 0 or bound[i] >= 4.0 * ship.length):
             continue
         least, k, closing = _least_gap(own, own_h, ship, oxy, oh, o, centres[i],
