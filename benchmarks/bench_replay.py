@@ -7,6 +7,7 @@ compared).
 
     python benchmarks/bench_replay.py                       # ships over 100 m, dt 1 s
     python benchmarks/bench_replay.py --passages all --workers 1,2 --dt 2
+    python benchmarks/bench_replay.py --passages all --dt 2 --study-only 2   # outcomes only
 """
 
 from __future__ import annotations
@@ -17,12 +18,19 @@ import platform
 import statistics
 import sys
 import time
+from collections.abc import Iterable
 from pathlib import Path
+from typing import Any
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from garsa_ompl.fleet.replay import ReplayTask, replay_cost, run_replay_task  # noqa: E402
+from garsa_ompl.fleet.replay import (  # noqa: E402
+    ReplayOutcome,
+    ReplayTask,
+    replay_cost,
+    run_replay_task,
+)
 from garsa_ompl.fleet.study import StudyMap, run_study  # noqa: E402
 from garsa_ompl.io import read_map  # noqa: E402
 from garsa_ompl.io.ais import read_ais  # noqa: E402
@@ -54,6 +62,21 @@ def tasks_of(args: argparse.Namespace) -> list[ReplayTask]:
             for k, tr in enumerate(trips)]
 
 
+def _row(oc: ReplayOutcome) -> dict[str, Any]:
+    """A passage's table line, printed, and its row (with the time ratio and peak RSS)."""
+    r = oc.row
+    ratio = (float(r["passage_s"]) / float(r["real_passage_s"])
+             if r["passage_s"] != "" and r["real_passage_s"] else float("nan"))
+    print(f"| {r['trip']} | {r['length_m']} | {r['collisions']} | {r['min_distance_m']} | "
+          f"{_or_dash(r['min_distance_past_ends_m'])} | {r['safe_distance_m']} | "
+          f"{r['real_min_distance_m']} | {_or_dash(r['real_min_distance_past_ends_m'])} | "
+          f"{ratio:.2f} | "
+          f"{r['lateral_offset_median_m']} / {r['lateral_offset_p95_m']} | "
+          f"{oc.wall_s:.0f} | {oc.peak_rss_kb / 1024:.0f} | {r['error'][:80]} |",
+          flush=True)
+    return {**r, "time_ratio": ratio, "peak_rss_kb": oc.peak_rss_kb}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--passages", default="big", help="big (ships over 100 m), all, or "
@@ -62,6 +85,9 @@ def main() -> None:
     ap.add_argument("--follower", default="ruckig")
     ap.add_argument("--workers", default="", help="also time the study on these worker "
                     "counts (e.g. 1,2)")
+    ap.add_argument("--study-only", type=int, default=0, metavar="N",
+                    help="run the passages only as one study on N workers (their outcomes, "
+                    "no serial run to time it against)")
     ap.add_argument("--out", type=Path, default=None, help="write the rows as JSON")
     args = ap.parse_args()
     if not (KIEL / "tracks").is_dir():
@@ -75,21 +101,18 @@ def main() -> None:
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     rows = []
     t_serial = time.perf_counter()
-    for task in tasks:
-        oc = run_replay_task(task)
-        r = oc.row
-        ratio = (float(r["passage_s"]) / float(r["real_passage_s"])
-                 if r["passage_s"] != "" and r["real_passage_s"] else float("nan"))
-        print(f"| {r['trip']} | {r['length_m']} | {r['collisions']} | {r['min_distance_m']} | "
-              f"{_or_dash(r['min_distance_past_ends_m'])} | {r['safe_distance_m']} | "
-              f"{r['real_min_distance_m']} | {_or_dash(r['real_min_distance_past_ends_m'])} | "
-              f"{ratio:.2f} | "
-              f"{r['lateral_offset_median_m']} / {r['lateral_offset_p95_m']} | "
-              f"{oc.wall_s:.0f} | {oc.peak_rss_kb / 1024:.0f} | {r['error'][:80]} |",
-              flush=True)
-        rows.append({**r, "time_ratio": ratio, "peak_rss_kb": oc.peak_rss_kb})
+    outcomes: Iterable[ReplayOutcome] = (
+        run_study(tasks, workers=args.study_only, fn=run_replay_task, need_bytes=1 << 30,
+                  priority=lambda task: task.cost) if args.study_only
+        else (run_replay_task(task) for task in tasks))
+    for oc in outcomes:
+        rows.append(_row(oc))
     serial = time.perf_counter() - t_serial
-    print(f"\nserial, in this process: {serial:.0f} s")
+    if args.study_only:
+        print(f"\none study on {args.study_only} workers: {serial:.0f} s")
+        args.workers = ""
+    else:
+        print(f"\nserial, in this process: {serial:.0f} s")
     done = [r for r in rows if r["passage_s"] != ""]
     if done:
         print(f"\nmedian wall {statistics.median(r['wall_s'] for r in rows):.0f} s, max "

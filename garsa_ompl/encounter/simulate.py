@@ -3,7 +3,8 @@
 Every ``dt`` seconds the loop
 
 1. observes every target (its true state: scripted, or its AIS track) and refreshes its
-   predicted track (:mod:`~garsa_ompl.encounter.prediction`);
+   predicted tracks (:mod:`~garsa_ompl.encounter.prediction`; for a ship in an encounter in
+   open water also the courses she steered of late, which GARSA's follower keeps clear of);
 2. computes CPA and TCPA with own ship's current velocity and, where a risk of collision
    appears (the CPA, less the two hulls' half lengths, below the distance own ship keeps,
    within the horizon), judges the situation (:mod:`~garsa_ompl.encounter.colreg`): once
