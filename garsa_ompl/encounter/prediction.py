@@ -16,6 +16,10 @@ A ship that is turning (her heading changed by ``TURN_RATE_DEG_S`` or more a sec
 last ``TURN_WINDOW_S``: a ferry swinging off her pier, a ship rounding a point) may go on
 turning: one more prediction keeps her rate of turn for up to ``TURN_MORE_DEG`` more, then her
 new heading, held where it would reach the shore. All are sampled every ``step`` seconds.
+
+A ship under way may also come back to a course she steered of late: :meth:`Predictor.spread`
+gives straight tracks on her most port and most starboard course of the last
+``STEERED_WINDOW_S`` (the loop asks for them for a ship in an encounter in open water).
 """
 
 from __future__ import annotations

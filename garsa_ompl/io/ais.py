@@ -15,6 +15,10 @@ Cleaning, in this order, each step counted (``--verbose`` prints the counts):
    :data:`MOORED_KN` for :data:`MOORED_S`, it is held still at the span's median position,
    at speed 0: a fixed obstacle, not a ship drifting by its GPS noise.
 
+As targets (:meth:`AisTraffic.targets`), a ship silent at her berth between two trips lies
+there in between: one that ends a trip under :data:`LAY_MS` and begins her next within
+:data:`LAY_M` of it stays there, still, until her next trip begins.
+
 Times stay unix seconds here; :meth:`Trip.target` makes them seconds from own ship's
 departure. Positions are the waterway's local frame (m), courses and headings local radians
 (counter-clockwise from +x; true north turned by the grid convergence), speeds m/s.
