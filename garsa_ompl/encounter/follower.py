@@ -155,7 +155,7 @@ class RuckigFollower:
         if best.margin < 0.0 or not best.lawful:
             best = choose([j for d in offsets for j in judged_at(d)], current, switch, resume,
                           hold)
-        spare = RETURN_SPARE * max((o.required for o in others), default=0.0)
+        spare = RETURN_SPARE * kept
         if not risky and best.margin < spare:
             # not yet clear to return: keep the manoeuvre (a return that passes a ship by
             # just the distance kept would turn it into a new encounter on the way)

@@ -85,9 +85,9 @@ class Manoeuvre:
 class Other:
     """Another ship as a manoeuvre is judged against it: its predicted track, size, the
     situation with own ship (or "none") and the distance own ship keeps from it (m);
-    ``spread``: the track is one of the courses she may steer instead of the predicted one
-    (:func:`~garsa_ompl.encounter.prediction.spread`), kept clear of, not judged by the
-    rules."""
+    ``spread``: the track is one of the courses she steered of late, which she may steer
+    again (:meth:`~garsa_ompl.encounter.prediction.Predictor.spread`): kept clear of, not
+    judged by the rules."""
 
     name: str
     prediction: Prediction
@@ -327,7 +327,7 @@ def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: 
                     margin = min(margin, w - both)
                     why = why or f"meets {o.name} where the channel is too narrow for two"
         margin = min(margin, least - need * (1.0 + MODEL_ALLOWANCE))
-        if o.situation == "none" or o.spread:
+        if margin_only[i]:
             continue
         if k == len(own) - 1 and closing:
             deferred = True  # still closing at the window's end: the encounter only waits

@@ -206,12 +206,20 @@ class Predictor:
                 continue
             h = state.heading + max(-high, min(high, r))
             xy = state.xy + np.outer(state.speed * tau, [math.cos(h), math.sin(h)])
-            afloat = self.water.kept(xy, 0.5 * beam)
-            if not afloat.all():
-                dry = int(np.argmax(~afloat))
-                xy[dry:] = xy[max(dry - 1, 0)]
-            out.append(Prediction(p.t, xy, np.full(len(p.t), h), False))
+            out.append(Prediction(p.t, *self._held_afloat(xy, np.full(len(p.t), h), beam),
+                                  False))
         return out
+
+    def _held_afloat(self, xy: np.ndarray, heading: np.ndarray, beam: float
+                     ) -> tuple[np.ndarray, np.ndarray]:
+        """A track's positions (m) and headings (rad), held from the first point where it
+        would be aground (half ``beam`` m from the shore) at the one before (in place)."""
+        afloat = self.water.kept(xy, 0.5 * beam)
+        if not afloat.all():
+            dry = int(np.argmax(~afloat))
+            xy[dry:] = xy[max(dry - 1, 0)]
+            heading[dry:] = heading[max(dry - 1, 0)]
+        return xy, heading
 
     def predict_all(self, now: float, state: TargetState, horizon: float, beam: float,
                     rate: float = 0.0) -> list[Prediction]:
@@ -241,12 +249,7 @@ class Predictor:
         y = state.y - radius * (np.cos(heading) - math.cos(state.heading))
         on = state.speed * np.maximum(tau - turn_for, 0.0)
         xy = np.column_stack([x + on * np.cos(heading), y + on * np.sin(heading)])
-        afloat = self.water.kept(xy, 0.5 * beam)
-        if not afloat.all():
-            dry = int(np.argmax(~afloat))
-            xy[dry:] = xy[max(dry - 1, 0)]
-            heading[dry:] = heading[max(dry - 1, 0)]
-        return Prediction(t, xy, heading, False)
+        return Prediction(t, *self._held_afloat(xy, heading, beam), False)
 
     def _courses(self, now: float, state: TargetState, horizon: float, beam: float
                  ) -> list[Prediction]:
