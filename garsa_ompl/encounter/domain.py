@@ -18,7 +18,8 @@ from .prediction import Prediction
 
 
 def rectangle_distance(px: np.ndarray, py: np.ndarray, cx: np.ndarray, cy: np.ndarray,
-                       heading: np.ndarray, length: float, beam: float) -> np.ndarray:
+                       heading: np.ndarray, length: float | np.ndarray,
+                       beam: float | np.ndarray) -> np.ndarray:
     """Signed distance (m, negative inside) from points (px, py) to rectangles of ``length``
     x ``beam`` centred at (cx, cy) turned to ``heading`` (rad); all broadcast together."""
     c, s = np.cos(heading), np.sin(heading)
@@ -29,36 +30,43 @@ def rectangle_distance(px: np.ndarray, py: np.ndarray, cx: np.ndarray, cy: np.nd
     return np.where((u > 0) | (w > 0), outside, np.maximum(u, w))
 
 
-def _corners(x: np.ndarray, y: np.ndarray, h: np.ndarray, length: float, beam: float
-             ) -> tuple[np.ndarray, np.ndarray]:
-    """The four corners (n, 4) of each hull."""
+def _corners(x: np.ndarray, y: np.ndarray, h: np.ndarray, length: np.ndarray,
+             beam: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The four corners (n, 4) of each hull (``length``, ``beam``: (n, 1) or scalars)."""
     c, s = np.cos(h)[:, None], np.sin(h)[:, None]
     a = 0.5 * length * np.array([1.0, -1.0, -1.0, 1.0])
     b = 0.5 * beam * np.array([1.0, 1.0, -1.0, -1.0])
     return x[:, None] + a * c - b * s, y[:, None] + a * s + b * c
 
 
-def hull_gap(xa: np.ndarray, ya: np.ndarray, ha: np.ndarray, la: float, ba: float,
-             xb: np.ndarray, yb: np.ndarray, hb: np.ndarray, lb: float, bb: float
-             ) -> np.ndarray:
+def hull_gap(xa: np.ndarray, ya: np.ndarray, ha: np.ndarray, la: float | np.ndarray,
+             ba: float | np.ndarray, xb: np.ndarray, yb: np.ndarray, hb: np.ndarray,
+             lb: float | np.ndarray, bb: float | np.ndarray) -> np.ndarray:
     """Distance (m) between pairs of hulls (length x beam rectangles at positions, headings
-    rad), vectorised over pairs; negative or zero where they touch or overlap. Two convex
-    polygons apart are closest at a corner of one of them, so the least signed distance of
-    either's corners to the other is exact; hulls crossing like a plus, no corner inside the
-    other, are caught by their edges crossing."""
-    xa, ya, ha, xb, yb, hb = (np.asarray(v, float).reshape(-1)
-                              for v in np.broadcast_arrays(xa, ya, ha, xb, yb, hb))
+    rad; the sizes one per pair or one for all), vectorised over pairs; negative or zero
+    where they touch or overlap. Two convex polygons apart are closest at a corner of one of
+    them, so the least signed distance of either's corners to the other is exact; hulls
+    crossing like a plus, no corner inside the other, are caught by their edges crossing
+    (looked for only where the two could overlap: centres within the two half diagonals)."""
+    xa, ya, ha, xb, yb, hb, la, ba, lb, bb = (
+        np.asarray(v, float).reshape(-1)
+        for v in np.broadcast_arrays(xa, ya, ha, xb, yb, hb, la, ba, lb, bb))
+    la, ba, lb, bb = la[:, None], ba[:, None], lb[:, None], bb[:, None]
     cax, cay = _corners(xa, ya, ha, la, ba)
     cbx, cby = _corners(xb, yb, hb, lb, bb)
     d1 = rectangle_distance(cax, cay, xb[:, None], yb[:, None], hb[:, None], lb, bb).min(1)
     d2 = rectangle_distance(cbx, cby, xa[:, None], ya[:, None], ha[:, None], la, ba).min(1)
     d = np.minimum(d1, d2)
+    reach = 0.5 * (np.hypot(la, ba) + np.hypot(lb, bb))[:, 0] + 1e-6
+    near = np.flatnonzero((d > -1e-9) & (np.hypot(xa - xb, ya - yb) <= reach))
+    if len(near) == 0:
+        return d
     # no corner inside the other, yet an edge of one crossing an edge of the other (a plus):
     # they overlap
-    ax0, ay0 = cax, cay
-    ax1, ay1 = np.roll(cax, -1, axis=1), np.roll(cay, -1, axis=1)
-    bx0, by0 = cbx, cby
-    bx1, by1 = np.roll(cbx, -1, axis=1), np.roll(cby, -1, axis=1)
+    ax0, ay0 = cax[near], cay[near]
+    ax1, ay1 = np.roll(ax0, -1, axis=1), np.roll(ay0, -1, axis=1)
+    bx0, by0 = cbx[near], cby[near]
+    bx1, by1 = np.roll(bx0, -1, axis=1), np.roll(by0, -1, axis=1)
     rx, ry = (ax1 - ax0)[:, :, None], (ay1 - ay0)[:, :, None]
     qx, qy = (bx1 - bx0)[:, None, :], (by1 - by0)[:, None, :]
     wx, wy = bx0[:, None, :] - ax0[:, :, None], by0[:, None, :] - ay0[:, :, None]
@@ -67,7 +75,8 @@ def hull_gap(xa: np.ndarray, ya: np.ndarray, ha: np.ndarray, la: float, ba: floa
         t = (wx * qy - wy * qx) / den
         u = (wx * ry - wy * rx) / den
     crossing = ((np.abs(den) > 1e-12) & (t >= 0) & (t <= 1) & (u >= 0) & (u <= 1)).any((1, 2))
-    return np.where(crossing, np.minimum(d, -1e-9), d)
+    d[near] = np.where(crossing, np.minimum(d[near], -1e-9), d[near])
+    return d
 
 
 @dataclass(frozen=True)

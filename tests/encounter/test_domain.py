@@ -73,3 +73,15 @@ def test_a_moving_ship_is_an_obstacle_in_time():
 def test_shapely_hull_is_the_rectangle():
     h = hull(10.0, 20.0, math.pi / 2, 100.0, 16.0)
     assert math.isclose(h.area, 1600.0) and h.contains(shapely.Point(10.0, 69.0))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(xy, xy, ang, size, size, xy, xy, ang, size, size), min_size=1,
+                max_size=12))
+def test_hull_gap_of_many_pairs_each_with_its_sizes_is_each_pair_alone(pairs):
+    """One call over pairs of hulls of different sizes gives each pair's own distance (the
+    judge asks every ship's samples in one call)."""
+    cols = [np.array(c, float) for c in zip(*pairs, strict=True)]
+    got = hull_gap(*cols)
+    alone = [float(hull_gap(*p)[0]) for p in pairs]
+    assert np.array_equal(got, np.array(alone))
