@@ -130,7 +130,8 @@ class RuckigFollower:
             if d not in judged:
                 path = self._candidate_path(s_base, d)
                 ok = d == self.offset == 0.0 or in_water(path, self.network.waterway,
-                                                         self.ship, reach)
+                                                         self.ship, reach,
+                                                         self._clear_below(path, s_base))
                 aside = self.ramps.get(d, 0.0)
                 judged[d] = [judge(Manoeuvre(d, f), path, self.ship, v, self.cruise, others,
                                    self.cfg.horizon, self._dwc, current, stand_on_free, ok,
@@ -189,6 +190,17 @@ class RuckigFollower:
         path[0] = self.pose()[:2]
         self.ramps[offset] = ramp
         return path
+
+    def _clear_below(self, path: np.ndarray, s_base: float) -> np.ndarray:
+        """A lower bound (m) of the shore's clearance at each point of a candidate ``path``
+        (offset from the base every 5 m from ``s_base``): the clearance is 1-Lipschitz, so
+        a point keeps that of a base sample less its distance from it (the two samples about
+        its arc position)."""
+        base = self.base
+        k = np.searchsorted(base.s, s_base + 5.0 * np.arange(len(path)))
+        a, b = np.clip(k - 1, 0, len(base.s) - 1), np.clip(k, 0, len(base.s) - 1)
+        return np.maximum(base.clear[a] - np.hypot(*(path - base.xy[a]).T),
+                          base.clear[b] - np.hypot(*(path - base.xy[b]).T))
 
     def _take(self, best: Judgement) -> None:
         """Take a manoeuvre: a new offset gets its path (from where the ship is, heading as it

@@ -141,6 +141,9 @@ def offset_path(base_xy: np.ndarray, base_s: np.ndarray, s0: float, d0: float, d
     s = np.arange(s0, base_s[-1] + 1e-9, step)
     if len(s) < 2:
         s = np.array([s0, base_s[-1]])
+    length = max(ramp, 1e-9)
+    w = max(1, int(length / step))
+    h = max(1, w // 2)
     x = np.interp(s, base_s, base_xy[:, 0])
     y = np.interp(s, base_s, base_xy[:, 1])
     dx, dy = np.gradient(x), np.gradient(y)
@@ -148,7 +151,6 @@ def offset_path(base_xy: np.ndarray, base_s: np.ndarray, s0: float, d0: float, d
     n[n == 0] = 1.0
     # starboard is to the right of the direction of travel: (dy, -dx)
     rx, ry = dy / n, -dx / n
-    length = max(ramp, 1e-9)
     u = np.clip((s - s0) / length, 0.0, 1.0)
     h00, h10, h01 = 2 * u**3 - 3 * u**2 + 1, u**3 - 2 * u**2 + u, -2 * u**3 + 3 * u**2
     d = h00 * d0 + h10 * length * slope0 + h01 * d1
@@ -163,14 +165,11 @@ def offset_path(base_xy: np.ndarray, base_s: np.ndarray, s0: float, d0: float, d
     if room is not None:
         wet = np.maximum(np.interp(s, base_s, np.asarray(room, float)), 0.0)
         cap_stbd, cap_port = np.minimum(cap_stbd, wet), np.minimum(cap_port, wet)
-    w = max(1, int(length / step))
-    h = max(1, w // 2)
     kernel = np.ones(2 * h + 1) / (2 * h + 1)
 
     def smooth(cap: np.ndarray) -> np.ndarray:
         cap = np.minimum(cap, 1e6)
-        pad = np.pad(cap, w, mode="edge")
-        low = np.lib.stride_tricks.sliding_window_view(pad, 2 * w + 1).min(axis=1)
+        low = _sliding_min(np.pad(cap, w, mode="edge"), 2 * w + 1)
         return np.convolve(np.pad(low, h, mode="edge"), kernel, mode="valid")
 
     # from where the ship is: the caps open to its present offset over the ramp
@@ -190,6 +189,10 @@ class Judgement:
     lawful: bool
     cost: float
     why: str = ""
+    #: each ship's least margin (m), ascending (the first is ``margin``; a ship far off by
+    #: its lower bound): where one ship is already too close whatever own ship does, the
+    #: next decides
+    margins: tuple[float, ...] = ()
 
 
 def steerage(cruise: float) -> float:
@@ -262,14 +265,32 @@ def _turn_limits(path: np.ndarray, s: np.ndarray, r_max: float) -> np.ndarray:
     return out
 
 
-def in_water(path: np.ndarray, water: Waterway, ship: ShipProfile, reach: float) -> bool:
+def in_water(path: np.ndarray, water: Waterway, ship: ShipProfile, reach: float,
+             lower: np.ndarray | None = None) -> bool:
     """Whether the first ``reach`` m of ``path`` keep the ship's clearance need from the
-    shore."""
+    shore; ``lower``: a lower bound of the shore's clearance (m) at each point, where known
+    (a point it holds for is not asked of the water)."""
     s = arc_length(path)
-    ahead = path[s <= reach]
-    if len(ahead) == 0:
+    ahead = s <= reach
+    if lower is not None:
+        ahead &= ~(np.asarray(lower, float) > ship.min_clearance)
+    if not ahead.any():
         return True
-    return water.keeps(ahead, ship.min_clearance)
+    return water.keeps(path[ahead], ship.min_clearance)
+
+
+def _sliding_min(a: np.ndarray, k: int) -> np.ndarray:
+    """The least of each ``k`` consecutive values of ``a`` (len(a) - k + 1 of them), in
+    linear time: within blocks of ``k``, the running least from each block's start and from
+    its end; a window spans at most two blocks."""
+    n = len(a)
+    padded = np.full(-(-n // k) * k, np.inf)
+    padded[:n] = a
+    blocks = padded.reshape(-1, k)
+    ahead = np.minimum.accumulate(blocks, axis=1).ravel()
+    behind = np.minimum.accumulate(blocks[:, ::-1], axis=1)[:, ::-1].ravel()
+    first = np.arange(n - k + 1)
+    return np.minimum(behind[first], ahead[first + k - 1])
 
 
 def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: float,
@@ -297,27 +318,39 @@ def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: 
         idx = np.where(~still, np.arange(len(own)), 0)
         np.maximum.accumulate(idx, out=idx)
         own_h = own_h[idx] if (~still).any() else np.full(len(own), _heading(path))
-    # the ships in an encounter first, then the others nearest first: one whose centre
-    # never comes near enough to lower the margin found so far is passed over (exact: its
-    # hull distance is at least the centres' less the two half diagonals)
+    # the ships in an encounter first, then the others nearest first; one whose centre
+    # never comes near enough to lower the margin is passed over (exact: its hull distance
+    # is at least the centres' less the two half diagonals, and the margin at most any
+    # ship's least centre distance less the distance kept from it)
     half = 0.5 * math.hypot(ship.length, ship.beam)
     sampled = [o.prediction.at(o.prediction.t[0] + times) for o in others]
     centres = [np.hypot(own[:, 0] - oxy[:, 0], own[:, 1] - oxy[:, 1]) for oxy, _ in sampled]
-    bound = [float(c.min()) - half - 0.5 * math.hypot(o.length, o.beam)
-             for o, c in zip(others, centres, strict=True)]
+    diagonals = [half + 0.5 * math.hypot(o.length, o.beam) for o in others]
+    bound = [float(c.min()) - g for c, g in zip(centres, diagonals, strict=True)]
+    kept = [(o.required if o.required >= 0 else ship.margin) * (1.0 + MODEL_ALLOWANCE)
+            for o in others]
+    most = min((float(c.min()) - k for c, k in zip(centres, kept, strict=True)),
+               default=math.inf)
     # (a ship's other courses, kept clear of but not judged by the rules, likewise)
     margin_only = [o.situation == "none" or o.spread for o in others]
     order = sorted(range(len(others)), key=lambda i: (margin_only[i],
                                                       bound[i] if margin_only[i] else 0.0, i))
+    asked = [i for i in order if not margin_only[i] or bound[i] - max(
+        others[i].required, ship.margin) * (1.0 + MODEL_ALLOWANCE) < most or (
+        others[i].required < 0 and bound[i] < 4.0 * ship.length)]
+    gaps = dict(zip(asked, _least_gaps(own, own_h, ship, [sampled[i] for i in asked],
+                                       [others[i] for i in asked],
+                                       [centres[i] for i in asked],
+                                       [diagonals[i] for i in asked]), strict=True))
+    each: dict[str, float] = {}
     for i in order:
         o = others[i]
+        if i not in gaps:
+            each[o.name] = min(each.get(o.name, math.inf), bound[i] - kept[i])
+            continue
         oxy, oh = sampled[i]
         need = o.required
-        if margin_only[i] and bound[i] - max(need, ship.margin) * (
-                1.0 + MODEL_ALLOWANCE) >= margin and (need >= 0 or bound[i] >= 4.0 * ship.length):
-            continue
-        least, k, closing = _least_gap(own, own_h, ship, oxy, oh, o, centres[i],
-                                       half + 0.5 * math.hypot(o.length, o.beam))
+        least, k, closing = gaps[i]
         if need < 0:  # in a channel: their margins, and a meeting where the DWC holds both
             need = ship.margin
             both = 0.5 * (ship.beam + o.beam) + 1.5 * ship.margin
@@ -325,8 +358,10 @@ def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: 
                 w = float(dwc_at(own[k:k + 1])[0])
                 if w < both:
                     margin = min(margin, w - both)
+                    each[o.name] = min(each.get(o.name, math.inf), w - both)
                     why = why or f"meets {o.name} where the channel is too narrow for two"
         margin = min(margin, least - need * (1.0 + MODEL_ALLOWANCE))
+        each[o.name] = min(each.get(o.name, math.inf), least - need * (1.0 + MODEL_ALLOWANCE))
         if margin_only[i]:
             continue
         if k == len(own) - 1 and closing:
@@ -356,23 +391,43 @@ def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: 
         cost += DEFER_COST
     if stand_on:  # the give-way ship passes astern of where a stand-on ship would be
         cost += STAND_ON_SLOW_COST * (1.0 - candidate.speed)
-    return Judgement(candidate, path, margin, lawful, cost, why)
+    return Judgement(candidate, path, margin, lawful, cost, why,
+                     (margin, *sorted(each.values())[1:]) if each else ())
 
 
-def _least_gap(own: np.ndarray, own_h: np.ndarray, ship: ShipProfile, oxy: np.ndarray,
-               oh: np.ndarray, o: Other, centres: np.ndarray, diagonals: float
-               ) -> tuple[float, int, bool]:
-    """The least hull distance (m) over the samples, the first sample where it is least, and
-    whether the hulls still close at the last sample. Exact: a hull distance lies between the
-    centres' distance less the two half ``diagonals`` and the centres' distance, so a sample
-    whose lower bound exceeds the least centre distance is no least, and is not computed."""
+def _least_gaps(own: np.ndarray, own_h: np.ndarray, ship: ShipProfile,
+                sampled: list[tuple[np.ndarray, np.ndarray]], others: list[Other],
+                centres: list[np.ndarray], diagonals: list[float]
+                ) -> list[tuple[float, int, bool]]:
+    """For each other ship (its positions and headings at own ship's samples): the least
+    hull distance (m) over the samples, the first sample where it is least, and whether the
+    hulls still close at the last sample. Exact: a hull distance lies between the centres'
+    distance less the two half ``diagonals`` and the centres' distance, so a sample whose
+    lower bound exceeds the least centre distance is no least, and is not computed (all
+    ships' samples in one vectorised call)."""
     n = len(own)
-    ask = np.union1d(np.flatnonzero(centres - diagonals <= float(centres.min())),
-                     np.arange(max(n - 2, 0), n))
-    gap = hull_gap(own[ask, 0], own[ask, 1], own_h[ask], ship.length, ship.beam,
-                   oxy[ask, 0], oxy[ask, 1], oh[ask], o.length, o.beam)
-    j = int(np.argmin(gap))
-    return float(gap[j]), int(ask[j]), bool(n >= 2 and gap[-1] < gap[-2])
+    if not others:
+        return []
+    asks = []
+    for c, half_diagonals in zip(centres, diagonals, strict=True):
+        mask = c - half_diagonals <= float(c.min())
+        mask[-2:] = True  # (the last two: whether they still close)
+        asks.append(np.flatnonzero(mask))
+    sizes = [len(a) for a in asks]
+    at = np.concatenate(asks)
+    oxy = np.concatenate([xy[a] for (xy, _), a in zip(sampled, asks, strict=True)])
+    oh = np.concatenate([h[a] for (_, h), a in zip(sampled, asks, strict=True)])
+    gap = hull_gap(own[at, 0], own[at, 1], own_h[at], ship.length, ship.beam, oxy[:, 0],
+                   oxy[:, 1], oh, np.repeat([o.length for o in others], sizes),
+                   np.repeat([o.beam for o in others], sizes))
+    out = []
+    start = 0
+    for a, m in zip(asks, sizes, strict=True):
+        g = gap[start:start + m]
+        j = int(np.argmin(g))
+        out.append((float(g[j]), int(a[j]), bool(n >= 2 and g[-1] < g[-2])))
+        start += m
+    return out
 
 
 def _heading(xy: np.ndarray) -> float:
@@ -425,8 +480,13 @@ def choose(judgements: list[Judgement], current: Manoeuvre | None = None,
         return min(good, key=lambda j: j.cost)
     lawful = [j for j in judgements if j.lawful and math.isfinite(j.margin)]
     pool = lawful or judgements
-    best = max(pool, key=lambda j: (j.margin, -j.cost))
+    best = max(pool, key=lambda j: (j.margins or (j.margin,), -j.cost))
     held = [j for j in pool if j.manoeuvre == current]
-    if hold > 0.0 and held and best.margin < held[0].margin + hold:
+    if hold > 0.0 and held:
+        # the first ship (closest first) by which the two differ decides
+        for a, b in zip(best.margins or (best.margin,), held[0].margins or (held[0].margin,),
+                        strict=False):
+            if a != b:
+                return best if a >= b + hold else held[0]
         return held[0]
     return best

@@ -153,10 +153,15 @@ def _others(predictor: Predictor, own: tuple[float, float, float, float],
     ox, oy, oh, ov = own
     over = JUDGE_OVER * cfg.horizon
     fastest = max(ov, math.hypot(planned[0], planned[1]))
+    # the room where own ship is and where each ship within reach is, at once
+    within = [(k, (st.x, st.y)) for k, (st, tg) in enumerate(zip(states, targets, strict=True))
+              if st is not None and not _beyond_reach(own, st, tg, ship, cfg, fastest, over)]
+    rooms = dict(zip([-1, *(k for k, _ in within)], room_at(predictor.network, np.array(
+        [(ox, oy), *(xy for _, xy in within)])).tolist(), strict=True))
     for k, (st, tg) in enumerate(zip(states, targets, strict=True)):
         if st is None:
             continue
-        if _beyond_reach(own, st, tg, ship, cfg, fastest, over):
+        if k not in rooms:
             if k in rec.situations and k not in rec.cleared:
                 rec.cleared[k] = st.heading  # far past: the encounter is over
                 rec.ended[k] = t
@@ -165,8 +170,7 @@ def _others(predictor: Predictor, own: tuple[float, float, float, float],
         dist, tcpa = cpa(np.array([ox, oy]), velocity(oh, ov), st.xy[None, :],
                          st.velocity[None, :])
         hulls = 0.5 * (ship.length + tg.length)
-        in_open = open_water(predictor.network, (ox, oy), (st.x, st.y), cfg.safe_distance,
-                             ship, tg.beam)
+        in_open = min(rooms[-1], rooms[k]) >= _open_room(cfg.safe_distance, ship, tg.beam)
         required = cfg.safe_distance if in_open else -1.0
         limit = cfg.safe_distance if in_open else \
             0.5 * (ship.beam + tg.beam) + 3.0 * ship.margin
@@ -273,10 +277,18 @@ def open_water(network: RouteNetwork, own_xy: tuple[float, float],
     (else they are in a channel, where ships pass by their margins and meet only where the
     DWC holds both). A ship near the shore of a wide reach (a ferry at her pier across a
     fjord) is in open water: the room is the reach's, not her own clearance."""
-    x = np.array([own_xy[0], other_xy[0]])
-    y = np.array([own_xy[1], other_xy[1]])
-    w = ridge_dwc(network, np.column_stack([x, y]), network.waterway.clearance(x, y))
-    return bool(np.min(w) >= safe + 0.5 * max(ship.beam, other_beam) + ship.margin)
+    w = room_at(network, np.array([own_xy, other_xy], float))
+    return bool(np.min(w) >= _open_room(safe, ship, other_beam))
+
+
+def room_at(network: RouteNetwork, xy: np.ndarray) -> np.ndarray:
+    """The room (m) at points (n, 2) in water: the DWC there, at least their own clearance."""
+    return ridge_dwc(network, xy, network.waterway.clearance(xy[:, 0], xy[:, 1]))
+
+
+def _open_room(safe: float, ship: ShipProfile, other_beam: float) -> float:
+    """The room (m, DWC) where two ships pass ``safe`` m apart (see :func:`open_water`)."""
+    return safe + 0.5 * max(ship.beam, other_beam) + ship.margin
 
 
 __all__ = ["EncounterSettings", "FOLLOWERS", "Record", "simulate"]

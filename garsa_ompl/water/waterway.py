@@ -274,7 +274,7 @@ class Waterway:
         xy = np.asarray(xy, float).reshape(-1, 2)
         if not np.isfinite(xy).all() or not self.contains(xy[:, 0], xy[:, 1]).all():
             return False
-        return bool(self.kept(xy, distance).all())
+        return bool(self._clear_of_boundary(xy, distance).all())
 
     def kept(self, xy: np.ndarray, distance: float) -> np.ndarray:
         """Per local point of ``xy`` (n, 2): whether it lies in the water at least
@@ -283,17 +283,22 @@ class Waterway:
         xy = np.asarray(xy, float).reshape(-1, 2)
         ok = np.isfinite(xy).all(axis=1)
         ok[ok] = self.contains(xy[ok, 0], xy[ok, 1])
-        if not ok.any():
-            return ok
-        pts = shapely.points(xy[ok])
+        if ok.any():
+            ok[ok] = self._clear_of_boundary(xy[ok], distance)
+        return ok
+
+    def _clear_of_boundary(self, xy: np.ndarray, distance: float) -> np.ndarray:
+        """Per point of ``xy`` (n, 2, finite): whether no boundary segment is nearer than
+        ``distance`` m."""
+        out = np.ones(len(xy), bool)
+        pts = shapely.points(xy)
         hits = self._segment_tree().query(pts, predicate="dwithin", distance=float(distance))
         if hits.shape[1]:
             # dwithin includes the distance itself: a point exactly at it keeps it
             segs = self._segment_tree().geometries[hits[1]]
             near = shapely.distance(segs, pts[hits[0]]) < distance
-            idx = np.flatnonzero(ok)
-            ok[idx[hits[0][near]]] = False
-        return ok
+            out[hits[0][near]] = False
+        return out
 
     def _segment_tree(self) -> shapely.STRtree:
         """R-tree of the boundary's segments (built on first use)."""

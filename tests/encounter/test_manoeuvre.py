@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from garsa_ompl import ShipProfile
 from garsa_ompl.encounter import Prediction
@@ -14,6 +16,7 @@ from garsa_ompl.encounter.manoeuvre import (
     Judgement,
     Manoeuvre,
     Other,
+    _sliding_min,
     choose,
     judge,
 )
@@ -87,3 +90,48 @@ def test_a_stand_on_ship_pays_more_for_slowing_than_one_giving_way(speed):
 
     extra = cost("crossing-stand-on") - cost("crossing-give-way")
     assert extra == pytest.approx(STAND_ON_SLOW_COST * (1.0 - speed))
+
+
+def test_where_one_ship_is_too_close_whatever_own_ship_does_the_next_decides():
+    """No candidate clears and all fare alike with the closest ship (already within the
+    distance kept: the least falls now, the same for every candidate): the next ship's
+    margin decides, not the cost (stopping where a second ship is heading is no choice),
+    and a held one is kept only while the next ship does not favour another by ``hold``."""
+    m = Manoeuvre(0.0, 0.0)
+    stop = Judgement(m, np.zeros((2, 2)), -170.0, True, 1.5, margins=(-170.0, -160.0, 90.0))
+    aside = Judgement(Manoeuvre(200.0, 0.6), np.zeros((2, 2)), -170.0, True, 0.8,
+                      margins=(-170.0, 40.0, 90.0))
+    assert choose([stop, aside]).manoeuvre == Manoeuvre(200.0, 0.6)
+    assert choose([stop, aside], m, switch=9.5, hold=7.5).manoeuvre == Manoeuvre(200.0, 0.6)
+    near = Judgement(Manoeuvre(200.0, 0.6), np.zeros((2, 2)), -170.0, True, 0.8,
+                     margins=(-170.0, -155.0, 90.0))
+    assert choose([stop, near], m, switch=9.5, hold=7.5).manoeuvre == m  # 5 m: held
+    assert choose([stop, near], m, switch=9.5).manoeuvre == Manoeuvre(200.0, 0.6)
+
+
+def test_the_judge_reports_each_ships_margin_closest_first():
+    ship = ShipProfile()
+    path = np.column_stack([np.arange(0.0, 8001.0, 50.0), np.zeros(161)])
+    t = np.arange(0.0, 901.0, 5.0)
+
+    def still(x: float, y: float) -> Prediction:
+        return Prediction(t, np.column_stack([np.full(len(t), x), np.full(len(t), y)]),
+                          np.zeros(len(t)), False)
+
+    others = [Other("far", still(3000.0, 900.0), 60.0, 12.0, "none", 150.0),
+              Other("near", still(2000.0, 400.0), 60.0, 12.0, "none", 150.0)]
+    j = judge(Manoeuvre(0.0, 1.0), path, ship, 4.0, 4.0, others, 600.0,
+              lambda xy: np.full(len(xy), 500.0), Manoeuvre(), True)
+    assert len(j.margins) == 2 and j.margins[0] == j.margin <= j.margins[1]
+    # abeam, own ship passes the near one's beam 400 m off, its hull half a beam nearer
+    want = 400.0 - 6.0 - 0.5 * ship.beam - 150.0 * 1.05
+    assert j.margin == pytest.approx(want, abs=1e-6)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.floats(-1e3, 1e3), min_size=1, max_size=200), st.integers(1, 200))
+def test_sliding_min_is_the_least_of_every_window(values, k):
+    a = np.array(values)
+    k = min(k, len(a))
+    want = np.lib.stride_tricks.sliding_window_view(a, k).min(axis=1)
+    assert np.array_equal(_sliding_min(a, k), want)
