@@ -195,7 +195,8 @@ class RuckigFollower:
         """A lower bound (m) of the shore's clearance at each point of a candidate ``path``
         (offset from the base every 5 m from ``s_base``): the clearance is 1-Lipschitz, so
         a point keeps that of a base sample less its distance from it (the two samples about
-        its arc position)."""
+        its arc position; for any other path, the path sailed now, the bound holds too, only
+        looser)."""
         base = self.base
         k = np.searchsorted(base.s, s_base + 5.0 * np.arange(len(path)))
         a, b = np.clip(k - 1, 0, len(base.s) - 1), np.clip(k, 0, len(base.s) - 1)
