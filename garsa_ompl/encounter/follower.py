@@ -20,6 +20,7 @@ from ..ship import ShipProfile
 from .colreg import GIVES_WAY
 from .cpa import cpa, velocity
 from .manoeuvre import (
+    OFFSET_STEP_M,
     OFFSETS_M,
     SPEEDS,
     Judgement,
@@ -183,7 +184,7 @@ class RuckigFollower:
         for _ in range(6):  # the ship's own heading across the path bends it more
             path = offset_path(self.base.xy, self.base.s, s_base, d_now, offset, ramp, slope,
                                room=self.base.clear - self.ship.min_clearance - 1.0)
-            ramp_part = path[: int(ramp / 5.0) + 3]  # offset_path samples every 5 m
+            ramp_part = path[: int(ramp / OFFSET_STEP_M) + 3]
             if _max_curvature(ramp_part) <= self.ship.r_max / max(self.cruise, 0.5) * 1.05:
                 break
             ramp *= 1.4
@@ -193,12 +194,12 @@ class RuckigFollower:
 
     def _clear_below(self, path: np.ndarray, s_base: float) -> np.ndarray:
         """A lower bound (m) of the shore's clearance at each point of a candidate ``path``
-        (offset from the base every 5 m from ``s_base``): the clearance is 1-Lipschitz, so
-        a point keeps that of a base sample less its distance from it (the two samples about
-        its arc position; for any other path, the path sailed now, the bound holds too, only
-        looser)."""
+        (offset from the base every ``OFFSET_STEP_M`` from ``s_base``): the clearance is
+        1-Lipschitz, so a point keeps that of a base sample less its distance from it (the
+        two samples about its arc position; for any other path, the path sailed now, the
+        bound holds too, only looser)."""
         base = self.base
-        k = np.searchsorted(base.s, s_base + 5.0 * np.arange(len(path)))
+        k = np.searchsorted(base.s, s_base + OFFSET_STEP_M * np.arange(len(path)))
         a, b = np.clip(k - 1, 0, len(base.s) - 1), np.clip(k, 0, len(base.s) - 1)
         return np.maximum(base.clear[a] - np.hypot(*(path - base.xy[a]).T),
                           base.clear[b] - np.hypot(*(path - base.xy[b]).T))

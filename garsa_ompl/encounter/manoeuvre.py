@@ -44,6 +44,8 @@ from .prediction import Prediction
 #: Lateral offsets (m, + starboard) tried, in order of preference.
 OFFSETS_M = (0.0, 25.0, 50.0, 100.0, 200.0, 350.0, 500.0, 750.0, 1000.0, 1500.0, -25.0,
              -50.0, -100.0, -200.0, -350.0)
+#: An offset path's spacing (m) along its base (:func:`offset_path`).
+OFFSET_STEP_M = 5.0
 #: Speed factors tried.
 SPEEDS = (1.0, 0.8, 0.6, 0.4, 0.2, 0.0)
 #: What the judge adds to the distance kept (a share of it) for its own model's error: own
@@ -126,7 +128,7 @@ def lateral(base_xy: np.ndarray, base_s: np.ndarray, xy: np.ndarray, heading: fl
 
 
 def offset_path(base_xy: np.ndarray, base_s: np.ndarray, s0: float, d0: float, d1: float,
-                ramp: float, slope0: float = 0.0, step: float = 5.0,
+                ramp: float, slope0: float = 0.0, step: float = OFFSET_STEP_M,
                 room: np.ndarray | None = None) -> np.ndarray:
     """The path (m) that leaves ``base_xy`` (arc positions ``base_s``) at arc position ``s0``
     offset ``d0`` m to starboard with slope ``slope0`` (d offset / d s: the ship's heading
