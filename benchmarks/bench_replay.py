@@ -8,6 +8,7 @@ compared).
     python benchmarks/bench_replay.py                       # ships over 100 m, dt 1 s
     python benchmarks/bench_replay.py --passages all --workers 1,2 --dt 2
     python benchmarks/bench_replay.py --passages all --dt 2 --study-only 2   # outcomes only
+    python benchmarks/bench_replay.py --horizon 540 --study-only 2            # sensitivity
 """
 
 from __future__ import annotations
@@ -53,8 +54,8 @@ def tasks_of(args: argparse.Namespace) -> list[ReplayTask]:
     elif args.passages != "all":
         names = set(args.passages.split(","))
         trips = [tr for tr in trips if tr.name in names]
-    settings = (("dt", args.dt), ("horizon", 600.0), ("max_time", None),
-                ("safe_distance", None))
+    settings = (("dt", args.dt), ("horizon", getattr(args, "horizon", 600.0)),
+                ("max_time", None), ("safe_distance", None))
     plan = (("iterations", 1500), ("seed", 1))
     return [ReplayTask(k, StudyMap((str(water),)), str(KIEL / "tracks"), tr.name,
                        ShipProfile(), args.follower, settings, plan,
@@ -82,6 +83,8 @@ def main() -> None:
     ap.add_argument("--passages", default="big", help="big (ships over 100 m), all, or "
                     "trip names (MMSI, MMSI#k) separated by commas")
     ap.add_argument("--dt", type=float, default=1.0)
+    ap.add_argument("--horizon", type=float, default=600.0,
+                    help="the encounter loop's look-ahead (s; the product's default 600)")
     ap.add_argument("--follower", default="ruckig")
     ap.add_argument("--workers", default="", help="also time the study on these worker "
                     "counts (e.g. 1,2)")
@@ -93,7 +96,8 @@ def main() -> None:
     if not (KIEL / "tracks").is_dir():
         sys.exit(f"the Kiel Fjord AIS data is not at {KIEL}")
     tasks = tasks_of(args)
-    print(f"# {len(tasks)} passages, dt {args.dt:g} s, {args.follower}; "
+    print(f"# {len(tasks)} passages, dt {args.dt:g} s, horizon {args.horizon:g} s, "
+          f"{args.follower}; "
           f"{platform.processor() or platform.machine()}, python {platform.python_version()}")
     print("| trip | length m | collisions | least hull m | past the ends m | safe m | "
           "real least m | real past the ends m | time / real | lateral median / p95 m | "
