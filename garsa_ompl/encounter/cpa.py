@@ -2,7 +2,9 @@
 
 Two ships at positions ``p1``, ``p2`` (m) moving at constant velocities ``v1``, ``v2`` (m/s)
 are closest at ``TCPA = -(dp . dv) / |dv|^2`` (``dp = p2 - p1``, ``dv = v2 - v1``), at distance
-``CPA = |dp + dv TCPA|``; where ``dv`` is zero they keep their distance (TCPA 0). A TCPA below
+``CPA = |dp + dv TCPA|``; where ``dv`` is zero they keep their distance (TCPA 0), and so where
+it is below the rounding of the velocities themselves (``REL_ROUNDING`` of the larger speed:
+two headings that differ by less than a frame's rotation can resolve). A TCPA below
 zero means the closest point is past. :func:`cpa` is vectorised over targets. Hulls are
 rectangles of a ship's length and beam centred on its reference point and turned to its
 heading; :func:`hull_distance` is the least distance between two of them (0 when they touch
@@ -15,6 +17,10 @@ import math
 
 import numpy as np
 import shapely
+
+#: A relative velocity this small against the ships' own speeds (a few units in the last place
+#: of a double) is their rounding, not motion: the frame they are given in decides it.
+REL_ROUNDING = 1e-15
 
 
 def velocity(heading: np.ndarray | float, speed: np.ndarray | float) -> np.ndarray:
@@ -31,10 +37,15 @@ def cpa(p1: np.ndarray, v1: np.ndarray, p2: np.ndarray, v2: np.ndarray
     dp = np.asarray(p2, float).reshape(-1, 2) - np.asarray(p1, float).reshape(1, 2)
     dv = np.asarray(v2, float).reshape(-1, 2) - np.asarray(v1, float).reshape(1, 2)
     dv2 = np.einsum("ij,ij->i", dv, dv)
+    w1 = np.asarray(v1, float).reshape(1, 2)
+    w2 = np.asarray(v2, float).reshape(-1, 2)
+    speed2 = np.maximum(np.einsum("ij,ij->i", w1, w1), np.einsum("ij,ij->i", w2, w2))
     with np.errstate(invalid="ignore", divide="ignore"):
-        # any relative motion at all has its closest point (however far in time: a
-        # threshold would call two ships closing at a micrometre a second apart for good)
-        t = np.where(dv2 > 0.0, -np.einsum("ij,ij->i", dp, dv) / dv2, 0.0)
+        # any relative motion beyond the velocities' rounding has its closest point (however
+        # far in time: a threshold in m/s would call two ships closing at a micrometre a
+        # second apart for good)
+        t = np.where(dv2 > REL_ROUNDING ** 2 * speed2,
+                     -np.einsum("ij,ij->i", dp, dv) / dv2, 0.0)
     closest = dp + dv * t[:, None]
     return np.hypot(closest[:, 0], closest[:, 1]), t
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from garsa_ompl.encounter import cpa, relative_bearing, velocity
@@ -37,6 +37,14 @@ def test_ships_at_the_same_velocity_keep_their_distance():
     assert math.isclose(d[0], 50.0) and t[0] == 0.0
 
 
+def test_closing_at_a_micrometre_a_second_still_meets():
+    # a relative speed far below any threshold a navigator would set, far above the
+    # velocities' rounding: the ships still meet, 1000 m apart, in 1e9 s
+    d, t = cpa(np.zeros(2), np.array([5.0, 0.0]), np.array([[1000.0, 0.0]]),
+               np.array([[5.0 - 1e-6, 0.0]]))
+    assert math.isclose(t[0], 1e9, rel_tol=1e-6) and d[0] < 1e-3
+
+
 def test_a_past_closest_point_has_negative_tcpa():
     d, t = cpa(np.zeros(2), velocity(0.0, 5.0), np.array([[-500.0, 100.0]]),
                velocity(np.array([math.pi]), np.array([5.0])))
@@ -63,6 +71,10 @@ def test_cpa_is_the_least_distance_over_time(x1, y1, h1, v1, x2, y2, h2, v2):
 
 @settings(max_examples=100, deadline=None)
 @given(coord, coord, angle, speed, coord, coord, angle, speed, angle, coord, coord)
+# headings 2e-39 rad apart: a relative speed of 2e-39 m/s in one frame, none in the turned
+# one (1 + 2e-39 rounds to 1); it is rounding, not motion, in both
+@example(0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 2.340132258412102e-39, 1.0, 1.0, 0.0, 0.0)
+@example(0.0, 0.0, 0.0, 1.0, 2187.0, 1.0, 2.340132258412102e-39, 1.0, 1.0, 0.0, 0.0)
 def test_cpa_does_not_depend_on_the_frame(x1, y1, h1, v1, x2, y2, h2, v2, rot, dx, dy):
     def turned(p):
         c, s = math.cos(rot), math.sin(rot)
