@@ -54,7 +54,7 @@ def tasks_of(args: argparse.Namespace) -> list[ReplayTask]:
     elif args.passages != "all":
         names = set(args.passages.split(","))
         trips = [tr for tr in trips if tr.name in names]
-    settings = (("dt", args.dt), ("horizon", getattr(args, "horizon", 600.0)),
+    settings = (("dt", args.dt), ("horizon", args.horizon),
                 ("max_time", None), ("safe_distance", None))
     plan = (("iterations", 1500), ("seed", 1))
     return [ReplayTask(k, StudyMap((str(water),)), str(KIEL / "tracks"), tr.name,
