@@ -237,7 +237,7 @@ def own_positions(path: np.ndarray, v0: float, v1: float, a_max: float, times: n
         x, v = 0.0, v0
         for i in range(1, len(tl)):
             h = tl[i] - tl[i - 1]
-            want = cap if x < aside else v1  # (on the ramp: at least v_aside)
+            want = v_aside if x < aside else v1
             if sb:  # the bends within braking distance ahead
                 lo = bisect_left(sb, x)
                 hi = bisect_right(sb, x + v * v * brake + v * h + 10.0)

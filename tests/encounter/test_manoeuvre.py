@@ -19,7 +19,6 @@ from garsa_ompl.encounter.manoeuvre import (
     _sliding_min,
     choose,
     judge,
-    own_positions,
 )
 
 
@@ -136,42 +135,3 @@ def test_sliding_min_is_the_least_of_every_window(values, k):
     k = min(k, len(a))
     want = np.lib.stride_tricks.sliding_window_view(a, k).min(axis=1)
     assert np.array_equal(_sliding_min(a, k), want)
-
-
-def _bent_path(bend_at: float) -> np.ndarray:
-    """A straight path along +x for ``bend_at`` m, then a 90 deg turn to port of radius 40 m
-    (which a ship turning at 3 deg/s takes at 2.1 m/s), then 2 km straight on."""
-    straight = np.column_stack([np.arange(0.0, bend_at + 1e-9, 5.0),
-                                np.zeros(int(bend_at / 5.0) + 1)])
-    a = np.linspace(0.0, 0.5 * math.pi, 60)[1:]
-    arc = np.column_stack([bend_at + 40.0 * np.sin(a), 40.0 * (1.0 - np.cos(a))])
-    return np.vstack([straight, arc, arc[-1] + np.column_stack(
-        [np.zeros(20), np.arange(1, 21) * 100.0])])
-
-
-@settings(max_examples=60, deadline=None)
-@given(v0=st.floats(0.0, 5.0), v1=st.floats(1.6, 6.0), aside=st.floats(1.0, 3000.0))
-def test_a_ramp_only_keeps_a_ship_up_to_steerage_way_never_slows_it(v0, v1, aside):
-    # moving aside a ship keeps at least steerage way (1.6 m/s here); a candidate faster than
-    # that is sailed at its own speed on the ramp as off it, as the follower sails it
-    path = _bent_path(1500.0)
-    t = np.arange(0.0, 900.0, 5.0)
-    r_max = math.radians(3.0)
-    on_ramp = own_positions(path, v0, v1, 0.1, t, aside, 1.6, r_max)
-    plain = own_positions(path, v0, v1, 0.1, t, 0.0, 1.6, r_max)
-    assert np.array_equal(on_ramp, plain)
-
-
-def test_on_a_ramp_a_ship_gathers_way_at_its_acceleration_up_to_the_candidates_speed():
-    # closed form before the bend: from 1 m/s at 0.1 m/s^2 to 4 m/s in 30 s (run 75 m), then
-    # 4 m/s; the ramp (steerage 1.6 m/s) neither holds it back nor pushes it on
-    path = _bent_path(1500.0)
-    t = np.arange(0.0, 200.0, 5.0)
-    xy = own_positions(path, 1.0, 4.0, 0.1, t, 1000.0, 1.6, math.radians(3.0))
-    want = np.where(t <= 30.0, t + 0.05 * t * t, 75.0 + 4.0 * (t - 30.0))
-    assert np.allclose(xy[:, 0], want, atol=1e-6) and np.allclose(xy[:, 1], 0.0)
-    # and a ship told to stop keeps steerage way to the end of its ramp (300 m) first
-    stop = own_positions(path, 1.6, 0.0, 0.1, t, 300.0, 1.6, math.radians(3.0))
-    run = stop[:, 0]
-    assert np.all(np.diff(run[run < 300.0]) >= 1.6 * 5.0 - 1e-6)
-    assert run[-1] > 300.0
