@@ -11,7 +11,9 @@ from hypothesis import strategies as st
 from garsa_ompl.encounter import cpa, relative_bearing, velocity
 
 coord = st.floats(-5000, 5000)
-speed = st.floats(0, 15)
+# a speed is nil or at least a micrometre a second (AIS resolves 5 cm/s): squared, a speed
+# of 1e-162 m/s is nothing, and frames would differ on whether such a ship moves
+speed = st.one_of(st.just(0.0), st.floats(1e-6, 15))
 angle = st.floats(-math.pi, math.pi)
 
 
@@ -75,6 +77,11 @@ def test_cpa_is_the_least_distance_over_time(x1, y1, h1, v1, x2, y2, h2, v2):
 # one (1 + 2e-39 rounds to 1); it is rounding, not motion, in both
 @example(0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 2.340132258412102e-39, 1.0, 1.0, 0.0, 0.0)
 @example(0.0, 0.0, 0.0, 1.0, 2187.0, 1.0, 2.340132258412102e-39, 1.0, 1.0, 0.0, 0.0)
+# headings 8.7e-10 rad apart: a relative speed of 8.7e-10 m/s, which the turned frame's
+# rounding of each velocity (~1e-16 m/s) turns by ~1e-7 rad: 223 m abeam the CPA moves by
+# 1e-5 m, 1 m abeam the TCPA by 52 s (the bound below)
+@example(0.0, 223.0, 0.0, 1.0, 0.0, 0.0, 8.698018042723957e-10, 1.0, 1.0, 0.0, 0.0)
+@example(0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 8.698018042723957e-10, 1.0, 1.0, 0.0, 0.0)
 def test_cpa_does_not_depend_on_the_frame(x1, y1, h1, v1, x2, y2, h2, v2, rot, dx, dy):
     def turned(p):
         c, s = math.cos(rot), math.sin(rot)
@@ -85,12 +92,19 @@ def test_cpa_does_not_depend_on_the_frame(x1, y1, h1, v1, x2, y2, h2, v2, rot, d
     b = cpa(turned([x1, y1]) + [dx, dy], velocity(h1 + rot, v1),
             turned(np.array([[x2, y2]])) + [dx, dy],
             velocity(np.array([h2 + rot]), np.array([v2])))
-    assert np.allclose(a[0], b[0], rtol=1e-7, atol=1e-5)
-    # the TCPA is the positions' difference over the relative speed: moving the frame rounds
-    # the positions (by ~1e-16 of their size), which a nearly nil relative speed magnifies
+    # both are computed from rounded numbers, and a nearly nil relative velocity dv magnifies
+    # the rounding: turning the frame rounds each velocity by e (a few units in the last place
+    # of the speed, more for larger angles), which moves the TCPA = -(dp . dv) / |dv|^2 by up
+    # to 3 |dp| e / |dv|^2 and the CPA by up to 4 |dp| e / |dv|; and it rounds the positions
+    # (by ~1e-16 of their size), which moves the TCPA by up to that over |dv|
     dv = float(np.hypot(*(velocity(h2, v2) - velocity(h1, v1))))
+    dp = math.hypot(x2 - x1, y2 - y1)
+    e = 1e-15 * max(v1, v2) * (1.0 + abs(rot) + max(abs(h1), abs(h2)))
     size = max(abs(x1), abs(y1), abs(x2), abs(y2), abs(dx), abs(dy), 1.0)
-    slack = 1e-4 + (8e-16 * size / dv if dv > 0.0 else 0.0)
+    near = 4.0 * dp * e / dv if dv > 0.0 else 0.0
+    if math.isfinite(near):  # (else the closest point is beyond what doubles resolve)
+        assert np.allclose(a[0], b[0], rtol=1e-7, atol=1e-5 + near)
+    slack = 1e-4 + (8e-16 * size / dv + 3.0 * (dp * e / dv) / dv if dv > 0.0 else 0.0)
     assert abs(a[1][0] - b[1][0]) <= slack + 1e-6 * abs(b[1][0])
 
 
