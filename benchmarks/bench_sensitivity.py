@@ -73,10 +73,12 @@ def main() -> None:
         done = [r for r in rows.values() if r["passage_s"] != ""]
         under = sum(1 for r in done if float(r["min_distance_past_ends_m"])
                     < float(r["safe_distance_m"]))
-        print(f"\n{key}: collisions {sum(int(r['collisions'] or 0) for r in done)}, under "
-              f"the safe distance past the ends {under} of {len(done)}, time / real max "
-              f"{max(float(r['passage_s']) / float(r['real_passage_s']) for r in done):.2f}",
-              end="")
+        ratio = max((float(r["passage_s"]) / float(r["real_passage_s"]) for r in done),
+                    default=float("nan"))
+        # collisions over every run, also one that stalled or reached the time cap
+        print(f"\n{key}: collisions {sum(int(r['collisions'] or 0) for r in rows.values())}, "
+              f"under the safe distance past the ends {under} of {len(done)}, time / real "
+              f"max {ratio:.2f}", end="")
     print()
     if args.out is not None:
         args.out.write_text(json.dumps(table, indent=1))
