@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .kernels import compiled
 from .prediction import Prediction
 
 
@@ -51,6 +52,20 @@ def hull_gap(xa: np.ndarray, ya: np.ndarray, ha: np.ndarray, la: float | np.ndar
     xa, ya, ha, xb, yb, hb, la, ba, lb, bb = (
         np.asarray(v, float).reshape(-1)
         for v in np.broadcast_arrays(xa, ya, ha, xb, yb, hb, la, ba, lb, bb))
+    fast = compiled()
+    if fast is not None:  # the same numbers, one loop (the cosines and sines numpy's)
+        out = np.empty(len(xa))
+        c = [np.ascontiguousarray(v) for v in (xa, ya, np.cos(ha), np.sin(ha), la, ba, xb,
+                                               yb, np.cos(hb), np.sin(hb), lb, bb)]
+        fast["hull_gaps"](*c, out)
+        return out
+    return _hull_gap_numpy(xa, ya, ha, la, ba, xb, yb, hb, lb, bb)
+
+
+def _hull_gap_numpy(xa: np.ndarray, ya: np.ndarray, ha: np.ndarray, la: np.ndarray,
+                    ba: np.ndarray, xb: np.ndarray, yb: np.ndarray, hb: np.ndarray,
+                    lb: np.ndarray, bb: np.ndarray) -> np.ndarray:
+    """:func:`hull_gap` vectorised with numpy (flat arrays of one length)."""
     la, ba, lb, bb = la[:, None], ba[:, None], lb[:, None], bb[:, None]
     cax, cay = _corners(xa, ya, ha, la, ba)
     cbx, cby = _corners(xb, yb, hb, lb, bb)

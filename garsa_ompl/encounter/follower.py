@@ -32,6 +32,7 @@ from .manoeuvre import (
     lateral,
     offset_path,
     ramp_length,
+    ramp_probe,
     steerage,
 )
 from .own_path import OnlineSpeed, OwnPath
@@ -181,13 +182,19 @@ class RuckigFollower:
             sel = self.base.s > s_base
             return np.vstack([self.pose()[:2], self.base.xy[sel]])
         ramp = ramp_length(offset - d_now, self.ship, self.cruise)
+        room = self.base.clear - self.ship.min_clearance - 1.0
+        sailed = ramp
         for _ in range(6):  # the ship's own heading across the path bends it more
-            path = offset_path(self.base.xy, self.base.s, s_base, d_now, offset, ramp, slope,
-                               room=self.base.clear - self.ship.min_clearance - 1.0)
-            ramp_part = path[: int(ramp / OFFSET_STEP_M) + 3]
-            if _max_curvature(ramp_part) <= self.ship.r_max / max(self.cruise, 0.5) * 1.05:
+            # (the ramp's bends are asked of the path's first points only)
+            sailed = ramp
+            head = int(ramp / OFFSET_STEP_M) + 3
+            part = offset_path(self.base.xy, self.base.s, s_base, d_now, offset, ramp, slope,
+                               room=room, upto=head * OFFSET_STEP_M + ramp_probe(ramp))
+            if _max_curvature(part[:head]) <= self.ship.r_max / max(self.cruise, 0.5) * 1.05:
                 break
             ramp *= 1.4
+        path = offset_path(self.base.xy, self.base.s, s_base, d_now, offset, sailed, slope,
+                           room=room)
         path[0] = self.pose()[:2]
         self.ramps[offset] = ramp
         return path

@@ -27,9 +27,9 @@ the safest.
 from __future__ import annotations
 
 import math
-from bisect import bisect_left, bisect_right
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -39,6 +39,7 @@ from ..water.waterway import Waterway
 from .colreg import GIVES_WAY
 from .cpa import relative_bearing
 from .domain import hull_gap
+from .kernels import run_along
 from .prediction import Prediction
 
 #: Lateral offsets (m, + starboard) tried, in order of preference.
@@ -129,7 +130,7 @@ def lateral(base_xy: np.ndarray, base_s: np.ndarray, xy: np.ndarray, heading: fl
 
 def offset_path(base_xy: np.ndarray, base_s: np.ndarray, s0: float, d0: float, d1: float,
                 ramp: float, slope0: float = 0.0, step: float = OFFSET_STEP_M,
-                room: np.ndarray | None = None) -> np.ndarray:
+                room: np.ndarray | None = None, upto: float | None = None) -> np.ndarray:
     """The path (m) that leaves ``base_xy`` (arc positions ``base_s``) at arc position ``s0``
     offset ``d0`` m to starboard with slope ``slope0`` (d offset / d s: the ship's heading
     across it) and reaches ``d1`` after ``ramp`` m along a cubic Hermite curve (heading
@@ -139,10 +140,13 @@ def offset_path(base_xy: np.ndarray, base_s: np.ndarray, s0: float, d0: float, d
     it an offset curve folds back): capped by the least within a ramp's length, averaged
     over half a ramp (so it stays under the cap everywhere and bends no more than the ramp
     does), opened to the present offset ``d0`` over the ramp (the ship is where it is); a
-    point ``d`` off the base keeps at least the base's clearance less ``|d|``."""
-    s = np.arange(s0, base_s[-1] + 1e-9, step)
+    point ``d`` off the base keeps at least the base's clearance less ``|d|``. ``upto``
+    (m): only the path's first ``upto`` m of base (its points there are the whole path's
+    but for the last ``ramp_probe`` ones: the caps look a ramp and a half ahead)."""
+    end = float(base_s[-1]) if upto is None else min(float(base_s[-1]), s0 + upto)
+    s = np.arange(s0, end + 1e-9, step)
     if len(s) < 2:
-        s = np.array([s0, base_s[-1]])
+        s = np.array([s0, end])
     length = max(ramp, 1e-9)
     w = max(1, int(length / step))
     h = max(1, w // 2)
@@ -180,6 +184,14 @@ def offset_path(base_xy: np.ndarray, base_s: np.ndarray, s0: float, d0: float, d
     return np.column_stack([x + d * rx, y + d * ry])
 
 
+def ramp_probe(ramp: float, step: float = OFFSET_STEP_M) -> float:
+    """How far (m) beyond ``ramp`` m an :func:`offset_path` cut short with ``upto`` differs
+    from the whole path's: the caps' least over a ramp each way, their mean over half a
+    ramp each way, the bends' curvature two points each way (and a few points spare)."""
+    w = max(1, int(max(ramp, 1e-9) / step))
+    return (w + max(1, w // 2) + 8) * step
+
+
 @dataclass(frozen=True)
 class Judgement:
     """How a candidate fares: the least margin (m) beyond the required distance over every
@@ -203,6 +215,32 @@ def steerage(cruise: float) -> float:
     return min(cruise, max(1.0, STEERAGE_SHARE * cruise))
 
 
+def path_facts(path: np.ndarray, r_max: float | None) -> tuple[np.ndarray, np.ndarray | None]:
+    """A path's arc length (m) at each point and, with ``r_max`` (rad/s), the speed (m/s) at
+    which each vertex's bend is within the turn rate (:func:`own_positions` needs both; the
+    candidates of one offset share a path, so the last path's are remembered)."""
+    memo = _FACTS_MEMO[0]
+    if memo is not None and memo[0] is path and memo[1] == r_max:
+        return memo[2], memo[3]
+    s = arc_length(path)
+    v_turn = _turn_limits(path, s, r_max) if r_max is not None else None
+    _FACTS_MEMO[0] = (path, r_max, s, v_turn)  # (one tuple: a reader sees all or nothing)
+    return s, v_turn
+
+
+_FACTS_MEMO: list[tuple[np.ndarray, float | None, np.ndarray, np.ndarray | None] | None] = [None]
+
+
+@lru_cache(maxsize=8)
+def judge_times(horizon: float) -> np.ndarray:
+    """The times (s from now) a candidate is judged at over ``horizon`` s: every
+    ``JUDGE_STEP_S`` for ``JUDGE_OVER`` horizons (one read-only array per horizon, so the
+    predictions' memo of the times last asked knows it at once)."""
+    times = np.arange(0.0, JUDGE_OVER * horizon + 1e-9, JUDGE_STEP_S)
+    times.setflags(write=False)
+    return times
+
+
 def own_positions(path: np.ndarray, v0: float, v1: float, a_max: float, times: np.ndarray,
                   aside: float = 0.0, v_aside: float = 0.0, r_max: float | None = None
                   ) -> np.ndarray:
@@ -212,8 +250,7 @@ def own_positions(path: np.ndarray, v0: float, v1: float, a_max: float, times: n
     ``r_max`` (rad/s) it slows, in time, to the speed at which each bend of the path is
     within its turn rate (as the follower's profile does)."""
     t = np.asarray(times, float)
-    s = arc_length(path)
-    v_turn = _turn_limits(path, s, r_max) if r_max is not None else None
+    s, v_turn = path_facts(path, r_max)
     bends = v_turn is not None and float(np.min(v_turn)) < max(v0, v1) - 1e-9
     if not bends and (aside <= 0.0 or v1 >= v_aside):
         dv = v1 - v0
@@ -225,29 +262,11 @@ def own_positions(path: np.ndarray, v0: float, v1: float, a_max: float, times: n
         # only a bend sharper than the fastest speed wanted can lower it (exactly: each
         # bend's limit is at least its own turn speed)
         cap = max(v1, v_aside)
-        sb: list[float] = []
-        vb2: list[float] = []
+        sb, vb2 = np.zeros(0), np.zeros(0)
         if bends and v_turn is not None:
             sharp = v_turn < cap
-            sb, vb2 = s[sharp].tolist(), (v_turn[sharp] ** 2).tolist()
-        a2 = 2.0 * a_max
-        brake = 1.0 / max(a2, 1e-9)
-        tl = t.tolist()
-        out = [0.0] * len(tl)
-        x, v = 0.0, v0
-        for i in range(1, len(tl)):
-            h = tl[i] - tl[i - 1]
-            want = v_aside if x < aside else v1
-            if sb:  # the bends within braking distance ahead
-                lo = bisect_left(sb, x)
-                hi = bisect_right(sb, x + v * v * brake + v * h + 10.0)
-                for j in range(lo, hi):
-                    want = min(want, math.sqrt(vb2[j] + a2 * max(sb[j] - x - v * h, 0.0)))
-            dv = min(max(want - v, -a_max * h), a_max * h)
-            x += (v + 0.5 * dv) * h
-            v += dv
-            out[i] = x
-        run = np.asarray(out)
+            sb, vb2 = s[sharp], v_turn[sharp] ** 2
+        run = run_along(t, aside, v0, v_aside, v1, sb, vb2, a_max)
     run = np.clip(run, 0.0, s[-1])
     return np.column_stack([np.interp(run, s, path[:, 0]), np.interp(run, s, path[:, 1])])
 
@@ -308,7 +327,7 @@ def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: 
     ``aside``: the length (m) of the path's ramp, sailed at steerage speed at least."""
     if not water_ok:
         return Judgement(candidate, path, -math.inf, False, math.inf, "leaves the water")
-    times = np.arange(0.0, JUDGE_OVER * horizon + 1e-9, JUDGE_STEP_S)
+    times = judge_times(float(horizon))
     own = own_positions(path, own_speed, cruise * candidate.speed, ship.a_max, times,
                         aside, steerage(cruise), ship.r_max)
     margin, lawful, why, deferred, stand_on = math.inf, True, "", False, False
@@ -325,7 +344,7 @@ def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: 
     # is at least the centres' less the two half diagonals, and the margin at most any
     # ship's least centre distance less the distance kept from it)
     half = 0.5 * math.hypot(ship.length, ship.beam)
-    sampled = [o.prediction.at(o.prediction.t[0] + times) for o in others]
+    sampled = [o.prediction.ahead(times) for o in others]
     centres = [np.hypot(own[:, 0] - oxy[:, 0], own[:, 1] - oxy[:, 1]) for oxy, _ in sampled]
     diagonals = [half + 0.5 * math.hypot(o.length, o.beam) for o in others]
     bound = [float(c.min()) - g for c, g in zip(centres, diagonals, strict=True)]

@@ -83,17 +83,37 @@ class Prediction:
         times asked are remembered (every candidate manoeuvre asks for the same)."""
         tt = np.asarray(t, float)
         memo = self.__dict__.get("_memo")
-        if memo is not None and memo[0].shape == tt.shape and np.array_equal(memo[0], tt):
+        if memo is not None and (memo[0] is tt or memo[0].shape == tt.shape
+                                 and np.array_equal(memo[0], tt)):
             return memo[1], memo[2]
         out = self._at(tt)
-        object.__setattr__(self, "_memo", (tt.copy(), *out))
+        object.__setattr__(self, "_memo", (tt if not tt.flags.writeable else tt.copy(), *out))
+        return out
+
+    def ahead(self, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`at` the times ``tau`` (s) from the prediction's first; the last ``tau``
+        asked is remembered by identity (every candidate manoeuvre asks the same array)."""
+        memo = self.__dict__.get("_ahead")
+        if memo is not None and memo[0] is tau:
+            return memo[1], memo[2]
+        out = self.at(self.t[0] + tau)
+        if not tau.flags.writeable:
+            object.__setattr__(self, "_ahead", (tau, *out))
         return out
 
     def _at(self, tt: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         x = np.interp(tt, self.t, self.xy[:, 0])
         y = np.interp(tt, self.t, self.xy[:, 1])
-        h = np.interp(tt, self.t, np.unwrap(self.heading))
+        h = np.interp(tt, self.t, self._unwrapped())
         return np.stack([x, y], axis=-1), h
+
+    def _unwrapped(self) -> np.ndarray:
+        """The headings (rad) unwrapped (once per prediction: it is asked every step)."""
+        out = self.__dict__.get("_unwrap")
+        if out is None:
+            out = np.unwrap(self.heading)
+            object.__setattr__(self, "_unwrap", out)
+        return out
 
 
     def since(self, now: float, horizon: float) -> Prediction:

@@ -19,7 +19,12 @@ from garsa_ompl.encounter.manoeuvre import (
     _sliding_min,
     choose,
     judge,
+    judge_times,
+    offset_path,
+    own_positions,
+    ramp_probe,
 )
+from garsa_ompl.polyline import arc_length
 
 
 def _j(offset: float, speed: float, margin: float, lawful: bool = True) -> Judgement:
@@ -135,3 +140,43 @@ def test_sliding_min_is_the_least_of_every_window(values, k):
     k = min(k, len(a))
     want = np.lib.stride_tricks.sliding_window_view(a, k).min(axis=1)
     assert np.array_equal(_sliding_min(a, k), want)
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.lists(st.tuples(st.floats(-3e3, 3e3), st.floats(-3e3, 3e3)), min_size=3,
+                max_size=30), st.floats(0.0, 0.9), st.floats(-300.0, 300.0),
+       st.sampled_from([0.0, 25.0, -50.0, 200.0, 1500.0]), st.floats(10.0, 4000.0),
+       st.floats(-1.0, 1.0), st.booleans())
+def test_a_path_cut_short_is_the_whole_paths_first_points(pts, at, d0, d1, ramp, slope,
+                                                         roomy):
+    """The follower asks a ramp's bends of an offset path cut short (``upto``): its first
+    points are the whole path's, bit for bit, as far as the ramp reaches."""
+    base = np.array(pts)
+    s = arc_length(base)
+    if s[-1] < 1.0:
+        return
+    room = np.linspace(-50.0, 400.0, len(base)) if roomy else None
+    s0 = at * float(s[-1])
+    head = int(ramp / 5.0) + 3
+    whole = offset_path(base, s, s0, d0, d1, ramp, slope, room=room)
+    part = offset_path(base, s, s0, d0, d1, ramp, slope, room=room,
+                       upto=head * 5.0 + ramp_probe(ramp))
+    k = min(head, len(whole))
+    assert np.array_equal(part[:k], whole[:k])
+
+
+def test_own_ship_on_one_path_is_not_judged_by_another_paths_bends():
+    """The arc lengths and bend speeds of the path last judged are kept for the next
+    candidate on it: a different path (same shape, a sharp bend added) is judged on its own."""
+    times = judge_times(600.0)
+    assert not times.flags.writeable and judge_times(600.0) is times
+    straight = np.column_stack([np.linspace(0.0, 6000.0, 61), np.zeros(61)])
+    bent = straight.copy()
+    bent[30:, 1] = np.linspace(0.0, 3000.0, 31)  # a 45 degree bend at 3 km
+    for path in (straight, bent, straight, bent.copy()):
+        got = own_positions(path, 5.0, 5.0, 0.05, times, r_max=0.002)
+        fresh = own_positions(path.copy(), 5.0, 5.0, 0.05, times.copy(), r_max=0.002)
+        assert np.array_equal(got, fresh)
+    slow = own_positions(bent, 5.0, 5.0, 0.05, times, r_max=0.002)
+    fast = own_positions(straight, 5.0, 5.0, 0.05, times, r_max=0.002)
+    assert np.hypot(*slow[-1]) < np.hypot(*fast[-1]) - 100.0  # the bend slows her

@@ -12,7 +12,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from garsa_ompl import Waterway, build_network
-from garsa_ompl.encounter import Predictor, TargetState
+from garsa_ompl.encounter import Prediction, Predictor, TargetState
 
 
 @pytest.fixture(scope="module")
@@ -188,3 +188,25 @@ def test_the_courses_she_steered_are_held_at_the_shore(bend):
     clear = bend.waterway.clearance(port.xy[:, 0], port.xy[:, 1])
     assert clear.min() >= 4.0 - 1e-6  # afloat by half her beam, held there
     assert np.allclose(port.xy[-1], port.xy[-2])
+
+
+def test_a_prediction_ahead_of_its_start_is_where_it_is_at_those_times():
+    """``ahead(tau)`` is ``at(t0 + tau)``; a read-only ``tau`` is remembered by identity, a
+    writeable one (which may change) never is."""
+    t = np.arange(100.0, 701.0, 10.0)
+    xy = np.column_stack([np.linspace(0.0, 3000.0, len(t)), np.zeros(len(t))])
+    heading = np.linspace(3.0, 3.5, len(t))  # across +-pi: unwrapped before interpolating
+    p = Prediction(t, xy, np.remainder(heading + np.pi, 2 * np.pi) - np.pi, False)
+    tau = np.arange(0.0, 900.0, 5.0)
+    tau.setflags(write=False)
+    for ask in (tau, tau, tau.copy()):
+        got_xy, got_h = p.ahead(ask)
+        want_xy, want_h = p.at(t[0] + ask)
+        assert np.array_equal(got_xy, want_xy) and np.array_equal(got_h, want_h)
+    live = np.arange(0.0, 50.0, 5.0)
+    first = p.ahead(live)[0].copy()
+    live += 100.0
+    assert not np.array_equal(p.ahead(live)[0], first)
+    _, h = p.at(np.array([200.0 + 5.0]))
+    assert np.remainder(h[0] + np.pi, 2 * np.pi) - np.pi == pytest.approx(
+        np.remainder(3.0 + 0.5 * 105.0 / 600.0 + np.pi, 2 * np.pi) - np.pi, abs=1e-9)
