@@ -343,17 +343,14 @@ def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: 
     # never comes near enough to lower the margin is passed over (exact: its hull distance
     # is at least the centres' less the two half diagonals, and the margin at most any
     # ship's least centre distance less the distance kept from it)
-    half = 0.5 * math.hypot(ship.length, ship.beam)
-    sampled = [o.prediction.ahead(times) for o in others]
-    centres = [np.hypot(own[:, 0] - oxy[:, 0], own[:, 1] - oxy[:, 1]) for oxy, _ in sampled]
-    diagonals = [half + 0.5 * math.hypot(o.length, o.beam) for o in others]
-    bound = [float(c.min()) - g for c, g in zip(centres, diagonals, strict=True)]
-    kept = [(o.required if o.required >= 0 else ship.margin) * (1.0 + MODEL_ALLOWANCE)
-            for o in others]
-    most = min((float(c.min()) - k for c, k in zip(centres, kept, strict=True)),
-               default=math.inf)
-    # (a ship's other courses, kept clear of but not judged by the rules, likewise)
-    margin_only = [o.situation == "none" or o.spread for o in others]
+    scene = _scene(others, times, ship)
+    sampled, diagonals, kept, margin_only = scene.sampled, scene.diagonals, scene.kept, \
+        scene.margin_only
+    # (every ship's centre distances at once: (ships, samples))
+    centres = np.hypot(own[None, :, 0] - scene.x, own[None, :, 1] - scene.y)
+    least_centre = centres.min(axis=1).tolist() if len(others) else []
+    bound = [c - g for c, g in zip(least_centre, diagonals, strict=True)]
+    most = min((c - k for c, k in zip(least_centre, kept, strict=True)), default=math.inf)
     order = sorted(range(len(others)), key=lambda i: (margin_only[i],
                                                       bound[i] if margin_only[i] else 0.0, i))
     asked = [i for i in order if not margin_only[i] or bound[i] - max(
@@ -414,6 +411,47 @@ def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: 
         cost += STAND_ON_SLOW_COST * (1.0 - candidate.speed)
     return Judgement(candidate, path, margin, lawful, cost, why,
                      (margin, *sorted(each.values())[1:]) if each else ())
+
+
+@dataclass(frozen=True)
+class _Scene:
+    """What judging a candidate asks of the other ships that is the same for every
+    candidate of a decision: their predicted positions and headings at the judging times
+    (and the positions stacked, (ships, samples)), the sum of the two half diagonals (m),
+    the distance kept from each (m, the model's allowance added), and whether a ship is
+    kept clear of only (no situation, or one of her other courses: not judged by the
+    rules)."""
+
+    others: list[Other]
+    times: np.ndarray
+    ship: ShipProfile
+    sampled: list[tuple[np.ndarray, np.ndarray]]
+    x: np.ndarray
+    y: np.ndarray
+    diagonals: list[float]
+    kept: list[float]
+    margin_only: list[bool]
+
+
+_SCENE_MEMO: list[_Scene | None] = [None]
+
+
+def _scene(others: list[Other], times: np.ndarray, ship: ShipProfile) -> _Scene:
+    """The :class:`_Scene` of ``others`` (one list per decision: the last one's is kept)."""
+    memo = _SCENE_MEMO[0]
+    if memo is not None and memo.others is others and memo.times is times and \
+            memo.ship is ship:
+        return memo
+    half = 0.5 * math.hypot(ship.length, ship.beam)
+    sampled = [o.prediction.ahead(times) for o in others]
+    xy = np.stack([oxy for oxy, _ in sampled]) if sampled else np.zeros((0, len(times), 2))
+    scene = _Scene(others, times, ship, sampled, xy[:, :, 0], xy[:, :, 1],
+                   [half + 0.5 * math.hypot(o.length, o.beam) for o in others],
+                   [(o.required if o.required >= 0 else ship.margin) * (1.0 + MODEL_ALLOWANCE)
+                    for o in others],
+                   [o.situation == "none" or o.spread for o in others])
+    _SCENE_MEMO[0] = scene
+    return scene
 
 
 def _least_gaps(own: np.ndarray, own_h: np.ndarray, ship: ShipProfile,
