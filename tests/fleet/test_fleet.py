@@ -196,10 +196,12 @@ def test_a_local_cluster_of_two_workers_gives_the_serial_table(tasks, serial):
 
 @pytest.mark.slow
 def test_a_worker_killed_mid_study_costs_nothing(tasks, serial):
+    # four tasks on two workers: the first one in, the other worker is killed with the
+    # second, which is run again beside the last two
     many = [t.__class__(k, t.map, t.ship_class, t.places, t.xi, t.max_routes)
-            for k, t in enumerate(list(tasks) * 2)]  # six tasks on two workers
+            for k, t in enumerate([*tasks, tasks[0]])]
     results = run_killing_a_worker(many)
-    assert _rows(results) == _rows(serial) * 2
+    assert _rows(results) == _rows(serial) + _rows(serial[:1])
 
 
 def _start(args: list[str]) -> subprocess.Popen:

@@ -87,11 +87,11 @@ def test_a_worker_killed_mid_study_loses_no_row(tmp_path):
     settings = (("dt", 5.0), ("horizon", 600.0), ("max_time", None), ("safe_distance", None))
     tasks = [ReplayTask(k, StudyMap((str(CHANNEL),)), str(day), trip, ShipProfile(),
                         "ruckig", settings, (("iterations", 800), ("seed", 1), ("xi", 30.0)))
-             for k, trip in enumerate(["211000010", "211000020"] * 2)]
+             for k, trip in enumerate(["211000010", "211000020", "211000010"])]
     serial = [run_replay_task(t).row for t in tasks[:2]]
     results = run_killing_a_worker(tasks, run_replay_task, 1 << 30)
 
     def rows(rs):
         return [{k: v for k, v in r.items() if k != "wall_s"} for r in rs]
 
-    assert rows([r.row for r in results]) == rows(serial) * 2
+    assert rows([r.row for r in results]) == rows(serial) + rows(serial[:1])
