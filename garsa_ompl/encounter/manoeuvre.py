@@ -180,7 +180,11 @@ def offset_path(base_xy: np.ndarray, base_s: np.ndarray, s0: float, d0: float, d
 
     # from where the ship is: the caps open to its present offset over the ramp
     fade = np.abs(d0) * np.clip(1.0 - u, 0.0, 1.0)
-    d = np.clip(d, -np.maximum(smooth(cap_port), fade), np.maximum(smooth(cap_stbd), fade))
+    # (the caps are never negative: an offset that stays on one side of the base is never
+    # held by the other side's cap, which is not computed; the same numbers)
+    port = -np.maximum(smooth(cap_port), fade) if d.min() < 0.0 else -np.inf
+    stbd = np.maximum(smooth(cap_stbd), fade) if d.max() > 0.0 else np.inf
+    d = np.clip(d, port, stbd)
     return np.column_stack([x + d * rx, y + d * ry])
 
 
