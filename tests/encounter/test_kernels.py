@@ -132,3 +132,21 @@ def test_the_jit_copies_compute_what_the_ahead_of_time_ones_do(monkeypatch):
     jit["hull_gaps"](*cols, a)
     ahead["hull_gaps"](*cols, b)
     assert np.array_equal(a, b)
+
+
+def test_without_numba_the_plain_loops_give_the_same_runs_and_gaps(monkeypatch):
+    """``GARSA_OMPL_NO_NUMBA=1`` (or no numba): the run is the plain loop's and the hull
+    gaps numpy's, the numbers the compiled copies give."""
+    from garsa_ompl.encounter.domain import hull_gap
+
+    times = np.arange(0.0, 900.0 + 1e-9, 5.0)
+    args = (times, 800.0, 1.0, 2.5, 6.0, np.array([1500.0, 4000.0]), np.array([4.0, 9.0]),
+            0.05)
+    gap_args = (np.linspace(0, 500, 50), 0.0, 0.3, 200.0, 30.0, 250.0, 40.0, 2.0, 60.0, 12.0)
+    fast_run, fast_gap = kernels.run_along(*args), hull_gap(*gap_args)
+    monkeypatch.setenv("GARSA_OMPL_NO_NUMBA", "1")
+    monkeypatch.setattr(kernels, "_TRIED", False)
+    monkeypatch.setattr(kernels, "_COMPILED", None)
+    assert kernels.compiled() is None
+    assert np.array_equal(kernels.run_along(*args), fast_run)
+    assert np.array_equal(hull_gap(*gap_args), fast_gap)
