@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import shapely
@@ -117,11 +118,27 @@ class Prediction:
 
 
     def since(self, now: float, horizon: float) -> Prediction:
-        """The prediction from ``now`` (s) on for ``horizon`` s, on its own step."""
+        """The prediction from ``now`` (s) on for ``horizon`` s, on its own step. Its
+        positions and headings are interpolated when first asked for (a ship is predicted
+        every step, her track asked for only at a decision)."""
         step = float(self.t[1] - self.t[0]) if len(self.t) > 1 else PREDICTION_STEP_S
         t = now + np.arange(0.0, horizon + 1e-9, step)
-        xy, h = self._at(t)
-        return Prediction(t, xy, h, self.channel)
+        out = object.__new__(Prediction)
+        object.__setattr__(out, "t", t)
+        object.__setattr__(out, "channel", self.channel)
+        object.__setattr__(out, "_source", self)
+        return out
+
+    def __getattr__(self, name: str) -> Any:
+        # (only for what is not set: the positions and headings of a prediction made by
+        # :meth:`since`, from the one it was made from, which never changes)
+        source = self.__dict__.get("_source") if name in ("xy", "heading") else None
+        if source is None:
+            raise AttributeError(name)
+        xy, h = source._at(self.t)
+        object.__setattr__(self, "xy", xy)
+        object.__setattr__(self, "heading", h)
+        return xy if name == "xy" else h
 
 
 class Predictor:

@@ -210,3 +210,23 @@ def test_a_prediction_ahead_of_its_start_is_where_it_is_at_those_times():
     _, h = p.at(np.array([200.0 + 5.0]))
     assert np.remainder(h[0] + np.pi, 2 * np.pi) - np.pi == pytest.approx(
         np.remainder(3.0 + 0.5 * 105.0 / 600.0 + np.pi, 2 * np.pi) - np.pi, abs=1e-9)
+
+
+def test_a_prediction_since_now_is_interpolated_when_first_asked_for():
+    """``since`` gives the track from ``now`` on: its positions and headings are those of
+    the prediction it was made from at its times, computed on first use (and pickled like
+    any other)."""
+    import pickle
+
+    t = np.arange(0.0, 601.0, 5.0)
+    xy = np.column_stack([np.linspace(0.0, 3000.0, len(t)), np.linspace(0.0, 500.0, len(t))])
+    p = Prediction(t, xy, np.linspace(3.0, 3.4, len(t)), True)
+    later = p.since(102.5, 300.0)
+    assert "xy" not in later.__dict__ and later.channel
+    assert np.array_equal(later.t, 102.5 + np.arange(0.0, 300.0 + 1e-9, 5.0))
+    want_xy, want_h = p._at(later.t)
+    assert np.array_equal(later.xy, want_xy) and np.array_equal(later.heading, want_h)
+    again = pickle.loads(pickle.dumps(p.since(102.5, 300.0)))
+    assert np.array_equal(again.xy, later.xy) and np.array_equal(again.heading, later.heading)
+    with pytest.raises(AttributeError):
+        _ = later.nothing
