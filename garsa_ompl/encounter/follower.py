@@ -183,18 +183,19 @@ class RuckigFollower:
             return np.vstack([self.pose()[:2], self.base.xy[sel]])
         ramp = ramp_length(offset - d_now, self.ship, self.cruise)
         room = self.base.clear - self.ship.min_clearance - 1.0
-        sailed = ramp
         for _ in range(6):  # the ship's own heading across the path bends it more
             # (the ramp's bends are asked of the path's first points only)
             sailed = ramp
             head = int(ramp / OFFSET_STEP_M) + 3
-            part = offset_path(self.base.xy, self.base.s, s_base, d_now, offset, ramp, slope,
-                               room=room, upto=head * OFFSET_STEP_M + ramp_probe(ramp))
-            if _max_curvature(part[:head]) <= self.ship.r_max / max(self.cruise, 0.5) * 1.05:
+            upto = head * OFFSET_STEP_M + ramp_probe(ramp)
+            path = offset_path(self.base.xy, self.base.s, s_base, d_now, offset, ramp, slope,
+                               room=room, upto=upto)
+            if _max_curvature(path[:head]) <= self.ship.r_max / max(self.cruise, 0.5) * 1.05:
                 break
             ramp *= 1.4
-        path = offset_path(self.base.xy, self.base.s, s_base, d_now, offset, sailed, slope,
-                           room=room)
+        if s_base + upto < self.base.s[-1]:  # (else the part is the whole)
+            path = offset_path(self.base.xy, self.base.s, s_base, d_now, offset, sailed, slope,
+                               room=room)
         path[0] = self.pose()[:2]
         self.ramps[offset] = ramp
         return path

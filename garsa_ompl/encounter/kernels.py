@@ -19,7 +19,6 @@ from __future__ import annotations
 import math
 import os
 import threading
-import types
 from pathlib import Path
 from typing import Any
 
@@ -202,11 +201,7 @@ def _compile() -> dict[str, Any] | None:
         import numba
     except ImportError:
         return None
-    jit = numba.njit(cache=True, nogil=True)
-    namespace = dict(globals())  # (the kernels see each other's compiled copies)
-    for name, f in PYTHON.items():
-        namespace[name] = jit(types.FunctionType(f.__code__, namespace, name, f.__defaults__))
-    return {name: namespace[name] for name in PYTHON}
+    return aot.bound_copies(PYTHON, dict(globals()), numba.njit(cache=True, nogil=True))
 
 
 def run_along(times: np.ndarray, aside: float, v0: float, v_ramp: float, v1: float,

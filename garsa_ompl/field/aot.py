@@ -51,6 +51,8 @@ import sys
 import sysconfig
 import tempfile
 import time
+import types
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -126,6 +128,16 @@ def load(kernel_module: str, source: str, signatures: dict[str, str]) -> dict[st
         return {k: getattr(module, k) for k in signatures}
     except AttributeError:
         return None
+
+
+def bound_copies(python: dict[str, Any], namespace: dict[str, Any],
+                 wrap: Callable[[Any], Any]) -> dict[str, Any]:
+    """Copies of the pure kernels ``python`` (by name) whose globals are ``namespace``, each
+    passed through ``wrap`` (numba's JIT) and put in it under its name, so that they call
+    each other's wrapped copies; the copies by name."""
+    for name, f in python.items():
+        namespace[name] = wrap(types.FunctionType(f.__code__, namespace, name, f.__defaults__))
+    return {name: namespace[name] for name in python}
 
 
 def _wait_for_build() -> bool:

@@ -365,12 +365,8 @@ def _compiled() -> dict[str, Any] | None:
     except ImportError:  # the `fast` extra is not installed: plain Python
         return None
     ENGINE = "jit"
-    jit = numba.njit(cache=True, nogil=True)
-    namespace = compile_namespace()
-    for name in NAMES:
-        f = PYTHON[name]
-        namespace[name] = jit(types.FunctionType(f.__code__, namespace, name, f.__defaults__))
-    return {name: namespace[name] for name in NAMES}
+    return aot.bound_copies({name: PYTHON[name] for name in NAMES}, compile_namespace(),
+                            numba.njit(cache=True, nogil=True))
 
 
 def compile_namespace() -> dict[str, Any]:
