@@ -96,7 +96,7 @@ def main() -> None:
         at_safe = arrivals.get(safe)
         sailed = ""
         row: dict = {}
-        if at_safe is not None:  # the passage itself, sailed with the exact hulls
+        if at_safe is not None and args.sure:  # the passage, sailed with the exact hulls
             one = best_distance(water, ends.start, ends.goal, targets, ship.length,
                                 ship.beam, speed, TIME_SHARE * real_s, distances=[safe],
                                 path=True, **common)
