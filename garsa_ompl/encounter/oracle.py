@@ -29,7 +29,9 @@ Two searches, one each side of the truth:
   ``D`` + the half diagonal + half of what the two ships run in a step from every hull
   (so it holds between steps too). A distance it keeps is kept by a passage of straight legs
   sailed at up to ``speed``: a real ship, which accelerates and turns at finite rates, may
-  keep less (her hull turns only as fast as she does).
+  keep less. (Between steps the other ships' hulls are taken to move with their centres,
+  not to turn; :func:`sailed_distance` checks a passage found at every second with the
+  exact hulls.)
 """
 
 from __future__ import annotations
