@@ -99,6 +99,8 @@ def _dilate(a: np.ndarray, moves: list[tuple[int, int]]) -> np.ndarray:
     out = np.zeros_like(a)
     ny, nx = a.shape[-2:]
     for i, j in moves:
+        if abs(i) >= ny or abs(j) >= nx:  # (beyond a grid this small)
+            continue
         ys, yd = (slice(0, ny - i), slice(i, ny)) if i >= 0 else (slice(-i, ny),
                                                                    slice(0, ny + i))
         xs, xd = (slice(0, nx - j), slice(j, nx)) if j >= 0 else (slice(-j, nx),
@@ -136,6 +138,10 @@ def best_distance(water: Waterway, start: tuple[float, float], goal: tuple[float
         raise ParameterError("distances must be numbers >= 0", field="distances")
     sx, sy = map(float, start)
     gx, gy = map(float, goal)
+    for name, (px, py) in (("start", (sx, sy)), ("goal", (gx, gy))):
+        if not bool(water.contains(px, py)):
+            raise ParameterError(f"the {name} ({px:.1f}, {py:.1f}) is not in the water",
+                                 field=name)
     run = speed * step
     diagonal = math.sqrt(2.0) * cell
     # the water any passage within t_max can reach: no further from the start and the goal

@@ -12,7 +12,13 @@ import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from garsa_ompl.encounter.oracle import best_distance, hull_distance_grid, sailed_distance
+from garsa_ompl.encounter.oracle import (
+    _dilate,
+    _moves,
+    best_distance,
+    hull_distance_grid,
+    sailed_distance,
+)
 from garsa_ompl.encounter.targets import Target
 from garsa_ompl.errors import ParameterError
 from garsa_ompl.water.waterway import Waterway
@@ -20,6 +26,13 @@ from garsa_ompl.water.waterway import Waterway
 OPEN = Waterway.from_geometry(shapely.box(0, -1500, 4000, 1500), name="open")
 #: a channel 200 m wide
 CHANNEL = Waterway.from_geometry(shapely.box(0, 0, 3000, 200), name="channel")
+
+
+def test_a_grid_smaller_than_a_step_still_dilates():
+    tiny = np.zeros((1, 2, 3), bool)
+    tiny[0, 0, 0] = True
+    grown = _dilate(tiny, _moves(4.0))
+    assert grown.all()
 
 
 def test_the_grid_distance_to_a_hull_is_the_rectangle_distance():
@@ -105,6 +118,8 @@ def test_nonsense_is_refused():
         best_distance(OPEN, (100, 0), (200, 0), [], 100, 16, 0.0, 100)
     with pytest.raises(ParameterError, match="distances"):
         best_distance(OPEN, (100, 0), (200, 0), [], 100, 16, 3.0, 100, distances=[-1])
+    with pytest.raises(ParameterError, match="goal .* not in the water"):
+        best_distance(OPEN, (100, 0), (5000, 0), [], 100, 16, 3.0, 100)
     with pytest.raises(ParameterError, match="span a cell"):
         best_distance(OPEN, (100, 0), (200, 0), [], 100, 16, 3.0, 100, cell=20, step=5,
                       sure=True)
