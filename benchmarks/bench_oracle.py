@@ -40,7 +40,8 @@ def _s(value: float | None) -> str:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--passages", default="big", help="big (ships over 100 m) or trip names")
+    ap.add_argument("--passages", default="big", help="big (ships over 100 m), all, or trip "
+                    "names separated by commas")
     ap.add_argument("--cell", type=float, default=25.0, help="grid cell (m)")
     ap.add_argument("--step", type=float, default=5.0, help="time step (s)")
     ap.add_argument("--distances", default="0,50,100,125,150,200,300",
@@ -58,7 +59,7 @@ def main() -> None:
     trips = traffic.passages()
     if args.passages == "big":
         trips = [tr for tr in trips if tr.length > 100.0]
-    else:
+    elif args.passages != "all":
         names = set(args.passages.split(","))
         trips = [tr for tr in trips if tr.name in names]
     print(f"# {len(trips)} passages, the {'sure' if args.sure else 'relaxed'} search; cell "
@@ -89,7 +90,8 @@ def main() -> None:
                   "clearance": ship.min_clearance}
         res = best_distance(water, ends.start, ends.goal, targets, ship.length, ship.beam,
                             speed, TIME_SHARE * real_s,
-                            distances=[float(d) for d in args.distances.split(",")],
+                            distances=sorted({safe, *(float(d) for d in
+                                                      args.distances.split(","))}),
                             **common)
         best = res.best_m
         arrivals = dict(zip(res.distances_m, res.arrival_s, strict=True))

@@ -257,6 +257,8 @@ def _back(kept: list[tuple[int, int, int, int, np.ndarray]], at_goal: np.ndarray
         return out
 
     last = len(kept)
+    if last == 0:  # the start is within reach of the goal already
+        return np.array([(0.0, float(xs[first[1]]), float(ys[first[0]]))])
     here_set = cells(last) & at_goal
     gi = int(np.argmin(np.abs(ys - goal[1])))
     gj = int(np.argmin(np.abs(xs - goal[0])))
@@ -304,8 +306,11 @@ def sailed_distance(track: np.ndarray, targets: Sequence[Target], length: float,
         head = head[idx]
     else:
         head = np.zeros(len(leg))
-    k = np.clip(np.searchsorted(track[:, 0], t, side="right") - 1, 0, len(leg) - 1)
-    h = head[k]
+    if len(leg):
+        k = np.clip(np.searchsorted(track[:, 0], t, side="right") - 1, 0, len(leg) - 1)
+        h = head[k]
+    else:  # (a passage of one point: the ship lies there, at no heading known)
+        h = np.zeros(len(t))
     asked = np.ones(len(t), bool)
     for ex, ey in exempt:
         asked &= np.hypot(x - ex, y - ey) > end_radius

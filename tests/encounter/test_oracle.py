@@ -70,6 +70,18 @@ def test_a_moored_ship_in_a_channel_bounds_what_any_passage_keeps():
     assert res.best_m == 40.0
 
 
+def test_a_start_within_reach_of_the_goal_arrives_at_once():
+    res = best_distance(OPEN, (1000.0, 0.0), (1100.0, 0.0), [], 100.0, 16.0, 4.0, 600.0,
+                        distances=[150.0], cell=20.0, step=10.0, end_radius=200.0,
+                        sure=True, path=True)
+    assert res.arrival_s == (0.0,)
+    assert res.path is not None and res.path.shape == (1, 3)
+    assert np.hypot(*(res.path[0, 1:] - (1000.0, 0.0))) <= 20.0
+    near = Target("near", (1000.0, 300.0), 0.0, 0.0, length=100.0, beam=16.0)
+    assert sailed_distance(res.path, [near], 100.0, 16.0) == pytest.approx(300.0 - 8.0 - 8.0,
+                                                                           abs=20.0)
+
+
 def test_waiting_for_a_crossing_ship_keeps_the_distance():
     # a ship crosses own ship's line at x = 1500 when own ship, sailing straight, would be
     # there: the passage waits (or goes round) and keeps 200 m, checked on the exact hulls
