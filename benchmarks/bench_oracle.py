@@ -21,7 +21,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent
 sys.path.insert(0, str(ROOT))
 
-from bench_replay import KIEL  # noqa: E402
+from bench_replay import KIEL, select  # noqa: E402
 
 from garsa_ompl.encounter.oracle import best_distance, sailed_distance  # noqa: E402
 from garsa_ompl.encounter.real import passage_ends  # noqa: E402
@@ -56,12 +56,7 @@ def main() -> None:
         sys.exit(f"the Kiel Fjord AIS data is not at {KIEL}")
     water = read_map([str(KIEL / "kiel_fjord_water.geojson")])
     traffic = read_ais(KIEL / "tracks", water)
-    trips = traffic.passages()
-    if args.passages == "big":
-        trips = [tr for tr in trips if tr.length > 100.0]
-    elif args.passages != "all":
-        names = set(args.passages.split(","))
-        trips = [tr for tr in trips if tr.name in names]
+    trips = select(traffic, args.passages)
     print(f"# {len(trips)} passages, the {'sure' if args.sure else 'relaxed'} search; cell "
           f"{args.cell:g} m, step {args.step:g} s (longer for a slow ship), time within "
           f"{TIME_SHARE:g}x the real ship's, speed {args.speed_share:g}x cruise; "

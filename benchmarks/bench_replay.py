@@ -34,7 +34,7 @@ from garsa_ompl.fleet.replay import (  # noqa: E402
 )
 from garsa_ompl.fleet.study import StudyMap, run_study  # noqa: E402
 from garsa_ompl.io import read_map  # noqa: E402
-from garsa_ompl.io.ais import read_ais  # noqa: E402
+from garsa_ompl.io.ais import AisTraffic, Trip, read_ais  # noqa: E402
 from garsa_ompl.ship import ShipProfile  # noqa: E402
 
 KIEL = ROOT.parent / "shared" / "data" / "ais_kiel_fjord"
@@ -45,15 +45,22 @@ def _or_dash(value: object) -> object:
     return "-" if value == "" else value
 
 
+def select(traffic: AisTraffic, which: str) -> list[Trip]:
+    """The afternoon's passages ``which`` names: big (ships over 100 m), all, or trip names
+    (MMSI, MMSI#k) separated by commas."""
+    trips = traffic.passages()
+    if which == "big":
+        return [tr for tr in trips if tr.length > 100.0]
+    if which == "all":
+        return trips
+    names = set(which.split(","))
+    return [tr for tr in trips if tr.name in names]
+
+
 def tasks_of(args: argparse.Namespace) -> list[ReplayTask]:
     water = KIEL / "kiel_fjord_water.geojson"
     traffic = read_ais(KIEL / "tracks", read_map([str(water)]))
-    trips = traffic.passages()
-    if args.passages == "big":
-        trips = [tr for tr in trips if tr.length > 100.0]
-    elif args.passages != "all":
-        names = set(args.passages.split(","))
-        trips = [tr for tr in trips if tr.name in names]
+    trips = select(traffic, args.passages)
     settings = (("dt", args.dt), ("horizon", args.horizon),
                 ("max_time", None), ("safe_distance", None))
     plan = (("iterations", 1500), ("seed", 1))
