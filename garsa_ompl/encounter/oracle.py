@@ -147,7 +147,9 @@ def best_distance(water: Waterway, start: tuple[float, float], goal: tuple[float
     # the water any passage within t_max can reach: no further from the start and the goal
     # together than it can sail (the relaxed ship a little faster)
     reach = (speed + diagonal / step) * t_max
-    cx, cy, half = 0.5 * (sx + gx), 0.5 * (sy + gy), 0.5 * reach + cell
+    # (the ends themselves always on the grid: a goal too far for t_max is not reached)
+    cx, cy = 0.5 * (sx + gx), 0.5 * (sy + gy)
+    half = 0.5 * max(reach, math.hypot(gx - sx, gy - sy)) + cell
     x0, y0, x1, y1 = water.water.bounds
     x0, y0 = max(x0, cx - half), max(y0, cy - half)
     x1, y1 = min(x1, cx + half), min(y1, cy + half)
@@ -161,14 +163,13 @@ def best_distance(water: Waterway, start: tuple[float, float], goal: tuple[float
     gxx, gyy = np.meshgrid(xs, ys)
     flat_x, flat_y = gxx.ravel(), gyy.ravel()
     inside = water.contains(flat_x, flat_y)
+    wet = inside.copy()
     if sure:  # the centre keeps the clearance and half a step's run
-        wet = inside.copy()
         wet[inside] = water.boundary_distance(flat_x[inside], flat_y[inside]) >= (
             clearance + 0.5 * run)
         own_r, slack = 0.5 * math.hypot(length, beam), 0.0
         reach_cells = run / cell
     else:  # some point of the cell is afloat
-        wet = inside.copy()
         wet[~inside] = water.boundary_distance(flat_x[~inside], flat_y[~inside]) <= (
             0.5 * diagonal)
         own_r, slack = 0.5 * beam, 0.5 * diagonal
@@ -180,8 +181,6 @@ def best_distance(water: Waterway, start: tuple[float, float], goal: tuple[float
     at_goal = np.hypot(gxx - gx, gyy - gy) <= end_radius + round_off
     i0 = int(round((sy - y0) / cell))
     j0 = int(round((sx - x0) / cell))
-    if not (0 <= i0 < ny and 0 <= j0 < nx):
-        raise ParameterError("the start is outside the water", field="start")
     need = ds + own_r - slack  # centre to hull, per distance
     moves = _moves(reach_cells)
     spread = max(abs(i) for i, _ in moves)

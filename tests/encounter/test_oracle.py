@@ -70,6 +70,12 @@ def test_a_moored_ship_in_a_channel_bounds_what_any_passage_keeps():
     assert res.best_m == 40.0
 
 
+def test_a_goal_too_far_for_the_time_is_not_reached():
+    res = best_distance(OPEN, (100.0, 0.0), (3900.0, 0.0), [], 100.0, 16.0, 4.0, 300.0,
+                        distances=[0.0], cell=20.0, step=10.0, sure=True)
+    assert res.arrival_s == (None,)
+
+
 def test_a_start_within_reach_of_the_goal_arrives_at_once():
     res = best_distance(OPEN, (1000.0, 0.0), (1100.0, 0.0), [], 100.0, 16.0, 4.0, 600.0,
                         distances=[150.0], cell=20.0, step=10.0, end_radius=200.0,
