@@ -294,10 +294,11 @@ def _encounter_parser(sub: Any) -> None:
                    "scheduler (tcp://HOST:PORT)")
     e.add_argument("--speed", type=float, help="own ship's speed (kn; default the ship's "
                    f"v_max, {ShipProfile.v_max / (1852 / 3600):.1f} kn)")
-    e.add_argument("--follower", choices=("ruckig", "dwa", "vo"), default="ruckig",
+    e.add_argument("--follower", choices=("ruckig", "timed", "dwa", "vo"), default="ruckig",
                    help="ruckig: the planned path with COLREG manoeuvres and online ruckig "
-                   "profiles (default); dwa: the paper's Dynamic Window Approach; vo: "
-                   "velocity obstacles (the baselines)")
+                   "profiles (default); timed: the same, with a way through in time where "
+                   "no manoeuvre clears (experimental: see RESULTS); dwa: the paper's "
+                   "Dynamic Window Approach; vo: velocity obstacles (the baselines)")
     e.add_argument("--safe-distance", type=float, default=500.0, help="hull-to-hull "
                    "distance kept from other ships in open water (m, default %(default)s; "
                    "with --own-mmsi 150 for a ship over 100 m, else 1.5 lengths, at least "

@@ -16,6 +16,7 @@ from ..field.axis import ridge_dwc
 from ..field.obstacles import Obstacles, StaticObstacle
 from ..geometric.request import PlanRequest
 from ..network.graph import RouteNetwork
+from ..polyline import arc_length
 from ..ship import ShipProfile
 from .colreg import GIVES_WAY
 from .cpa import cpa, velocity
@@ -29,6 +30,7 @@ from .manoeuvre import (
     choose,
     in_water,
     judge,
+    judge_times,
     lateral,
     offset_path,
     ramp_length,
@@ -39,6 +41,7 @@ from .own_path import OnlineSpeed, OwnPath
 from .prediction import Prediction
 from .record import EncounterSettings, Record
 from .replan import replan
+from .spacetime import frame, way_through
 
 #: Seconds between decisions while a risk lasts.
 DECIDE_S = 5.0
@@ -59,11 +62,22 @@ RESUME_SPARE = 0.25
 HOLD_SHARE = 0.05
 #: The speed factors of stopping on the way in a move aside.
 STOP_SPEEDS = (0.4, 0.2, 0.0)
+#: Where nothing clears, a way through in time is looked for this far ahead (s).
+WAY_HORIZON_S = 300.0
+#: A way through not taken is looked for again this many seconds later at the soonest (but
+#: at a second alteration).
+WAY_AGAIN_S = 15.0
+#: Sailing a way through: the speed (m/s) added per metre behind its schedule.
+SCHEDULE_GAIN = 0.2
 
 
 class RuckigFollower:
     """GARSA's follower: the planned path, offset to starboard where the rules ask, its
     speed a ruckig profile regenerated every step."""
+
+    #: look for a way through in time where nothing clears or a second alteration is due
+    #: (:class:`TimedFollower`)
+    ways = False
 
     def __init__(self, network: RouteNetwork, base: OwnPath, ship: ShipProfile, cruise: float,
                  cfg: EncounterSettings, request: PlanRequest) -> None:
@@ -78,6 +92,10 @@ class RuckigFollower:
         self.frame = (0.0, 0.0)  # the ship's lateral offset (m) and slope across the base
         self.aside = 0.0  # the current path's ramp (m): sailed at steerage way at least
         self.ramps: dict[float, float] = {}  # each candidate offset's ramp (m)
+        # a way through in time: its times (s) and arc positions (m) along the path
+        self.schedule: tuple[np.ndarray, np.ndarray] | None = None
+        self.way: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None  # (judged one)
+        self.next_way = 0.0
         self.next_decision = 0.0
         self.replan_failures = 0
         self.accel = 0.0
@@ -102,7 +120,12 @@ class RuckigFollower:
             self.next_decision = t + DECIDE_S
         limit = self.path.limit_ahead(self.s, self.speed.v, self.ship.a_max)
         want = self.cruise * self.manoeuvre.speed
-        if self.s < self.aside and self.manoeuvre.way:  # moving aside: steerage way
+        if self.schedule is not None and t + dt <= self.schedule[0][-1]:
+            times, arc = self.schedule  # a way through in time: its speeds, kept to
+            ahead = float(np.interp(t + dt, times, arc))
+            feed = (float(np.interp(t + dt + DECIDE_S, times, arc)) - ahead) / DECIDE_S
+            want = min(self.cruise, max(0.0, feed + SCHEDULE_GAIN * (ahead - self.s)))
+        elif self.s < self.aside and self.manoeuvre.way:  # moving aside: steerage way
             want = max(want, steerage(self.cruise))
         run, v, a = self.speed.step(min(want, limit))
         self.s = min(self.s + run, self.path.length)
@@ -123,6 +146,10 @@ class RuckigFollower:
         reach = self.cruise * self.cfg.horizon + 2.0 * ramp_length(
             max(abs(d) for d in OFFSETS_M), self.ship, self.cruise)
         judged: dict[float, list[Judgement]] = {}
+        if risky and current.timed:  # on a way through in time: held while it clears
+            held_way = self._held_way(t, v, others, current, stand_on_free, gives_way)
+            if held_way is not None and held_way.lawful and held_way.margin >= 0.0:
+                return
 
         # moving aside, a ship keeps steerage way; she may also stop on the way (Rule 8(e):
         # take all way off), judged so: on the path she sails, no steerage way to keep
@@ -148,7 +175,7 @@ class RuckigFollower:
         # while an encounter lasts an alteration is held or grown, not undone by steps
         # (Rule 8(b), (d): large, readily apparent, until past and clear)
         held = [d for d in offsets if not risky or current.offset == 0.0
-                or d * current.offset > 0.0 and abs(d) >= abs(current.offset)]
+                or d * current.offset > 0.0 and abs(d) >= abs(current.offset)] or list(offsets)
         kept = max((o.required for o in others), default=0.0)
         switch = 2.0 + 0.05 * kept
         # (in a channel, where ships pass by their margins, a share of the margin)
@@ -158,18 +185,99 @@ class RuckigFollower:
         if best.margin < 0.0 or not best.lawful:
             best = choose([j for d in offsets for j in judged_at(d)], current, switch, resume,
                           hold)
+        # nothing clears, or a second alteration of course while the encounter lasts (one
+        # that undoes the last is seldom sailed), in open water: a way through in time,
+        # taken only where it clears (a way that does not is no better sailed than the
+        # manoeuvres), held while it clears
+        flip = current.offset != 0.0 and not current.timed and \
+            best.manoeuvre.offset != current.offset
+        open_water = all(o.required >= 0.0 for o in others if o.situation != "none")
+        if self.ways and risky and open_water and (
+                best.margin < 0.0 and t >= self.next_way or flip):
+            way = self._way_through(t, s_base, v, others, current, stand_on_free, gives_way,
+                                    reach)
+            if way is not None and way.lawful and way.margin >= 0.0:
+                best = way
+            else:
+                self.next_way = t + WAY_AGAIN_S
         spare = RETURN_SPARE * kept
         if not risky and best.margin < spare:
             # not yet clear to return: keep the manoeuvre (a return that passes a ship by
             # just the distance kept would turn it into a new encounter on the way)
             return
-        if best.manoeuvre != current:
+        if best.manoeuvre != current or best.manoeuvre.timed:
             self._take(best)
             rec.decisions.append((t, best.manoeuvre.offset, best.manoeuvre.speed, best.why))
         if risky and (best.margin < 0.0 or best.manoeuvre.speed == 0.0):
             # nothing clears, or only waiting does: where a ship that does not move is in
             # the way, waiting will not clear it
             self._maybe_replan(t, others, rec)
+
+    def _way_through(self, t: float, s_base: float, v: float, others: list[Other],
+                     current: Manoeuvre, stand_on_free: bool, gives_way: bool, reach: float
+                     ) -> Judgement | None:
+        """A way through the ships in time (:func:`~garsa_ompl.encounter.spacetime.way_through`)
+        from where the ship is, judged as every candidate is: its offsets along the route
+        smoothed over a ship's length (at most 200 m), then held where it ends; its schedule
+        kept to, then the cruising speed."""
+        d_now = self.frame[0]
+        found = way_through(self.base.xy, self.base.s, self.network.waterway, self.ship,
+                            self.cruise, s_base, d_now, others,
+                            min(self.cfg.horizon, WAY_HORIZON_S))
+        if found is None:
+            return None
+        step = OFFSET_STEP_M
+        moved = np.r_[True, np.diff(found.s) > 0.0]
+        dense = s_base + step * np.arange(int((found.s[-1] - s_base) // step) + 1)
+        d = np.interp(dense, found.s[moved], found.d[moved])
+        w = max(1, int(min(self.ship.length, 200.0) / step) // 2)
+        d = np.convolve(np.pad(d, w, mode="edge"), np.ones(2 * w + 1) / (2 * w + 1), "valid")
+        pts, normal, _ = frame(self.base.xy, self.base.s, dense)
+        part = pts + d[:, None] * normal
+        part[0] = self.pose()[:2]
+        rest = np.zeros((0, 2))
+        if dense[-1] + step < self.base.s[-1]:
+            room = self.base.clear - self.ship.min_clearance - 1.0
+            rest = offset_path(self.base.xy, self.base.s, dense[-1] + step, d[-1], d[-1],
+                               ramp_length(0.0, self.ship, self.cruise), room=room)
+        path = np.vstack([part, rest])
+        arc = arc_length(path)
+        at = arc[np.clip(np.searchsorted(dense, found.s - 1e-6), 0, len(dense) - 1)]
+        at = np.maximum.accumulate(at)
+        times = judge_times(float(self.cfg.horizon))
+        end = float(found.t[-1])
+        run = np.where(times <= end, np.interp(times, found.t, at),
+                       at[-1] + self.cruise * (times - end))
+        run = np.clip(run, 0.0, arc[-1])
+        own_xy = np.column_stack([np.interp(run, arc, path[:, 0]),
+                                  np.interp(run, arc, path[:, 1])])
+        ok = in_water(path, self.network.waterway, self.ship, reach,
+                      self._clear_below(path, s_base))
+        candidate = Manoeuvre(float(round(d[-1])), 1.0, timed=True)
+        j = judge(candidate, path, self.ship, v, self.cruise, others, self.cfg.horizon,
+                  self._dwc, current, stand_on_free, ok, gives_way, d_now, 0.0, own_xy)
+        self.way = (t + found.t, at, path)
+        return dataclasses.replace(j, why=j.why or f"a way through in time ({found.level:+.0f} m)")
+
+    def _held_way(self, t: float, v: float, others: list[Other], current: Manoeuvre,
+                  stand_on_free: bool, gives_way: bool) -> Judgement | None:
+        """The way through in time being sailed, judged from where the ship is: its schedule
+        kept from now on (then the cruising speed)."""
+        if self.schedule is None:
+            return None
+        st, sa = self.schedule
+        times = judge_times(float(self.cfg.horizon))
+        now = float(np.interp(t, st, sa))
+        later = np.where(t + times <= st[-1], np.interp(t + times, st, sa),
+                         sa[-1] + self.cruise * (t + times - st[-1]))
+        run = np.clip(self.s + later - now, 0.0, self.path.length)
+        own_xy = np.column_stack([np.interp(run, self.path.s, self.path.xy[:, 0]),
+                                  np.interp(run, self.path.s, self.path.xy[:, 1])])
+        sel = self.path.s > self.s
+        path = np.vstack([self.pose()[:2], self.path.xy[sel]])
+        return judge(current, path, self.ship, v, self.cruise, others, self.cfg.horizon,
+                     self._dwc, current, stand_on_free, True, gives_way, self.frame[0], 0.0,
+                     own_xy)
 
     def _candidate_path(self, s_base: float, offset: float) -> np.ndarray:
         d_now, slope = self.frame
@@ -217,8 +325,15 @@ class RuckigFollower:
         heads); a new speed alone keeps the path. Back at offset 0, the way back is the new
         planned path."""
         self.manoeuvre = best.manoeuvre
+        if best.manoeuvre.timed and self.way is not None:
+            times, arc, path = self.way
+            self.path = OwnPath(path, self.network, self.ship, self.request.xi)
+            self.s, self.aside, self.offset = 0.0, 0.0, math.nan
+            self.schedule = (times, arc)
+            return
         if best.manoeuvre.offset == self.offset:
             return
+        self.schedule = None
         self.path = OwnPath(best.path, self.network, self.ship, self.request.xi)
         self.s = 0.0
         self.aside = self.ramps.get(best.manoeuvre.offset, 0.0)
@@ -278,9 +393,17 @@ class RuckigFollower:
                 return
         rec.replans += 1
         self.base = OwnPath(res.xy, self.network, self.ship, self.request.xi)
-        self.path, self.s, self.offset = self.base, 0.0, 0.0
+        self.path, self.s, self.offset, self.schedule = self.base, 0.0, 0.0, None
         self.manoeuvre = Manoeuvre()
         rec.decisions.append((t, 0.0, 1.0, "replanned round " + ", ".join(o.name for o in still)))
+
+
+class TimedFollower(RuckigFollower):
+    """GARSA's follower with a way through in time (:mod:`~garsa_ompl.encounter.spacetime`)
+    where no offset of the route clears the ships, or where a second alteration would undo
+    the first while the encounter lasts: held while it clears."""
+
+    ways = True
 
 
 def _max_curvature(xy: np.ndarray) -> float:

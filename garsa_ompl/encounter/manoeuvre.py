@@ -77,11 +77,14 @@ class Manoeuvre:
     offset: float = 0.0
     speed: float = 1.0
     way: bool = True
+    #: a way through in time (:mod:`~garsa_ompl.encounter.spacetime`): its own path and
+    #: speeds, ``offset`` where it ends
+    timed: bool = False
 
     @property
     def keeps(self) -> bool:
         """Course and speed as planned."""
-        return self.offset == 0.0 and self.speed == 1.0
+        return self.offset == 0.0 and self.speed == 1.0 and not self.timed
 
 
 @dataclass(frozen=True)
@@ -322,18 +325,22 @@ def judge(candidate: Manoeuvre, path: np.ndarray, ship: ShipProfile, own_speed: 
           cruise: float, others: list[Other], horizon: float, dwc_at: Callable[[np.ndarray],
                                                                               np.ndarray],
           current: Manoeuvre, stand_on_free: bool, water_ok: bool = True,
-          gives_way: bool = False, d_now: float = 0.0, aside: float = 0.0) -> Judgement:
+          gives_way: bool = False, d_now: float = 0.0, aside: float = 0.0,
+          own_xy: np.ndarray | None = None) -> Judgement:
     """A candidate against every other ship (see the module doc). ``dwc_at(xy)`` gives the
     DWC (m) at points; ``water_ok``: the path keeps the shore's clearance (:func:`in_water`);
     ``stand_on_free``: a stand-on own ship may act (Rule 17(a)(ii)); ``gives_way``: own ship
     gives way to some ship, which frees it from standing on for another (it must act);
     ``d_now``: the ship's lateral offset now (m): a smaller one is an alteration to port;
-    ``aside``: the length (m) of the path's ramp, sailed at steerage speed at least."""
+    ``aside``: the length (m) of the path's ramp, sailed at steerage speed at least;
+    ``own_xy``: own ship's positions (m) at :func:`judge_times` where they are known (a way
+    through in time), instead of the path sailed at the candidate's speed."""
     if not water_ok:
         return Judgement(candidate, path, -math.inf, False, math.inf, "leaves the water")
     times = judge_times(float(horizon))
-    own = own_positions(path, own_speed, cruise * candidate.speed, ship.a_max, times,
-                        aside, steerage(cruise), ship.r_max)
+    own = own_xy if own_xy is not None else own_positions(
+        path, own_speed, cruise * candidate.speed, ship.a_max, times, aside,
+        steerage(cruise), ship.r_max)
     margin, lawful, why, deferred, stand_on = math.inf, True, "", False, False
     step = np.diff(own, axis=0)
     own_h = np.arctan2(step[:, 1], step[:, 0])

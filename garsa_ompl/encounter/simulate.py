@@ -44,7 +44,7 @@ from .avoiders import DwaFollower, VoFollower
 from .colreg import GIVES_WAY, channel_situation
 from .colreg import situation as classify
 from .cpa import cpa, velocity
-from .follower import STAND_ON_LEAD_S, RuckigFollower
+from .follower import STAND_ON_LEAD_S, RuckigFollower, TimedFollower
 from .manoeuvre import (
     JUDGE_OVER,
     Other,
@@ -55,7 +55,7 @@ from .record import PREDICTION_EVERY_S, EncounterSettings, Follower, Record
 from .replan import replan
 from .targets import Target, TargetState
 
-FOLLOWERS = ("ruckig", "dwa", "vo")
+FOLLOWERS = ("ruckig", "timed", "dwa", "vo")
 #: An encounter past and clear opens again only if the other ship turns this much (deg).
 REOPEN_DEG = 30.0
 #: A ship slower than this (m/s) is not under way: the heading it reports is the one it lies
@@ -88,7 +88,8 @@ def simulate(network: RouteNetwork, request: PlanRequest, targets: list[Target],
     cap = cfg.max_time if cfg.max_time is not None else (
         4.0 * base.length / max(cruise, 0.1) + 1800.0)
     kinds: dict[str, type[RuckigFollower] | type[DwaFollower] | type[VoFollower]] = {
-        "ruckig": RuckigFollower, "dwa": DwaFollower, "vo": VoFollower}
+        "ruckig": RuckigFollower, "timed": TimedFollower, "dwa": DwaFollower,
+        "vo": VoFollower}
     stepper: Follower = kinds[follower](network, base, ship, cruise, cfg, request)
     t, stall, best_left, next_prediction = 0.0, 0.0, math.inf, 0.0
     while True:

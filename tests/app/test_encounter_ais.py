@@ -125,6 +125,17 @@ def test_every_layout_gives_the_same_replay(replays):
         assert metres.max() <= 1.0, (fmt, metres.max())
 
 
+def test_the_timed_follower_replays_the_same_passage(replays, traffic, tmp_path):
+    # in a channel the way through in time is not looked for: the same run as GARSA's
+    rc = _replay(traffic["marinecadastre"], tmp_path / "timed", "--follower", "timed")
+    assert rc == 0
+    doc = json.loads((tmp_path / "timed" / "summary.json").read_text())
+    ref = json.loads((replays["marinecadastre"][1] / "summary.json").read_text())
+    assert doc["follower"] == "timed" and doc["arrived"] and not doc["collisions"]
+    assert doc["min_distance_m"] == ref["min_distance_m"]
+    assert doc["arrival_s"] == ref["arrival_s"]
+
+
 def test_a_days_passages_as_a_study(traffic, tmp_path):
     # in this process; on 2 workers, and with one killed, the rows are the same
     # (tests/fleet/test_replay.py)
