@@ -40,7 +40,7 @@ from garsa_ompl.encounter.imazu import OWN_GOAL, OWN_SPEED_KN, OWN_START  # noqa
 from garsa_ompl.geometric.request import PlanRequest  # noqa: E402
 from garsa_ompl.polyline import arc_length, densify  # noqa: E402
 
-FOLLOWERS = ("ruckig", "dwa", "vo")
+FOLLOWERS = ("ruckig", "timed", "dwa", "vo")
 
 
 def main() -> None:
