@@ -187,8 +187,9 @@ class RuckigFollower:
                           hold)
         # nothing clears, or a second alteration of course while the encounter lasts (one
         # that undoes the last is seldom sailed), in open water: a way through in time,
-        # taken only where it clears (a way that does not is no better sailed than the
-        # manoeuvres), held while it clears
+        # taken only where it clears with room to spare (a share of the distance kept, as
+        # for speeding up again: a way is sailed on a schedule the ship keeps only
+        # roughly), held while it clears
         flip = current.offset != 0.0 and not current.timed and \
             best.manoeuvre.offset != current.offset
         open_water = all(o.required >= 0.0 for o in others if o.situation != "none")
@@ -196,7 +197,7 @@ class RuckigFollower:
                 best.margin < 0.0 and t >= self.next_way or flip):
             way = self._way_through(t, s_base, v, others, current, stand_on_free, gives_way,
                                     reach)
-            if way is not None and way.lawful and way.margin >= 0.0:
+            if way is not None and way.lawful and way.margin >= RESUME_SPARE * kept:
                 best = way
             else:
                 self.next_way = t + WAY_AGAIN_S
