@@ -16,7 +16,7 @@ from ..field.axis import ridge_dwc
 from ..field.obstacles import Obstacles, StaticObstacle
 from ..geometric.request import PlanRequest
 from ..network.graph import RouteNetwork
-from ..polyline import arc_length
+from ..polyline import arc_length, point_at
 from ..ship import ShipProfile
 from .colreg import GIVES_WAY
 from .cpa import cpa, velocity
@@ -245,13 +245,8 @@ class RuckigFollower:
         arc = arc_length(path)
         at = arc[np.clip(np.searchsorted(dense, found.s - 1e-6), 0, len(dense) - 1)]
         at = np.maximum.accumulate(at)
-        times = judge_times(float(self.cfg.horizon))
-        end = float(found.t[-1])
-        run = np.where(times <= end, np.interp(times, found.t, at),
-                       at[-1] + self.cruise * (times - end))
-        run = np.clip(run, 0.0, arc[-1])
-        own_xy = np.column_stack([np.interp(run, arc, path[:, 0]),
-                                  np.interp(run, arc, path[:, 1])])
+        run = _scheduled(judge_times(float(self.cfg.horizon)), found.t, at, self.cruise)
+        own_xy = point_at(path, arc, np.clip(run, 0.0, arc[-1])).T
         ok = in_water(path, self.network.waterway, self.ship, reach,
                       self._clear_below(path, s_base))
         candidate = Manoeuvre(float(round(d[-1])), 1.0, timed=True)
@@ -267,13 +262,9 @@ class RuckigFollower:
         if self.schedule is None:
             return None
         st, sa = self.schedule
-        times = judge_times(float(self.cfg.horizon))
-        now = float(np.interp(t, st, sa))
-        later = np.where(t + times <= st[-1], np.interp(t + times, st, sa),
-                         sa[-1] + self.cruise * (t + times - st[-1]))
-        run = np.clip(self.s + later - now, 0.0, self.path.length)
-        own_xy = np.column_stack([np.interp(run, self.path.s, self.path.xy[:, 0]),
-                                  np.interp(run, self.path.s, self.path.xy[:, 1])])
+        later = _scheduled(t + judge_times(float(self.cfg.horizon)), st, sa, self.cruise)
+        run = np.clip(self.s + later - float(np.interp(t, st, sa)), 0.0, self.path.length)
+        own_xy = point_at(self.path.xy, self.path.s, run).T  # (from where she is)
         sel = self.path.s > self.s
         path = np.vstack([self.pose()[:2], self.path.xy[sel]])
         return judge(current, path, self.ship, v, self.cruise, others, self.cfg.horizon,
@@ -405,6 +396,14 @@ class TimedFollower(RuckigFollower):
     the first while the encounter lasts: held while it clears."""
 
     ways = True
+
+
+def _scheduled(times: np.ndarray, st: np.ndarray, sa: np.ndarray, cruise: float
+               ) -> np.ndarray:
+    """The arc positions (m) at ``times`` (s) of a schedule (times ``st`` s, arc positions
+    ``sa`` m): kept to while it lasts, then sailed on at ``cruise`` m/s."""
+    return np.where(times <= st[-1], np.interp(times, st, sa),
+                    sa[-1] + cruise * (times - st[-1]))
 
 
 def _max_curvature(xy: np.ndarray) -> float:

@@ -134,7 +134,6 @@ def margins(xy: np.ndarray, heading: np.ndarray, ship: ShipProfile, cruise: floa
         # (one ship's cells at a step are distinct: a plain assignment is exact)
         out[k, idx] = np.minimum(out[k, idx], gap - need - pad)
     return out.reshape(len(times), ns, nd)
-    return out
 
 
 def way_through(base_xy: np.ndarray, base_s: np.ndarray, water: Waterway, ship: ShipProfile,
