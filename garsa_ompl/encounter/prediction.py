@@ -33,6 +33,7 @@ import shapely
 
 from ..network.graph import RouteNetwork
 from ..polyline import arc_length
+from .seen import SeenWays
 from .targets import TargetState
 
 #: Seconds between a prediction's samples.
@@ -144,8 +145,11 @@ class Prediction:
 class Predictor:
     """Predicts ships on one network (its pathways indexed once)."""
 
-    def __init__(self, network: RouteNetwork, step: float = PREDICTION_STEP_S) -> None:
+    def __init__(self, network: RouteNetwork, step: float = PREDICTION_STEP_S,
+                 seen: SeenWays | None = None) -> None:
         self.network = network
+        #: the ways ships were seen to sail (AIS logged before now), or None
+        self.seen = seen
         self.step = float(step)
         self.water = network.waterway
         edges = list(network.graph.edges(keys=True, data="pathway"))
@@ -177,9 +181,11 @@ class Predictor:
         return self.predict_all(now, state, horizon, beam)[0]
 
     def predict_fresh(self, key: object, now: float, state: TargetState, horizon: float,
-                      beam: float) -> list[Prediction]:
+                      beam: float, name: str | None = None) -> list[Prediction]:
         """:meth:`predict_all` for ship ``key``, seen in ``state`` at ``now`` (s; called at
-        every step: her rate of turn is taken from the headings seen), reusing its last
+        every step: her rate of turn is taken from the headings seen), and after them, with
+        :attr:`seen` and her trip's ``name``, the ways ships were seen to sail from where
+        she is (:meth:`~garsa_ompl.encounter.seen.SeenWays.ways`); reusing its last
         predictions while they hold: made under ``REUSE_S`` ago, and the most likely one
         puts the ship within ``REUSE_M`` of where it is, heading within ``REUSE_DEG`` (a
         ship that keeps to its predicted track is not predicted anew every step; one that
@@ -194,6 +200,14 @@ class Predictor:
                     <= math.radians(REUSE_DEG)):
                 return [p.since(now, horizon) for p in last[1]]
         made = self.predict_all(now, state, horizon + REUSE_S, beam, rate)
+        if self.seen is not None and name is not None:
+            t = made[0].t
+            for xy in self.seen.ways(name, now, state, t, [p.xy for p in made]):
+                d = np.diff(xy, axis=0)
+                h = np.r_[np.arctan2(d[:, 1], d[:, 0]), 0.0]
+                h[:-1] = np.where(np.hypot(d[:, 0], d[:, 1]) > 1e-6, h[:-1], state.heading)
+                h[-1] = h[-2]
+                made.append(Prediction(t, *self._held_afloat(xy, h, beam), False))
         self._made[key] = (now, made)
         return [p.since(now, horizon) for p in made]
 

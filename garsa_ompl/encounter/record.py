@@ -23,15 +23,21 @@ class EncounterSettings:
     """What the loop keeps and how it looks ahead: the hull-to-hull ``safe_distance`` (m) in
     open water, the prediction ``horizon`` (s), the step ``dt`` (s), the time cap (s) and
     own ship's speed at the start (m/s: 0 departs from rest, a ship underway at its
-    cruising speed for the Imazu cases)."""
+    cruising speed for the Imazu cases); ``seen_ways``: ships are also predicted along the
+    ways ships were seen to sail, from the AIS log's fixes before each moment (the history
+    an encounter is given; :mod:`~garsa_ompl.encounter.seen`)."""
 
     safe_distance: float = 500.0
     horizon: float = 600.0
     dt: float = 1.0
     max_time: float | None = None
     start_speed: float = 0.0
+    seen_ways: bool = False
 
     def __post_init__(self) -> None:
+        if not isinstance(self.seen_ways, bool):
+            raise ParameterError(f"seen_ways must be True or False, got {self.seen_ways!r}",
+                                 field="seen_ways", subject="seen_ways")
         for name, lo, hi in (("safe_distance", 0.0, 20_000.0), ("horizon", 10.0, 7200.0),
                              ("dt", 0.1, 60.0)):
             v = getattr(self, name)

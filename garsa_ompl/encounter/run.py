@@ -18,7 +18,7 @@ from ..ship import ShipProfile
 from ..validate import of_type, point
 from .record import EncounterSettings, Record
 from .simulate import FOLLOWERS, STALL_S, simulate
-from .targets import Target
+from .targets import Target, Track
 from .verdict import Encounter, judge_run
 
 
@@ -26,12 +26,15 @@ def encounter(network: RouteNetwork, start: tuple[float, float], goal: tuple[flo
               targets: Sequence[Target], ship: ShipProfile | None = None,
               follower: str = "ruckig", *, speed: float | None = None,
               settings: EncounterSettings | None = None, path: np.ndarray | None = None,
-              **plan_options: Any) -> Encounter:
+              history: Sequence[Track] = (), **plan_options: Any) -> Encounter:
     """Own ship (``ship``, default :class:`ShipProfile`) from ``start`` to ``goal`` (local m)
     among ``targets`` at ``speed`` m/s (default the ship's ``v_max``), moved by ``follower``
     (``ruckig``: GARSA's planned path with COLREG manoeuvres and online ruckig profiles;
     ``dwa`` or ``vo``: the baselines), every ``settings.dt`` s; ``plan_options`` are
-    :class:`PlanRequest` fields for the plan it follows (or ``path``, m, when it is known).
+    :class:`PlanRequest` fields for the plan it follows (or ``path``, m, when it is known);
+    ``history``: recorded tracks on the encounter's clock (an AIS log), each fix predicting
+    from the moment it was logged on where ``settings.seen_ways``
+    (:mod:`~garsa_ompl.encounter.seen`).
     The run judged (:mod:`~garsa_ompl.encounter.verdict`), with a reason when own ship did
     not arrive."""
     of_type(network, RouteNetwork, "network")
@@ -63,7 +66,13 @@ def encounter(network: RouteNetwork, start: tuple[float, float], goal: tuple[flo
     request = PlanRequest(start=(float(start_xy[0]), float(start_xy[1])),
                           goal=(float(goal_xy[0]), float(goal_xy[1])), ship=ship,
                           **plan_options)
-    rec, planned = simulate(network, request, list(targets), follower, cfg, speed, path)
+    if not isinstance(history, Sequence) or not all(isinstance(h, Track) for h in history):
+        raise ParameterError("history must be a list of Track")
+    if cfg.seen_ways and not history:
+        raise ParameterError("seen_ways needs the tracks seen (history: an AIS log)",
+                             field="seen_ways", subject="seen_ways")
+    rec, planned = simulate(network, request, list(targets), follower, cfg, speed, path,
+                            history)
     result = judge_run(network, rec, list(targets), ship, cfg, follower, planned)
     if not result.arrived:
         result = dataclasses.replace(result, reason=why_not(network, rec, list(targets),

@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -53,7 +54,8 @@ from .own_path import OwnPath
 from .prediction import Predictor
 from .record import PREDICTION_EVERY_S, EncounterSettings, Follower, Record
 from .replan import replan
-from .targets import Target, TargetState
+from .seen import SeenWays
+from .targets import Target, TargetState, Track
 
 FOLLOWERS = ("ruckig", "timed", "dwa", "vo")
 #: An encounter past and clear opens again only if the other ship turns this much (deg).
@@ -67,12 +69,14 @@ STALL_S = 900.0
 
 def simulate(network: RouteNetwork, request: PlanRequest, targets: list[Target],
              follower: str = "ruckig", settings: EncounterSettings | None = None,
-             cruise: float | None = None, path: np.ndarray | None = None
-             ) -> tuple[Record, np.ndarray]:
+             cruise: float | None = None, path: np.ndarray | None = None,
+             history: Sequence[Track] = ()) -> tuple[Record, np.ndarray]:
     """Run the loop of the module doc for own ship's ``request`` (start, goal, ship, plan
     options) among ``targets``; the record and the planned path (m). ``cruise`` (m/s): own
     ship's speed (default its ``v_max``); ``path``: the planned path (m) when it is known
-    (else it is planned here, as ``plan`` would)."""
+    (else it is planned here, as ``plan`` would); ``history``: tracks recorded on the
+    encounter's clock (AIS), whose fixes up to each moment predict where ships go where
+    ``settings.seen_ways`` (:mod:`~garsa_ompl.encounter.seen`)."""
     if follower not in FOLLOWERS:
         raise ParameterError(f"follower must be one of {', '.join(FOLLOWERS)}, got "
                              f"{follower!r}", field="follower", subject="follower")
@@ -81,7 +85,7 @@ def simulate(network: RouteNetwork, request: PlanRequest, targets: list[Target],
     cruise = float(ship.v_max if cruise is None else cruise)
     base_xy = planned_path(network, request) if path is None else np.asarray(path, float)
     base = OwnPath(base_xy, network, ship, request.xi)
-    predictor = Predictor(network)
+    predictor = Predictor(network, seen=SeenWays(history) if cfg.seen_ways else None)
     rec = Record()
     rec.targets = [[] for _ in targets]
     dt = cfg.dt
@@ -167,7 +171,7 @@ def _others(predictor: Predictor, own: tuple[float, float, float, float],
                 rec.cleared[k] = st.heading  # far past: the encounter is over
                 rec.ended[k] = t
             continue
-        preds = predictor.predict_fresh(k, t, st, over, tg.beam)
+        preds = predictor.predict_fresh(k, t, st, over, tg.beam, tg.name)
         dist, tcpa = cpa(np.array([ox, oy]), velocity(oh, ov), st.xy[None, :],
                          st.velocity[None, :])
         hulls = 0.5 * (ship.length + tg.length)
