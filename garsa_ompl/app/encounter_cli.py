@@ -74,7 +74,8 @@ def cmd_encounter(args: argparse.Namespace) -> int:
     xi = xi_of(args)
     request = plan_request_of(args, ship, xi)
     settings = EncounterSettings(safe_distance=args.safe_distance, horizon=args.horizon,
-                                 dt=args.dt, max_time=args.max_time)
+                                 dt=args.dt, max_time=args.max_time,
+                                 seen_ways=bool(getattr(args, "seen_ways", False)))
     made = not output_folder(args.out, OUTPUTS).exists()
     try:
         return _run(args, ship, xi, request, settings)
@@ -91,6 +92,9 @@ def given(args: argparse.Namespace, dest: str) -> bool:
 
 def _check_ais_options(args: argparse.Namespace, ais: bool) -> None:
     if not ais:
+        if getattr(args, "seen_ways", False):
+            raise ParameterError("--seen-ways applies to AIS traffic, not to a JSON "
+                                 "traffic file")
         for dest in ("depart", "own_mmsi", "workers", "scheduler"):
             if getattr(args, dest, None) is not None:
                 raise ParameterError(f"--{dest.replace('_', '-')} applies to AIS traffic, "
@@ -144,7 +148,9 @@ def _run(args: argparse.Namespace, ship: ShipProfile, xi: float, request: PlanRe
         targets = traffic.targets(t0)
         with stages("encounter"):
             result = encounter(net, request.start, request.goal, targets, ship, args.follower,
-                               speed=ship.v_max, settings=settings, **_options(request))
+                               speed=ship.v_max, settings=settings,
+                               history=traffic.seen(t0) if settings.seen_ways else (),
+                               **_options(request))
         return _finish(args, stages, waterway, net, result, ship, xi, settings,
                        extra={"departed": iso(t0)})
     trip = own_trip(traffic, args.own_mmsi, depart)
@@ -282,7 +288,8 @@ def _study(args: argparse.Namespace, stages: Stages, waterway: Waterway, net: Ro
     given_settings = {"horizon": settings.horizon, "dt": settings.dt,
                       "max_time": settings.max_time,
                       "safe_distance": settings.safe_distance
-                      if given(args, "safe_distance") else None}
+                      if given(args, "safe_distance") else None,
+                      "seen_ways": settings.seen_ways}
     tasks = [ReplayTask(k, study_map, str(args.traffic), tr.name, ship, args.follower,
                         tuple(given_settings.items()),
                         tuple(sorted(_replay_options(request).items())),

@@ -299,6 +299,9 @@ def _encounter_parser(sub: Any) -> None:
                    "profiles (default); timed: the same, with a way through in time where "
                    "no manoeuvre clears (experimental: see RESULTS); dwa: the paper's "
                    "Dynamic Window Approach; vo: velocity obstacles (the baselines)")
+    e.add_argument("--seen-ways", action="store_true", help="with AIS traffic: predict "
+                   "ships also along the ways ships were seen to sail, from the log's fixes "
+                   "before each moment (experimental: see RESULTS)")
     e.add_argument("--safe-distance", type=float, default=500.0, help="hull-to-hull "
                    "distance kept from other ships in open water (m, default %(default)s; "
                    "with --own-mmsi 150 for a ship over 100 m, else 1.5 lengths, at least "

@@ -123,7 +123,10 @@ def replay(network: RouteNetwork, traffic: AisTraffic, trip: Trip, ship: ShipPro
     s = ends.start if start is None else start
     g = ends.goal if goal is None else goal
     result = encounter(network, s, g, targets, ship, follower, speed=ship.v_max,
-                       settings=cfg, **plan_options)
+                       settings=cfg,
+                       history=traffic.seen(depart_at, without=trip.name) if cfg.seen_ways
+                       else (),
+                       **plan_options)
     shifted = dataclasses.replace(ends, t_start=ends.t_start - depart_at,
                                   t_goal=ends.t_goal - depart_at)
     real = held_against(result, trip.track(depart_at), shifted, network.waterway,

@@ -213,6 +213,12 @@ class AisTraffic:
                 out.append(tr.target(depart, lies))
         return out
 
+    def seen(self, depart: float, without: str | None = None) -> list[Track]:
+        """Every trip but the one named ``without`` as recorded, times from ``depart`` (unix
+        s): the log a receiver keeps, each fix of which tells an encounter where ships go
+        from the moment it was logged on (:mod:`~garsa_ompl.encounter.seen`)."""
+        return [tr.track(depart) for tr in self.trips if tr.name != without]
+
     def line(self) -> str:
         """The cleaning counts in one line (for ``--verbose``)."""
         c = self.counts

@@ -193,3 +193,24 @@ def test_ais_options_refused_with_json_traffic(tmp_path, capsys):
     err = capsys.readouterr().err
     assert rc == 2 and "--own-mmsi applies to AIS traffic" in err
 
+
+
+def test_seen_ways_replay_the_passage_and_are_refused_with_json_traffic(replays, traffic,
+                                                                       tmp_path, capsys):
+    # the only other ship is OTHER, whose own trip is never a seen way of hers, and own
+    # ship's real trip is not in the log the loop sees: the same run as without
+    rc = _replay(traffic["marinecadastre"], tmp_path / "seen", "--seen-ways")
+    assert rc == 0
+    doc = json.loads((tmp_path / "seen" / "summary.json").read_text())
+    ref = json.loads((replays["marinecadastre"][1] / "summary.json").read_text())
+    assert doc["arrived"] and not doc["collisions"]
+    assert doc["min_distance_m"] == ref["min_distance_m"]
+    assert doc["arrival_s"] == ref["arrival_s"]
+    p = tmp_path / "t.json"
+    p.write_text(json.dumps({"targets": [{"name": "A", "position": [0, 0], "course_deg": 0,
+                                          "speed_kn": 1, "length_m": 10, "beam_m": 3}]}))
+    capsys.readouterr()
+    rc = main(["encounter", str(CHANNEL), "--traffic", str(p), "--seen-ways",
+               "--out", str(tmp_path / "o")])
+    err = capsys.readouterr().err
+    assert rc == 2 and len(err.splitlines()) == 1 and "--seen-ways applies to AIS" in err
