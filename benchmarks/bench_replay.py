@@ -62,7 +62,8 @@ def tasks_of(args: argparse.Namespace) -> list[ReplayTask]:
     traffic = read_ais(KIEL / "tracks", read_map([str(water)]))
     trips = select(traffic, args.passages)
     settings = (("dt", args.dt), ("horizon", args.horizon),
-                ("max_time", None), ("safe_distance", None))
+                ("max_time", None), ("safe_distance", None),
+                ("seen_ways", bool(getattr(args, "seen_ways", False))))
     plan = (("iterations", 1500), ("seed", 1))
     return [ReplayTask(k, StudyMap((str(water),)), str(KIEL / "tracks"), tr.name,
                        ShipProfile(), args.follower, settings, plan,
@@ -93,6 +94,8 @@ def main() -> None:
     ap.add_argument("--horizon", type=float, default=600.0,
                     help="the encounter loop's look-ahead (s; the product's default 600)")
     ap.add_argument("--follower", default="ruckig")
+    ap.add_argument("--seen-ways", action="store_true",
+                    help="predict ships also along the ways ships were seen to sail")
     ap.add_argument("--workers", default="", help="also time the study on these worker "
                     "counts (e.g. 1,2)")
     ap.add_argument("--study-only", type=int, default=0, metavar="N",

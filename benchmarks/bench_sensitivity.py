@@ -32,6 +32,8 @@ def main() -> None:
                     help="dt:horizon pairs (s) separated by commas")
     ap.add_argument("--passages", default="big")
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--seen-ways", action="store_true",
+                    help="predict ships also along the ways ships were seen to sail")
     ap.add_argument("--follower", default="ruckig", help="ruckig (default) or timed")
     ap.add_argument("--out", type=Path, default=None, help="write every row as JSON")
     args = ap.parse_args()
@@ -41,7 +43,7 @@ def main() -> None:
     table: dict[str, dict[str, dict]] = {}
     for dt, horizon in pairs:
         ns = argparse.Namespace(passages=args.passages, dt=dt, horizon=horizon,
-                                follower=args.follower)
+                                follower=args.follower, seen_ways=args.seen_ways)
         t0 = time.perf_counter()
         out = run_study(tasks_of(ns), workers=args.workers, fn=run_replay_task,
                         need_bytes=1 << 30, priority=lambda task: task.cost)

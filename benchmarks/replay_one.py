@@ -22,6 +22,8 @@ def main() -> None:
     ap.add_argument("trip")
     ap.add_argument("--dt", type=float, default=1.0)
     ap.add_argument("--horizon", type=float, default=600.0)
+    ap.add_argument("--seen-ways", action="store_true",
+                    help="predict ships also along the ways ships were seen to sail")
     ap.add_argument("--follower", default="ruckig")
     ap.add_argument("--tree", type=Path, default=Path(__file__).resolve().parents[1],
                     help="the checkout whose garsa_ompl and benchmarks run")
@@ -34,7 +36,7 @@ def main() -> None:
     from garsa_ompl.fleet.replay import run_replay_task
 
     ns = argparse.Namespace(passages=args.trip, dt=args.dt, horizon=args.horizon,
-                            follower=args.follower)
+                            follower=args.follower, seen_ways=args.seen_ways)
     out = run_replay_task(tasks_of(ns)[0])
     row = out.row
     print({k: row[k] for k in ("trip", "collisions", "min_distance_m",
