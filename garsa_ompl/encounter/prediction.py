@@ -203,10 +203,7 @@ class Predictor:
         if self.seen is not None and name is not None:
             t = made[0].t
             for xy in self.seen.ways(name, now, state, t, [p.xy for p in made]):
-                d = np.diff(xy, axis=0)
-                h = np.r_[np.arctan2(d[:, 1], d[:, 0]), 0.0]
-                h[:-1] = np.where(np.hypot(d[:, 0], d[:, 1]) > 1e-6, h[:-1], state.heading)
-                h[-1] = h[-2]
+                h = _headings_along(xy, state.heading)
                 made.append(Prediction(t, *self._held_afloat(xy, h, beam), False))
         self._made[key] = (now, made)
         return [p.since(now, horizon) for p in made]
@@ -322,12 +319,7 @@ class Predictor:
             s = arc_length(path)
             xy = np.stack([np.interp(run, s, path[:, 0]), np.interp(run, s, path[:, 1])],
                           axis=-1)
-            d = np.diff(xy, axis=0)
-            h = np.r_[np.arctan2(d[:, 1], d[:, 0]), 0.0]
-            moved = np.hypot(d[:, 0], d[:, 1]) > 1e-6
-            h[:-1] = np.where(moved, h[:-1], state.heading)
-            h[-1] = h[-2] if len(h) > 1 else state.heading
-            out.append(Prediction(t, xy, h, True))
+            out.append(Prediction(t, xy, _headings_along(xy, state.heading), True))
         dry = int(np.argmax(~afloat))  # the first point the line is aground
         across = self._across(state.xy, state.heading)
         if out and (dry >= WIDE_SHARE * len(t) or across >= CROSSING_DEG):
@@ -437,6 +429,16 @@ class Predictor:
 #: a way along the pathways: its point chunks, their widths, the node and the pathway it
 #: has reached, and its length (m)
 _Way = tuple[list[np.ndarray], list[np.ndarray], object, int, float]
+
+
+def _headings_along(xy: np.ndarray, still: float) -> np.ndarray:
+    """The heading (rad) at each point of a predicted track ``xy`` (m): towards the next
+    point, ``still`` where the ship does not move there; the last the one before it."""
+    d = np.diff(xy, axis=0)
+    h = np.r_[np.arctan2(d[:, 1], d[:, 0]), 0.0]
+    h[:-1] = np.where(np.hypot(d[:, 0], d[:, 1]) > 1e-6, h[:-1], still)
+    h[-1] = h[-2] if len(h) > 1 else still
+    return h
 
 
 def _last_two(chunks: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray] | None:

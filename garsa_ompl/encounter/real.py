@@ -92,7 +92,7 @@ def held_against(result: Encounter, real: Track, ends: PassageEnds, waterway: Wa
         times = np.append(times, t_end)
     xy = np.column_stack([np.interp(times, real.t, real.xy[:, 0]),
                           np.interp(times, real.t, real.xy[:, 1])])
-    head = np.interp(times, real.t, np.unwrap(_headings(real)))
+    head = np.interp(times, real.t, np.unwrap(real.headings()))
     real_hulls = hulls(xy[:, 0], xy[:, 1], head, length, beam)
     least, inner = _least_hull(real_hulls, times, list(result.targets))
     rec = result.record
@@ -125,16 +125,6 @@ def held_against(result: Encounter, real: Track, ends: PassageEnds, waterway: Wa
                              if len(off) else None,
                              "max": round(float(np.max(off)), 1) if len(off) else None},
     }
-
-
-def _headings(track: Track) -> np.ndarray:
-    """The track's heading at each fix (rad): reported, else its course over ground, else
-    the direction to the next fix."""
-    h = np.where(np.isfinite(track.heading), track.heading, track.cog)
-    d = np.diff(track.xy, axis=0)
-    d = np.vstack([d, d[-1:]]) if len(d) else np.zeros((1, 2))
-    fallback = np.arctan2(d[:, 1], d[:, 0])
-    return np.where(np.isfinite(h), h, fallback)
 
 
 def _least_hull(real_hulls: np.ndarray, times: np.ndarray, targets: list[Target]

@@ -50,19 +50,25 @@ class SeenWays:
 
     def __init__(self, tracks: Sequence[Track]) -> None:
         self.tracks = [tr for tr in tracks if len(tr.t) >= 2]
-        pts, owner, index = [], [], []
+        self._number = {tr.name: k for k, tr in enumerate(self.tracks)}
+        #: each track's course at each fix (rad)
+        self._course = [tr.headings() for tr in self.tracks]
+        # every fix under way of every track, flat: its track, index, position, time, course
+        owner, index, xy, t, c = [], [], [], [], []
         for k, tr in enumerate(self.tracks):
-            moving = np.flatnonzero(np.asarray(tr.sog, float) >= UNDER_WAY_MS)
-            pts.append(np.asarray(tr.xy, float)[moving])
-            owner.append(np.full(len(moving), k))
-            index.append(moving)
-        self._xy = np.concatenate(pts) if pts else np.zeros((0, 2))
-        self._owner = np.concatenate(owner) if owner else np.zeros(0, np.int64)
-        self._index = np.concatenate(index) if index else np.zeros(0, np.int64)
+            i = np.flatnonzero(np.asarray(tr.sog, float) >= UNDER_WAY_MS)
+            owner.append(np.full(len(i), k))
+            index.append(i)
+            xy.append(np.asarray(tr.xy, float)[i])
+            t.append(np.asarray(tr.t, float)[i])
+            c.append(self._course[k][i])
+        flat = bool(owner)
+        self._owner = np.concatenate(owner) if flat else np.zeros(0, np.int64)
+        self._index = np.concatenate(index) if flat else np.zeros(0, np.int64)
+        self._xy = np.concatenate(xy) if flat else np.zeros((0, 2))
+        self._t = np.concatenate(t) if flat else np.zeros(0)
+        self._c = np.concatenate(c) if flat else np.zeros(0)
         self._tree = cKDTree(self._xy) if len(self._xy) else None
-        # each track's course at each fix (rad), the heading where reported
-        self._course = [np.where(np.isfinite(tr.heading), tr.heading, tr.cog).astype(float)
-                        for tr in self.tracks]
 
     def ways(self, name: str, now: float, state: TargetState, times: np.ndarray,
              avoid: Sequence[np.ndarray] = ()) -> list[np.ndarray]:
@@ -73,25 +79,20 @@ class SeenWays:
         for a ship not under way."""
         if self._tree is None or state.speed < UNDER_WAY_MS:
             return []
-        near = self._tree.query_ball_point([state.x, state.y], MATCH_M)
-        if not near:
-            return []
-        near = np.asarray(near, np.int64)
-        best: dict[int, tuple[float, int]] = {}
-        for j, k, i in zip(near.tolist(), self._owner[near].tolist(),
-                           self._index[near].tolist(), strict=True):
-            tr = self.tracks[k]
-            if tr.name == name or float(tr.t[i]) + MIN_SEEN_S > now:
-                continue
-            turn = abs(math.remainder(float(self._course[k][i]) - state.heading,
-                                      2.0 * math.pi))
-            if turn > math.radians(MATCH_DEG):
-                continue
-            d = float(np.hypot(*(self._xy[j] - state.xy)))
-            if k not in best or d < best[k][0]:
-                best[k] = (d, i)
+        near = np.asarray(self._tree.query_ball_point([state.x, state.y], MATCH_M), np.int64)
+        own = self._number.get(name, -1)
+        turn = np.abs(np.remainder(self._c[near] - state.heading + math.pi, 2.0 * math.pi)
+                      - math.pi)
+        near = near[(self._owner[near] != own) & (self._t[near] + MIN_SEEN_S <= now)
+                    & (turn <= math.radians(MATCH_DEG))]
+        d = np.hypot(*(self._xy[near] - state.xy).T)
+        owners = self._owner[near]
+        order = np.lexsort((d, owners))  # by track, nearest first
+        first = order[np.unique(owners[order], return_index=True)[1]]
+        first = first[np.argsort(d[first], kind="stable")]  # one fix a track, nearest first
         kept: list[np.ndarray] = []
-        for _d, k, i in sorted((d, k, i) for k, (d, i) in best.items()):
+        for k, i in zip(owners[first].tolist(), self._index[near][first].tolist(),
+                        strict=True):
             way = self._follow(k, i, now, state, times)
             if all(np.max(np.hypot(*(way - o).T)) >= DISTINCT_M for o in [*avoid, *kept]):
                 kept.append(way)

@@ -66,6 +66,14 @@ class Track:
     heading: np.ndarray
     status: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
 
+    def headings(self) -> np.ndarray:
+        """The heading at each fix (rad): reported, else the course over ground, else the
+        direction to the next fix."""
+        h = np.where(np.isfinite(self.heading), self.heading, self.cog).astype(float)
+        d = np.diff(self.xy, axis=0)
+        d = np.vstack([d, d[-1:]]) if len(d) else np.zeros((1, 2))
+        return np.where(np.isfinite(h), h, np.arctan2(d[:, 1], d[:, 0]))
+
     def state(self, t: float) -> TargetState | None:
         """The track at time ``t`` (s): positions interpolated linearly between fixes, the
         heading where reported else the course over ground; None outside the track. Across

@@ -172,3 +172,17 @@ def test_seen_ways_are_a_setting_that_needs_a_history(bend):
                   settings=EncounterSettings(seen_ways=True))
     with pytest.raises(ParameterError, match="history must be a list of Track"):
         encounter(bend, (100.0, 0.0), (2000.0, 1500.0), [], history=[1, 2])  # type: ignore[list-item]
+
+
+def test_a_track_without_heading_or_course_at_its_end_runs_on_its_direction():
+    # the log ends (at now) on a fix with neither heading nor COG (AIS "not available"):
+    # straight on along the direction of the last fixes, never NaN
+    t = np.arange(0.0, 201.0, 10.0)
+    tr = track("n", t, np.column_stack([5.0 * t, 0.0 * t]))
+    cog = np.asarray(tr.cog).copy()
+    cog[-1] = np.nan
+    blind = Track("n", tr.t, tr.xy, tr.sog, cog, tr.heading, tr.status)
+    way = SeenWays([blind]).ways("x", 200.0, TargetState(0.0, 0.0, 0.0, 5.0),
+                                 np.arange(200.0, 800.0, 5.0))[0]
+    assert np.isfinite(way).all()
+    assert np.allclose(way[-1], [5.0 * 595.0, 0.0])
